@@ -1,0 +1,40 @@
+/* Internal interface between vehicle.c (assembly) and the force-family modules.
+ * Each function ADDS its generalized force (body axes, about the origin) to tau[6]. */
+#ifndef AUV_FORCES_H
+#define AUV_FORCES_H
+
+#include "vehicle.h"
+
+/* kinematics.c: quaternion algebra and the per-call context */
+void kin_quat_normalise(const double q_in[4], double q[4]);
+void kin_rotation(const double q[4], double R[3][3]);            /* body -> NED */
+void kin_quat_to_euler(const double q[4], double *phi, double *theta, double *psi);
+void kin_euler_to_quat(double phi, double theta, double psi, double q[4]);
+/* dq/dt for body rates w, with a gentle pull back to |q| = 1 */
+void kin_quat_rate(const double q[4], const double w[3], double dq[4]);
+void kin_context(const vehicle_params *p, const double x[VEH_NSTATE],
+                 const vehicle_inputs *in, veh_ctx *c);
+
+/* rigid_body.c */
+void rigid_body_mass_matrix(const vehicle_params *p, double M[6][6]);
+void rigid_body_coriolis(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+/* hydrostatics.c */
+void hydrostatics_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+/* added_mass.c: Kirchhoff F_I2(nu_r) plus the current term -M_A [w x v_c_b; 0] */
+void added_mass_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+/* damping_terms.c: every table term, each into the row of its family: tau[family][dof] */
+void term_table_forces(const vehicle_params *p, const veh_ctx *c, double tau[VF_COUNT][6]);
+/* crossflow.c */
+int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen);
+void crossflow_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+/* propulsion.c: main propeller, hull resistance; also computes the race correction eps */
+double propulsion_race_eps(const vehicle_params *p, double u_r, double n);
+void propulsion_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+/* thrusters.c */
+void thrusters_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+/* fins.c: lift/drag-form fins, and the actuator dynamics of the three channels */
+void fins_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+void fins_actuator_rates(const vehicle_params *p, const double delta[FIN_NCHAN],
+                         const double cmd[FIN_NCHAN], double ddelta[FIN_NCHAN]);
+
+#endif
