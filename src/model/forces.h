@@ -36,5 +36,9 @@ void thrusters_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
 void fins_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
 void fins_actuator_rates(const vehicle_params *p, const double delta[FIN_NCHAN],
                          const double cmd[FIN_NCHAN], double ddelta[FIN_NCHAN]);
+/* fins.c: deflection to use for channel ch: the clamped command for an ideal actuator
+ * (time_constant == 0 and rate_limit == 0, whose state rate is 0), else the clamped state.
+ * kin_context() fills c->delta[ch] with it. */
+double fins_effective_delta(const vehicle_params *p, int ch, double state, double cmd);
 
 #endif

@@ -140,6 +140,11 @@ typedef struct {
     veh_profile volume;               /* displaced volume vs depth, m^3 */
     /* added mass, symmetric 6x6, M_A = -[X_udot ...] */
     double MA[6][6];
+    /* 1: the term table already holds the added-mass Coriolis part (whole hydrodynamic
+       coefficients such as Healey's Xwq, Yr, Zq, Muq; MSS npsauv.m has no separate C_A), so
+       the Kirchhoff F_I2 must not be added again; M_A stays in the mass matrix and the
+       current term -M_A [w x v_c; 0] stays. 0 (default): F_I2 from M_A. */
+    int added_mass_coriolis_in_terms;
     /* data-driven terms (damping, coefficient-form fins, propeller-race) */
     int nterms;
     veh_term terms[VEH_MAX_TERMS];
