@@ -247,7 +247,7 @@ int sea_build(veh_sea *s, const sea_spec *sp, char *err, size_t errlen)
     if (!(sp->spreading >= 0.0) || !isfinite(sp->spreading))
         return fail(s, err, errlen, "spreading must be >= 0");
     if (sp->ncomponents < 1 || sp->ncomponents > SEA_MAX_COMPONENTS)
-        return fail(s, err, errlen, "ncomponents must be in [1, SEA_MAX_COMPONENTS]");
+        return fail(s, err, errlen, "ncomponents must be in [1, 256] (SEA_MAX_COMPONENTS)");
     double wmin = sp->omega_min, wmax = sp->omega_max;
     if (wmin <= 0.0 && wmax <= 0.0) {
         wmin = 0.5 * wp;
@@ -314,37 +314,26 @@ int sea_active(const veh_sea *s) { return s != NULL && s->n > 0; }
 
 /* ---- evaluation ------------------------------------------------------------------------ */
 
-double sea_elevation(const veh_sea *s, double x, double y, double t)
-{
-    double z = 0.0;
-    if (!s) return z;
-    for (int i = 0; i < s->n; i++)
-        z += s->A[i] * cos(s->kx[i] * x + s->ky[i] * y - s->omega[i] * t + s->eps[i]);
-    return z;
-}
-
-void sea_eval(const veh_sea *s, double x, double y, double z, double t, double *zeta,
-              double vel_ned[3], double acc_ned[3])
+/* One pass over the components. The flags are compile-time constants at every call site,
+ * so each public function gets its own specialised loop. grad[i][m] = d v_i / d x_m. */
+static inline void eval_core(const veh_sea *s, double x, double y, double z, double t,
+                             int want_el, int want_kin, int want_grad, double *zeta,
+                             double vel[3], double acc[3], double grad[3][3])
 {
     double el = 0.0, v0 = 0.0, v1 = 0.0, v2 = 0.0, a0 = 0.0, a1 = 0.0, a2 = 0.0;
+    double g[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
     const int n = s ? s->n : 0;
-    if (n > 0) {
+    int i = 0;
+    if (want_kin && n > 0) {
         const int deep = s->deep;
         double zc = z > 0.0 ? z : 0.0;             /* crest region: the z = 0 value */
         if (!deep && zc > s->h) zc = s->h;          /* below the seabed: the seabed value */
-        for (int i = 0; i < n; i++) {
+        for (; i < n; i++) {
+            const double kz = s->k[i] * zc;
+            if (kz > SEA_DECAY_CUTOFF) break;       /* ascending k: the rest is smaller still */
             const double th = s->kx[i] * x + s->ky[i] * y - s->omega[i] * t + s->eps[i];
             const double c = cos(th), sn = sin(th);
-            el += s->A[i] * c;
-            const double kz = s->k[i] * zc;
-            if (kz > SEA_DECAY_CUTOFF) {
-                /* ascending k: every further component is smaller still; the elevation
-                   still needs them */
-                for (int j = i + 1; j < n; j++)
-                    el += s->A[j] *
-                          cos(s->kx[j] * x + s->ky[j] * y - s->omega[j] * t + s->eps[j]);
-                break;
-            }
+            if (want_el) el += s->A[i] * c;
             const double ez = exp(-kz);
             double fh = ez, fv = ez;
             if (!deep) {
@@ -357,50 +346,55 @@ void sea_eval(const veh_sea *s, double x, double y, double z, double t, double *
             v0 += s->awx[i] * uh;
             v1 += s->awy[i] * uh;
             v2 -= s->aw[i] * wv;
-            const double ah = fh * sn * s->omega[i], av = fv * c * s->omega[i];
+            const double w = s->omega[i];
+            const double ah = fh * sn * w, av = fv * c * w;
             a0 += s->awx[i] * ah;
             a1 += s->awy[i] * ah;
             a2 += s->aw[i] * av;
+            if (want_grad) {
+                /* d th/dx = kx, d th/dy = ky; d fh/dz = -k fv, d fv/dz = -k fh */
+                const double k = s->k[i], kx = s->kx[i], ky = s->ky[i];
+                const double hs = -fh * sn, vc = -fv * c * k;  /* d(uh)/dth, d(uh)/dz */
+                const double hx = s->awx[i], hy = s->awy[i];
+                g[0][0] += hx * hs * kx; g[0][1] += hx * hs * ky; g[0][2] += hx * vc;
+                g[1][0] += hy * hs * kx; g[1][1] += hy * hs * ky; g[1][2] += hy * vc;
+                const double dc = -s->aw[i] * fv * c;          /* d(v2)/dth */
+                g[2][0] += dc * kx; g[2][1] += dc * ky; g[2][2] += s->aw[i] * k * fh * sn;
+            }
         }
     }
+    if (want_el) /* components past the depth cutoff still lift the surface */
+        for (; i < n; i++)
+            el += s->A[i] * cos(s->kx[i] * x + s->ky[i] * y - s->omega[i] * t + s->eps[i]);
     if (zeta) *zeta = el;
-    if (vel_ned) { vel_ned[0] = v0; vel_ned[1] = v1; vel_ned[2] = v2; }
-    if (acc_ned) { acc_ned[0] = a0; acc_ned[1] = a1; acc_ned[2] = a2; }
+    if (vel) { vel[0] = v0; vel[1] = v1; vel[2] = v2; }
+    if (acc) { acc[0] = a0; acc[1] = a1; acc[2] = a2; }
+    if (grad) memcpy(grad, g, sizeof g);
+}
+
+double sea_elevation(const veh_sea *s, double x, double y, double t)
+{
+    double el;
+    eval_core(s, x, y, 0.0, t, 1, 0, 0, &el, NULL, NULL, NULL);
+    return el;
 }
 
 void sea_kinematics(const veh_sea *s, double x, double y, double z, double t,
                     double vel_ned[3], double acc_ned[3])
 {
-    double v0 = 0.0, v1 = 0.0, v2 = 0.0, a0 = 0.0, a1 = 0.0, a2 = 0.0;
-    const int n = s ? s->n : 0;
-    if (n > 0) {
-        const int deep = s->deep;
-        double zc = z > 0.0 ? z : 0.0;
-        if (!deep && zc > s->h) zc = s->h;
-        for (int i = 0; i < n; i++) {
-            const double kz = s->k[i] * zc;
-            if (kz > SEA_DECAY_CUTOFF) break;  /* ascending k: the rest is smaller still */
-            const double th = s->kx[i] * x + s->ky[i] * y - s->omega[i] * t + s->eps[i];
-            const double c = cos(th), sn = sin(th);
-            const double ez = exp(-kz);
-            double fh = ez, fv = ez;
-            if (!deep) {
-                const double ep = s->e2h[i] / ez;
-                fh = (ez + ep) * s->fd[i];
-                fv = (ez - ep) * s->fd[i];
-            }
-            const double uh = fh * c, wv = fv * sn;
-            v0 += s->awx[i] * uh;
-            v1 += s->awy[i] * uh;
-            v2 -= s->aw[i] * wv;
-            const double ah = fh * sn * s->omega[i], av = fv * c * s->omega[i];
-            a0 += s->awx[i] * ah;
-            a1 += s->awy[i] * ah;
-            a2 += s->aw[i] * av;
-        }
-    }
-    if (vel_ned) { vel_ned[0] = v0; vel_ned[1] = v1; vel_ned[2] = v2; }
-    if (acc_ned) { acc_ned[0] = a0; acc_ned[1] = a1; acc_ned[2] = a2; }
+    eval_core(s, x, y, z, t, 0, 1, 0, NULL, vel_ned, acc_ned, NULL);
+}
+
+void sea_eval(const veh_sea *s, double x, double y, double z, double t, double *zeta,
+              double vel_ned[3], double acc_ned[3])
+{
+    eval_core(s, x, y, z, t, 1, 1, 0, zeta, vel_ned, acc_ned, NULL);
+}
+
+void sea_eval_grad(const veh_sea *s, double x, double y, double z, double t, double *zeta,
+                   double vel_ned[3], double acc_ned[3], double grad[3][3])
+{
+    eval_core(s, x, y, z, t, 1, 1, 1, zeta, vel_ned, acc_ned, grad);
 }
 
 /* ---- loads ----------------------------------------------------------------------------- */
@@ -417,17 +411,24 @@ void waves_point_eval(const veh_sea *s, const double R[3][3], const double pos[3
     for (int i = 0; i < 3; i++)
         w->p_ned[i] = pos[i] + R[i][0] * rB[0] + R[i][1] * rB[1] + R[i][2] * rB[2];
     if (!sea_active(s)) return; /* exact +0.0 everywhere */
-    sea_eval(s, w->p_ned[0], w->p_ned[1], w->p_ned[2], t, &w->zeta, w->v_ned, w->a_ned);
+    double J[3][3];
+    sea_eval_grad(s, w->p_ned[0], w->p_ned[1], w->p_ned[2], t, &w->zeta, w->v_ned, w->a_ned, J);
+    for (int i = 0; i < 3; i++)
+        w->am_ned[i] = w->a_ned[i] + J[i][0] * w->v_ned[0] + J[i][1] * w->v_ned[1] +
+                       J[i][2] * w->v_ned[2];
     rot_t(R, w->v_ned, w->v_b);
     rot_t(R, w->a_ned, w->a_b);
+    rot_t(R, w->am_ned, w->am_b);
 }
 
 void waves_loads(const vehicle_params *p, const veh_sea *s, const double R[3][3],
-                 const double pos[3], double t, double rho, double vol, waves_point *w)
+                 const double pos[3], double t, double rho, double vol, int accel,
+                 waves_point *w)
 {
     waves_point_eval(s, R, pos, p->rB, t, w);
     if (!sea_active(s)) return;
-    const double rv = rho * vol, *rB = p->rB, *a = w->a_b;
+    const double rv = rho * vol, *rB = p->rB;
+    const double *a = (accel == WAVES_ACC_MATERIAL) ? w->am_b : w->a_b;
     double *f = w->tau_fk;
     f[0] = rv * a[0];
     f[1] = rv * a[1];

@@ -126,6 +126,11 @@ void sea_kinematics(const veh_sea *s, double x, double y, double z, double t,
 /* Elevation, velocity and acceleration in one pass (shares sin/cos). Any output may be NULL. */
 void sea_eval(const veh_sea *s, double x, double y, double z, double t, double *zeta,
               double vel_ned[3], double acc_ned[3]);
+/* As sea_eval plus the velocity gradient grad[i][m] = d v_i / d x_m (NED; symmetric and
+ * traceless: potential flow), e.g. for the material acceleration a + grad v. Above the
+ * surface it is the gradient of the field continued from z = 0 (not of the clamped field). */
+void sea_eval_grad(const veh_sea *s, double x, double y, double z, double t, double *zeta,
+                   double vel_ned[3], double acc_ned[3], double grad[3][3]);
 
 /* ---- loads on the vehicle ---------------------------------------------------------- */
 /* Wave quantities at the centre of buoyancy and the loads they cause. */
@@ -134,8 +139,10 @@ typedef struct {
     double zeta;      /* elevation above the CB's (x, y), up positive */
     double v_ned[3], a_ned[3];   /* fluid velocity and acceleration, NED */
     double v_b[3], a_b[3];       /* the same in body axes: R^T v, R^T a */
-    double tau_fk[6]; /* Froude-Krylov: [rho Vol a_b ; rB x rho Vol a_b], about the origin */
-    double tau_ma[6]; /* added-mass reaction to the fluid acceleration: M_A [a_b ; 0] */
+    double am_ned[3], am_b[3];   /* material acceleration Dv/Dt = a + (v.grad) v */
+    double tau_fk[6]; /* Froude-Krylov: [rho Vol a ; rB x rho Vol a], about the origin */
+    double tau_ma[6]; /* added-mass reaction to the fluid acceleration: M_A [a ; 0] */
+    /* (a = a_b or am_b as selected in waves_loads; both 0 from waves_point_eval) */
 } waves_point;
 
 /* Kinematics only: fills p_ned, zeta, v_*, a_* of *w at the body point rB (tau_* = 0).
@@ -143,11 +150,20 @@ typedef struct {
 void waves_point_eval(const veh_sea *s, const double R[3][3], const double pos[3],
                       const double rB[3], double t, waves_point *w);
 
+/* Which fluid acceleration drives the loads. FIXED_POINT is MODEL.md's dv/dt at a fixed
+ * point (first-order consistent). MATERIAL adds (v.grad)v, i.e. the Bernoulli |v|^2/2
+ * pressure of the same linear field: a neutrally buoyant body then follows the water
+ * particles exactly, whereas with FIXED_POINT it drifts relative to them at second order
+ * (mean downward k<|v|^2>, see test_waves_body.c and the note at the end). */
+enum waves_accel { WAVES_ACC_FIXED_POINT, WAVES_ACC_MATERIAL };
+
 /* Evaluates the sea at the CB (R body->NED, pos = NED position of the body origin, rho and
- * vol = density and displaced volume at depth) and fills *w including both loads. An
- * inactive sea gives +0.0 everywhere except p_ned. Uses p->rB and p->MA only. */
+ * vol = density and displaced volume at depth, accel = enum waves_accel) and fills *w
+ * including both loads. An inactive sea gives +0.0 everywhere except p_ned. Uses p->rB and
+ * p->MA only. */
 void waves_loads(const vehicle_params *p, const veh_sea *s, const double R[3][3],
-                 const double pos[3], double t, double rho, double vol, waves_point *w);
+                 const double pos[3], double t, double rho, double vol, int accel,
+                 waves_point *w);
 
 /* Station-wise option for long hulls: fluid velocity and acceleration (body axes) at the body
  * points r0 + xs[k] e_x, k < n (e.g. the cross-flow Gauss nodes gx[] with r0 = 0). */
@@ -156,19 +172,18 @@ void waves_stations(const veh_sea *s, const double R[3][3], const double pos[3],
                     double v_b[][3], double a_b[][3]);
 
 /* ADDS to tau the Froude-Krylov force and moment (body axes, about the origin) of a hull
- * discretised at the stations: wS[k] = quadrature weight * section area at xs[k]; the weights are used as a
- * volume distribution rescaled to rho*vol, so a uniform a_b gives exactly the CB result
- * when the distribution's centroid is rB. */
+ * discretised at the stations: wS[k] = quadrature weight * section area at xs[k]. The
+ * weights act as a volume distribution rescaled to rho*vol, so a uniform a_b gives exactly
+ * the CB result when the distribution's centroid is rB. */
 void waves_strip_fk(int n, const double xs[], const double r0[3], const double wS[],
                     const double a_b[][3], double rho, double vol, double tau[6]);
 
 /* ---- wiring into vehicle.c (for the lead; not done here) ----------------------------
  * Derivation. The fluid velocity at the body, in body axes, is v_f,b = R^T v_f. Along the
- * motion, d(v_f,b)/dt = R^T a_f + (dR^T/dt) v_f = R^T a_f - w x v_f,b (w = body rates;
- * a_f is the fixed-point dv_f/dt: the convective change along the body path is dropped,
- * consistently with the fluid's material acceleration being dv_f/dt to first order, which
- * is what the added-mass force reacts to (Auton, Hunt & Prud'homme 1988)). With
- * nu_r = nu - [v_c,b + v_f,b ; 0]:
+ * motion, d(v_f,b)/dt = R^T a_f + (dR^T/dt) v_f = R^T a_f - w x v_f,b (w = body rates), where
+ * a_f is the fluid acceleration the added mass reacts to: the fluid's own (material)
+ * acceleration at the body, not the change of v_f along the body's path (Auton, Hunt &
+ * Prud'homme 1988). With nu_r = nu - [v_c,b + v_f,b ; 0]:
  *     F_I1 = -M_A dnu_r/dt = -M_A dnu/dt + M_A [R^T a_f - w x (v_c,b + v_f,b) ; 0]
  * -M_A dnu/dt stays on the left side (mass matrix). The term -M_A [w x (v_c,b + v_f,b); 0]
  * is exactly what added_mass.c already adds for vc_b once v_f,b is added into c->vc_b.
@@ -176,12 +191,21 @@ void waves_strip_fk(int n, const double xs[], const double r0[3], const double w
  * force tau_fk = [rho Vol R^T a_f ; rB x rho Vol R^T a_f]. Hydrostatics keep using eta
  * (the dynamic pressure of the wave IS the Froude-Krylov term; don't add zeta to depth).
  *
+ * Which a_f. MODEL.md takes the fixed-point dv/dt (wp.a_b). Then a neutrally buoyant body's
+ * acceleration equals dv/dt at its position for any M_A, but the water particle's is
+ * dv/dt + (v.grad)v: the body leaves the water at second order, with a mean downward
+ * k<|v|^2> (the missing wave-suction force); in test_waves_body (Hs 0.5 m, Tp 6 s, 2 m
+ * deep) that is 0.15 m/s of sinking relative to the water after 60 s. The material
+ * acceleration (wp.am_b, about +20 % cost) includes it and the body then follows the water
+ * exactly. Recommended: am_b; a_b reproduces MODEL.md literally. Both are in waves_point.
+ *
  * 1. vehicle.h (additive):
  *        struct veh_sea_s;                                  // waves.h
  *        enum veh_family { ..., VF_WAVES, VF_COUNT };       // name "waves"
  *        enum veh_wave_mode { WAVES_AT_CB, WAVES_ALONG_HULL };
  *        vehicle_params: const struct veh_sea_s *sea;  int wave_mode;   (NULL = calm)
  *        vehicle_inputs: double t;    // simulation time, s: set by the integrator's RHS
+ *                        (or a time argument to vehicle_derivatives / vehicle_forces_eval)
  *        veh_ctx:        double t, zeta, vw_b[3], aw_b[3];
  *    vehicle_params_init: sea = NULL, wave_mode = WAVES_AT_CB, enable[VF_WAVES] = 1.
  *    The FMU instance owns the veh_sea (sea_build at exitInitializationMode, parameters
@@ -192,10 +216,11 @@ void waves_strip_fk(int n, const double xs[], const double r0[3], const double w
  *        for (int i = 0; i < 3; i++) c->vw_b[i] = c->aw_b[i] = 0.0;
  *        if (p->enable[VF_WAVES] && sea_active(p->sea)) {
  *            waves_point wp;
- *            waves_point_eval(p->sea, c->R, x + S_X, p->rB, in->t, &wp);  // at the CB
+ *            waves_point_eval(p->sea, (const double (*)[3])c->R, x + S_X, p->rB, in->t,
+ *                             &wp);        // at the CB; the cast avoids a C11 -Wpedantic note
  *            c->zeta = wp.zeta;
  *            for (int i = 0; i < 3; i++) {
- *                c->vw_b[i] = wp.v_b[i];  c->aw_b[i] = wp.a_b[i];
+ *                c->vw_b[i] = wp.v_b[i];  c->aw_b[i] = wp.am_b[i];   // or wp.a_b, see above
  *                c->vc_b[i] += wp.v_b[i];          // nu_r and added_mass.c see current+wave
  *            }
  *        }
@@ -212,7 +237,10 @@ void waves_strip_fk(int n, const double xs[], const double r0[3], const double w
  *                t6[4] += p->rB[2]*F[0] - p->rB[0]*F[2];
  *                t6[5] += p->rB[0]*F[1] - p->rB[1]*F[0];
  *            } else {   // along the hull: see 4.
- *                waves_strip_fk(cf->ngauss, cf->gx, r0, cf->gws, aw_st, c->rho,
+ *                const veh_crossflow *cf = &p->crossflow;
+ *                const double r0[3] = {0.0, 0.0, 0.0};
+ *                waves_strip_fk(cf->ngauss, cf->gx, r0, cf->gws,
+ *                               (const double (*)[3])c->aw_st, c->rho,
  *                               vehicle_volume_at(p, c->z), t6);
  *            }
  *            if (on[VF_ADDED_MASS])        // M_A is in the mass matrix only then
@@ -227,11 +255,13 @@ void waves_strip_fk(int n, const double xs[], const double r0[3], const double w
  *    (a) Froude-Krylov from waves_strip_fk() over the cross-flow nodes, with area weights
  *        gws[k] = Gauss weight * section area (pi h b / 4 for an elliptic section) stored by
  *        crossflow_prepare, r0 = {0, 0, 0} (hull axis through the origin) and
- *        aw_st[k] from waves_stations() (n <= VEH_MAX_GAUSS: a fixed-size array in veh_ctx);
+ *        c->aw_st[k] from waves_stations() (veh_ctx: double vw_st[VEH_MAX_GAUSS][3],
+ *        aw_st[VEH_MAX_GAUSS][3]; waves_stations gives the fixed-point a only);
  *    (b) cross-flow drag with the station fluid velocity: in crossflow_forces() use
  *        vy = v_r + x r - (vw_st[k][1] - c->vw_b[1]),  vz = w_r - x q - (vw_st[k][2] - c->vw_b[2])
  *        (nu_r already holds the CB value; only the variation along the hull is added).
- *    Both arrays are evaluated once per RHS call in kin_context (cost: ngauss sea evaluations).
+ *    Both arrays are evaluated once per RHS call in kin_context (cost: ngauss sea
+ *    evaluations, ~3 us each for 100 components: ~60 us per RHS call at 20 nodes).
  * 5. Outputs: wave_elevation = c->zeta; the wave force breakdown = out->tau[VF_WAVES]
  *    (split into tau_fk / tau_ma through waves_loads() if separate outputs are wanted).
  * 6. Calm-water identity: with enable_waves off, p->sea == NULL or Hs = 0 (n = 0) nothing

@@ -114,7 +114,7 @@ static void test_field_identities(void)
 {
     build(&S, SEA_JONSWAP, 1.0, 6.0, 25.0, 1.1, 6.0, 120, 42);
     const double d = 1e-4;
-    double worst_a = 0.0, worst_div = 0.0, worst_curl = 0.0, worst_kin = 0.0;
+    double worst_a = 0.0, worst_div = 0.0, worst_curl = 0.0, worst_kin = 0.0, worst_grad = 0.0;
     for (int j = 0; j < 40; j++) {
         const double x = 3.0 * j - 40.0, y = 17.0 - 1.7 * j, z = 0.1 + 0.2 * (j % 10), t = 5.3 * j;
         double v[3], a[3], vp[3], vm[3], dummy[3];
@@ -136,6 +136,19 @@ static void test_field_identities(void)
             sea_kinematics(&S, pm[0], pm[1], pm[2], t, vm, dummy);
             for (int i = 0; i < 3; i++) J[i][m] = (vp[i] - vm[i]) / (2 * d);
         }
+        /* analytic gradient against the finite differences; symmetric, traceless */
+        double Ja[3][3], zt, va[3], aa[3];
+        sea_eval_grad(&S, x, y, z, t, &zt, va, aa, Ja);
+        for (int i = 0; i < 3; i++) {
+            CHECK(va[i] == v[i] && aa[i] == a[i], "sea_eval_grad: same v, a as sea_kinematics");
+            for (int m = 0; m < 3; m++) {
+                double e = fabs(Ja[i][m] - J[i][m]);
+                if (e > worst_grad) worst_grad = e;
+                CHECK_NEAR(Ja[i][m], Ja[m][i], 1e-14, "grad v symmetric (irrotational)");
+            }
+        }
+        CHECK_NEAR(Ja[0][0] + Ja[1][1] + Ja[2][2], 0.0, 1e-14, "grad v traceless");
+        CHECK(zt == sea_elevation(&S, x, y, t), "sea_eval_grad: same zeta");
         double gs = 0.0;
         for (int i = 0; i < 3; i++)
             for (int m = 0; m < 3; m++) gs += fabs(J[i][m]);
@@ -151,8 +164,9 @@ static void test_field_identities(void)
         const double e = fabs(dzdt + vs[2]) / (fabs(vs[2]) + 1e-3);
         if (e > worst_kin) worst_kin = e;
     }
-    printf("identities: |dv/dt - a| %.2g, |div| %.2g, |curl| %.2g, |dzeta/dt + w| %.2g (rel)\n",
-           worst_a, worst_div, worst_curl, worst_kin);
+    printf("identities: |dv/dt - a| %.2g, |div| %.2g, |curl| %.2g, |dzeta/dt + w| %.2g (rel),"
+           " |grad - FD| %.2g 1/s\n", worst_a, worst_div, worst_curl, worst_kin, worst_grad);
+    CHECK(worst_grad < 1e-8, "analytic grad v vs finite differences (%g 1/s)", worst_grad);
     CHECK(worst_a < 1e-6, "a = dv/dt (%g)", worst_a);
     CHECK(worst_div < 1e-6, "div v = 0 (%g)", worst_div);
     CHECK(worst_curl < 1e-6, "curl v = 0 (%g)", worst_curl);
@@ -199,8 +213,8 @@ static void test_fk_decay(void)
     for (double t = 0.0; t < 6.0; t += 0.7) {
         waves_point w1, w2;
         const double p1[3] = {4.0, 3.0, 2.0}, p2[3] = {4.0, 3.0, 7.5};
-        waves_loads(&P, &S, R, p1, t, 1025.0, 0.03, &w1);
-        waves_loads(&P, &S, R, p2, t, 1025.0, 0.03, &w2);
+        waves_loads(&P, &S, R, p1, t, 1025.0, 0.03, WAVES_ACC_FIXED_POINT, &w1);
+        waves_loads(&P, &S, R, p2, t, 1025.0, 0.03, WAVES_ACC_FIXED_POINT, &w2);
         const double ratio = exp(-k * (w2.p_ned[2] - w1.p_ned[2]));
         CHECK_REL(norm3(w2.tau_fk) / norm3(w1.tau_fk), ratio, 1e-9, "|F_FK| decays as e^-kz");
         CHECK_REL(norm3(w1.tau_fk), 1025.0 * 0.03 * 0.5 * S.omega[0] * S.omega[0] *
@@ -244,7 +258,7 @@ static void test_calm(void)
             CHECK(memcmp(&zt, &zero3[0], sizeof zt) == 0 && memcmp(&e, &zero3[0], sizeof e) == 0,
                   "zeta = +0");
             waves_point w;
-            waves_loads(&P, &S, R, pos, t, 1025.0, 0.03, &w);
+            waves_loads(&P, &S, R, pos, t, 1025.0, 0.03, WAVES_ACC_MATERIAL, &w);
             static const double z6[6];
             CHECK(memcmp(w.tau_fk, z6, sizeof z6) == 0 && memcmp(w.tau_ma, z6, sizeof z6) == 0 &&
                   memcmp(w.v_b, z6, 3 * sizeof(double)) == 0 &&
@@ -298,7 +312,7 @@ static void test_cost(void)
     const double depths[2] = {0.0, 30.0};
     for (int d = 0; d < 2; d++) {
         build(&S, SEA_JONSWAP, 1.0, 6.0, depths[d], 0.0, 5.0, 100, 11);
-        const int n = 100000;
+        const int n = 20000;
         double acc = 0.0, v[3], a[3], zt;
         double t0 = now_s();
         for (int i = 0; i < n; i++) {
@@ -313,9 +327,15 @@ static void test_cost(void)
         double t2 = now_s();
         for (int i = 0; i < n; i++) acc += sea_elevation(&S, 0.01 * i, 0.0, 0.25 * i);
         double t3 = now_s();
-        printf("cost (%s, 100 comp.): kinematics %.0f ns, eval (zeta+v+a) %.0f ns, elevation %.0f ns"
-               " [checksum %.3g]\n", d ? "depth 30 m" : "deep", 1e9 * (t1 - t0) / n,
-               1e9 * (t2 - t1) / n, 1e9 * (t3 - t2) / n, acc);
+        double J[3][3];
+        for (int i = 0; i < n; i++) {
+            sea_eval_grad(&S, 0.01 * i, 0.0, 2.0, 0.25 * i, &zt, v, a, J);
+            acc += J[0][2] + v[1];
+        }
+        double t4 = now_s();
+        printf("cost (%s, 100 comp.): kinematics %.0f ns, eval (zeta+v+a) %.0f ns, elevation %.0f ns,"
+               " eval+grad %.0f ns [checksum %.3g]\n", d ? "depth 30 m" : "deep", 1e9 * (t1 - t0) / n,
+               1e9 * (t2 - t1) / n, 1e9 * (t3 - t2) / n, 1e9 * (t4 - t3) / n, acc);
         CHECK(isfinite(acc), "finite");
     }
 }

@@ -11,6 +11,8 @@
 static const double G = 9.81;
 
 static veh_sea S;
+/* a 3 h record resolves a band of width dw only to ~1/sqrt(T dw / 2 pi): 5-7 % here */
+#define BAND_TOL 0.15
 
 /* ---- independent reference spectrum (DNV-RP-C205 form), normalised here by Simpson ---- */
 static double ref_shape(double w, double Hs, double Tp, double gamma)
@@ -28,6 +30,11 @@ static double simpson(double (*f)(double, double, double, double), double a, dou
     double h = (b - a) / n, s = f(a, Hs, Tp, gamma) + f(b, Hs, Tp, gamma);
     for (int i = 1; i < n; i++) s += (i % 2 ? 4 : 2) * f(a + i * h, Hs, Tp, gamma);
     return s * h / 3;
+}
+
+static double ref_m1_integrand(double w, double Hs, double Tp, double gamma)
+{
+    return w * ref_shape(w, Hs, Tp, gamma);
 }
 
 /* m0 of the unnormalised shape over (0, inf): numeric on [0.05, 40] wp plus the w^-5 tail */
@@ -134,13 +141,16 @@ static void check_realisation(int kind, double Hs, double Tp, double gamma, uint
     }
     const double wp = 2 * PI / Tp, w_peak = kmax * dw;
     const double tp_est = 2 * PI / w_peak;
-    CHECK(fabs(w_peak - wp) <= 2.0 * dw, "periodogram peak %.4f rad/s vs wp %.4f (dw %.4f)",
+    /* a PM peak is too flat for a 3 h record to locate it within a few bins (S drops 5 %
+       at +-8 % of wp): there the mean period below is the check */
+    if (kind == SEA_JONSWAP)
+        CHECK(fabs(w_peak - wp) <= 2.0 * dw, "periodogram peak %.4f rad/s vs wp %.4f (dw %.4f)",
           w_peak, wp, dw);
 
     /* band energies against the independent reference: int S dw over bands around the peak */
     const double m0_ref = ref_m0_shape(Hs, Tp, kind == SEA_PM ? 1.0 : gamma);
     const double nrm = Hs * Hs / 16 / m0_ref;
-    const double edges[] = {0.7, 0.9, 1.0, 1.1, 1.3, 1.6, 2.2};
+    const double edges[] = {0.6, 0.85, 1.0, 1.15, 1.4, 1.8, 2.5};
     double worst_band = 0;
     for (int b = 0; b < 6; b++) {
         const double w0 = edges[b] * wp, w1 = edges[b + 1] * wp;
@@ -152,15 +162,27 @@ static void check_realisation(int kind, double Hs, double Tp, double gamma, uint
         }
         const double e = est / ref - 1;
         if (fabs(e) > fabs(worst_band)) worst_band = e;
-        CHECK(fabs(e) < 0.12, "band [%.2f, %.2f] wp: %.5f vs %.5f m^2", edges[b], edges[b + 1], est, ref);
+        CHECK(fabs(e) < BAND_TOL, "band [%.2f, %.2f] wp: %.5f vs %.5f m^2", edges[b], edges[b + 1], est, ref);
     }
+    /* mean period Tm01 = 2 pi m0/m1 (robust where the peak is flat, e.g. PM), against the
+       reference over the discretised range [0.5, 5] wp */
+    double e0 = 0, e1 = 0;
+    for (int k = 1; k <= SEG / 2; k++) {
+        e0 += psd[k] * dw;
+        e1 += k * dw * psd[k] * dw;
+    }
+    const double gref = kind == SEA_PM ? 1.0 : gamma;
+    const double r0 = simpson(ref_shape, 0.5 * wp, 5 * wp, 20000, Hs, Tp, gref);
+    const double r1 = simpson(ref_m1_integrand, 0.5 * wp, 5 * wp, 20000, Hs, Tp, gref);
+    const double tm_err = (e0 / e1) / (r0 / r1) - 1;
+    CHECK(fabs(tm_err) < 0.02, "Tm01 %.4f s vs %.4f s", 2 * PI * e0 / e1, 2 * PI * r0 / r1);
     if (verbose)
         printf("%s Hs=%.2f Tp=%.1f seed %llu: Hs %.4f (err %+.2f %%), realised-discretisation Hs "
                "%.4f; peak %.4f rad/s = Tp %.3f s (err %+.2f %%, dw = %.4f rad/s = %.1f %% of wp);"
-               " worst band energy err %+.1f %%\n",
+               " worst band energy err %+.1f %%; Tm01 err %+.2f %%\n",
                kind == SEA_PM ? "PM" : "JONSWAP", Hs, Tp, (unsigned long long)seed, hs,
                100 * hs_err, S.hs_realised, w_peak, tp_est, 100 * (tp_est / Tp - 1), dw,
-               100 * dw / wp, 100 * worst_band);
+               100 * dw / wp, 100 * worst_band, 100 * tm_err);
 }
 
 /* the spectrum formula: normalisation, peak, shape against the reference */
@@ -223,9 +245,9 @@ static void test_spreading(void)
             c2 += cos(2 * (S.beta[i] - b0));
         }
         c1 /= S.n; c2 /= S.n; s1 /= S.n;
-        CHECK_NEAR(c1, s / (s + 1), 0.01, "E cos, s = %g", s);
-        CHECK_NEAR(c2, s * (s - 1) / ((s + 1) * (s + 2)), 0.01, "E cos 2, s = %g", s);
-        CHECK_NEAR(s1, 0.0, 0.01, "symmetric about b0, s = %g", s);
+        CHECK(fabs(c1 - s / (s + 1)) < 0.01, "E cos %g, s = %g", c1, s);
+        CHECK(fabs(c2 - s * (s - 1) / ((s + 1) * (s + 2))) < 0.01, "E cos 2 %g, s = %g", c2, s);
+        CHECK(fabs(s1) < 0.01, "symmetric about b0: E sin %g, s = %g", s1, s);
         printf("spreading s=%g: E cos %.4f (exact %.4f), E cos2 %.4f (exact %.4f)\n", s, c1,
                s / (s + 1), c2, s * (s - 1) / ((s + 1) * (s + 2)));
     }
