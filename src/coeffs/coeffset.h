@@ -10,11 +10,13 @@
 typedef struct coeffset coeffset;
 
 /* Loads and schema-validates `path` against `xsd_path` (NULL: coeffset.xsd beside the file).
- * On failure returns NULL and writes "file:line: element <name>: problem" into err.
- * Never half-applies: either a complete set or NULL. */
+ * On failure returns NULL and writes "file:line: element <tag> "name": problem" into err.
+ * Never half-applies: either a complete set (which also passed coeffset_to_params and
+ * vehicle_prepare) or NULL. Thread safe; never calls xmlCleanupParser(). */
 coeffset *coeffset_load(const char *path, const char *xsd_path, char *err, size_t errlen);
 
-/* Same from a memory buffer (used by the fuzzer); `name` stands for the file in messages. */
+/* Same from a memory buffer (used by the fuzzer); `name` stands for the file in messages
+ * and, when xsd_path is NULL, locates coeffset.xsd (its directory). */
 coeffset *coeffset_load_memory(const char *buf, size_t len, const char *name,
                                const char *xsd_path, char *err, size_t errlen);
 
@@ -28,12 +30,26 @@ const char *coeffset_source(const coeffset *cs);
 /* The named numeric entries, in file order. */
 size_t coeffset_count(const coeffset *cs);
 const char *coeffset_name(const coeffset *cs, size_t i);
+/* Value in SI (13.6 deg -> 0.2374 rad, 1500 rpm -> 25 rev/s); a non-dimensional entry
+ * (coeffset_nondim_scale >= 0) keeps the value as written in the source's terms. */
 double coeffset_value(const coeffset *cs, size_t i);
-const char *coeffset_unit(const coeffset *cs, size_t i);        /* as written in the file */
+/* Canonical SI unit in base units, e.g. "kg*m/s^2", "kg/(m*rad)", "1/s", "rad"; "" when
+ * dimensionless or non-dimensional. Parses back to the same exponents. */
+const char *coeffset_unit(const coeffset *cs, size_t i);
+const char *coeffset_unit_written(const coeffset *cs, size_t i); /* as written in the file */
+/* Exponents of the SI unit in FMI BaseUnit order kg m s A K mol cd rad. */
+void coeffset_unit_exponents(const coeffset *cs, size_t i, int exps[8]);
+/* The unit as written when it is not coherent SI ("deg", "rpm", "deg/s", ...), else "";
+ * with factor: display value = factor * SI value (FMI DisplayUnit factor, offset 0). */
+const char *coeffset_display_unit(const coeffset *cs, size_t i);
+double coeffset_display_factor(const coeffset *cs, size_t i);
+/* k when the entry is non-dimensional (the model uses value * rho/2 * L^k), else -1. */
+int coeffset_nondim_scale(const coeffset *cs, size_t i);
 const char *coeffset_description(const coeffset *cs, size_t i); /* source / note, may be "" */
 /* index of `name`, or -1 */
 long coeffset_find(const coeffset *cs, const char *name);
-/* Overrides entry i; rejects NaN/Inf and values the entry's range check refuses (-1). */
+/* Overrides entry i with an SI value (as coeffset_value returns it); rejects NaN/Inf and
+ * values the range check of any element using the entry refuses (-1, message in err). */
 int coeffset_set(coeffset *cs, size_t i, double value, char *err, size_t errlen);
 
 /* Through-body thrusters of the set (each becomes an FMU input), by name. */

@@ -29,8 +29,11 @@ void added_mass_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
 
     double wxvc[3] = {0.0, 0.0, 0.0};
     cross_add(w, c->vc_b, wxvc);
+    /* A set whose term table already holds these velocity products (Healey's whole
+       coefficients) keeps only the current term. */
+    const double kirchhoff = p->added_mass_coriolis_in_terms ? 0.0 : 1.0;
     for (int i = 0; i < 6; i++) {
         double cur = p->MA[i][0] * wxvc[0] + p->MA[i][1] * wxvc[1] + p->MA[i][2] * wxvc[2];
-        tau[i] += (i < 3 ? f[i] : m[i - 3]) - cur;
+        tau[i] += kirchhoff * (i < 3 ? f[i] : m[i - 3]) - cur;
     }
 }

@@ -14,7 +14,8 @@
 
 static double sgn(double x) { return (x > 0.0) - (x < 0.0); }
 
-/* Healey's race correction eps(u_r, n); 0 without a race model.
+/* Healey's race correction eps(u_r, n); 0 without a race model. As in MSS npsauv.m:
+ * eps = -1 + sgn(n)/sgn(u) (sqrt(Ct+1) - 1)/(sqrt(Ct1+1) - 1): 0 at eta = 1, -1 at n = 0.
  * Guard for u -> 0: eta = eta_gain n_rad / u diverges, and eps grows like |n|/|u|. Every
  * race term of the NPS set multiplies eps by u (u q eps, u^2 ds eps, ...), so eps is
  * evaluated at u = sgn(u) max(|u|, 1e-3 m/s) (sgn(0) taken as +1): eps stays bounded and
@@ -31,7 +32,7 @@ double propulsion_race_eps(const vehicle_params *p, double u_r, double n)
     const double kL2 = 0.5 * pr->ct_gain * pr->race_L * pr->race_L;
     const double ct = kL2 * eta * fabs(eta);
     const double ct1 = kL2;
-    return -1.0 + sgn(n) * su * sqrt(fmax(ct + 1.0, 0.0)) / sqrt(ct1 + 1.0);
+    return -1.0 + sgn(n) * su * (sqrt(fmax(ct + 1.0, 0.0)) - 1.0) / (sqrt(ct1 + 1.0) - 1.0);
 }
 
 /* Adds propeller thrust (with thrust deduction), hull resistance X_u|u| u|u| and the

@@ -104,11 +104,11 @@ int main(void)
         CHECK_NEAR(propulsion_race_eps(p, eg * 2.0 * PI * 25.0, 25.0), 0.0, 1e-14, "eps = 0 at eta = 1");
         {
             const double u = 1.2, n = 20.0, eta = eg * 2.0 * PI * n / u;
-            const double want = -1.0 + sqrt(kL2 * eta * eta + 1.0) / sqrt(kL2 + 1.0);
+            const double want = -1.0 + (sqrt(kL2 * eta * eta + 1.0) - 1.0) / (sqrt(kL2 + 1.0) - 1.0);
             CHECK_NEAR(propulsion_race_eps(p, u, n), want, 1e-14, "eps ahead");
             /* moving astern with n > 0: sgn(n)/sgn(u) = -1, eta < 0 */
             const double eta2 = eg * 2.0 * PI * n / -0.9;
-            const double want2 = -1.0 - sqrt(kL2 * eta2 * fabs(eta2) + 1.0) / sqrt(kL2 + 1.0);
+            const double want2 = -1.0 - (sqrt(kL2 * eta2 * fabs(eta2) + 1.0) - 1.0) / (sqrt(kL2 + 1.0) - 1.0);
             CHECK_NEAR(propulsion_race_eps(p, -0.9, n), want2, 1e-14, "eps astern");
             CHECK_NEAR(propulsion_race_eps(p, u, 0.0), -1.0, 1e-15, "eps at n = 0");
         }
@@ -127,7 +127,8 @@ int main(void)
             CHECK_NEAR(ea, e3, 1e-5 * fabs(e3), "eps continuous at the guard edge");
             /* strong reverse: Ct + 1 < 0 is clamped, eps stays finite */
             CHECK(isfinite(propulsion_race_eps(p, 0.1, -25.0)), "eps finite in strong reverse");
-            CHECK_NEAR(propulsion_race_eps(p, 0.1, -25.0), -1.0, 1e-15, "clamped reverse eps = -1");
+            CHECK_NEAR(propulsion_race_eps(p, 0.1, -25.0), -1.0 + 1.0 / (sqrt(kL2 + 1.0) - 1.0), 1e-12,
+                       "clamped reverse: Ct + 1 held at 0");
         }
         p->prop.race_model = 0;
         CHECK(propulsion_race_eps(p, 1.0, 25.0) == 0.0, "no race model: eps = 0");
