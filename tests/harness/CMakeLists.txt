@@ -1,0 +1,101 @@
+# The FMI 2.0 host side: libfmurun (lib/), the fmurun command, a tiny test FMU (testfmu/)
+# packed by our own mkfmu tool, and the harness.* tests. Nothing here links the vehicle
+# model: the harness knows FMI from the host side only.
+include(GNUInstallDirs)
+
+add_library(fmurun_lib STATIC
+  lib/fr_error.c lib/fr_archive.c lib/fr_md.c lib/fr_loader.c lib/fr_instance.c
+  lib/fr_values.c lib/fr_csv.c lib/fr_input.c lib/fr_output.c lib/fr_model.c lib/fr_run.c)
+target_include_directories(fmurun_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(fmurun_lib PUBLIC PkgConfig::LIBXML2 PkgConfig::MINIZIP ZLIB::ZLIB ${CMAKE_DL_LIBS} m)
+
+add_executable(fmurun fmurun.c)
+target_link_libraries(fmurun PRIVATE fmurun_lib)
+target_compile_definitions(fmurun PRIVATE FMURUN_VERSION="${PROJECT_VERSION}"
+  FMURUN_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.gp")
+set_target_properties(fmurun PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# fmurun looks for <bin>/../share/fmurun/plot_run.gp: the same layout in the build tree and installed.
+configure_file(plot_run.gp ${CMAKE_BINARY_DIR}/share/fmurun/plot_run.gp COPYONLY)
+install(TARGETS fmurun RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES plot_run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/fmurun)
+
+# add_run_plot(NAME CSV PNG): a target that plots a run's CSV with plot_run.gp.
+function(add_run_plot name csv png)
+  find_program(FR_GNUPLOT gnuplot)
+  if(NOT FR_GNUPLOT)
+    message(WARNING "add_run_plot(${name}): gnuplot not found (apt-get install gnuplot-nox)")
+    return()
+  endif()
+  add_custom_command(OUTPUT ${png}
+    COMMAND ${FR_GNUPLOT} -e "csv='${csv}'; png='${png}'" ${CMAKE_SOURCE_DIR}/tests/harness/plot_run.gp
+    DEPENDS ${csv} ${CMAKE_SOURCE_DIR}/tests/harness/plot_run.gp VERBATIM)
+  add_custom_target(${name} DEPENDS ${png})
+endfunction()
+
+# ---- test tools and the test FMU ----
+add_library(fr_zipwrite STATIC tools/zipwrite.c)
+target_include_directories(fr_zipwrite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_link_libraries(fr_zipwrite PUBLIC PkgConfig::MINIZIP ZLIB::ZLIB)
+add_executable(mkfmu tools/mkfmu.c)
+target_link_libraries(mkfmu PRIVATE fr_zipwrite)
+
+set(FR_TESTFMU_DIR ${CMAKE_CURRENT_BINARY_DIR}/testfmu)
+# fr_add_test_fmu(ID [defines...]): testfmu/oscillator.c as modelIdentifier ID, unpacked
+# in testfmu/ID/ and zipped to testfmu/ID.fmu.
+function(fr_add_test_fmu id)
+  set(dir ${FR_TESTFMU_DIR}/${id})
+  add_library(testfmu_${id} SHARED testfmu/oscillator.c)
+  target_include_directories(testfmu_${id} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_definitions(testfmu_${id} PRIVATE ${ARGN})
+  target_link_libraries(testfmu_${id} PRIVATE m)
+  if(NOT AUV_SANITIZE) # the sanitizer runtimes are resolved from the host process
+    target_link_options(testfmu_${id} PRIVATE -Wl,--no-undefined)
+  endif()
+  set_target_properties(testfmu_${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${dir}/binaries/linux64)
+  set(MODEL_IDENTIFIER ${id})
+  configure_file(testfmu/modelDescription.xml ${dir}/modelDescription.xml @ONLY)
+  configure_file(testfmu/resources/value.txt ${dir}/resources/value.txt COPYONLY)
+  add_custom_command(OUTPUT ${FR_TESTFMU_DIR}/${id}.fmu
+    COMMAND mkfmu ${FR_TESTFMU_DIR}/${id}.fmu ${dir}
+    DEPENDS mkfmu testfmu_${id} ${dir}/modelDescription.xml ${dir}/resources/value.txt VERBATIM)
+  add_custom_target(testfmu_${id}_fmu ALL DEPENDS ${FR_TESTFMU_DIR}/${id}.fmu)
+endfunction()
+fr_add_test_fmu(Oscillator)
+fr_add_test_fmu(NoDoStep TESTFMU_OMIT_DOSTEP)
+fr_add_test_fmu(WrongVersion TESTFMU_WRONG_VERSION)
+
+# ---- tests ----
+add_executable(harness_check tests/harness_check.c)
+target_link_libraries(harness_check PRIVATE fr_zipwrite m)
+add_executable(harness_lib_test tests/harness_lib_test.c)
+target_link_libraries(harness_lib_test PRIVATE fmurun_lib fr_zipwrite)
+
+set(FR_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(FR_CLI_TESTS
+  cli_help cli_usage_errors system_not_implemented
+  timing_exact default_experiment free_response damped_response
+  input_ramp input_events set_display_units set_errors discard log_fmi_calls resource_uri plot
+  zip_traversal zip_absolute zip_symlink zip_lying_size zip_declared_huge zip_ratio_bomb
+  zip_too_many_entries zip_duplicate zip_backslash zip_not_a_zip zip_missing_description zip_missing_binary
+  md_not_xml md_wrong_version md_missing_model_identifier md_duplicate_vr md_unknown_causality
+  md_bad_combination md_no_cosimulation missing_symbol wrong_version interrupt)
+foreach(t ${FR_CLI_TESTS})
+  add_test(NAME harness.${t}
+    COMMAND harness_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/${t})
+endforeach()
+add_test(NAME harness.lib COMMAND harness_lib_test ${FR_WORK}/lib)
+
+# The same cases with fmurun under valgrind: no invalid access, no definite leak, on the
+# happy path and on the refusal paths (valgrind's own exit code 99 fails the check).
+find_program(FR_VALGRIND valgrind)
+if(FR_VALGRIND)
+  foreach(t discard log_fmi_calls zip_symlink zip_lying_size md_wrong_version zip_missing_binary)
+    add_test(NAME harness.valgrind.${t}
+      COMMAND harness_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/valgrind_${t})
+    set_tests_properties(harness.valgrind.${t} PROPERTIES ENVIRONMENT
+      "HARNESS_WRAPPER=${FR_VALGRIND} --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect")
+  endforeach()
+else()
+  message(WARNING "valgrind not found: the harness.valgrind.* tests are not defined")
+endif()

@@ -1,0 +1,310 @@
+/* fmurun: run an FMI 2.0 co-simulation FMU from the command line (see usage()). The work
+ * is done by libfmurun (lib/); this file only reads options and, with --plot, hands the
+ * result to gnuplot. */
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "fr_run.h"
+
+#ifndef FMURUN_VERSION
+#define FMURUN_VERSION "unknown"
+#endif
+
+/* Set by SIGINT/SIGTERM/SIGHUP so the run stops at the next communication point and the
+ * temporary folder is removed; the one global a signal handler needs. A second signal
+ * kills as usual (SA_RESETHAND). */
+static volatile sig_atomic_t g_interrupted;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_interrupted = 1;
+}
+
+static void usage(FILE *f)
+{
+    fputs(
+        "Usage: fmurun [options] MODEL.fmu|MODEL_DIR\n"
+        "       fmurun --system FILE.ssd|FILE.ssp [options]\n"
+        "\n"
+        "Runs an FMI 2.0 co-simulation FMU (any vendor's) from start to stop time and writes\n"
+        "its outputs as CSV. A .fmu is unpacked into a private temporary folder that is removed\n"
+        "afterwards; an unpacked FMU folder is used in place.\n"
+        "\n"
+        "Options:\n"
+        "  --start T            start time [s] (default: DefaultExperiment, else 0)\n"
+        "  --stop T             stop time [s] (default: DefaultExperiment, else start + 1)\n"
+        "  --step H             communication step [s] (default: DefaultExperiment stepSize,\n"
+        "                       else (stop - start)/500); points are t_k = start + k*H exactly\n"
+        "  --tolerance TOL      relative tolerance for fmi2SetupExperiment (default:\n"
+        "                       DefaultExperiment, else undefined)\n"
+        "  --set NAME=VALUE     set a parameter, input or start value before the run\n"
+        "                       (repeatable). Reals may carry the variable's unit or one of its\n"
+        "                       display units: --set delta_r=15deg --set n=1500rpm\n"
+        "                       --set 'u0=0.5 m/s'. Booleans: true/false/1/0.\n"
+        "  --input FILE.csv     scripted inputs: header = time column, then variable names\n"
+        "                       (\"NAME [UNIT]\" for a column in a display unit); continuous\n"
+        "                       Real inputs are interpolated linearly, discrete ones held; two\n"
+        "                       rows with the same time are an event: the later row applies\n"
+        "  --output FILE.csv    result file (default: standard output); rows are written as\n"
+        "                       computed, at full precision (%.17g)\n"
+        "  --output-vars A,B,C  write these variables (default: every output)\n"
+        "  --log-fmi-calls      print every fmi2 call with its arguments and status\n"
+        "  --fmu-logging        instantiate with loggingOn=true (the FMU's debug messages)\n"
+        "  --instance-name N    instanceName for fmi2Instantiate (default: modelIdentifier)\n"
+        "  --plot FILE.png      plot the run with gnuplot (needs --output and gnuplot on PATH;\n"
+        "                       on Debian: apt-get install gnuplot-nox)\n"
+        "  --system FILE        run a system of FMUs (SSP): not implemented yet\n"
+        "  --help, --version\n"
+        "\n"
+        "Messages of the FMU are printed as \"[instance] status category: message\" on stderr.\n"
+        "\n"
+        "Exit status: 0 the run reached the stop time; 1 the FMU failed or stopped early\n"
+        "(fmi2Discard, fmi2Error, fmi2Fatal; the CSV holds every row computed) or the plot\n"
+        "failed, or a signal (Ctrl-C) stopped it; 2 bad usage or a feature not available;\n"
+        "3 the FMU, its modelDescription.xml, its binary or an input file was rejected.\n",
+        f);
+}
+
+static int parse_time(const char *opt, const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end || errno == ERANGE || !isfinite(v)) {
+        fprintf(stderr, "fmurun: %s: '%s' is not a finite number\n", opt, s);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+/* True if an executable named prog is on PATH. */
+static int on_path(const char *prog)
+{
+    const char *path = getenv("PATH");
+    if (!path || !*path) return 0;
+    char dir[PATH_MAX];
+    for (const char *p = path; *p;) {
+        const char *colon = strchr(p, ':');
+        size_t n = colon ? (size_t)(colon - p) : strlen(p);
+        if (n == 0) {
+            snprintf(dir, sizeof dir, "./%s", prog);
+        } else {
+            snprintf(dir, sizeof dir, "%.*s/%s", (int)n, p, prog);
+        }
+        struct stat st;
+        if (stat(dir, &st) == 0 && S_ISREG(st.st_mode) && access(dir, X_OK) == 0) return 1;
+        if (!colon) break;
+        p = colon + 1;
+    }
+    return 0;
+}
+
+/* The gnuplot script: $FMURUN_PLOT_SCRIPT, else <bin>/../share/fmurun/plot_run.gp, else
+ * the source tree's copy. Returns a malloc'd path or NULL. */
+static char *find_plot_script(void)
+{
+    const char *env = getenv("FMURUN_PLOT_SCRIPT");
+    if (env && *env) return access(env, R_OK) == 0 ? strdup(env) : NULL;
+    char exe[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) {
+        exe[n] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash) {
+            *slash = '\0';
+            char cand[PATH_MAX + 64];
+            snprintf(cand, sizeof cand, "%s/../share/fmurun/plot_run.gp", exe);
+            if (access(cand, R_OK) == 0) return strdup(cand);
+        }
+    }
+#ifdef FMURUN_PLOT_SCRIPT_SOURCE
+    if (access(FMURUN_PLOT_SCRIPT_SOURCE, R_OK) == 0) return strdup(FMURUN_PLOT_SCRIPT_SOURCE);
+#endif
+    return NULL;
+}
+
+/* Appends s as a gnuplot single-quoted string ('' stands for a quote). */
+static size_t gp_quote(char *buf, size_t size, size_t used, const char *s)
+{
+    if (used < size) buf[used] = '\'';
+    used++;
+    for (; *s; s++) {
+        if (*s == '\'') {
+            if (used < size) buf[used] = '\'';
+            used++;
+        }
+        if (used < size) buf[used] = *s;
+        used++;
+    }
+    if (used < size) buf[used] = '\'';
+    used++;
+    return used;
+}
+
+static int run_gnuplot(const char *script, const char *csv, const char *png)
+{
+    size_t size = strlen(csv) * 2 + strlen(png) * 2 + 64;
+    char *expr = malloc(size);
+    if (!expr) return -1;
+    size_t used = (size_t)snprintf(expr, size, "csv=");
+    used = gp_quote(expr, size, used, csv);
+    used += (size_t)snprintf(expr + used, size - used, "; png=");
+    used = gp_quote(expr, size, used, png);
+    if (used >= size) {
+        free(expr);
+        return -1;
+    }
+    expr[used] = '\0';
+    pid_t pid = fork();
+    if (pid < 0) {
+        free(expr);
+        return -1;
+    }
+    if (pid == 0) {
+        execlp("gnuplot", "gnuplot", "-e", expr, script, (char *)NULL);
+        _exit(127);
+    }
+    free(expr);
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return -1;
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+}
+
+int main(int argc, char **argv)
+{
+    enum {
+        O_START = 256, O_STOP, O_STEP, O_TOL, O_SET, O_INPUT, O_OUTPUT, O_VARS, O_LOGCALLS, O_FMULOG, O_NAME,
+        O_PLOT, O_SYSTEM, O_HELP, O_VERSION
+    };
+    static const struct option longopts[] = {
+        {"start", required_argument, NULL, O_START},
+        {"stop", required_argument, NULL, O_STOP},
+        {"step", required_argument, NULL, O_STEP},
+        {"tolerance", required_argument, NULL, O_TOL},
+        {"set", required_argument, NULL, O_SET},
+        {"input", required_argument, NULL, O_INPUT},
+        {"output", required_argument, NULL, O_OUTPUT},
+        {"output-vars", required_argument, NULL, O_VARS},
+        {"log-fmi-calls", no_argument, NULL, O_LOGCALLS},
+        {"fmu-logging", no_argument, NULL, O_FMULOG},
+        {"instance-name", required_argument, NULL, O_NAME},
+        {"plot", required_argument, NULL, O_PLOT},
+        {"system", required_argument, NULL, O_SYSTEM},
+        {"help", no_argument, NULL, O_HELP},
+        {"version", no_argument, NULL, O_VERSION},
+        {NULL, 0, NULL, 0},
+    };
+    fr_run_options opt = fr_run_defaults();
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    const char *plot = NULL, *system_file = NULL;
+    if (!sets) {
+        fputs("fmurun: out of memory\n", stderr);
+        return FR_EXIT_SIM_FAILED;
+    }
+    int c;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":", longopts, NULL)) != -1) {
+        int bad = 0;
+        switch (c) {
+        case O_START: bad = parse_time("--start", optarg, &opt.start); opt.has_start = true; break;
+        case O_STOP: bad = parse_time("--stop", optarg, &opt.stop); opt.has_stop = true; break;
+        case O_STEP: bad = parse_time("--step", optarg, &opt.step); opt.has_step = true; break;
+        case O_TOL: bad = parse_time("--tolerance", optarg, &opt.tolerance); opt.has_tolerance = true; break;
+        case O_SET: sets[opt.n_sets++] = optarg; break;
+        case O_INPUT: opt.input_path = optarg; break;
+        case O_OUTPUT: opt.output_path = optarg; break;
+        case O_VARS: opt.output_vars = optarg; break;
+        case O_LOGCALLS: opt.log_fmi_calls = true; break;
+        case O_FMULOG: opt.fmu_logging = true; break;
+        case O_NAME: opt.instance_name = optarg; break;
+        case O_PLOT: plot = optarg; break;
+        case O_SYSTEM: system_file = optarg; break;
+        case O_HELP: usage(stdout); free(sets); return FR_EXIT_OK;
+        case O_VERSION: printf("fmurun %s (FMI 2.0 co-simulation host)\n", FMURUN_VERSION); free(sets); return FR_EXIT_OK;
+        case ':':
+            fprintf(stderr, "fmurun: option '%s' needs a value\n", argv[optind - 1]);
+            bad = 1;
+            break;
+        default:
+            fprintf(stderr, "fmurun: unknown option '%s' (see fmurun --help)\n", argv[optind - 1]);
+            bad = 1;
+            break;
+        }
+        if (bad) {
+            free(sets);
+            return FR_EXIT_USAGE;
+        }
+    }
+    opt.sets = sets;
+    int npos = argc - optind;
+    if (system_file) {
+        /* A master algorithm for SSP systems will be its own module beside fr_run (one
+         * fr_model and fr_instance per component); until then, say so plainly. */
+        fprintf(stderr, "fmurun: --system %s: running a system of FMUs (SSP) is not implemented yet\n", system_file);
+        free(sets);
+        return FR_EXIT_USAGE;
+    }
+    if (npos != 1) {
+        fprintf(stderr, npos == 0 ? "fmurun: no FMU given (see fmurun --help)\n"
+                                  : "fmurun: exactly one FMU expected (see fmurun --help)\n");
+        free(sets);
+        return FR_EXIT_USAGE;
+    }
+    char *script = NULL;
+    if (plot) {
+        if (!opt.output_path || strcmp(opt.output_path, "-") == 0) {
+            fputs("fmurun: --plot needs --output FILE.csv (the plot is made from that file)\n", stderr);
+            free(sets);
+            return FR_EXIT_USAGE;
+        }
+        if (!on_path("gnuplot")) {
+            fputs("fmurun: --plot: gnuplot is not on PATH (on Debian: apt-get install gnuplot-nox)\n", stderr);
+            free(sets);
+            return FR_EXIT_USAGE;
+        }
+        script = find_plot_script();
+        if (!script) {
+            fputs("fmurun: --plot: cannot find plot_run.gp (set FMURUN_PLOT_SCRIPT to its path)\n", stderr);
+            free(sets);
+            return FR_EXIT_USAGE;
+        }
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    opt.interrupted = &g_interrupted;
+    fr_error err;
+    fr_error_clear(&err);
+    fr_run_result res;
+    int code = fr_run_path(argv[optind], &opt, &res, &err);
+    if (code != FR_EXIT_OK) fprintf(stderr, "fmurun: %s\n", err.msg);
+    if (code != FR_EXIT_OK && (code == FR_EXIT_SIM_FAILED && res.rows > 0) && opt.output_path)
+        fprintf(stderr, "fmurun: %lu rows up to t=%.17g are in %s\n", res.rows, res.end_time, opt.output_path);
+    if (script && (code == FR_EXIT_OK || (code == FR_EXIT_SIM_FAILED && res.rows > 0))) {
+        if (run_gnuplot(script, opt.output_path, plot) != 0) {
+            fprintf(stderr, "fmurun: gnuplot could not plot %s into %s\n", opt.output_path, plot);
+            if (code == FR_EXIT_OK) code = FR_EXIT_SIM_FAILED;
+        }
+    }
+    free(script);
+    free(sets);
+    return code;
+}

@@ -1,0 +1,180 @@
+/* Shared-object loading (see fr_loader.h). */
+#include "fr_loader.h"
+
+#include <dirent.h>
+#include <dlfcn.h>
+#include <errno.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+_Static_assert(sizeof(void *) == sizeof(void (*)(void)), "dlsym results are stored as function pointers");
+
+typedef enum { REQ_ALWAYS, REQ_STATE, REQ_SERIALIZE, REQ_DIRDER, REQ_INTERP, REQ_OUTDER, REQ_ASYNC } requirement;
+
+typedef struct sym_entry {
+    const char *name;
+    size_t offset;
+    requirement req;
+} sym_entry;
+
+#define SYM(n, r) {"fmi2" #n, offsetof(fr_fmi2_api, n), r}
+static const sym_entry SYMBOLS[] = {
+    SYM(GetTypesPlatform, REQ_ALWAYS), SYM(GetVersion, REQ_ALWAYS), SYM(SetDebugLogging, REQ_ALWAYS),
+    SYM(Instantiate, REQ_ALWAYS), SYM(FreeInstance, REQ_ALWAYS), SYM(SetupExperiment, REQ_ALWAYS),
+    SYM(EnterInitializationMode, REQ_ALWAYS), SYM(ExitInitializationMode, REQ_ALWAYS), SYM(Terminate, REQ_ALWAYS),
+    SYM(Reset, REQ_ALWAYS), SYM(GetReal, REQ_ALWAYS), SYM(GetInteger, REQ_ALWAYS), SYM(GetBoolean, REQ_ALWAYS),
+    SYM(GetString, REQ_ALWAYS), SYM(SetReal, REQ_ALWAYS), SYM(SetInteger, REQ_ALWAYS), SYM(SetBoolean, REQ_ALWAYS),
+    SYM(SetString, REQ_ALWAYS), SYM(GetFMUstate, REQ_STATE), SYM(SetFMUstate, REQ_STATE),
+    SYM(FreeFMUstate, REQ_STATE), SYM(SerializedFMUstateSize, REQ_SERIALIZE), SYM(SerializeFMUstate, REQ_SERIALIZE),
+    SYM(DeSerializeFMUstate, REQ_SERIALIZE), SYM(GetDirectionalDerivative, REQ_DIRDER),
+    SYM(SetRealInputDerivatives, REQ_INTERP), SYM(GetRealOutputDerivatives, REQ_OUTDER), SYM(DoStep, REQ_ALWAYS),
+    SYM(CancelStep, REQ_ASYNC), SYM(GetStatus, REQ_ALWAYS), SYM(GetRealStatus, REQ_ALWAYS),
+    SYM(GetIntegerStatus, REQ_ALWAYS), SYM(GetBooleanStatus, REQ_ALWAYS), SYM(GetStringStatus, REQ_ALWAYS),
+};
+#undef SYM
+
+static bool required(requirement r, const fr_cs_capabilities *cs, const char **why)
+{
+    switch (r) {
+    case REQ_ALWAYS: *why = "every co-simulation FMU"; return true;
+    case REQ_STATE: *why = "canGetAndSetFMUstate=\"true\""; return cs->can_get_and_set_fmu_state;
+    case REQ_SERIALIZE: *why = "canSerializeFMUstate=\"true\""; return cs->can_serialize_fmu_state;
+    case REQ_DIRDER: *why = "providesDirectionalDerivative=\"true\""; return cs->provides_directional_derivative;
+    case REQ_INTERP: *why = "canInterpolateInputs=\"true\""; return cs->can_interpolate_inputs;
+    case REQ_OUTDER: *why = "maxOutputDerivativeOrder > 0"; return cs->max_output_derivative_order > 0;
+    case REQ_ASYNC: *why = "canRunAsynchronuously=\"true\""; return cs->can_run_asynchronuously;
+    }
+    return false;
+}
+
+char *fr_file_uri(const char *abs_path, bool dir)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    size_t n = strlen(abs_path);
+    char *out = malloc(n * 3 + sizeof "file://" + 2);
+    if (!out) return NULL;
+    char *p = out;
+    memcpy(p, "file://", 7);
+    p += 7;
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)abs_path[i];
+        bool keep = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
+                    c == '.' || c == '_' || c == '~' || c == '/';
+        if (keep) {
+            *p++ = (char)c;
+        } else {
+            *p++ = '%';
+            *p++ = hex[c >> 4];
+            *p++ = hex[c & 15];
+        }
+    }
+    if (dir && (p == out + 7 || p[-1] != '/')) *p++ = '/';
+    *p = '\0';
+    return out;
+}
+
+/* Lists the platform folders an FMU does ship, for the "no linux64 binary" message. */
+static void list_platforms(const char *root, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    size_t n = strlen(root) + sizeof "/binaries";
+    char *path = malloc(n);
+    if (!path) return;
+    snprintf(path, n, "%s/binaries", root);
+    DIR *d = opendir(path);
+    free(path);
+    if (!d) {
+        snprintf(buf, size, "it has no binaries/ folder");
+        return;
+    }
+    size_t used = (size_t)snprintf(buf, size, "it has binaries for:");
+    int count = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        if (e->d_name[0] == '.') continue;
+        if (used < size) used += (size_t)snprintf(buf + used, size - used, " %s", e->d_name);
+        count++;
+    }
+    closedir(d);
+    if (count == 0) snprintf(buf, size, "its binaries/ folder is empty");
+}
+
+int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, fr_error *err)
+{
+    memset(fmu, 0, sizeof *fmu);
+    size_t n = strlen(root) + strlen(md->model_identifier) + sizeof "/binaries/linux64/.so";
+    fmu->binary_path = malloc(n);
+    if (!fmu->binary_path) {
+        fr_error_set(err, "out of memory");
+        return -1;
+    }
+    snprintf(fmu->binary_path, n, "%s/binaries/linux64/%s.so", root, md->model_identifier);
+    struct stat st;
+    if (stat(fmu->binary_path, &st) != 0 || !S_ISREG(st.st_mode)) {
+        char platforms[256];
+        list_platforms(root, platforms, sizeof platforms);
+        fr_error_set(err, "the FMU has no Linux binary binaries/linux64/%s.so (%s)", md->model_identifier, platforms);
+        fr_fmu_unload(fmu);
+        return -1;
+    }
+    dlerror();
+    fmu->handle = dlopen(fmu->binary_path, RTLD_LOCAL | RTLD_NOW);
+    if (!fmu->handle) {
+        const char *e = dlerror();
+        fr_error_set(err, "cannot load binaries/linux64/%s.so: %s", md->model_identifier, e ? e : "dlopen failed");
+        fr_fmu_unload(fmu);
+        return -1;
+    }
+    for (size_t i = 0; i < sizeof SYMBOLS / sizeof SYMBOLS[0]; i++) {
+        dlerror();
+        void *sym = dlsym(fmu->handle, SYMBOLS[i].name);
+        const char *why;
+        if (!sym && required(SYMBOLS[i].req, &md->cs, &why)) {
+            fr_error_set(err, "binaries/linux64/%s.so does not export %s (required for %s)", md->model_identifier,
+                         SYMBOLS[i].name, why);
+            fr_fmu_unload(fmu);
+            return -1;
+        }
+        memcpy((char *)&fmu->api + SYMBOLS[i].offset, &sym, sizeof sym);
+    }
+    const char *version = fmu->api.GetVersion();
+    if (!version || strcmp(version, fmi2Version) != 0) {
+        fr_error_set(err, "fmi2GetVersion() returned \"%s\", expected \"%s\"", version ? version : "(null)", fmi2Version);
+        fr_fmu_unload(fmu);
+        return -1;
+    }
+    const char *platform = fmu->api.GetTypesPlatform();
+    if (!platform || strcmp(platform, fmi2TypesPlatform) != 0) {
+        fr_error_set(err, "fmi2GetTypesPlatform() returned \"%s\", expected \"%s\"", platform ? platform : "(null)",
+                     fmi2TypesPlatform);
+        fr_fmu_unload(fmu);
+        return -1;
+    }
+    n = strlen(root) + sizeof "/resources";
+    char *res = malloc(n);
+    if (!res) {
+        fr_error_set(err, "out of memory");
+        fr_fmu_unload(fmu);
+        return -1;
+    }
+    snprintf(res, n, "%s/resources", root);
+    fmu->resource_uri = fr_file_uri(res, true);
+    free(res);
+    if (!fmu->resource_uri) {
+        fr_error_set(err, "out of memory");
+        fr_fmu_unload(fmu);
+        return -1;
+    }
+    return 0;
+}
+
+void fr_fmu_unload(fr_fmu *fmu)
+{
+    if (!fmu) return;
+    if (fmu->handle) dlclose(fmu->handle);
+    free(fmu->binary_path);
+    free(fmu->resource_uri);
+    memset(fmu, 0, sizeof *fmu);
+}

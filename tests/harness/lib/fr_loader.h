@@ -1,0 +1,69 @@
+/* Loading an FMU's shared object: binaries/linux64/<modelIdentifier>.so is opened with
+ * RTLD_LOCAL|RTLD_NOW (so two FMUs never see each other's symbols), every fmi2 function is
+ * resolved, and the version and types platform are checked. */
+#ifndef FR_LOADER_H
+#define FR_LOADER_H
+
+#include <stdbool.h>
+
+#include "fmi/fmi2_api.h"
+#include "fr_error.h"
+#include "fr_md.h"
+
+/* The common and co-simulation functions. A function is NULL only if the binary lacks it
+ * and no capability flag of the modelDescription requires it. */
+typedef struct fr_fmi2_api {
+    fmi2GetTypesPlatformTYPE *GetTypesPlatform;
+    fmi2GetVersionTYPE *GetVersion;
+    fmi2SetDebugLoggingTYPE *SetDebugLogging;
+    fmi2InstantiateTYPE *Instantiate;
+    fmi2FreeInstanceTYPE *FreeInstance;
+    fmi2SetupExperimentTYPE *SetupExperiment;
+    fmi2EnterInitializationModeTYPE *EnterInitializationMode;
+    fmi2ExitInitializationModeTYPE *ExitInitializationMode;
+    fmi2TerminateTYPE *Terminate;
+    fmi2ResetTYPE *Reset;
+    fmi2GetRealTYPE *GetReal;
+    fmi2GetIntegerTYPE *GetInteger;
+    fmi2GetBooleanTYPE *GetBoolean;
+    fmi2GetStringTYPE *GetString;
+    fmi2SetRealTYPE *SetReal;
+    fmi2SetIntegerTYPE *SetInteger;
+    fmi2SetBooleanTYPE *SetBoolean;
+    fmi2SetStringTYPE *SetString;
+    fmi2GetFMUstateTYPE *GetFMUstate;
+    fmi2SetFMUstateTYPE *SetFMUstate;
+    fmi2FreeFMUstateTYPE *FreeFMUstate;
+    fmi2SerializedFMUstateSizeTYPE *SerializedFMUstateSize;
+    fmi2SerializeFMUstateTYPE *SerializeFMUstate;
+    fmi2DeSerializeFMUstateTYPE *DeSerializeFMUstate;
+    fmi2GetDirectionalDerivativeTYPE *GetDirectionalDerivative;
+    fmi2SetRealInputDerivativesTYPE *SetRealInputDerivatives;
+    fmi2GetRealOutputDerivativesTYPE *GetRealOutputDerivatives;
+    fmi2DoStepTYPE *DoStep;
+    fmi2CancelStepTYPE *CancelStep;
+    fmi2GetStatusTYPE *GetStatus;
+    fmi2GetRealStatusTYPE *GetRealStatus;
+    fmi2GetIntegerStatusTYPE *GetIntegerStatus;
+    fmi2GetBooleanStatusTYPE *GetBooleanStatus;
+    fmi2GetStringStatusTYPE *GetStringStatus;
+} fr_fmi2_api;
+
+typedef struct fr_fmu {
+    void *handle;
+    char *binary_path;  /* absolute path of the .so */
+    char *resource_uri; /* file:///abs/root/resources/ (percent-encoded) */
+    fr_fmi2_api api;
+} fr_fmu;
+
+/* Loads root/binaries/linux64/<md->model_identifier>.so and checks it. fmu is zeroed first. */
+int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, fr_error *err);
+
+/* dlcloses and frees; safe on a zeroed struct. Free every instance first. */
+void fr_fmu_unload(fr_fmu *fmu);
+
+/* "file://" + the percent-encoded absolute path (RFC 3986: unreserved characters and '/'
+ * are kept), with a trailing '/' added if dir is true. Returns malloc'd text or NULL. */
+char *fr_file_uri(const char *abs_path, bool dir);
+
+#endif
