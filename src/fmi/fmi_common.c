@@ -1,0 +1,446 @@
+/* Generic FMI 2.0 plumbing: see fmi_common.h. */
+#define _GNU_SOURCE /* dladdr */
+#include "fmi_common.h"
+
+#include <dlfcn.h>
+#include <limits.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+static const char *const cat_names[FMIC_LOG_NCAT] = {
+    "logStatusError", "logStatusWarning", "logEvents", "logSolver", "logAll"};
+static const char *const cat_descr[FMIC_LOG_NCAT] = {
+    "Errors: every call that returns fmi2Error or fmi2Fatal",
+    "Warnings: every call that returns fmi2Warning or fmi2Discard",
+    "Mode changes, input clamping, solver restarts",
+    "Integrator messages and statistics",
+    "Everything, including each FMI call"};
+
+const char *fmic_log_category_name(int cat)
+{
+    return (cat >= 0 && cat < FMIC_LOG_NCAT) ? cat_names[cat] : "logAll";
+}
+
+const char *fmic_log_category_description(int cat)
+{
+    return (cat >= 0 && cat < FMIC_LOG_NCAT) ? cat_descr[cat] : "";
+}
+
+const char *fmic_state_name(int state)
+{
+    switch (state) {
+    case FMIC_INSTANTIATED: return "instantiated";
+    case FMIC_INIT_MODE: return "initializationMode";
+    case FMIC_STEP_COMPLETE: return "stepComplete";
+    case FMIC_STEP_FAILED: return "stepFailed";
+    case FMIC_TERMINATED: return "terminated";
+    case FMIC_ERROR: return "error";
+    case FMIC_FATAL: return "fatal";
+    default: return "unknown";
+    }
+}
+
+int fmic_base_init(fmic_base *b, const char *instance_name, const char *fallback_name,
+                   const fmi2CallbackFunctions *cb, int logging_on)
+{
+    const char *name = (instance_name && instance_name[0]) ? instance_name
+                       : (fallback_name && fallback_name[0]) ? fallback_name : "instance";
+    b->instance_name = strdup(name);
+    if (!b->instance_name)
+        return -1;
+    b->logger = cb ? cb->logger : NULL;
+    b->env = cb ? cb->componentEnvironment : NULL;
+    b->logging_on = logging_on ? 1 : 0;
+    b->cat_mask = logging_on ? (1u << FMIC_LOG_NCAT) - 1u : 0u;
+    b->state = FMIC_INSTANTIATED;
+    b->magic = FMIC_MAGIC;
+    return 0;
+}
+
+void fmic_base_free(fmic_base *b)
+{
+    free(b->instance_name);
+    b->instance_name = NULL;
+    b->magic = 0;
+}
+
+fmic_base *fmic_base_of(fmi2Component c)
+{
+    fmic_base *b = c;
+    return (b && b->magic == FMIC_MAGIC) ? b : NULL;
+}
+
+/* Copies src into dst doubling every '%'. */
+static void escape_percent(const char *src, char *dst, size_t dstlen)
+{
+    size_t j = 0;
+    for (size_t i = 0; src[i] && j + 2 < dstlen; i++) {
+        if (src[i] == '%')
+            dst[j++] = '%';
+        dst[j++] = src[i];
+    }
+    dst[j] = '\0';
+}
+
+static void vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, va_list ap)
+{
+    if (!b || !b->logger)
+        return;
+    if (status == fmi2Error || status == fmi2Fatal)
+        cat = FMIC_LOG_ERROR;
+    else if (status == fmi2Warning || status == fmi2Discard)
+        cat = FMIC_LOG_WARNING;
+    else if (!b->logging_on || !(b->cat_mask & (1u << cat)))
+        return;
+    char raw[1024], esc[2048];
+    vsnprintf(raw, sizeof raw, fmt, ap);
+    escape_percent(raw, esc, sizeof esc);
+    b->logger(b->env, b->instance_name ? b->instance_name : "instance", status,
+              fmic_log_category_name(cat), esc);
+}
+
+void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vlog(b, status, cat, fmt, ap);
+    va_end(ap);
+}
+
+fmi2Status fmic_error(fmic_base *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vlog(b, fmi2Error, FMIC_LOG_ERROR, fmt, ap);
+    va_end(ap);
+    if (b->state != FMIC_FATAL)
+        b->state = FMIC_ERROR;
+    return fmi2Error;
+}
+
+fmi2Status fmic_set_debug_logging(fmic_base *b, fmi2Boolean on, size_t n,
+                                  const fmi2String categories[])
+{
+    unsigned mask = b->cat_mask;
+    if (n == 0) {
+        mask = on ? (1u << FMIC_LOG_NCAT) - 1u : 0u;
+    } else {
+        if (!categories)
+            return fmic_error(b, "fmi2SetDebugLogging: categories is NULL with nCategories = %zu", n);
+        for (size_t i = 0; i < n; i++) {
+            int found = -1;
+            for (int c = 0; c < FMIC_LOG_NCAT; c++)
+                if (categories[i] && strcmp(categories[i], cat_names[c]) == 0)
+                    found = c;
+            if (found < 0)
+                return fmic_error(b, "fmi2SetDebugLogging: unknown log category \"%s\"",
+                                  categories[i] ? categories[i] : "(null)");
+            unsigned bits = found == FMIC_LOG_ALL ? (1u << FMIC_LOG_NCAT) - 1u : 1u << found;
+            mask = on ? (mask | bits) : (mask & ~bits);
+        }
+    }
+    b->cat_mask = mask;
+    b->logging_on = mask != 0;
+    return fmi2OK;
+}
+
+int fmic_allowed(fmic_base *b, unsigned mask, const char *fn)
+{
+    if ((unsigned)b->state & mask)
+        return 1;
+    int was = b->state;
+    fmic_error(b, "%s: illegal call in state %s", fn, fmic_state_name(was));
+    return 0;
+}
+
+/* ---- resource location ------------------------------------------------------------- */
+
+static int hexval(int c)
+{
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+int fmic_uri_to_dir(const char *uri, char *out, size_t outlen, char *err, size_t errlen)
+{
+    if (!uri || !uri[0]) {
+        snprintf(err, errlen, "empty resource location");
+        return -1;
+    }
+    const char *p = uri;
+    if (strncasecmp(p, "file:", 5) == 0) {
+        p += 5;
+        if (strncmp(p, "//", 2) == 0) {
+            /* authority: empty (file:///abs, file:////abs) or localhost */
+            const char *auth = p + 2;
+            if (strncasecmp(auth, "localhost/", 10) == 0)
+                p = auth + 9;
+            else if (auth[0] == '/')
+                p = auth;
+            else {
+                snprintf(err, errlen, "resource location \"%s\": remote host not supported", uri);
+                return -1;
+            }
+        }
+    } else if (strstr(p, "://")) {
+        snprintf(err, errlen, "resource location \"%s\": only file: URIs are supported", uri);
+        return -1;
+    }
+    if (p[0] != '/') {
+        snprintf(err, errlen, "resource location \"%s\" is not an absolute path", uri);
+        return -1;
+    }
+    while (p[0] == '/' && p[1] == '/') /* OMSimulator's file://// */
+        p++;
+    size_t j = 0;
+    for (size_t i = 0; p[i]; i++) {
+        int c = (unsigned char)p[i];
+        if (c == '%' && hexval(p[i + 1]) >= 0 && hexval(p[i + 2]) >= 0) {
+            c = hexval(p[i + 1]) * 16 + hexval(p[i + 2]);
+            i += 2;
+            if (c == 0) {
+                snprintf(err, errlen, "resource location \"%s\" contains %%00", uri);
+                return -1;
+            }
+        }
+        if (j + 2 >= outlen) {
+            snprintf(err, errlen, "resource location too long");
+            return -1;
+        }
+        out[j++] = (char)c;
+    }
+    while (j > 1 && out[j - 1] == '/')
+        j--;
+    out[j++] = '/';
+    out[j] = '\0';
+    return 0;
+}
+
+int fmic_default_resource_dir(const void *addr, char *out, size_t outlen, char *err,
+                              size_t errlen)
+{
+    Dl_info info;
+    if (!dladdr(addr, &info) || !info.dli_fname || !info.dli_fname[0]) {
+        snprintf(err, errlen, "cannot find the shared object's own path (dladdr)");
+        return -1;
+    }
+    char so[PATH_MAX];
+    if (!realpath(info.dli_fname, so)) {
+        snprintf(err, errlen, "cannot resolve the shared object path %s", info.dli_fname);
+        return -1;
+    }
+    char *slash = strrchr(so, '/');
+    if (slash)
+        *slash = '\0';
+    char guess[PATH_MAX + 32];
+    snprintf(guess, sizeof guess, "%s/../../resources", so);
+    char res[PATH_MAX];
+    if (!realpath(guess, res)) {
+        snprintf(err, errlen, "no resources directory at %s", guess);
+        return -1;
+    }
+    if ((size_t)snprintf(out, outlen, "%s/", res) >= outlen) {
+        snprintf(err, errlen, "resource path too long");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- variable descriptors ----------------------------------------------------------- */
+
+const char *fmic_type_name(fmic_type t)
+{
+    switch (t) {
+    case FMIC_REAL: return "Real";
+    case FMIC_INTEGER: return "Integer";
+    case FMIC_BOOLEAN: return "Boolean";
+    case FMIC_STRING: return "String";
+    }
+    return "?";
+}
+
+const char *fmic_causality_name(fmic_causality c)
+{
+    switch (c) {
+    case FMIC_PARAMETER: return "parameter";
+    case FMIC_CALCULATED_PARAMETER: return "calculatedParameter";
+    case FMIC_INPUT: return "input";
+    case FMIC_OUTPUT: return "output";
+    case FMIC_LOCAL: return "local";
+    }
+    return "?";
+}
+
+const char *fmic_variability_name(fmic_variability v)
+{
+    switch (v) {
+    case FMIC_CONSTANT: return "constant";
+    case FMIC_FIXED: return "fixed";
+    case FMIC_TUNABLE: return "tunable";
+    case FMIC_DISCRETE: return "discrete";
+    case FMIC_CONTINUOUS: return "continuous";
+    }
+    return "?";
+}
+
+const char *fmic_initial_name(fmic_initial i)
+{
+    switch (i) {
+    case FMIC_INITIAL_NONE: return NULL;
+    case FMIC_EXACT: return "exact";
+    case FMIC_APPROX: return "approx";
+    case FMIC_CALCULATED: return "calculated";
+    }
+    return NULL;
+}
+
+int fmic_var_settable(const fmic_var *v, int state)
+{
+    if (v->variability == FMIC_CONSTANT)
+        return 0;
+    switch (state) {
+    case FMIC_INSTANTIATED:
+    case FMIC_INIT_MODE:
+        return v->causality == FMIC_INPUT ||
+               (v->causality == FMIC_PARAMETER &&
+                (v->initial == FMIC_EXACT || v->initial == FMIC_APPROX));
+    case FMIC_STEP_COMPLETE:
+        return v->causality == FMIC_INPUT ||
+               (v->causality == FMIC_PARAMETER && v->variability == FMIC_TUNABLE);
+    default:
+        return 0;
+    }
+}
+
+/* ---- checked byte buffers ----------------------------------------------------------- */
+
+uint64_t fmic_fnv1a64(const void *data, size_t len)
+{
+    const unsigned char *p = data;
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < len; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+void fmic_w_bytes(fmic_writer *w, const void *p, size_t n)
+{
+    if (w->buf) {
+        if (w->len + n > w->cap || w->len + n < w->len) {
+            w->overflow = 1;
+            return;
+        }
+        if (n)
+            memcpy(w->buf + w->len, p, n);
+    }
+    w->len += n;
+}
+
+void fmic_w_u32(fmic_writer *w, uint32_t v) { fmic_w_bytes(w, &v, sizeof v); }
+void fmic_w_u64(fmic_writer *w, uint64_t v) { fmic_w_bytes(w, &v, sizeof v); }
+void fmic_w_f64(fmic_writer *w, double v) { fmic_w_bytes(w, &v, sizeof v); }
+
+void fmic_w_str(fmic_writer *w, const char *s)
+{
+    size_t n = s ? strlen(s) : 0;
+    fmic_w_u32(w, (uint32_t)n);
+    fmic_w_bytes(w, s ? s : "", n);
+}
+
+void fmic_r_bytes(fmic_reader *r, void *p, size_t n)
+{
+    if (r->bad || n > r->len - r->pos) {
+        r->bad = 1;
+        memset(p, 0, n);
+        return;
+    }
+    memcpy(p, r->buf + r->pos, n);
+    r->pos += n;
+}
+
+uint32_t fmic_r_u32(fmic_reader *r) { uint32_t v; fmic_r_bytes(r, &v, sizeof v); return v; }
+uint64_t fmic_r_u64(fmic_reader *r) { uint64_t v; fmic_r_bytes(r, &v, sizeof v); return v; }
+double fmic_r_f64(fmic_reader *r) { double v; fmic_r_bytes(r, &v, sizeof v); return v; }
+
+void fmic_r_str(fmic_reader *r, char *dst, size_t maxlen)
+{
+    uint32_t n = fmic_r_u32(r);
+    dst[0] = '\0';
+    if (r->bad)
+        return;
+    if (n > maxlen || n > r->len - r->pos) {
+        r->bad = 1;
+        return;
+    }
+    memcpy(dst, r->buf + r->pos, n);
+    dst[n] = '\0';
+    if (memchr(dst, '\0', n))
+        r->bad = 1;
+    r->pos += n;
+}
+
+void fmic_seal_begin(fmic_writer *w, const char magic[8], uint32_t version)
+{
+    fmic_w_bytes(w, magic, 8);
+    fmic_w_u32(w, version);
+    fmic_w_u32(w, 0);
+    fmic_w_u64(w, 0); /* total size, patched by fmic_seal_finish */
+}
+
+void fmic_seal_finish(fmic_writer *w)
+{
+    uint64_t total = (uint64_t)w->len + FMIC_ENVELOPE_TAIL;
+    if (w->buf && !w->overflow && w->len >= FMIC_ENVELOPE_HEAD) {
+        memcpy(w->buf + 16, &total, sizeof total);
+        uint64_t h = fmic_fnv1a64(w->buf, w->len);
+        fmic_w_u64(w, h);
+    } else {
+        fmic_w_u64(w, 0);
+    }
+}
+
+int fmic_open(const void *buf, size_t len, const char magic[8], uint32_t version,
+              fmic_reader *r, char *err, size_t errlen)
+{
+    const unsigned char *b = buf;
+    if (!buf || len < FMIC_ENVELOPE_HEAD + FMIC_ENVELOPE_TAIL) {
+        snprintf(err, errlen, "serialized state too short (%zu bytes)", len);
+        return -1;
+    }
+    if (memcmp(b, magic, 8) != 0) {
+        snprintf(err, errlen, "serialized state has a wrong magic number");
+        return -1;
+    }
+    uint32_t ver;
+    uint64_t total, sum;
+    memcpy(&ver, b + 8, sizeof ver);
+    memcpy(&total, b + 16, sizeof total);
+    if (ver != version) {
+        snprintf(err, errlen, "serialized state version %u, this FMU reads version %u",
+                 (unsigned)ver, (unsigned)version);
+        return -1;
+    }
+    if (total > (uint64_t)len || total < FMIC_ENVELOPE_HEAD + FMIC_ENVELOPE_TAIL) {
+        snprintf(err, errlen, "serialized state says %llu bytes, buffer has %zu",
+                 (unsigned long long)total, len);
+        return -1;
+    }
+    len = (size_t)total; /* a host may hand over a larger buffer than the state */
+    memcpy(&sum, b + len - FMIC_ENVELOPE_TAIL, sizeof sum);
+    if (sum != fmic_fnv1a64(b, len - FMIC_ENVELOPE_TAIL)) {
+        snprintf(err, errlen, "serialized state checksum mismatch (corrupted buffer)");
+        return -1;
+    }
+    r->buf = b + FMIC_ENVELOPE_HEAD;
+    r->len = len - FMIC_ENVELOPE_HEAD - FMIC_ENVELOPE_TAIL;
+    r->pos = 0;
+    r->bad = 0;
+    return 0;
+}

@@ -1,0 +1,188 @@
+/* Generic FMI 2.0 plumbing any FMU of this project can reuse (the vehicle plant, the
+ * autopilot): instance base (callbacks, logging, state machine), resource-URI parsing,
+ * variable descriptors shared by the runtime and the modelDescription generator, and a
+ * checked byte format for serialized FMU states. Nothing in here knows a model. */
+#ifndef AUV_FMI_COMMON_H
+#define AUV_FMI_COMMON_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "fmi2_api.h"
+
+/* ---- log categories (declared in <LogCategories> in this order) --------------------- */
+enum fmic_log_category {
+    FMIC_LOG_ERROR,    /* logStatusError: every fmi2Error/fmi2Fatal, always delivered */
+    FMIC_LOG_WARNING,  /* logStatusWarning: every fmi2Warning/fmi2Discard, always delivered */
+    FMIC_LOG_EVENTS,   /* logEvents: mode changes, input clamping, restarts */
+    FMIC_LOG_SOLVER,   /* logSolver: integrator statistics and messages */
+    FMIC_LOG_ALL,      /* logAll: every call */
+    FMIC_LOG_NCAT
+};
+
+/* Category name as declared in modelDescription.xml. */
+const char *fmic_log_category_name(int cat);
+/* Description of a category for <LogCategories>. */
+const char *fmic_log_category_description(int cat);
+
+/* ---- the FMI 2.0 co-simulation states (bit flags) and allowed-call masks ------------ */
+enum fmic_state {
+    FMIC_INSTANTIATED = 1 << 0,
+    FMIC_INIT_MODE = 1 << 1,
+    FMIC_STEP_COMPLETE = 1 << 2,
+    FMIC_STEP_FAILED = 1 << 3,
+    FMIC_TERMINATED = 1 << 4,
+    FMIC_ERROR = 1 << 5,
+    FMIC_FATAL = 1 << 6
+};
+/* Masks from the standard's table of allowed calls (FMI 2.0.x, section 4.2.4). */
+#define FMIC_ANY_LIVE (FMIC_INSTANTIATED | FMIC_INIT_MODE | FMIC_STEP_COMPLETE | \
+                       FMIC_STEP_FAILED | FMIC_TERMINATED | FMIC_ERROR)
+#define FMIC_MASK_SetDebugLogging FMIC_ANY_LIVE
+#define FMIC_MASK_SetupExperiment FMIC_INSTANTIATED
+#define FMIC_MASK_EnterInitializationMode FMIC_INSTANTIATED
+#define FMIC_MASK_ExitInitializationMode FMIC_INIT_MODE
+#define FMIC_MASK_Terminate (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED)
+#define FMIC_MASK_Reset FMIC_ANY_LIVE
+#define FMIC_MASK_Get (FMIC_INIT_MODE | FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | \
+                       FMIC_TERMINATED | FMIC_ERROR)
+#define FMIC_MASK_Set (FMIC_INSTANTIATED | FMIC_INIT_MODE | FMIC_STEP_COMPLETE)
+#define FMIC_MASK_FMUstate FMIC_ANY_LIVE
+#define FMIC_MASK_SetRealInputDerivatives (FMIC_INSTANTIATED | FMIC_INIT_MODE | FMIC_STEP_COMPLETE)
+#define FMIC_MASK_GetRealOutputDerivatives (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | \
+                                            FMIC_TERMINATED | FMIC_ERROR)
+#define FMIC_MASK_DoStep FMIC_STEP_COMPLETE
+#define FMIC_MASK_GetStatus (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | FMIC_TERMINATED)
+
+/* Name of a state for messages. */
+const char *fmic_state_name(int state);
+
+/* ---- instance base: embed as the FIRST member of an FMU's instance struct ----------- */
+typedef struct {
+    fmi2CallbackLogger logger;            /* may be NULL: then nothing is logged */
+    fmi2ComponentEnvironment env;         /* passed back to the logger, may be NULL */
+    char *instance_name;                  /* never NULL once initialised */
+    int logging_on;
+    unsigned cat_mask;                    /* enabled categories, bit per fmic_log_category */
+    int state;                            /* enum fmic_state */
+    unsigned long magic;                  /* guards against foreign pointers */
+} fmic_base;
+
+#define FMIC_MAGIC 0x41555646UL /* "AUVF" */
+
+/* Memory: the FMUs declare canNotUseMemoryManagementFunctions="true" and use calloc/free
+ * (CVODE and libxml2 allocate with malloc anyway), so a host's allocateMemory may be NULL. */
+
+/* Fills the base from fmi2Instantiate's arguments (name copied; NULL/"" -> fallback_name).
+ * Returns 0, or -1 when out of memory. State becomes FMIC_INSTANTIATED. */
+int fmic_base_init(fmic_base *b, const char *instance_name, const char *fallback_name,
+                   const fmi2CallbackFunctions *cb, int logging_on);
+/* Releases what fmic_base_init allocated. */
+void fmic_base_free(fmic_base *b);
+
+/* Logs a printf-style message if the category is enabled (errors and warnings always).
+ * '%' in the formatted text is escaped, since hosts treat the message as a format. */
+void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+/* Logs an error, moves the instance to FMIC_ERROR and returns fmi2Error. */
+fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Implements fmi2SetDebugLogging for the standard categories. */
+fmi2Status fmic_set_debug_logging(fmic_base *b, fmi2Boolean on, size_t n,
+                                  const fmi2String categories[]);
+
+/* 1 when the call is allowed in the current state; else logs "<fn>: illegal call in state
+ * <s>", moves to FMIC_ERROR (unless fatal) and returns 0. */
+int fmic_allowed(fmic_base *b, unsigned mask, const char *fn);
+
+/* Validates an fmi2Component handle: non-NULL and carrying FMIC_MAGIC. */
+fmic_base *fmic_base_of(fmi2Component c);
+
+/* ---- resource location ------------------------------------------------------------- */
+
+/* Converts a resource URI (file:///abs, file:/abs, file://localhost/abs, file:////abs, or a
+ * plain absolute path; %xx decoded) into a directory path ending in '/'.
+ * Returns 0, or -1 with a reason in err. */
+int fmic_uri_to_dir(const char *uri, char *out, size_t outlen, char *err, size_t errlen);
+
+/* Directory "<dir of the shared object containing addr>/../../resources/", normalised.
+ * Returns 0 or -1 with a reason in err. */
+int fmic_default_resource_dir(const void *addr, char *out, size_t outlen, char *err,
+                              size_t errlen);
+
+/* ---- variable descriptors (runtime checks and modelDescription generation) ---------- */
+typedef enum { FMIC_REAL, FMIC_INTEGER, FMIC_BOOLEAN, FMIC_STRING } fmic_type;
+typedef enum {
+    FMIC_PARAMETER, FMIC_CALCULATED_PARAMETER, FMIC_INPUT, FMIC_OUTPUT, FMIC_LOCAL
+} fmic_causality;
+typedef enum { FMIC_CONSTANT, FMIC_FIXED, FMIC_TUNABLE, FMIC_DISCRETE, FMIC_CONTINUOUS }
+    fmic_variability;
+typedef enum { FMIC_INITIAL_NONE, FMIC_EXACT, FMIC_APPROX, FMIC_CALCULATED } fmic_initial;
+
+typedef struct {
+    const char *name;
+    fmi2ValueReference vr;
+    fmic_type type;
+    fmic_causality causality;
+    fmic_variability variability;
+    fmic_initial initial;         /* FMIC_INITIAL_NONE: attribute omitted (inputs) */
+    double start;                 /* Real/Integer/Boolean start (ignored when calculated) */
+    const char *start_string;     /* String start */
+    const char *unit;             /* NULL or "": none */
+    const char *display_unit;     /* NULL or "": none */
+    const char *description;      /* may be NULL */
+    const char *depends;          /* outputs: space-separated names of the inputs this output
+                                     depends on directly; NULL or "" = none */
+} fmic_var;
+
+const char *fmic_type_name(fmic_type t);
+const char *fmic_causality_name(fmic_causality c);
+const char *fmic_variability_name(fmic_variability v);
+const char *fmic_initial_name(fmic_initial i);
+
+/* 1 if fmi2Set* may change v in the given state (FMI 2.0 section 2.2.7 / 4.2.4). */
+int fmic_var_settable(const fmic_var *v, int state);
+
+/* ---- checked byte buffers for serialized FMU states ---------------------------------- */
+
+/* 64-bit FNV-1a: the checksum of serialized states (no zlib in the shared object). */
+uint64_t fmic_fnv1a64(const void *data, size_t len);
+
+/* Writer: with buf == NULL it only counts, so the same code measures and writes. */
+typedef struct {
+    unsigned char *buf;
+    size_t cap, len;
+    int overflow;
+} fmic_writer;
+void fmic_w_bytes(fmic_writer *w, const void *p, size_t n);
+void fmic_w_u32(fmic_writer *w, uint32_t v);
+void fmic_w_u64(fmic_writer *w, uint64_t v);
+void fmic_w_f64(fmic_writer *w, double v);   /* bit pattern, so NaN payloads survive */
+void fmic_w_str(fmic_writer *w, const char *s); /* u32 length + bytes (NULL = "") */
+
+typedef struct {
+    const unsigned char *buf;
+    size_t len, pos;
+    int bad;          /* set on any read past the end or malformed field */
+} fmic_reader;
+void fmic_r_bytes(fmic_reader *r, void *p, size_t n);
+uint32_t fmic_r_u32(fmic_reader *r);
+uint64_t fmic_r_u64(fmic_reader *r);
+double fmic_r_f64(fmic_reader *r);
+/* Reads a string written by fmic_w_str into dst (room for maxlen bytes + NUL); a longer or
+ * NUL-containing string marks the reader bad. */
+void fmic_r_str(fmic_reader *r, char *dst, size_t maxlen);
+
+/* Envelope: magic[8] | u32 version | u32 reserved | u64 total size | payload | u64 FNV-1a of
+ * everything before it. fmic_seal_* write it around a payload; fmic_open checks it. */
+#define FMIC_ENVELOPE_HEAD 24u
+#define FMIC_ENVELOPE_TAIL 8u
+/* Writes the header (size filled in by fmic_seal_finish). */
+void fmic_seal_begin(fmic_writer *w, const char magic[8], uint32_t version);
+/* Patches the size and appends the checksum. */
+void fmic_seal_finish(fmic_writer *w);
+/* Checks magic, version, size and checksum; on success r reads the payload. 0 or -1. */
+int fmic_open(const void *buf, size_t len, const char magic[8], uint32_t version,
+              fmic_reader *r, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,559 @@
+/* Generic modelDescription generator core: see fmi_mdgen.h. */
+#include "fmi_mdgen.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void ferr(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void ferr(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+char *fmic_xml_escape(const char *s)
+{
+    if (!s)
+        s = "";
+    size_t n = 1;
+    for (const char *p = s; *p; p++)
+        n += (*p == '&' || *p == '<' || *p == '>' || *p == '"' || *p == '\'') ? 6 : 1;
+    char *o = malloc(n), *q = o;
+    if (!o)
+        return NULL;
+    for (const char *p = s; *p; p++) {
+        const char *rep = NULL;
+        switch (*p) {
+        case '&': rep = "&amp;"; break;
+        case '<': rep = "&lt;"; break;
+        case '>': rep = "&gt;"; break;
+        case '"': rep = "&quot;"; break;
+        case '\'': rep = "&apos;"; break;
+        default: *q++ = *p; continue;
+        }
+        size_t l = strlen(rep);
+        memcpy(q, rep, l);
+        q += l;
+    }
+    *q = '\0';
+    return o;
+}
+
+char *fmic_read_file(const char *path, size_t *len, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        ferr(err, errlen, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        if (n + 1 >= cap) {
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) { free(buf); buf = NULL; break; }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (!buf || bad) {
+        free(buf);
+        ferr(err, errlen, "%s: read error", path);
+        return NULL;
+    }
+    buf[n] = '\0';
+    if (len)
+        *len = n;
+    return buf;
+}
+
+void fmic_hash_init(fmic_hash *h)
+{
+    h->a = 0xcbf29ce484222325ULL;
+    h->b = 0x84222325cbf29ce4ULL;
+}
+
+void fmic_hash_add(fmic_hash *h, const void *data, size_t len)
+{
+    const unsigned char *p = data;
+    for (size_t i = 0; i < len; i++) {
+        h->a = (h->a ^ p[i]) * 0x100000001b3ULL;
+        h->b = (h->b ^ (unsigned char)(p[i] + 0x5bu)) * 0x100000001b3ULL;
+        h->b ^= h->b >> 29;
+    }
+}
+
+void fmic_hash_guid(const fmic_hash *h, char out[39])
+{
+    snprintf(out, 39, "{%08x-%04x-%04x-%04x-%04x%08x}", (unsigned)(h->a >> 32),
+             (unsigned)((h->a >> 16) & 0xffff), (unsigned)(h->a & 0xffff),
+             (unsigned)(h->b >> 48), (unsigned)((h->b >> 32) & 0xffff),
+             (unsigned)(h->b & 0xffffffffu));
+}
+
+/* Shortest "%.Ng" that reads back as the same double. */
+static void fmt_real(char *buf, size_t n, double v)
+{
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v)
+            return;
+    }
+}
+
+static int is_output_dep_ok(const fmic_var *vars, size_t nvars, const char *name, size_t *index)
+{
+    for (size_t i = 0; i < nvars; i++)
+        if (strcmp(vars[i].name, name) == 0 && vars[i].causality == FMIC_INPUT) {
+            *index = i + 1;
+            return 1;
+        }
+    return 0;
+}
+
+static const fmic_unit *find_unit(const fmic_unit *units, size_t n, const char *name)
+{
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(units[i].name, name) == 0)
+            return &units[i];
+    return NULL;
+}
+
+/* Merges units of the same name: equal exponents and factors required; display units are
+ * united (same name must mean the same factor). Returns the merged count or -1. */
+static long merge_units(const fmic_unit *in, size_t n, fmic_unit *out, char *err, size_t errlen)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t j;
+        for (j = 0; j < m; j++)
+            if (strcmp(out[j].name, in[i].name) == 0)
+                break;
+        if (j == m) {
+            out[m++] = in[i];
+            continue;
+        }
+        if (memcmp(out[j].exp, in[i].exp, sizeof in[i].exp) != 0 ||
+            out[j].factor != in[i].factor || out[j].offset != in[i].offset) {
+            ferr(err, errlen, "unit %s is defined twice with different base units", in[i].name);
+            return -1;
+        }
+        for (int d = 0; d < in[i].ndisplay; d++) {
+            const fmic_display_unit *du = &in[i].display[d];
+            int k, found = 0;
+            for (k = 0; k < out[j].ndisplay; k++)
+                if (strcmp(out[j].display[k].name, du->name) == 0) {
+                    found = 1;
+                    if (fabs(out[j].display[k].factor - du->factor) >
+                            1e-12 * fabs(du->factor) ||
+                        out[j].display[k].offset != du->offset) {
+                        ferr(err, errlen, "display unit %s of %s is defined twice, differently",
+                             du->name, in[i].name);
+                        return -1;
+                    }
+                }
+            if (!found) {
+                if (out[j].ndisplay == FMIC_MAX_DISPLAY) {
+                    ferr(err, errlen, "unit %s has too many display units", in[i].name);
+                    return -1;
+                }
+                out[j].display[out[j].ndisplay++] = *du;
+            }
+        }
+    }
+    return (long)m;
+}
+
+/* FMI 2.0 section 2.2.7: legal causality / variability / initial and start rules. */
+static int check_var(const fmic_var *v, char *err, size_t errlen)
+{
+    const fmic_causality c = v->causality;
+    const fmic_variability va = v->variability;
+    const fmic_initial in = v->initial;
+    int ok_cv = 0;
+    switch (c) {
+    case FMIC_PARAMETER:
+    case FMIC_CALCULATED_PARAMETER: ok_cv = va == FMIC_FIXED || va == FMIC_TUNABLE; break;
+    case FMIC_INPUT: ok_cv = va == FMIC_DISCRETE || va == FMIC_CONTINUOUS; break;
+    case FMIC_OUTPUT: ok_cv = va != FMIC_FIXED && va != FMIC_TUNABLE; break;
+    case FMIC_LOCAL: ok_cv = 1; break;
+    }
+    if (!ok_cv) {
+        ferr(err, errlen, "variable %s: causality %s with variability %s is not allowed", v->name,
+             fmic_causality_name(c), fmic_variability_name(va));
+        return -1;
+    }
+    if (va == FMIC_CONTINUOUS && v->type != FMIC_REAL) {
+        ferr(err, errlen, "variable %s: only Real variables can be continuous", v->name);
+        return -1;
+    }
+    int ok_init = 0;
+    switch (c) {
+    case FMIC_PARAMETER: ok_init = in == FMIC_EXACT; break;
+    case FMIC_CALCULATED_PARAMETER: ok_init = in == FMIC_CALCULATED || in == FMIC_APPROX; break;
+    case FMIC_INPUT: ok_init = in == FMIC_INITIAL_NONE; break;
+    case FMIC_OUTPUT:
+        ok_init = va == FMIC_CONSTANT ? in == FMIC_EXACT
+                                      : (in == FMIC_CALCULATED || in == FMIC_EXACT || in == FMIC_APPROX);
+        break;
+    case FMIC_LOCAL: ok_init = in != FMIC_INITIAL_NONE || va == FMIC_CONSTANT; break;
+    }
+    if (!ok_init) {
+        ferr(err, errlen, "variable %s: initial=\"%s\" is not allowed for causality %s", v->name,
+             fmic_initial_name(in) ? fmic_initial_name(in) : "(none)", fmic_causality_name(c));
+        return -1;
+    }
+    if (v->type == FMIC_REAL && (in == FMIC_EXACT || in == FMIC_APPROX || c == FMIC_INPUT) &&
+        !isfinite(v->start)) {
+        ferr(err, errlen, "variable %s: start value is not finite", v->name);
+        return -1;
+    }
+    if (v->depends && v->depends[0] && c != FMIC_OUTPUT) {
+        ferr(err, errlen, "variable %s: only outputs have dependencies", v->name);
+        return -1;
+    }
+    for (const char *p = v->name; *p; p++)
+        if (*p == '\n' || *p == '\r' || *p == '\t') {
+            ferr(err, errlen, "variable name \"%s\" contains a control character", v->name);
+            return -1;
+        }
+    if (!v->name[0]) {
+        ferr(err, errlen, "empty variable name");
+        return -1;
+    }
+    return 0;
+}
+
+static int check_vars(const fmic_var *vars, size_t nvars, const fmic_unit *units, size_t nunits,
+                      char *err, size_t errlen)
+{
+    for (size_t i = 0; i < nvars; i++) {
+        const fmic_var *v = &vars[i];
+        if (check_var(v, err, errlen))
+            return -1;
+        for (size_t j = 0; j < i; j++) {
+            if (strcmp(vars[j].name, v->name) == 0) {
+                ferr(err, errlen, "variable name %s is not unique", v->name);
+                return -1;
+            }
+            if (vars[j].vr == v->vr && vars[j].type == v->type) {
+                ferr(err, errlen, "value reference %u of %s is already used by %s", v->vr,
+                     v->name, vars[j].name);
+                return -1;
+            }
+        }
+        if (v->unit && v->unit[0]) {
+            if (v->type != FMIC_REAL) {
+                ferr(err, errlen, "variable %s: only Real variables carry units", v->name);
+                return -1;
+            }
+            const fmic_unit *u = find_unit(units, nunits, v->unit);
+            if (!u) {
+                ferr(err, errlen, "variable %s: unit %s is not defined", v->name, v->unit);
+                return -1;
+            }
+            if (v->display_unit && v->display_unit[0]) {
+                int found = 0;
+                for (int d = 0; d < u->ndisplay; d++)
+                    found |= strcmp(u->display[d].name, v->display_unit) == 0;
+                if (!found) {
+                    ferr(err, errlen, "variable %s: display unit %s is not defined for unit %s",
+                         v->name, v->display_unit, v->unit);
+                    return -1;
+                }
+            }
+        } else if (v->display_unit && v->display_unit[0]) {
+            ferr(err, errlen, "variable %s: display unit without a unit", v->name);
+            return -1;
+        }
+        if (v->depends && v->depends[0]) {
+            char buf[4096];
+            snprintf(buf, sizeof buf, "%s", v->depends);
+            for (char *tok = strtok(buf, " "); tok; tok = strtok(NULL, " ")) {
+                size_t idx;
+                if (!is_output_dep_ok(vars, nvars, tok, &idx)) {
+                    ferr(err, errlen, "output %s depends on %s, which is not an input", v->name,
+                         tok);
+                    return -1;
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+static int write_units(FILE *out, const fmic_var *vars, size_t nvars, const fmic_unit *units,
+                       size_t nunits)
+{
+    static const char *const base_names[FMIC_NBASE] = {"kg", "m", "s", "A", "K", "mol", "cd", "rad"};
+    int any = 0;
+    for (size_t i = 0; i < nunits; i++) {
+        const fmic_unit *u = &units[i];
+        int used = 0, dup = 0;
+        for (size_t j = 0; j < i; j++)
+            dup |= strcmp(units[j].name, u->name) == 0;
+        for (size_t k = 0; k < nvars && !used && !dup; k++)
+            used = vars[k].unit && strcmp(vars[k].unit, u->name) == 0;
+        if (!used || dup)
+            continue;
+        if (!any)
+            fprintf(out, "<UnitDefinitions>\n");
+        any = 1;
+        char *name = fmic_xml_escape(u->name);
+        if (!name)
+            return -1;
+        fprintf(out, "    <Unit name=\"%s\">\n      <BaseUnit", name);
+        free(name);
+        for (int b = 0; b < FMIC_NBASE; b++)
+            if (u->exp[b])
+                fprintf(out, " %s=\"%d\"", base_names[b], u->exp[b]);
+        char num[40];
+        if (u->factor != 1.0) { fmt_real(num, sizeof num, u->factor); fprintf(out, " factor=\"%s\"", num); }
+        if (u->offset != 0.0) { fmt_real(num, sizeof num, u->offset); fprintf(out, " offset=\"%s\"", num); }
+        fprintf(out, "/>\n");
+        for (int d = 0; d < u->ndisplay; d++) {
+            char *dn = fmic_xml_escape(u->display[d].name);
+            if (!dn)
+                return -1;
+            fprintf(out, "      <DisplayUnit name=\"%s\"", dn);
+            free(dn);
+            fmt_real(num, sizeof num, u->display[d].factor);
+            fprintf(out, " factor=\"%s\"", num);
+            if (u->display[d].offset != 0.0) {
+                fmt_real(num, sizeof num, u->display[d].offset);
+                fprintf(out, " offset=\"%s\"", num);
+            }
+            fprintf(out, "/>\n");
+        }
+        fprintf(out, "    </Unit>\n");
+    }
+    if (any)
+        fprintf(out, "  </UnitDefinitions>");
+    return 0;
+}
+
+static void write_log_categories(FILE *out)
+{
+    fprintf(out, "<LogCategories>\n");
+    for (int c = 0; c < FMIC_LOG_NCAT; c++)
+        fprintf(out, "    <Category name=\"%s\" description=\"%s\"/>\n", fmic_log_category_name(c),
+                fmic_log_category_description(c));
+    fprintf(out, "  </LogCategories>");
+}
+
+static int write_variables(FILE *out, const fmic_var *vars, size_t nvars)
+{
+    fprintf(out, "<ModelVariables>\n");
+    for (size_t i = 0; i < nvars; i++) {
+        const fmic_var *v = &vars[i];
+        char *name = fmic_xml_escape(v->name), *descr = fmic_xml_escape(v->description);
+        if (!name || !descr) {
+            free(name);
+            free(descr);
+            return -1;
+        }
+        fprintf(out, "    <!-- %zu -->\n    <ScalarVariable name=\"%s\" valueReference=\"%u\"", i + 1,
+                name, v->vr);
+        if (v->description && v->description[0])
+            fprintf(out, " description=\"%s\"", descr);
+        free(name);
+        free(descr);
+        fprintf(out, " causality=\"%s\" variability=\"%s\"", fmic_causality_name(v->causality),
+                fmic_variability_name(v->variability));
+        if (v->initial != FMIC_INITIAL_NONE)
+            fprintf(out, " initial=\"%s\"", fmic_initial_name(v->initial));
+        fprintf(out, ">\n      <%s", fmic_type_name(v->type));
+        if (v->unit && v->unit[0]) {
+            char *u = fmic_xml_escape(v->unit);
+            if (!u)
+                return -1;
+            fprintf(out, " unit=\"%s\"", u);
+            free(u);
+        }
+        if (v->display_unit && v->display_unit[0]) {
+            char *u = fmic_xml_escape(v->display_unit);
+            if (!u)
+                return -1;
+            fprintf(out, " displayUnit=\"%s\"", u);
+            free(u);
+        }
+        int has_start = v->initial == FMIC_EXACT || v->initial == FMIC_APPROX ||
+                        v->causality == FMIC_INPUT;
+        if (has_start) {
+            char num[40];
+            switch (v->type) {
+            case FMIC_REAL: fmt_real(num, sizeof num, v->start); fprintf(out, " start=\"%s\"", num); break;
+            case FMIC_INTEGER: fprintf(out, " start=\"%d\"", (int)v->start); break;
+            case FMIC_BOOLEAN: fprintf(out, " start=\"%s\"", v->start != 0.0 ? "true" : "false"); break;
+            case FMIC_STRING: {
+                char *s = fmic_xml_escape(v->start_string);
+                if (!s)
+                    return -1;
+                fprintf(out, " start=\"%s\"", s);
+                free(s);
+                break;
+            }
+            }
+        }
+        fprintf(out, "/>\n    </ScalarVariable>\n");
+    }
+    fprintf(out, "  </ModelVariables>");
+    return 0;
+}
+
+static int cmp_size(const void *a, const void *b)
+{
+    size_t x = *(const size_t *)a, y = *(const size_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+static int write_structure(FILE *out, const fmic_var *vars, size_t nvars)
+{
+    size_t nout = 0, ninit = 0;
+    for (size_t i = 0; i < nvars; i++) {
+        const fmic_var *v = &vars[i];
+        nout += v->causality == FMIC_OUTPUT;
+        ninit += (v->causality == FMIC_OUTPUT &&
+                  (v->initial == FMIC_APPROX || v->initial == FMIC_CALCULATED)) ||
+                 v->causality == FMIC_CALCULATED_PARAMETER;
+    }
+    if (!nout && !ninit) {
+        fprintf(out, "<ModelStructure/>");
+        return 0;
+    }
+    fprintf(out, "<ModelStructure>\n");
+    if (nout) {
+        fprintf(out, "    <Outputs>\n");
+        for (size_t i = 0; i < nvars; i++) {
+            const fmic_var *v = &vars[i];
+            if (v->causality != FMIC_OUTPUT)
+                continue;
+            size_t idx[256], n = 0;
+            if (v->depends && v->depends[0]) {
+                char buf[4096];
+                snprintf(buf, sizeof buf, "%s", v->depends);
+                for (char *tok = strtok(buf, " "); tok && n < 256; tok = strtok(NULL, " "))
+                    if (is_output_dep_ok(vars, nvars, tok, &idx[n]))
+                        n++;
+            }
+            qsort(idx, n, sizeof idx[0], cmp_size);
+            fprintf(out, "      <Unknown index=\"%zu\" dependencies=\"", i + 1);
+            for (size_t k = 0; k < n; k++)
+                if (k == 0 || idx[k] != idx[k - 1])
+                    fprintf(out, "%s%zu", k ? " " : "", idx[k]);
+            fprintf(out, "\"/>\n");
+        }
+        fprintf(out, "    </Outputs>\n");
+    }
+    if (ninit) {
+        /* dependencies omitted: an initial unknown may depend on every known (parameters,
+           inputs), which is what the standard assumes without the attribute */
+        fprintf(out, "    <InitialUnknowns>\n");
+        for (size_t i = 0; i < nvars; i++) {
+            const fmic_var *v = &vars[i];
+            if ((v->causality == FMIC_OUTPUT &&
+                 (v->initial == FMIC_APPROX || v->initial == FMIC_CALCULATED)) ||
+                v->causality == FMIC_CALCULATED_PARAMETER)
+                fprintf(out, "      <Unknown index=\"%zu\"/>\n", i + 1);
+        }
+        fprintf(out, "    </InitialUnknowns>\n");
+    }
+    fprintf(out, "  </ModelStructure>");
+    return 0;
+}
+
+static int write_all(FILE *out, const char *tpl, const fmic_subst *subst, size_t nsubst,
+                     const fmic_var *vars, size_t nvars, const fmic_unit *units, size_t nunits,
+                     char *err, size_t errlen);
+
+int fmic_mdgen_write(FILE *out, const char *tpl, const fmic_subst *subst, size_t nsubst,
+                     const fmic_var *vars, size_t nvars, const fmic_unit *units, size_t nunits,
+                     char *err, size_t errlen)
+{
+    fmic_unit *merged = calloc(nunits ? nunits : 1, sizeof *merged);
+    if (!merged) {
+        ferr(err, errlen, "out of memory");
+        return -1;
+    }
+    long nm = merge_units(units, nunits, merged, err, errlen);
+    int rc = nm < 0 ? -1 : write_all(out, tpl, subst, nsubst, vars, nvars, merged, (size_t)nm,
+                                     err, errlen);
+    free(merged);
+    return rc;
+}
+
+static int write_all(FILE *out, const char *tpl, const fmic_subst *subst, size_t nsubst,
+                     const fmic_var *vars, size_t nvars, const fmic_unit *units, size_t nunits,
+                     char *err, size_t errlen)
+{
+    if (check_vars(vars, nvars, units, nunits, err, errlen))
+        return -1;
+    const char *p = tpl;
+    while (*p) {
+        const char *at = strchr(p, '@');
+        if (!at) {
+            fputs(p, out);
+            break;
+        }
+        fwrite(p, 1, (size_t)(at - p), out);
+        const char *end = at + 1;
+        while (*end && (isupper((unsigned char)*end) || isdigit((unsigned char)*end) || *end == '_'))
+            end++;
+        if (*end != '@' || end == at + 1) {
+            fputc('@', out);
+            p = at + 1;
+            continue;
+        }
+        size_t klen = (size_t)(end - at - 1);
+        char key[64];
+        if (klen >= sizeof key) {
+            ferr(err, errlen, "template placeholder too long");
+            return -1;
+        }
+        memcpy(key, at + 1, klen);
+        key[klen] = '\0';
+        int rc = 0;
+        if (strcmp(key, "MODEL_VARIABLES") == 0)
+            rc = write_variables(out, vars, nvars);
+        else if (strcmp(key, "MODEL_STRUCTURE") == 0)
+            rc = write_structure(out, vars, nvars);
+        else if (strcmp(key, "UNIT_DEFINITIONS") == 0)
+            rc = write_units(out, vars, nvars, units, nunits);
+        else if (strcmp(key, "LOG_CATEGORIES") == 0)
+            write_log_categories(out);
+        else {
+            size_t k;
+            for (k = 0; k < nsubst; k++)
+                if (strcmp(subst[k].key, key) == 0)
+                    break;
+            if (k == nsubst) {
+                ferr(err, errlen, "template placeholder @%s@ has no value", key);
+                return -1;
+            }
+            fputs(subst[k].value, out);
+        }
+        if (rc) {
+            ferr(err, errlen, "out of memory while writing @%s@", key);
+            return -1;
+        }
+        p = end + 1;
+    }
+    if (ferror(out)) {
+        ferr(err, errlen, "write error");
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,87 @@
+/* The vehicle FMU instance (private to src/fmi). */
+#ifndef AUV_FMU_INSTANCE_H
+#define AUV_FMU_INSTANCE_H
+
+#include <limits.h>
+#include "coeffs/coeffset.h"
+#include "fmi_common.h"
+#include "fmu_vars.h"
+#include "integrator.h"
+#include "model/trim.h"
+#include "model/vehicle.h"
+
+/* Input channels that are clamped (log once per excursion beyond the limit). */
+enum { CL_RUDDER, CL_STERN, CL_BOW, CL_PROP, CL_THR0, CL_COUNT = CL_THR0 + VEH_MAX_THRUSTERS };
+
+typedef struct {
+    fmic_base base;                  /* must stay first */
+    char resource_dir[PATH_MAX];     /* ends with '/' */
+    /* coefficient sets: pkg defines the coefficient value references; base is the loaded
+       coefficient_file (a copy of pkg by default); work = base + the host's overrides */
+    coeffset *cs_pkg;
+    coeffset *cs_base;
+    coeffset *cs_work;
+    size_t ncoef, nthr;              /* counts of the packaged set */
+    long *coef_map;                  /* pkg entry -> work entry, -1 if absent */
+    long *thr_map;                   /* pkg thruster -> work thruster, -1 if absent */
+    unsigned char *coef_set;         /* host override flag per pkg entry */
+    double *coef_val;                /* host override value per pkg entry */
+    vehicle_params pkg_params;       /* packaged set's parameters (for defaults) */
+    fmu_varlist vars;
+    /* variable values */
+    fmu_values vals;
+    unsigned char host_set[FMU_NTABLE];
+    int enable[VF_COUNT];
+    int enable_default[VF_COUNT];
+    double thr_n[VEH_MAX_THRUSTERS];  /* per pkg thruster */
+    double forces[FMU_FORCE_ROWS][6];
+    /* experiment */
+    double t_start, t_stop;
+    int stop_defined;
+    double tolerance;
+    int tolerance_defined;
+    /* run */
+    vehicle_params params;           /* prepared parameters in use */
+    vehicle_inputs in;               /* inputs as the model sees them (clamped) */
+    integrator *integ;
+    double t;                        /* time of the last communication point */
+    double x[VEH_NSTATE];            /* state at t */
+    double last_successful_time;
+    double clock_offset;             /* host time - FMU time last seen in fmi2DoStep */
+    int restart_pending;             /* CVODE must be re-initialised at (t, x) */
+    int inputs_dirty;                /* an input changed since the last restart */
+    int init_dirty;                  /* values changed since the last prepare */
+    int outputs_stale;               /* step mode: inputs changed since outputs were computed */
+    unsigned char clamped[CL_COUNT]; /* currently clamped: logged once per excursion */
+    char err[1024];
+} fmu_instance;
+
+/* fmu_run.c ------------------------------------------------------------------------- */
+/* Loads a coefficient file given as the coefficient_file parameter ("" = packaged). */
+coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t errlen);
+/* Makes cs the base set and base + the host's overrides (coef_set/coef_val, by name) the
+ * working set; rebuilds the maps. Takes ownership of cs: on failure it is freed and
+ * nothing changes. */
+int fmu_adopt_coeffset(fmu_instance *I, coeffset *cs, char *err, size_t errlen);
+/* Restores the start values of everything (fmi2Instantiate, fmi2Reset). */
+int fmu_reset_values(fmu_instance *I, char *err, size_t errlen);
+/* Builds the prepared parameters from the working set and the parameter values. */
+int fmu_build_params(fmu_instance *I, char *err, size_t errlen);
+/* Params + inputs + trim + initial state + outputs: the work of leaving init mode. */
+int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen);
+/* Converts the input values into the model's inputs, clamping with one log line. */
+void fmu_update_inputs(fmu_instance *I);
+/* Recomputes every output from (t, x) and the inputs. */
+void fmu_compute_outputs(fmu_instance *I);
+/* Applies tolerances etc. to the integrator; 0 or -1. */
+int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen);
+/* First time derivative of the Real output vr at the current point; 0 or -1. */
+int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value);
+/* The integrator's right-hand side. */
+int fmu_rhs(double t, const double *x, double *dx, void *user);
+
+/* instance.c ------------------------------------------------------------------------ */
+/* Instance of an fmi2Component, or NULL (logged nowhere: no valid instance). */
+fmu_instance *fmu_of(fmi2Component c);
+
+#endif

@@ -1,0 +1,376 @@
+/* Model behaviour of the vehicle FMU: coefficient sets, parameters, trim, initial state,
+ * inputs with limits, outputs and their derivatives, and the integrator's right-hand side.
+ * Everything here is plain C on the instance; the FMI entry points live in instance.c,
+ * cosim.c and fmu_state.c. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmu_identity.h"
+#include "fmu_instance.h"
+#include "model/forces.h"
+
+coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t errlen)
+{
+    if (!file || !file[0]) {
+        coeffset *cs = coeffset_clone(I->cs_pkg);
+        if (!cs)
+            snprintf(err, errlen, "out of memory copying the packaged coefficient set");
+        return cs;
+    }
+    char path[PATH_MAX + FMU_STRING_MAX], xsd[PATH_MAX + 32];
+    if (file[0] == '/')
+        snprintf(path, sizeof path, "%s", file);
+    else
+        snprintf(path, sizeof path, "%s%s", I->resource_dir, file);
+    snprintf(xsd, sizeof xsd, "%scoeffset.xsd", I->resource_dir);
+    char e[768];
+    coeffset *cs = coeffset_load(path, xsd, e, sizeof e);
+    if (!cs)
+        snprintf(err, errlen, "coefficient_file \"%s\": %s", file, e);
+    return cs;
+}
+
+int fmu_adopt_coeffset(fmu_instance *I, coeffset *cs, char *err, size_t errlen)
+{
+    long *cmap = calloc(I->ncoef ? I->ncoef : 1, sizeof *cmap);
+    long *tmap = calloc(I->nthr ? I->nthr : 1, sizeof *tmap);
+    coeffset *work = coeffset_clone(cs);
+    if (!cmap || !tmap || !work) {
+        snprintf(err, errlen, "out of memory");
+        goto fail;
+    }
+    for (size_t i = 0; i < I->ncoef; i++) {
+        cmap[i] = coeffset_find(work, coeffset_name(I->cs_pkg, i));
+        if (!I->coef_set[i])
+            continue;
+        if (cmap[i] < 0) {
+            snprintf(err, errlen, "coefficient %s was set by the host but is not in the new set",
+                     coeffset_name(I->cs_pkg, i));
+            goto fail;
+        }
+        char e[512];
+        if (coeffset_set(work, (size_t)cmap[i], I->coef_val[i], e, sizeof e) != 0) {
+            snprintf(err, errlen, "coefficient %s = %g: %s", coeffset_name(I->cs_pkg, i),
+                     I->coef_val[i], e);
+            goto fail;
+        }
+    }
+    for (size_t t = 0; t < I->nthr; t++) {
+        tmap[t] = -1;
+        for (size_t j = 0; j < coeffset_thruster_count(work); j++)
+            if (strcmp(coeffset_thruster_name(work, j), coeffset_thruster_name(I->cs_pkg, t)) == 0)
+                tmap[t] = (long)j;
+    }
+    if (I->cs_base != cs)
+        coeffset_free(I->cs_base);
+    coeffset_free(I->cs_work);
+    free(I->coef_map);
+    free(I->thr_map);
+    I->cs_base = cs;
+    I->cs_work = work;
+    I->coef_map = cmap;
+    I->thr_map = tmap;
+    return 0;
+fail:
+    free(cmap);
+    free(tmap);
+    coeffset_free(work);
+    if (cs != I->cs_base)
+        coeffset_free(cs);
+    return -1;
+}
+
+int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
+{
+    fmu_values_defaults(&I->vals, &I->pkg_params);
+    memset(I->host_set, 0, sizeof I->host_set);
+    memcpy(I->enable, I->enable_default, sizeof I->enable);
+    memset(I->thr_n, 0, sizeof I->thr_n);
+    memset(I->forces, 0, sizeof I->forces);
+    memset(I->coef_set, 0, I->ncoef ? I->ncoef : 1);
+    memset(I->clamped, 0, sizeof I->clamped);
+    memset(I->x, 0, sizeof I->x);
+    I->t_start = I->t = I->last_successful_time = 0.0;
+    I->t_stop = 0.0;
+    I->clock_offset = 0.0;
+    I->stop_defined = 0;
+    I->tolerance = 0.0;
+    I->tolerance_defined = 0;
+    I->restart_pending = 1;
+    I->inputs_dirty = 0;
+    I->outputs_stale = 0;
+    I->init_dirty = 1;
+    coeffset *cs = fmu_load_coeffset(I, "", err, errlen);
+    if (!cs)
+        return -1;
+    return fmu_adopt_coeffset(I, cs, err, errlen);
+}
+
+int fmu_build_params(fmu_instance *I, char *err, size_t errlen)
+{
+    vehicle_params p;
+    char e[512];
+    if (coeffset_to_params(I->cs_work, &p, e, sizeof e) != 0) {
+        snprintf(err, errlen, "coefficient set: %s", e);
+        return -1;
+    }
+    for (int f = 0; f < VF_COUNT; f++)
+        p.enable[f] = I->enable[f] ? 1 : 0;
+    const fmu_values *v = &I->vals;
+    if (!(v->fin_time_constant >= 0.0) || !(v->fin_rate_limit >= 0.0) || !(v->fin_max > 0.0)) {
+        snprintf(err, errlen,
+                 "fin actuator parameters need fin_time_constant >= 0, fin_rate_limit >= 0, "
+                 "fin_max > 0 (got %g, %g, %g)", v->fin_time_constant, v->fin_rate_limit,
+                 v->fin_max);
+        return -1;
+    }
+    for (int ch = 0; ch < FIN_NCHAN; ch++) {
+        p.act[ch].time_constant = v->fin_time_constant;
+        p.act[ch].rate_limit = v->fin_rate_limit;
+        p.act[ch].max = v->fin_max;
+    }
+    if (vehicle_prepare(&p, e, sizeof e) != 0) {
+        snprintf(err, errlen, "vehicle parameters: %s", e);
+        return -1;
+    }
+    I->params = p;
+    return 0;
+}
+
+/* Clamps value to +-lim (lim <= 0: no limit) and logs once when a channel starts clamping. */
+static double limit(fmu_instance *I, int chan, const char *name, double value, double lim,
+                    const char *unit)
+{
+    if (lim > 0.0 && fabs(value) > lim) {
+        if (!I->clamped[chan])
+            fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
+                     "%s = %g %s exceeds its limit %g %s: clamped", name, value, unit, lim, unit);
+        I->clamped[chan] = 1;
+        return copysign(lim, value);
+    }
+    I->clamped[chan] = 0;
+    return value;
+}
+
+void fmu_update_inputs(fmu_instance *I)
+{
+    const fmu_values *v = &I->vals;
+    vehicle_inputs *in = &I->in;
+    memset(in, 0, sizeof *in);
+    in->delta_cmd[FIN_RUDDER] = limit(I, CL_RUDDER, "delta_r", v->delta_r, I->params.act[FIN_RUDDER].max, "rad");
+    in->delta_cmd[FIN_STERN] = limit(I, CL_STERN, "delta_s", v->delta_s, I->params.act[FIN_STERN].max, "rad");
+    in->delta_cmd[FIN_BOW] = limit(I, CL_BOW, "delta_b", v->delta_b, I->params.act[FIN_BOW].max, "rad");
+    in->n = limit(I, CL_PROP, "n", v->n, I->params.has_propeller ? I->params.prop.n_max : 0.0, "1/s");
+    for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++) {
+        long j = I->thr_map[t];
+        if (j < 0 || j >= I->params.nthrusters)
+            continue;
+        char name[96];
+        snprintf(name, sizeof name, "n_%s", coeffset_thruster_name(I->cs_pkg, t));
+        in->thr_n[j] = limit(I, CL_THR0 + (int)t, name, I->thr_n[t], I->params.thr[j].n_max, "1/s");
+    }
+    in->current_ned[0] = v->current_north;
+    in->current_ned[1] = v->current_east;
+    in->current_ned[2] = v->current_down;
+}
+
+/* Rotation body -> NED of the state's quaternion. */
+static void rotation_of(const double x[VEH_NSTATE], double R[3][3])
+{
+    double q[4];
+    kin_quat_normalise(x + S_Q0, q);
+    kin_rotation(q, R);
+}
+
+/* Velocity relative to the water in body axes, and the current in body axes. */
+static void relative_velocity(const fmu_instance *I, const double x[VEH_NSTATE], double vr[3],
+                              double vcb[3])
+{
+    double R[3][3];
+    rotation_of(x, R);
+    for (int i = 0; i < 3; i++) {
+        vcb[i] = R[0][i] * I->in.current_ned[0] + R[1][i] * I->in.current_ned[1] +
+                 R[2][i] * I->in.current_ned[2];
+        vr[i] = x[S_U + i] - vcb[i];
+    }
+}
+
+void fmu_compute_outputs(fmu_instance *I)
+{
+    fmu_values *v = &I->vals;
+    const double *x = I->x;
+    v->x = x[S_X];
+    v->y = x[S_Y];
+    v->z = x[S_Z];
+    vehicle_state_euler(x, &v->phi, &v->theta, &v->psi);
+    v->u = x[S_U];
+    v->v = x[S_V];
+    v->w = x[S_W];
+    v->p = x[S_P];
+    v->q = x[S_Q];
+    v->r = x[S_R];
+    double vr[3], vcb[3];
+    relative_velocity(I, x, vr, vcb);
+    v->U = sqrt(vr[0] * vr[0] + vr[1] * vr[1] + vr[2] * vr[2]);
+    v->delta_r_actual = fins_effective_delta(&I->params, FIN_RUDDER, x[S_DR], I->in.delta_cmd[FIN_RUDDER]);
+    v->delta_s_actual = fins_effective_delta(&I->params, FIN_STERN, x[S_DS], I->in.delta_cmd[FIN_STERN]);
+    v->delta_b_actual = fins_effective_delta(&I->params, FIN_BOW, x[S_DB], I->in.delta_cmd[FIN_BOW]);
+    vehicle_forces F;
+    vehicle_forces_eval(&I->params, x, &I->in, &F);
+    for (int f = 0; f < VF_COUNT; f++)
+        memcpy(I->forces[f], F.tau[f], sizeof F.tau[f]);
+    memcpy(I->forces[VF_COUNT], F.total, sizeof F.total);
+}
+
+int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen)
+{
+    if (integ_set_tolerances(I->integ, I->vals.rtol, I->vals.atol) != 0 ||
+        integ_set_max_step(I->integ, I->vals.max_step) != 0 ||
+        integ_set_horizon(I->integ, I->stop_defined ? I->t_stop : INFINITY) != 0) {
+        snprintf(err, errlen, "solver settings: %s", integ_error(I->integ));
+        return -1;
+    }
+    return 0;
+}
+
+int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
+{
+    fmu_values *v = &I->vals;
+    if (fmu_build_params(I, err, errlen) != 0)
+        return -1;
+    if (I->tolerance_defined && !I->host_set[FMU_IDX_rtol])
+        v->rtol = I->tolerance;
+    if (fmu_configure_solver(I, err, errlen) != 0)
+        return -1;
+    fmu_update_inputs(I);
+    const double pos[3] = {v->x0, v->y0, v->z0};
+    v->trim_n = v->trim_phi = v->trim_theta = 0.0;
+    v->trim_delta_r = v->trim_delta_s = v->trim_delta_b = v->trim_residual = 0.0;
+    if (v->trim_speed > 0.0) {
+        veh_trim tr;
+        char e[512];
+        if (vehicle_trim(&I->params, v->trim_speed, &I->in, &tr, e, sizeof e) != 0) {
+            snprintf(err, errlen, "trim at trim_speed = %g m/s failed: %s", v->trim_speed, e);
+            return -1;
+        }
+        /* the trim values stand in for the inputs the host has not set */
+        if (!I->host_set[FMU_IDX_n]) v->n = tr.n;
+        if (!I->host_set[FMU_IDX_delta_r]) v->delta_r = tr.delta[FIN_RUDDER];
+        if (!I->host_set[FMU_IDX_delta_s]) v->delta_s = tr.delta[FIN_STERN];
+        if (!I->host_set[FMU_IDX_delta_b]) v->delta_b = tr.delta[FIN_BOW];
+        fmu_update_inputs(I);
+        double phi, theta, psi;
+        vehicle_state_euler(tr.x, &phi, &theta, &psi);
+        vehicle_state_from_euler(I->x, pos, phi, theta, psi + v->psi0, tr.x + S_U);
+        for (int ch = 0; ch < FIN_NCHAN; ch++)
+            I->x[S_DR + ch] = tr.x[S_DR + ch];
+        v->trim_n = tr.n;
+        v->trim_phi = tr.phi;
+        v->trim_theta = tr.theta;
+        v->trim_delta_r = tr.delta[FIN_RUDDER];
+        v->trim_delta_s = tr.delta[FIN_STERN];
+        v->trim_delta_b = tr.delta[FIN_BOW];
+        v->trim_residual = tr.residual;
+        fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
+                 "trim at %g m/s: n = %g 1/s, theta = %g rad, phi = %g rad, residual %g (%d iterations)",
+                 v->trim_speed, tr.n, tr.theta, tr.phi, tr.residual, tr.iterations);
+    } else {
+        const double nu[6] = {v->u0, v->v0, v->w0, v->p0, v->q0, v->r0};
+        vehicle_state_from_euler(I->x, pos, v->phi0, v->theta0, v->psi0, nu);
+        for (int ch = 0; ch < FIN_NCHAN; ch++)  /* actuators start at rest at the command */
+            I->x[S_DR + ch] = I->in.delta_cmd[ch];
+    }
+    for (int i = 0; i < VEH_NSTATE; i++)
+        if (!isfinite(I->x[i])) {
+            snprintf(err, errlen, "initial state component %d is not finite", i);
+            return -1;
+        }
+    I->t = I->last_successful_time = I->t_start;
+    fmu_compute_outputs(I);
+    I->init_dirty = 0;
+    I->restart_pending = 1;
+    I->inputs_dirty = 0;
+    I->outputs_stale = 0;
+    return 0;
+}
+
+int fmu_rhs(double t, const double *x, double *dx, void *user)
+{
+    (void)t;
+    const fmu_instance *I = user;
+    vehicle_derivatives(&I->params, x, &I->in, dx);
+    for (int i = 0; i < VEH_NSTATE; i++)
+        if (!isfinite(dx[i]))
+            return 1; /* recoverable: CVODE retries with a smaller step */
+    return 0;
+}
+
+/* Force-breakdown value of vr at state x. */
+static double force_at(const fmu_instance *I, const double x[VEH_NSTATE], unsigned idx)
+{
+    vehicle_forces F;
+    vehicle_forces_eval(&I->params, x, &I->in, &F);
+    const unsigned row = idx / 6, dof = idx % 6;
+    return row < VF_COUNT ? F.tau[row][dof] : F.total[dof];
+}
+
+/* fmu_output_derivative maps value references to state indices by offset */
+_Static_assert(VR_r - VR_u == S_R - S_U, "u..r outputs follow the state layout");
+_Static_assert(VR_delta_b_actual - VR_delta_r_actual == FIN_BOW - FIN_RUDDER &&
+               VR_delta_s_actual - VR_delta_r_actual == FIN_STERN - FIN_RUDDER,
+               "fin outputs follow the channel order");
+
+int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
+{
+    double dx[VEH_NSTATE];
+    vehicle_derivatives(&I->params, I->x, &I->in, dx);
+    const fmu_values *v = &I->vals;
+    const double cph = cos(v->phi), sph = sin(v->phi), cth = cos(v->theta);
+    if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS) {
+        /* along the trajectory, inputs held: central difference in time */
+        const double h = 1e-6;
+        double xp[VEH_NSTATE], xm[VEH_NSTATE];
+        for (int i = 0; i < VEH_NSTATE; i++) {
+            xp[i] = I->x[i] + h * dx[i];
+            xm[i] = I->x[i] - h * dx[i];
+        }
+        *value = (force_at(I, xp, vr - FMU_VR_FORCE) - force_at(I, xm, vr - FMU_VR_FORCE)) / (2 * h);
+        return 0;
+    }
+    switch (vr) {
+    case VR_x: *value = dx[S_X]; return 0;
+    case VR_y: *value = dx[S_Y]; return 0;
+    case VR_z: *value = dx[S_Z]; return 0;
+    case VR_phi: *value = v->p + (v->q * sph + v->r * cph) * tan(v->theta); return 0;
+    case VR_theta: *value = v->q * cph - v->r * sph; return 0;
+    case VR_psi: *value = (v->q * sph + v->r * cph) / cth; return 0;
+    case VR_u: case VR_v: case VR_w: case VR_p: case VR_q: case VR_r:
+        *value = dx[S_U + (int)(vr - VR_u)];
+        return 0;
+    case VR_U: {
+        /* d|v_r|/dt with dv_r/dt = dv/dt + omega x v_c,b for a current fixed in NED */
+        double vrel[3], vcb[3];
+        relative_velocity(I, I->x, vrel, vcb);
+        const double *om = I->x + S_P;
+        const double cr[3] = {om[1] * vcb[2] - om[2] * vcb[1], om[2] * vcb[0] - om[0] * vcb[2],
+                              om[0] * vcb[1] - om[1] * vcb[0]};
+        double dot = 0.0;
+        for (int i = 0; i < 3; i++)
+            dot += vrel[i] * (dx[S_U + i] + cr[i]);
+        *value = v->U > 0.0 ? dot / v->U : 0.0;
+        return 0;
+    }
+    case VR_delta_r_actual: case VR_delta_s_actual: case VR_delta_b_actual: {
+        const int ch = (int)(vr - VR_delta_r_actual);
+        const veh_actuator *a = &I->params.act[ch];
+        const int ideal = !(a->time_constant > 0.0) && !(a->rate_limit > 0.0);
+        const double s = I->x[S_DR + ch];
+        *value = (ideal || (a->max > 0.0 && fabs(s) > a->max)) ? 0.0 : dx[S_DR + ch];
+        return 0;
+    }
+    default:
+        return -1;
+    }
+}

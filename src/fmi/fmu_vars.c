@@ -1,0 +1,323 @@
+/* The vehicle FMU's variable list: variables.def plus the variables generated from the
+ * model (enable_<family>, F<dof>_<family>) and the packaged coefficient set (one input per
+ * thruster, one fixed parameter per coefficient). */
+#include "fmu_vars.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+
+struct arena_block;
+
+char fmu_dof_letter(int dof) { return "XYZKMN"[dof >= 0 && dof < 6 ? dof : 0]; }
+
+void fmu_values_defaults(fmu_values *v, const vehicle_params *sp)
+{
+    memset(v, 0, sizeof *v);
+#define FMU_DEF_REAL(field, start) v->field = (start);
+#define FMU_DEF_BOOLEAN(field, start) v->field = (start) != 0;
+#define FMU_DEF_STRING(field, start) v->field.s[0] = '\0';
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_DEF_##type(field, start)
+#include "variables.def"
+#undef FMU_VAR
+    if (sp) {
+        /* one actuator parameter set for all channels: the first channel the set has */
+        int ch = FIN_RUDDER;
+        for (int c = 0; c < FIN_NCHAN; c++)
+            if (sp->fin_channel_present[c]) { ch = c; break; }
+        v->fin_time_constant = sp->act[ch].time_constant;
+        v->fin_rate_limit = sp->act[ch].rate_limit;
+        v->fin_max = sp->act[ch].max;
+    }
+}
+
+/* ---- units ----------------------------------------------------------------------------- */
+
+#define DEG 57.29577951308232
+static const fmic_unit table_units[] = {
+    {"m", {0, 1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"s", {0, 0, 1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"m/s", {0, 1, -1, 0, 0, 0, 0, 0}, 1, 0, {{"km/h", 3.6, 0}, {"kn", 3600.0 / 1852.0, 0}}, 2},
+    {"rad", {0, 0, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg", DEG, 0}}, 1},
+    {"rad/s", {0, 0, -1, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s", DEG, 0}}, 1},
+    {"1/s", {0, 0, -1, 0, 0, 0, 0, 0}, 1, 0, {{"rpm", 60.0, 0}}, 1},
+    {"N", {1, 1, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"N.m", {1, 2, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+};
+#define N_TABLE_UNITS (sizeof table_units / sizeof table_units[0])
+
+/* SI unit of coefficient i (the set's canonical SI name and exponents) plus a display unit
+ * when the file writes it in a non-SI unit (deg, rpm). Returns 0 when the entry has a
+ * unit, 1 when it is dimensionless or non-dimensional (no unit attribute). */
+static int coef_unit(const coeffset *cs, size_t i, fmic_unit *u, char *name, size_t namelen,
+                     char *disp, size_t displen)
+{
+    const char *si = coeffset_unit(cs, i);
+    if (!si || !si[0] || coeffset_nondim_scale(cs, i) >= 0)
+        return 1;
+    memset(u, 0, sizeof *u);
+    snprintf(name, namelen, "%s", si);
+    int e[8];
+    coeffset_unit_exponents(cs, i, e);
+    for (int b = 0; b < FMIC_NBASE; b++)
+        u->exp[b] = e[b];
+    u->factor = 1.0;
+    const char *d = coeffset_display_unit(cs, i);
+    if (d && d[0]) {
+        snprintf(disp, displen, "%s", d);
+        u->display[0].factor = coeffset_display_factor(cs, i);
+        u->ndisplay = 1;
+    } else {
+        disp[0] = '\0';
+    }
+    return 0;
+}
+
+/* ---- string arena: a chain of blocks, so stored strings never move ---------------- */
+
+#define ARENA_BLOCK 65536
+typedef struct arena_block {
+    struct arena_block *next;
+    size_t used;
+    char data[ARENA_BLOCK];
+} arena_block;
+
+static const char *arena_add(fmu_varlist *L, const char *s, int *fail)
+{
+    size_t n = strlen(s) + 1;
+    arena_block *b = L->arena;
+    if (n > ARENA_BLOCK) {
+        *fail = 1;
+        return NULL;
+    }
+    if (!b || b->used + n > ARENA_BLOCK) {
+        arena_block *nb = malloc(sizeof *nb);
+        if (!nb) {
+            *fail = 1;
+            return NULL;
+        }
+        nb->next = b;
+        nb->used = 0;
+        L->arena = b = nb;
+    }
+    char *p = b->data + b->used;
+    memcpy(p, s, n);
+    b->used += n;
+    return p;
+}
+
+static const char *dep_names(fmu_varlist *L, unsigned mask, const coeffset *pkg, int *fail)
+{
+    char buf[4096] = "";
+    size_t len = 0;
+#define ADD(s) len += (size_t)snprintf(buf + len, len < sizeof buf ? sizeof buf - len : 0, "%s%s", len ? " " : "", s)
+    if (mask & DEP_RUDDER) ADD("delta_r");
+    if (mask & DEP_STERN) ADD("delta_s");
+    if (mask & DEP_BOW) ADD("delta_b");
+    if (mask & DEP_PROP) ADD("n");
+    if (mask & DEP_THR)
+        for (size_t t = 0; t < coeffset_thruster_count(pkg); t++) {
+            char nm[128];
+            snprintf(nm, sizeof nm, "n_%s", coeffset_thruster_name(pkg, t));
+            ADD(nm);
+        }
+    if (mask & DEP_CUR) {
+        ADD("current_north");
+        ADD("current_east");
+        ADD("current_down");
+    }
+#undef ADD
+    if (len >= sizeof buf) {
+        *fail = 1;
+        return NULL;
+    }
+    return arena_add(L, buf, fail);
+}
+
+/* Inputs each force family depends on directly (conservatively: any set may give a term
+ * table family terms in fin angles or propeller speed; every hydrodynamic force sees the
+ * current through the relative velocity). */
+static unsigned family_deps(int fam)
+{
+    switch (fam) {
+    case VF_RIGID_BODY:
+    case VF_HYDROSTATICS: return 0;
+    case VF_ADDED_MASS:
+    case VF_CROSSFLOW: return DEP_CUR;
+    case VF_THRUSTERS: return DEP_CUR | DEP_THR;
+    case VF_DAMPING:
+    case VF_PROPULSION:
+    case VF_FINS: return DEP_CUR | DEP_FINS | DEP_PROP;
+    default: return DEP_CUR | DEP_FINS | DEP_PROP | DEP_THR; /* total */
+    }
+}
+
+static int cmp_vr(const void *a, const void *b, void *ctx);
+
+int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *defaults,
+                      const int enable_defaults[VF_COUNT], char *err, size_t errlen)
+{
+    memset(L, 0, sizeof *L);
+    const size_t nthr = coeffset_thruster_count(pkg), ncoef = coeffset_count(pkg);
+    const size_t cap = FMU_NTABLE + VF_COUNT + 6 * FMU_FORCE_ROWS + nthr + ncoef;
+    L->v = calloc(cap, sizeof *L->v);
+    L->by_vr = calloc(cap, sizeof *L->by_vr);
+    if (!L->v || !L->by_vr)
+        goto oom;
+    int fail = 0;
+    static const char *const empty = "";
+    size_t k = 0;
+    /* 1. the table, in table order */
+#define FMU_START_REAL(field) defaults->field
+#define FMU_START_BOOLEAN(field) (double)defaults->field
+#define FMU_START_STRING(field) 0.0
+#define FMU_VAR(a_nm, a_vr, a_ty, a_ca, a_va, a_in, a_st, a_un, a_di, a_de, a_dp, a_fi)  \
+    L->v[k].name = #a_nm; L->v[k].vr = a_vr; L->v[k].type = FMIC_##a_ty;                  \
+    L->v[k].causality = FMIC_##a_ca; L->v[k].variability = FMIC_##a_va;                  \
+    L->v[k].initial = FMIC_##a_in; L->v[k].start = FMU_START_##a_ty(a_fi);               \
+    L->v[k].start_string = empty; L->v[k].unit = a_un; L->v[k].display_unit = a_di;       \
+    L->v[k].description = a_de;                                                           \
+    L->v[k].depends = a_dp ? dep_names(L, a_dp, pkg, &fail) : NULL;                       \
+    k++;
+#include "variables.def"
+#undef FMU_VAR
+    /* the only String start is coefficient_file's, a field of defaults */
+    L->v[FMU_IDX_coefficient_file].start_string = defaults->coefficient_file.s;
+    char nm[256], ds[512];
+    /* 2. family switches */
+    for (int f = 0; f < VF_COUNT; f++) {
+        snprintf(nm, sizeof nm, "enable_%s", vehicle_family_name(f));
+        snprintf(ds, sizeof ds, "Switch for the %s force family", vehicle_family_name(f));
+        fmic_var *v = &L->v[k++];
+        *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_ENABLE + (unsigned)f, FMIC_BOOLEAN,
+                        FMIC_PARAMETER, FMIC_FIXED, FMIC_EXACT, enable_defaults[f] ? 1.0 : 0.0,
+                        empty, NULL, NULL, arena_add(L, ds, &fail), NULL};
+    }
+    /* 3. force breakdown outputs */
+    for (int row = 0; row < FMU_FORCE_ROWS; row++) {
+        const char *fam = row < VF_COUNT ? vehicle_family_name(row) : "total";
+        for (int dof = 0; dof < 6; dof++) {
+            snprintf(nm, sizeof nm, "F%c_%s", fmu_dof_letter(dof), fam);
+            snprintf(ds, sizeof ds, "%s %c of the %s family, body axes about the origin",
+                     dof < 3 ? "Force" : "Moment", fmu_dof_letter(dof), fam);
+            fmic_var *v = &L->v[k++];
+            *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_FORCE + (unsigned)(6 * row + dof),
+                            FMIC_REAL, FMIC_OUTPUT, FMIC_CONTINUOUS, FMIC_CALCULATED, 0.0, empty,
+                            dof < 3 ? "N" : "N.m", NULL, arena_add(L, ds, &fail),
+                            dep_names(L, family_deps(row), pkg, &fail)};
+        }
+    }
+    /* 4. thruster inputs */
+    for (size_t t = 0; t < nthr; t++) {
+        snprintf(nm, sizeof nm, "n_%s", coeffset_thruster_name(pkg, t));
+        snprintf(ds, sizeof ds, "Speed of thruster %s in rev/s", coeffset_thruster_name(pkg, t));
+        fmic_var *v = &L->v[k++];
+        *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_THRUSTER + (unsigned)t, FMIC_REAL,
+                        FMIC_INPUT, FMIC_CONTINUOUS, FMIC_INITIAL_NONE, 0.0, empty, "1/s", "rpm",
+                        arena_add(L, ds, &fail), NULL};
+    }
+    /* 5. coefficients */
+    for (size_t i = 0; i < ncoef; i++) {
+        fmic_unit u;
+        char un[128], dn[64];
+        int nounit = coef_unit(pkg, i, &u, un, sizeof un, dn, sizeof dn);
+        const char *d = coeffset_description(pkg, i);
+        snprintf(ds, sizeof ds, "Coefficient %s%s%s", coeffset_name(pkg, i), d && d[0] ? ": " : "",
+                 d ? d : "");
+        fmic_var *v = &L->v[k++];
+        *v = (fmic_var){arena_add(L, coeffset_name(pkg, i), &fail), FMU_VR_COEFF + (unsigned)i,
+                        FMIC_REAL, FMIC_PARAMETER, FMIC_FIXED, FMIC_EXACT, coeffset_value(pkg, i),
+                        empty, nounit ? NULL : arena_add(L, un, &fail),
+                        (nounit || !dn[0]) ? NULL : arena_add(L, dn, &fail),
+                        arena_add(L, ds, &fail), NULL};
+    }
+    L->n = k;
+    if (fail)
+        goto oom;
+    for (size_t i = 0; i < k; i++)
+        L->by_vr[i] = i;
+    /* insertion sort by (type, vr): a few hundred entries, once per instance */
+    for (size_t i = 1; i < k; i++) {
+        size_t x = L->by_vr[i], j = i;
+        while (j > 0 && cmp_vr(&L->by_vr[j - 1], &x, L) > 0) {
+            L->by_vr[j] = L->by_vr[j - 1];
+            j--;
+        }
+        L->by_vr[j] = x;
+    }
+    return 0;
+oom:
+    snprintf(err, errlen, "out of memory building the variable list");
+    fmu_varlist_free(L);
+    return -1;
+}
+
+static int cmp_vr(const void *a, const void *b, void *ctx)
+{
+    const fmu_varlist *L = ctx;
+    const fmic_var *x = &L->v[*(const size_t *)a], *y = &L->v[*(const size_t *)b];
+    if (x->type != y->type)
+        return x->type < y->type ? -1 : 1;
+    return x->vr < y->vr ? -1 : x->vr > y->vr;
+}
+
+void fmu_varlist_free(fmu_varlist *L)
+{
+    free(L->v);
+    for (arena_block *b = L->arena, *nx; b; b = nx) {
+        nx = b->next;
+        free(b);
+    }
+    free(L->by_vr);
+    memset(L, 0, sizeof *L);
+}
+
+const fmic_var *fmu_varlist_find(const fmu_varlist *L, fmic_type type, fmi2ValueReference vr)
+{
+    size_t lo = 0, hi = L->n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        const fmic_var *v = &L->v[L->by_vr[mid]];
+        if (v->type < type || (v->type == type && v->vr < vr))
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    if (lo < L->n) {
+        const fmic_var *v = &L->v[L->by_vr[lo]];
+        if (v->type == type && v->vr == vr)
+            return v;
+    }
+    return NULL;
+}
+
+fmic_unit *fmu_units_build(const coeffset *pkg, size_t *n, char **strings, char *err,
+                           size_t errlen)
+{
+    const size_t ncoef = coeffset_count(pkg);
+    fmic_unit *u = calloc(N_TABLE_UNITS + ncoef, sizeof *u);
+    char *pool = calloc(ncoef ? ncoef : 1, 192);
+    if (!u || !pool) {
+        free(u);
+        free(pool);
+        snprintf(err, errlen, "out of memory building units");
+        return NULL;
+    }
+    memcpy(u, table_units, sizeof table_units);
+    size_t k = N_TABLE_UNITS;
+    for (size_t i = 0; i < ncoef; i++) {
+        char *name = pool + 192 * i, *disp = name + 128;
+        if (coef_unit(pkg, i, &u[k], name, 128, disp, 64) == 0) {
+            u[k].name = name;
+            if (u[k].ndisplay)
+                u[k].display[0].name = disp;
+            k++;
+        }
+    }
+    *n = k;
+    *strings = pool;
+    return u;
+}

@@ -1,0 +1,87 @@
+/* The vehicle FMU's variables: the value struct expanded from variables.def, its defaults,
+ * and the complete descriptor list (table + set- and model-dependent variables) shared by
+ * the runtime (Get/Set checks) and the modelDescription generator. */
+#ifndef AUV_FMU_VARS_H
+#define AUV_FMU_VARS_H
+
+#include <stddef.h>
+#include "coeffs/coeffset.h"
+#include "fmi_common.h"
+#include "fmi_mdgen.h"
+#include "model/vehicle.h"
+
+/* Direct-dependency groups of outputs on inputs (the DEPS column). */
+enum {
+    DEP_RUDDER = 1, DEP_STERN = 2, DEP_BOW = 4, DEP_PROP = 8, DEP_THR = 16, DEP_CUR = 32,
+    DEP_FINS = DEP_RUDDER | DEP_STERN | DEP_BOW
+};
+
+/* Value references of the generated variables. */
+#define FMU_VR_ENABLE   4000u   /* Boolean enable_<family>: + family */
+#define FMU_VR_FORCE    5000u   /* Real F<dof>_<family>: + 6 * row + dof, row VF_COUNT = total */
+#define FMU_VR_THRUSTER 50000u  /* Real n_<thruster>: + thruster index of the packaged set */
+#define FMU_VR_COEFF    100000u /* Real coefficient: + entry index of the packaged set */
+#define FMU_FORCE_ROWS  (VF_COUNT + 1)
+
+#define FMU_STRING_MAX 4096
+typedef struct { char s[FMU_STRING_MAX]; } fmu_string;
+
+#define FMU_CT_REAL double
+#define FMU_CT_BOOLEAN int
+#define FMU_CT_STRING fmu_string
+
+/* Every table variable, by field. */
+typedef struct {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_CT_##type field;
+#include "variables.def"
+#undef FMU_VAR
+} fmu_values;
+
+/* Index of each table variable (for per-variable flags such as "set by the host"). */
+enum fmu_var_index {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_IDX_##field,
+#include "variables.def"
+#undef FMU_VAR
+    FMU_NTABLE
+};
+
+/* Value reference of each table variable: VR_<field>. */
+enum fmu_table_vr {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    VR_##field = vr,
+#include "variables.def"
+#undef FMU_VAR
+};
+
+/* Start values: the table's, then the set-dependent ones from the (unprepared) params of
+ * the packaged set: fin actuator defaults. */
+void fmu_values_defaults(fmu_values *v, const vehicle_params *set_params);
+
+/* The complete variable list, in modelDescription order. */
+typedef struct {
+    fmic_var *v;
+    size_t n;
+    struct arena_block *arena; /* owns the generated names, descriptions, dependency lists */
+    size_t *by_vr;          /* indices sorted by (type, vr) for lookup */
+} fmu_varlist;
+
+/* Builds the list from the table, the packaged set and defaults (start values).
+ * enable_defaults: the set's family switches. Returns 0 or -1 with err. */
+int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *defaults,
+                      const int enable_defaults[VF_COUNT], char *err, size_t errlen);
+void fmu_varlist_free(fmu_varlist *L);
+
+/* Descriptor of (type, vr), or NULL. */
+const fmic_var *fmu_varlist_find(const fmu_varlist *L, fmic_type type, fmi2ValueReference vr);
+
+/* Units of the table and of the set's coefficients, for the generator. *n receives the
+ * count; the array is malloc'ed (names point into the set or static text or *strings). */
+fmic_unit *fmu_units_build(const coeffset *pkg, size_t *n, char **strings, char *err,
+                           size_t errlen);
+
+/* Force/moment letter of a dof (X Y Z K M N). */
+char fmu_dof_letter(int dof);
+
+#endif

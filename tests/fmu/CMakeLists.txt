@@ -1,0 +1,35 @@
+# FMU tests: each test_<name>.c is an executable run as ctest test fmu.<name> against the
+# unpacked FMU trees in build/fmu/. The driver (fmu_driver.c) loads an FMU with dlopen the
+# way a host does; tests that compare with the model itself also link the physics.
+if(NOT TARGET fmus OR NOT DEFINED AUV_FMU_ROOT)
+  return()
+endif()
+
+add_library(fmu_driver STATIC fmu_driver.c)
+target_include_directories(fmu_driver PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_SOURCE_DIR}/tests/unit)
+target_link_libraries(fmu_driver PUBLIC PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m)
+
+find_package(Threads REQUIRED)
+file(GLOB AUV_FMU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${AUV_FMU_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" short ${name})
+  add_executable(fmutest_${short} ${src} ${CMAKE_SOURCE_DIR}/tests/unit/testutil.c)
+  target_link_libraries(fmutest_${short} PRIVATE fmu_driver auv_fmi_common auv_solver auv_coeffs
+                        auv_model Threads::Threads PkgConfig::MINIZIP)
+  target_compile_definitions(fmutest_${short} PRIVATE
+    AUV_FMU_ROOT="${AUV_FMU_ROOT}" AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources"
+    AUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(fmutest_${short} fmus)
+  add_test(NAME fmu.${short} COMMAND fmutest_${short})
+  set_tests_properties(fmu.${short} PROPERTIES TIMEOUT 120)
+endforeach()
+
+add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE=${AUV_SANITIZE}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_elf.cmake)
+
+# GUID: deterministic for the same inputs, different when the build flags or the set differ.
+add_test(NAME fmu.guid COMMAND ${CMAKE_COMMAND} -DMDGEN=$<TARGET_FILE:mdgen>
+         -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/guid_test
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_guid.cmake)

@@ -1,0 +1,98 @@
+/* A small dlopen-based FMI 2.0 co-simulation driver for the FMU tests: reads the unpacked
+ * FMU's modelDescription.xml (libxml2), loads binaries/linux64/<id>.so and resolves every
+ * fmi2 function; a logger that records messages per instance. Knows FMI from the host side
+ * only (never links the model). */
+#ifndef AUV_FMU_DRIVER_H
+#define AUV_FMU_DRIVER_H
+
+#include <stddef.h>
+#include <stdlib.h>
+#include "fmi/fmi2_api.h"
+
+typedef struct {
+    char name[128];
+    unsigned vr;
+    char type[16];        /* Real Integer Boolean String */
+    char causality[24];
+    char variability[16];
+    char initial[16];     /* "" when absent */
+    int has_start;
+    double start;
+    char start_string[256];
+    int index;            /* 1-based position in ModelVariables */
+} fmud_var;
+
+#define FMUD_MAX_UNKNOWNS 1024
+typedef struct {
+    int index;
+    char dependencies[1024];
+    int has_dependencies;
+} fmud_unknown;
+
+typedef struct {
+    void *so;
+    char dir[2048];
+    char id[128];
+    char guid[64];
+    char resource_uri[2200];
+    fmud_var *vars;
+    size_t nvars;
+    fmud_unknown *outputs, *initial_unknowns; /* FMUD_MAX_UNKNOWNS each */
+    size_t noutputs, ninitial;
+#define FMUD_FN(name) fmi2##name##TYPE *name;
+    FMUD_FN(GetTypesPlatform) FMUD_FN(GetVersion) FMUD_FN(SetDebugLogging)
+    FMUD_FN(Instantiate) FMUD_FN(FreeInstance) FMUD_FN(SetupExperiment)
+    FMUD_FN(EnterInitializationMode) FMUD_FN(ExitInitializationMode) FMUD_FN(Terminate)
+    FMUD_FN(Reset) FMUD_FN(GetReal) FMUD_FN(GetInteger) FMUD_FN(GetBoolean) FMUD_FN(GetString)
+    FMUD_FN(SetReal) FMUD_FN(SetInteger) FMUD_FN(SetBoolean) FMUD_FN(SetString)
+    FMUD_FN(GetFMUstate) FMUD_FN(SetFMUstate) FMUD_FN(FreeFMUstate)
+    FMUD_FN(SerializedFMUstateSize) FMUD_FN(SerializeFMUstate) FMUD_FN(DeSerializeFMUstate)
+    FMUD_FN(GetDirectionalDerivative) FMUD_FN(SetRealInputDerivatives)
+    FMUD_FN(GetRealOutputDerivatives) FMUD_FN(DoStep) FMUD_FN(CancelStep) FMUD_FN(GetStatus)
+    FMUD_FN(GetRealStatus) FMUD_FN(GetIntegerStatus) FMUD_FN(GetBooleanStatus)
+    FMUD_FN(GetStringStatus)
+#undef FMUD_FN
+} fmud_fmu;
+
+/* Opens the unpacked FMU in dir; 0 or -1 with err. */
+int fmud_open(fmud_fmu *f, const char *dir, char *err, size_t errlen);
+void fmud_close(fmud_fmu *f);
+
+/* Variable by name (NULL if absent); vr by name (aborts the test if absent). */
+const fmud_var *fmud_var_by_name(const fmud_fmu *f, const char *name);
+unsigned fmud_vr(const fmud_fmu *f, const char *name);
+
+/* Per-instance log: the logger's componentEnvironment. */
+typedef struct {
+    char text[1 << 16];
+    size_t len;
+    int count, errors;   /* messages; messages with status >= fmi2Error */
+    int bad_args;        /* NULL instanceName/category/message seen */
+    int echo;            /* print each message to stderr */
+} fmud_log;
+
+/* The logger (formats the message as printf does, records it). */
+void fmud_logger(fmi2ComponentEnvironment env, fmi2String instanceName, fmi2Status status,
+                 fmi2String category, fmi2String message, ...);
+/* 1 if the log contains needle. */
+int fmud_log_has(const fmud_log *log, const char *needle);
+void fmud_log_clear(fmud_log *log);
+
+/* Initializer of a callback struct with the recording logger and env = log. */
+#define FMUD_CALLBACKS(logp) {fmud_logger, calloc, free, NULL, (logp)}
+
+/* fmi2Instantiate with the FMU's GUID and resource URI. */
+fmi2Component fmud_instantiate(const fmud_fmu *f, const char *name,
+                               const fmi2CallbackFunctions *cb, int logging_on);
+
+/* Convenience: a Real by name (aborts on an unknown name, returns NAN on a failed call). */
+double fmud_get(const fmud_fmu *f, fmi2Component c, const char *name);
+fmi2Status fmud_set(const fmud_fmu *f, fmi2Component c, const char *name, double value);
+
+
+
+/* Instantiate, setupExperiment (tolerance if tol > 0, start 0), set n Reals by name, enter
+ * and exit initialization; NULL (instance freed) on any failure. */
+fmi2Component fmud_start(const fmud_fmu *f, const char *name, const fmi2CallbackFunctions *cb,
+                         double tol, const char *const *names, const double *values, size_t n);
+#endif

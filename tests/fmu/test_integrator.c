@@ -1,0 +1,165 @@
+/* The CVODE wrapper against analytic solutions: decay and a harmonic oscillator (exact
+ * solutions), tolerance scaling, determinism of restarts (the basis of FMU-state replay),
+ * stepping past output points vs restarting at each, and failure reporting. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "solver/integrator.h"
+#include "testutil.h"
+
+/* y0' = -k y0; y1' = y2, y2' = -w^2 y1 */
+typedef struct { double k, w; int fail_after; int calls; } sys;
+
+static int rhs(double t, const double *x, double *dx, void *user)
+{
+    (void)t;
+    sys *s = user;
+    s->calls++;
+    if (s->fail_after > 0 && t > s->fail_after)
+        return -1;
+    dx[0] = -s->k * x[0];
+    dx[1] = x[2];
+    dx[2] = -s->w * s->w * x[1];
+    return 0;
+}
+
+static void exact(const sys *s, double t, double y[3])
+{
+    y[0] = exp(-s->k * t);
+    y[1] = cos(s->w * t);
+    y[2] = -s->w * sin(s->w * t);
+}
+
+static int nmsg;
+static void msg(void *user, int code, const char *m, const char *f, const char *txt)
+{
+    (void)user; (void)code; (void)m; (void)f; (void)txt;
+    nmsg++;
+}
+
+/* Max error over outputs every dt up to T. */
+static double run_error(double rtol, double dt, double T)
+{
+    sys s = {0.7, 2.0, 0, 0};
+    char err[256];
+    integrator *it = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
+    CHECK(it != NULL, "%s", err);
+    if (!it)
+        return INFINITY;
+    CHECK(integ_set_tolerances(it, rtol, rtol * 1e-2) == 0, "tolerances");
+    double x[3] = {1, 1, 0}, e = 0;
+    CHECK(integ_restart(it, 0.0, x) == 0, "restart");
+    for (int k = 1; k * dt <= T + 1e-12; k++) {
+        CHECK(integ_advance(it, k * dt, x) == 0, "advance: %s", integ_error(it));
+        double y[3];
+        exact(&s, k * dt, y);
+        for (int i = 0; i < 3; i++)
+            e = fmax(e, fabs(x[i] - y[i]));
+    }
+    integ_free(it);
+    return e;
+}
+
+int main(void)
+{
+    /* accuracy against the exact solutions, and it improves with the tolerance */
+    double e6 = run_error(1e-6, 0.1, 10.0), e9 = run_error(1e-9, 0.1, 10.0);
+    printf("max error: rtol 1e-6 %.3g, rtol 1e-9 %.3g\n", e6, e9);
+    CHECK(e6 < 1e-4, "rtol 1e-6 error %g", e6);
+    CHECK(e9 < 1e-7, "rtol 1e-9 error %g", e9);
+    CHECK(e9 < e6 / 50, "tolerance scaling %g vs %g", e9, e6);
+
+    /* output spacing does not change the internal steps (step past and interpolate):
+       outputs at 0.01 s or 1 s agree at the common points to far below the tolerance */
+    {
+        sys s1 = {0.7, 2.0, 0, 0}, s2 = s1;
+        char err[256];
+        integrator *a = integ_create(3, rhs, &s1, msg, NULL, err, sizeof err);
+        integrator *b = integ_create(3, rhs, &s2, msg, NULL, err, sizeof err);
+        double xa[3] = {1, 1, 0}, xb[3] = {1, 1, 0};
+        integ_set_tolerances(a, 1e-8, 1e-10);
+        integ_set_tolerances(b, 1e-8, 1e-10);
+        integ_restart(a, 0, xa);
+        integ_restart(b, 0, xb);
+        /* same first output time (it sets CVODE's first step), then different spacing */
+        integ_advance(a, 0.01, xa);
+        integ_advance(b, 0.01, xb);
+        double dmax = 0;
+        for (int k = 2; k <= 1000; k++) {
+            integ_advance(a, k * 0.01, xa);
+            if (k % 100 == 0) {
+                integ_advance(b, k * 0.01, xb);
+                for (int i = 0; i < 3; i++)
+                    dmax = fmax(dmax, fabs(xa[i] - xb[i]));
+            }
+        }
+        integ_stats sa, sb;
+        integ_get_stats(a, &sa);
+        integ_get_stats(b, &sb);
+        printf("dense vs sparse outputs: max diff %.3g, steps %ld vs %ld\n", dmax, sa.nsteps, sb.nsteps);
+        CHECK(dmax < 1e-12, "interpolation only: %g", dmax);
+        CHECK(sa.nsteps == sb.nsteps, "same internal steps %ld %ld", sa.nsteps, sb.nsteps);
+        integ_free(a);
+        integ_free(b);
+    }
+
+    /* determinism: a restart at (t, x) followed by the same calls gives identical bits,
+       whatever the integrator did before */
+    {
+        sys s = {0.7, 2.0, 0, 0};
+        char err[256];
+        integrator *a = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
+        integrator *b = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
+        double x0[3] = {0.3, -0.2, 0.5}, xa[3], xb[3];
+        double junk[3] = {5, 5, 5};
+        integ_restart(a, 0, junk);
+        for (int k = 1; k <= 37; k++)
+            integ_advance(a, 0.13 * k, junk);
+        integ_restart(a, 2.0, x0);
+        integ_restart(b, 2.0, x0);
+        int same = 1;
+        for (int k = 1; k <= 50; k++) {
+            integ_advance(a, 2.0 + 0.1 * k, xa);
+            integ_advance(b, 2.0 + 0.1 * k, xb);
+            same &= memcmp(xa, xb, sizeof xa) == 0;
+        }
+        CHECK(same, "restart replay is bit-identical");
+        integ_free(a);
+        integ_free(b);
+    }
+
+    /* failure: a right-hand side that refuses beyond t = 1 makes advance fail, with a message */
+    {
+        sys s = {0.7, 2.0, 1, 0};
+        char err[256];
+        nmsg = 0;
+        integrator *a = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
+        double x[3] = {1, 1, 0};
+        integ_restart(a, 0, x);
+        CHECK(integ_advance(a, 0.5, x) == 0, "before the failure");
+        int rc = integ_advance(a, 2.0, x);
+        CHECK(rc < 0, "failure reported (%d)", rc);
+        CHECK(strlen(integ_error(a)) > 0, "message: %s", integ_error(a));
+        CHECK(nmsg > 0, "CVODE's own message routed to the handler");
+        CHECK(integ_advance(a, 0.4, x) != 0, "output time before the last one is rejected");
+        /* the caller restarts from its last good point */
+        CHECK(integ_restart(a, 0.5, x) == 0, "restart after failure");
+        integ_free(a);
+    }
+
+    /* input checks */
+    {
+        sys s = {1, 1, 0, 0};
+        char err[256];
+        integrator *a = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
+        double x[3] = {NAN, 0, 0};
+        CHECK(integ_set_tolerances(a, -1, 1) != 0, "negative rtol rejected");
+        CHECK(integ_set_max_step(a, NAN) != 0, "NaN max step rejected");
+        CHECK(integ_restart(a, 0, x) != 0, "NaN state rejected");
+        CHECK(integ_advance(a, 1, x) != 0, "advance before restart rejected");
+        integ_free(a);
+        CHECK(integ_create(0, rhs, &s, msg, NULL, err, sizeof err) == NULL, "n = 0 rejected");
+    }
+    return tu_finish("fmu.integrator");
+}
