@@ -1,0 +1,51 @@
+# Scenario tests: the vehicle FMU run through the fmurun CLI, checked against physics by
+# scenario_check (never against numbers an earlier run printed), plus the README's demo.
+if(NOT TARGET REMUS100_fmu OR NOT TARGET fmurun)
+  return()
+endif()
+add_executable(scenario_check scenario_check.c)
+target_link_libraries(scenario_check PRIVATE m)
+
+set(SC_FMU ${AUV_FMU_ROOT}/REMUS100.fmu)
+set(SC_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
+file(MAKE_DIRECTORY ${SC_OUT})
+
+# add_scenario(NAME ARGS <fmurun args...> CHECK <scenario_check args...>); @CSV@ in CHECK is
+# the run's CSV.
+function(add_scenario name)
+  cmake_parse_arguments(S "" "" "ARGS;CHECK" ${ARGN})
+  set(csv ${SC_OUT}/${name}.csv)
+  list(TRANSFORM S_CHECK REPLACE "@CSV@" ${csv})
+  list(TRANSFORM S_CHECK REPLACE "@OUT@" ${SC_OUT})
+  string(REPLACE ";" "\\;" args "${S_ARGS}")
+  string(REPLACE ";" "\\;" check "${S_CHECK}")
+  add_test(NAME scenario.${name}
+    COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun> -DFMU=${SC_FMU} -DCSV=${csv}
+            -DARGS=${args} -DCHECK=$<TARGET_FILE:scenario_check> -DCHECK_ARGS=${check}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
+endfunction()
+
+# A symmetric REMUS 100: neutral (B = W), CG on the centre line (zg = 0), no propeller
+# torque. Its straight and level turning runs are exact invariant motions, so the checks
+# below are exact physics.
+set(SYM --set B=299 --set zg=0 --set Kprop=0)
+
+# Trimmed run (the real, 7 N positive, heeling REMUS) stays in its steady state, and moves
+# at the requested speed over ground.
+add_scenario(remus_trim_steady ARGS --stop 60 --step 0.5 --set trim_speed=1.54
+             CHECK steady @CSV@ 1.54)
+# 1500 rpm from rest: u tends to the root of T = -Xuu u|u| with Prestero's T = 3.86 N at
+# 1500 rpm and Xuu = -1.62 kg/m: u = sqrt(3.86/1.62) = 1.5436048 m/s.
+add_scenario(remus_straight_speed ARGS --stop 200 --step 1 ${SYM} --set n=1500rpm
+             CHECK speed @CSV@ u 1.5436048 1e-6)
+# Positive rudder turns to port (r < 0), the track closes into a circle.
+add_scenario(remus_turning_circle ARGS --stop 200 --step 0.1 ${SYM} --set trim_speed=1.54
+             --set delta_r=10deg CHECK circle @CSV@ 100 -1)
+# +10 deg and -10 deg rudder give mirrored runs.
+add_scenario(remus_turn_port ARGS --stop 60 --step 0.5 --tolerance 1e-9 ${SYM}
+             --set trim_speed=1.54 --set delta_r=10deg CHECK speed @CSV@ time 60 0)
+add_scenario(remus_turn_starboard ARGS --stop 60 --step 0.5 --tolerance 1e-9 ${SYM}
+             --set trim_speed=1.54 --set delta_r=-10deg
+             CHECK mirror @OUT@/remus_turn_port.csv @CSV@ 1e-5)
+set_tests_properties(scenario.remus_turn_port PROPERTIES FIXTURES_SETUP turn_port)
+set_tests_properties(scenario.remus_turn_starboard PROPERTIES FIXTURES_REQUIRED turn_port)
