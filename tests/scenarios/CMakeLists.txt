@@ -49,3 +49,16 @@ add_scenario(remus_turn_starboard ARGS --stop 60 --step 0.5 --tolerance 1e-9 ${S
              CHECK mirror @OUT@/remus_turn_port.csv @CSV@ 1e-5)
 set_tests_properties(scenario.remus_turn_port PROPERTIES FIXTURES_SETUP turn_port)
 set_tests_properties(scenario.remus_turn_starboard PROPERTIES FIXTURES_REQUIRED turn_port)
+
+# README's main job: the default REMUS 100 manoeuvre -> build/demo/*.csv + *.png.
+set(DEMO_DIR ${CMAKE_BINARY_DIR}/demo)
+add_custom_target(demo
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${DEMO_DIR}
+  COMMAND $<TARGET_FILE:fmurun> --stop 60 --step 0.1 --set trim_speed=1.54 --set z0=5
+          --input ${CMAKE_CURRENT_SOURCE_DIR}/remus100_manoeuvre_in.csv
+          --output ${DEMO_DIR}/remus100_manoeuvre.csv --plot ${DEMO_DIR}/remus100_manoeuvre.png
+          ${SC_FMU}
+  COMMAND ${CMAKE_COMMAND} -E echo "REMUS 100 manoeuvre: ${DEMO_DIR}/remus100_manoeuvre.csv"
+  COMMAND ${CMAKE_COMMAND} -E echo "plot:                ${DEMO_DIR}/remus100_manoeuvre.png"
+  DEPENDS fmurun REMUS100_fmu
+  VERBATIM)
