@@ -8,11 +8,16 @@
  * M = +rho/2 Cd int x b (w-xq) U_cf dx, which are MODEL.md's signs of (16).
  *
  * The quadrature is prepared once (nodes x_k, w_k h(x_k), w_k b(x_k)); the RHS is one loop.
+ * With along-hull waves (WAVES_ALONG_HULL) the strip's water-relative velocity also holds the
+ * variation of the wave velocity along the hull (station_crossflow); the section-area weights
+ * w_k pi h b / 4 are prepared here for the wave module's Froude-Krylov strip integral.
  * The integrand has a kink where U_cf = 0 (x = -v/r in pure yaw-sway), so the rule is
  * spectrally accurate only when the cross-flow does not vanish on the hull. */
 #include <math.h>
 #include <stdio.h>
 #include "forces.h"
+
+#define PI 3.14159265358979323846
 
 /* P_n(x) and P_n'(x) by the three-term recurrence (|x| < 1). */
 static void legendre(int n, double x, double *pn, double *dpn)
@@ -30,9 +35,8 @@ static void legendre(int n, double x, double *pn, double *dpn)
 /* Gauss-Legendre nodes/weights of order n on [-1, 1], by Newton on P_n (n <= VEH_MAX_GAUSS). */
 static void gauss_legendre(int n, double *xn, double *wn)
 {
-    const double pi = 3.14159265358979323846;
     for (int i = 0; i < n; i++) {
-        double x = cos(pi * (i + 0.75) / (n + 0.5)); /* start near the i-th root from +1 */
+        double x = cos(PI * (i + 0.75) / (n + 0.5)); /* start near the i-th root from +1 */
         double pn, dpn;
         for (int it = 0; it < 100; it++) {
             legendre(n, x, &pn, &dpn);
@@ -90,7 +94,7 @@ static int append_rule(double *gx, double *gw, int k, int m, double x0, double x
     return k + m;
 }
 
-/* Validates the hull description and fills gx, gwh, gwb. ngauss == 0 selects
+/* Validates the hull description and fills gx, gwh, gwb, gws. ngauss == 0 selects
  * VEH_MAX_GAUSS. CF_MYRING splits the points over nose, midbody and tail (each smooth) in
  * proportion to their lengths, the nose counted twice; CF_TABLE uses one rule from st_x[0] to st_x[n-1]. */
 int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen)
@@ -138,6 +142,7 @@ int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen)
         for (int k = 0; k < ng; k++) {
             cf->gwh[k] = gw[k] * table_interp(n, cf->st_x, cf->st_h, cf->gx[k]);
             cf->gwb[k] = gw[k] * table_interp(n, cf->st_x, cf->st_b, cf->gx[k]);
+            cf->gws[k] = 0.25 * PI * cf->gwh[k] * table_interp(n, cf->st_x, cf->st_b, cf->gx[k]);
         }
         return 0;
     }
@@ -196,8 +201,21 @@ int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen)
         cf->gx[i] = cf->x_nose - xi;  /* body x: the hull runs aft (-x) from the nose */
         cf->gwh[i] = gw[i] * h;
         cf->gwb[i] = gw[i] * h;
+        cf->gws[i] = 0.25 * PI * h * h * gw[i];
     }
     return 0;
+}
+
+/* Water-relative cross-flow (vy, vz) of node k at body x. nu_r holds the wave velocity at
+ * the CB; along the hull only its variation from that value is added. */
+static inline void station_crossflow(const veh_ctx *c, int k, double x, double *vy, double *vz)
+{
+    *vy = c->nu_r[1] + x * c->nu_r[5];
+    *vz = c->nu_r[2] - x * c->nu_r[4];
+    if (c->wave_nst > 0) {
+        *vy -= c->vw_st[k][1] - c->vw_b[1];
+        *vz -= c->vw_st[k][2] - c->vw_b[2];
+    }
 }
 
 /* Adds the cross-flow drag of eq. (16) / (36a) using the water-relative v, w, q, r. */
@@ -205,12 +223,12 @@ void crossflow_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
 {
     const veh_crossflow *cf = &p->crossflow;
     if (cf->kind == CF_NONE) return;
-    const double v = c->nu_r[1], w = c->nu_r[2], q = c->nu_r[4], r = c->nu_r[5];
     double sy = 0.0, sz = 0.0, sm = 0.0, sn = 0.0; /* int dY, int dZ, int x dZ, int x dY (unscaled) */
     if (cf->law == CF_TWO_CD) {
         for (int k = 0; k < cf->ngauss; k++) {
             const double x = cf->gx[k];
-            const double vy = v + x * r, vz = w - x * q;
+            double vy, vz;
+            station_crossflow(c, k, x, &vy, &vz);
             const double U = sqrt(vy * vy + vz * vz);
             if (U == 0.0) continue;  /* no cross-flow, no drag (integrand -> 0 continuously) */
             const double s = (cf->cdy * cf->gwh[k] * vy * vy + cf->cdz * cf->gwb[k] * vz * vz) / U;
@@ -222,7 +240,8 @@ void crossflow_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
     } else {
         for (int k = 0; k < cf->ngauss; k++) {
             const double x = cf->gx[k];
-            const double vy = v + x * r, vz = w - x * q;
+            double vy, vz;
+            station_crossflow(c, k, x, &vy, &vz);
             const double U = sqrt(vy * vy + vz * vz);
             const double fy = cf->gwh[k] * vy * U, fz = cf->gwb[k] * vz * U;
             sy += fy;

@@ -24,6 +24,9 @@ void hydrostatics_forces(const vehicle_params *p, const veh_ctx *c, double tau[6
 void added_mass_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
 /* damping_terms.c: every table term, each into the row of its family: tau[family][dof] */
 void term_table_forces(const vehicle_params *p, const veh_ctx *c, double tau[VF_COUNT][6]);
+/* wave_forces.c: Froude-Krylov and the added-mass reaction M_A [a_f; 0] (when added mass
+ * is on) from the wave kinematics kin_context() put into c; nothing when c holds none */
+void wave_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
 /* crossflow.c */
 int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen);
 void crossflow_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);

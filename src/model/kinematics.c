@@ -2,6 +2,7 @@
  * that every force family reads, so that shared quantities are computed once per RHS call. */
 #include <math.h>
 #include "forces.h"
+#include "waves.h"
 
 /* Gain of the pull back to |q| = 1, 1/s. Small enough not to make the ODE stiff, large
  * enough that integration drift of |q| decays within seconds instead of accumulating. */
@@ -86,14 +87,50 @@ static double clamp_sym(double v, double lim)
     return v > lim ? lim : (v < -lim ? -lim : v);
 }
 
+/* Wave kinematics of one RHS call, evaluated once here for every family (waves.h, wiring
+ * recipe 2 and 4). The CB wave velocity is added to vc_b BEFORE nu_r is formed, so the
+ * hydrodynamic families see current + waves and added_mass.c's -M_A [w x vc_b; 0] covers
+ * the rotation part of the relative acceleration. The family off or a calm sea returns
+ * before anything else in the context is touched: calm runs stay bit-identical. */
+static void wave_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ctx *c)
+{
+    c->zeta = 0.0;
+    c->wave_nst = 0;
+    for (int i = 0; i < 3; i++) c->vw_b[i] = c->aw_b[i] = 0.0;
+    if (!p->enable[VF_WAVES] || !sea_active(p->sea)) return;
+
+    const double (*R)[3] = (const double (*)[3])c->R;
+    waves_point wp;
+    waves_point_eval(p->sea, R, x + S_X, p->rB, c->t, &wp);
+    c->zeta = wp.zeta;
+    for (int i = 0; i < 3; i++) {
+        c->vw_b[i] = wp.v_b[i];
+        c->aw_b[i] = wp.am_b[i]; /* material acceleration: see veh_ctx (MODEL-deviation) */
+        c->vc_b[i] += wp.v_b[i];
+    }
+    if (p->wave_mode != WAVES_ALONG_HULL || p->crossflow.kind == CF_NONE) return;
+    /* the cross-flow Gauss nodes lie on the hull axis (body y = z = 0) */
+    const veh_crossflow *cf = &p->crossflow;
+    for (int k = 0; k < cf->ngauss; k++) {
+        const double rs[3] = {cf->gx[k], 0.0, 0.0};
+        waves_point_eval(p->sea, R, x + S_X, rs, c->t, &wp);
+        for (int i = 0; i < 3; i++) {
+            c->vw_st[k][i] = wp.v_b[i];
+            c->aw_st[k][i] = wp.am_b[i];
+        }
+    }
+    c->wave_nst = cf->ngauss;
+}
+
 /* The single place that turns state + inputs into the shared quantities of one RHS call.
- * Environment velocities (current now, waves later) enter only through vc_b and nu_r. */
+ * Environment velocities (current and waves) enter only through vc_b and nu_r. */
 void kin_context(const vehicle_params *p, const double x[VEH_NSTATE],
                  const vehicle_inputs *in, veh_ctx *c)
 {
-    static const vehicle_inputs still = {{0.0}, 0.0, {0.0}, {0.0}};
+    static const vehicle_inputs still = {{0.0}, 0.0, {0.0}, {0.0}, 0.0};
     if (!in) in = &still;
     c->in = in;
+    c->t = in->t;
 
     kin_quat_normalise(x + S_Q0, c->q);
     kin_rotation(c->q, c->R);
@@ -103,6 +140,7 @@ void kin_context(const vehicle_params *p, const double x[VEH_NSTATE],
     for (int i = 0; i < 3; i++)
         c->vc_b[i] = c->R[0][i] * in->current_ned[0] + c->R[1][i] * in->current_ned[1] +
                      c->R[2][i] * in->current_ned[2];
+    wave_context(p, x, c);
     for (int i = 0; i < 3; i++) c->nu_r[i] = c->nu[i] - c->vc_b[i];
     for (int i = 3; i < 6; i++) c->nu_r[i] = c->nu[i];
 

@@ -9,12 +9,14 @@
 #include <stdio.h>
 #include <string.h>
 #include "forces.h"
+#include "waves.h"
 
 static const char *const family_names[VF_COUNT] = {
     [VF_RIGID_BODY] = "rigid_body", [VF_HYDROSTATICS] = "hydrostatics",
     [VF_ADDED_MASS] = "added_mass", [VF_DAMPING] = "damping",
     [VF_CROSSFLOW] = "crossflow",   [VF_PROPULSION] = "propulsion",
     [VF_THRUSTERS] = "thrusters",   [VF_FINS] = "fins",
+    [VF_WAVES] = "waves",
 };
 
 /* Name of a force family as used in FMI variable names; NULL when out of range. */
@@ -40,6 +42,8 @@ void vehicle_params_init(vehicle_params *p)
         p->act[ch].rate_limit = 0.0;
         p->act[ch].time_constant = 0.0;
     }
+    p->sea = NULL;              /* calm water */
+    p->wave_mode = WAVES_AT_CB;
     for (int f = 0; f < VF_COUNT; f++) p->enable[f] = 1;
     p->prepared = 0;
 }
@@ -153,6 +157,19 @@ static int check_tables(const vehicle_params *p, char *err, size_t errlen)
     return 0;
 }
 
+/* The along-hull option integrates over the cross-flow nodes, so it needs a hull; a sea
+ * built for another g would not satisfy the dispersion relation of this vehicle's gravity. */
+static int check_waves(const vehicle_params *p, char *err, size_t errlen)
+{
+    if (p->wave_mode != WAVES_AT_CB && p->wave_mode != WAVES_ALONG_HULL)
+        FAIL("wave_mode %d unknown", p->wave_mode);
+    if (p->wave_mode == WAVES_ALONG_HULL && p->crossflow.kind == CF_NONE)
+        FAIL("wave_mode along-hull needs a cross-flow hull description (kind none)");
+    if (sea_active(p->sea) && !(fabs(p->sea->g - p->g) <= 1e-12 * p->g))
+        FAIL("sea state built with g = %.17g, vehicle has g = %.17g", p->sea->g, p->g);
+    return 0;
+}
+
 /* Validates p and derives M, its LU factors and the cross-flow quadrature. */
 int vehicle_prepare(vehicle_params *p, char *err, size_t errlen)
 {
@@ -199,6 +216,7 @@ int vehicle_prepare(vehicle_params *p, char *err, size_t errlen)
 
     if (p->crossflow.kind != CF_NONE && crossflow_prepare(&p->crossflow, err, errlen))
         return -1;
+    if (check_waves(p, err, errlen)) return -1;
     p->prepared = 1;
     return 0;
 }
@@ -229,6 +247,7 @@ static void forces_core(const vehicle_params *p, const double x[VEH_NSTATE],
     if (on[VF_PROPULSION]) propulsion_forces(p, c, out->tau[VF_PROPULSION]); /* + hull drag */
     if (on[VF_THRUSTERS] && p->nthrusters > 0) thrusters_forces(p, c, out->tau[VF_THRUSTERS]);
     if (on[VF_FINS] && p->nfins > 0) fins_forces(p, c, out->tau[VF_FINS]);
+    if (on[VF_WAVES] && sea_active(p->sea)) wave_forces(p, c, out->tau[VF_WAVES]);
 
     for (int f = 0; f < VF_COUNT; f++)
         for (int k = 0; k < 6; k++) out->total[k] += out->tau[f][k];
@@ -266,6 +285,19 @@ void vehicle_derivatives(const vehicle_params *p, const double x[VEH_NSTATE],
     kin_quat_rate(x + S_Q0, c.nu + 3, dx + S_Q0); /* raw q, so the norm pull sees |q| */
     for (int i = 0; i < 6; i++) dx[S_U + i] = f.nu_dot[i];
     fins_actuator_rates(p, x + S_DR, c.in->delta_cmd, dx + S_DR);
+}
+
+/* Elevation above the CB's (x, y): the same point and sum as the context's zeta, without
+ * the kinematics (the FMU's wave_elevation output). */
+double vehicle_wave_elevation(const vehicle_params *p, const double x[VEH_NSTATE], double t)
+{
+    if (!p->enable[VF_WAVES] || !sea_active(p->sea)) return 0.0;
+    double q[4], R[3][3], pc[2];
+    kin_quat_normalise(x + S_Q0, q);
+    kin_rotation(q, R);
+    for (int i = 0; i < 2; i++)
+        pc[i] = x[S_X + i] + R[i][0] * p->rB[0] + R[i][1] * p->rB[1] + R[i][2] * p->rB[2];
+    return sea_elevation(p->sea, pc[0], pc[1], t);
 }
 
 /* Fills a state from position, zyx Euler angles and body velocities; fins at zero. */

@@ -6,6 +6,8 @@
 
 #include <stddef.h>
 
+struct veh_sea_s; /* a built sea state, waves.h (vehicle.h need not include it) */
+
 /* ---- state vector layout ------------------------------------------------------------ */
 enum veh_state_index {
     S_X, S_Y, S_Z,                 /* NED position of the body origin, m */
@@ -28,7 +30,18 @@ enum veh_family {
     VF_PROPULSION,   /* main propeller, hull resistance, propeller-race terms, eqs. (17)-(23) */
     VF_THRUSTERS,    /* through-body thrusters */
     VF_FINS,         /* control fins: coefficient-form terms (24) + lift/drag fins (25)-(32) */
+    VF_WAVES,        /* surface waves: Froude-Krylov + added-mass reaction to the fluid
+                        acceleration (the wave velocity itself enters through nu_r). Kept
+                        last so that the indices of the families before it do not change. */
     VF_COUNT
+};
+
+/* Where the wave kinematics are evaluated (vehicle_params.wave_mode). */
+enum veh_wave_mode {
+    WAVES_AT_CB,      /* at the centre of buoyancy: slender-body (Morison-type) limit */
+    WAVES_ALONG_HULL  /* also at the cross-flow Gauss nodes: Froude-Krylov integrated along
+                         the hull and the cross-flow drag with the station wave velocity
+                         (needs a cross-flow hull description, kind != CF_NONE) */
 };
 
 /* Factors a damping/fin term may multiply; a term is coeff * product of factors. */
@@ -83,6 +96,7 @@ typedef struct {
     int ngauss;               /* Gauss-Legendre points, 1..VEH_MAX_GAUSS */
     /* precomputed by vehicle_prepare(): nodes and weight*h, weight*b */
     double gx[VEH_MAX_GAUSS], gwh[VEH_MAX_GAUSS], gwb[VEH_MAX_GAUSS];
+    double gws[VEH_MAX_GAUSS]; /* weight * section area (pi h b / 4): along-hull waves */
 } veh_crossflow;
 
 /* Main propeller, eqs. (17)-(23): T = T_nn n|n| + T_nU |n| U_A, U_A = (1-w) u_r. */
@@ -95,7 +109,7 @@ typedef struct {
     double X_uu;              /* hull resistance coefficient X_u|u| (< 0), kg/m */
     double n_max;             /* |n| limit, rev/s (<= 0: none) */
     /* optional propeller-race correction (Healey): eps = -1 + sgn(n)/sgn(u) *
-       sqrt(Ct+1)/sqrt(Ct1+1), Ct = ct_gain L^2 eta|eta| / 2, Ct1 = ct_gain L^2 / 2,
+       (sqrt(Ct+1) - 1)/(sqrt(Ct1+1) - 1), Ct = ct_gain L^2 eta|eta| / 2, Ct1 = ct_gain L^2 / 2,
        eta = eta_gain n_rad / u */
     int race_model;
     double eta_gain, ct_gain, race_L;
@@ -157,6 +171,10 @@ typedef struct {
     veh_fin fins[VEH_MAX_FINS];
     int fin_channel_present[FIN_NCHAN];
     veh_actuator act[FIN_NCHAN];
+    /* surface waves: the sea is NOT owned (whoever built it keeps it alive while p is used;
+       NULL = calm water); wave_mode is an enum veh_wave_mode */
+    const struct veh_sea_s *sea;
+    int wave_mode;
     /* run-time switches, one per family (1 = on) */
     int enable[VF_COUNT];
     /* derived by vehicle_prepare(): LU factors of M_RB (+ M_A when enabled) */
@@ -172,6 +190,8 @@ typedef struct {
     double n;                         /* main propeller speed, rev/s */
     double thr_n[VEH_MAX_THRUSTERS];  /* thruster speeds, rev/s */
     double current_ned[3];            /* ambient current, NED, m/s */
+    double t;                         /* simulation time, s: the solver sets it at EVERY RHS
+                                         call (the sea is time-dependent); unused when calm */
 } vehicle_inputs;
 
 /* Force breakdown of one state: generalized force per family, body axes at the origin. */
@@ -187,13 +207,26 @@ typedef struct {
     double R[3][3];                   /* rotation body->NED */
     double nu[6];                     /* absolute body velocity */
     double nu_r[6];                   /* velocity relative to the water */
-    double vc_b[3];                   /* current in body axes */
+    double vc_b[3];                   /* current + wave velocity at the CB, body axes */
     double z;                         /* depth of the origin */
     double rho;                       /* water density at depth */
     double delta[FIN_NCHAN];          /* actual fin deflections */
     double n;                         /* main propeller speed, rev/s (limited) */
     double eps;                       /* propeller-race correction */
     double factor[TF_COUNT];          /* the term-table factors, evaluated */
+    /* surface waves (all +0.0 when the family is off or the sea is calm), body axes at the
+       CB. vc_b above already includes vw_b, so nu_r is relative to current + waves.
+       MODEL-deviation: aw_b is the MATERIAL fluid acceleration Dv/Dt = dv/dt + (v.grad)v,
+       not MODEL.md's fixed-point dv/dt: with dv/dt a free neutrally buoyant body lacks the
+       second-order Bernoulli (wave suction) force and sinks relative to the water particles
+       (waves.h, 'Which a_f'); with Dv/Dt it follows them. */
+    double t;                         /* simulation time, s (in->t) */
+    double zeta;                      /* elevation above the CB's (x, y), up positive */
+    double vw_b[3];                   /* wave orbital velocity at the CB */
+    double aw_b[3];                   /* wave material acceleration at the CB */
+    int wave_nst;                     /* stations filled below (WAVES_ALONG_HULL), else 0 */
+    double vw_st[VEH_MAX_GAUSS][3];   /* wave velocity at cross-flow node k (x = gx[k]) */
+    double aw_st[VEH_MAX_GAUSS][3];   /* wave material acceleration at node k */
     const vehicle_inputs *in;
 } veh_ctx;
 
@@ -222,6 +255,10 @@ void vehicle_state_euler(const double x[VEH_NSTATE], double *phi, double *theta,
 /* Water density and displaced volume at depth z. */
 double vehicle_rho_at(const vehicle_params *p, double z);
 double vehicle_volume_at(const vehicle_params *p, double z);
+
+/* Wave elevation (m, up positive) above the CB's horizontal position at time t: what the
+ * model sees, so 0 when the waves family is off or p->sea is NULL or calm. */
+double vehicle_wave_elevation(const vehicle_params *p, const double x[VEH_NSTATE], double t);
 
 /* Family names as used in FMI variable names (enable_<name>, F<dof>_<name>). */
 const char *vehicle_family_name(int family);

@@ -1,6 +1,6 @@
 /* Surface waves (MODEL.md 'Surface waves'): a linear (Airy) sea state as a sum of N
  * components, its elevation and orbital kinematics, and the wave loads on the vehicle.
- * Self-contained: nothing here is called by vehicle.c yet; the wiring recipe is at the end.
+ * Self-contained: vehicle.c calls it through wave_forces.c and kin_context (VF_WAVES); the wiring recipe is at the end.
  *
  * Conventions
  *  - NED frame, z positive DOWN from the mean free surface; elevation zeta positive UP.

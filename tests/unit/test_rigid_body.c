@@ -166,7 +166,8 @@ static void test_validation(void)
     CHECK(vehicle_prepare(&p, err, sizeof err) != 0, "term of a wrong family accepted");
 
     const char *names[VF_COUNT] = {"rigid_body", "hydrostatics", "added_mass", "damping",
-                                   "crossflow", "propulsion", "thrusters", "fins"};
+                                   "crossflow", "propulsion", "thrusters", "fins",
+                                   "waves"};
     for (int f = 0; f < VF_COUNT; f++)
         CHECK(vehicle_family_name(f) && strcmp(vehicle_family_name(f), names[f]) == 0,
               "family name %d", f);
