@@ -1,0 +1,343 @@
+/* Autopilot FMU: FMU states. An fmi2FMUstate is the serialized byte image itself, so get,
+ * set, serialize and deserialize share one format and one checker. The image holds every
+ * table variable (parameters, inputs, outputs) and the controller's internal state
+ * (integrals, rate history, guidance leg), so a replay from a state is bit-identical. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ap_fmu.h"
+
+#define STATE_MAGIC "AUVAPST1"
+#define STATE_VERSION 1u
+#define BLOB_TAG 0x5453504155414c42ULL
+
+typedef struct {
+    uint64_t tag;
+    size_t len;
+    unsigned char data[];
+} state_blob;
+
+typedef struct {
+    int mode;
+    ap_fmu_data d;
+    double t_start, t;
+    int init_dirty, par_dirty;
+} saved;
+
+static void w_pid(fmic_writer *w, const ap_pid_state *p)
+{
+    fmic_w_f64(w, p->integ);
+    fmic_w_f64(w, p->out);
+    fmic_w_u32(w, (uint32_t)(int32_t)p->saturated);
+}
+
+static void r_pid(fmic_reader *r, ap_pid_state *p)
+{
+    p->integ = fmic_r_f64(r);
+    p->out = fmic_r_f64(r);
+    p->saturated = (int)(int32_t)fmic_r_u32(r);
+}
+
+#define W_REAL(x) fmic_w_f64(w, d->x);
+#define W_INTEGER(x) fmic_w_u32(w, (uint32_t)(int32_t)d->x);
+#define W_BOOLEAN(x) fmic_w_u32(w, (uint32_t)(d->x != 0));
+#define W_STRING(x) fmic_w_str(w, d->x);
+
+static void write_state(const ap_instance *I, fmic_writer *w)
+{
+    const ap_fmu_data *d = &I->d;
+    fmic_seal_begin(w, STATE_MAGIC, STATE_VERSION);
+    fmic_w_str(w, ap_fmu_guid);
+    fmic_w_u32(w, (uint32_t)I->base.state);
+    fmic_w_u32(w, (uint32_t)AP_NVARS);
+#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) W_##TY(WH)
+#include "ap_variables.def"
+#undef AP_VAR
+    const ap_loops_state *L = &d->st.loops;
+    w_pid(w, &L->depth);
+    w_pid(w, &L->pitch);
+    w_pid(w, &L->heading);
+    w_pid(w, &L->speed);
+    fmic_w_f64(w, L->depth_rate.prev);
+    fmic_w_f64(w, L->depth_rate.rate);
+    fmic_w_u32(w, (uint32_t)L->depth_rate.primed);
+    fmic_w_f64(w, L->theta_cmd);
+    const ap_los_state *S = &d->st.los;
+    fmic_w_u32(w, (uint32_t)S->started);
+    fmic_w_u32(w, (uint32_t)S->active);
+    fmic_w_u32(w, (uint32_t)S->complete);
+    fmic_w_f64(w, S->x0);
+    fmic_w_f64(w, S->y0);
+    fmic_w_f64(w, S->hold_heading);
+    fmic_w_u64(w, (uint64_t)d->st.samples);
+    fmic_w_f64(w, I->t_start);
+    fmic_w_f64(w, I->t);
+    fmic_w_u32(w, (uint32_t)I->init_dirty);
+    fmic_w_u32(w, (uint32_t)I->par_dirty);
+    fmic_seal_finish(w);
+}
+
+static state_blob *make_blob(const ap_instance *I)
+{
+    fmic_writer m = {0};
+    write_state(I, &m);
+    state_blob *b = malloc(sizeof *b + m.len);
+    if (!b)
+        return NULL;
+    fmic_writer w = {b->data, m.len, 0, 0};
+    write_state(I, &w);
+    if (w.overflow || w.len != m.len) {
+        free(b);
+        return NULL;
+    }
+    b->tag = BLOB_TAG;
+    b->len = m.len;
+    return b;
+}
+
+static int is_mode(uint32_t m)
+{
+    return m == FMIC_INSTANTIATED || m == FMIC_INIT_MODE || m == FMIC_STEP_COMPLETE ||
+           m == FMIC_STEP_FAILED || m == FMIC_TERMINATED || m == FMIC_ERROR;
+}
+
+#define R_REAL(x) d->x = fmic_r_f64(&r); finite &= isfinite(d->x) != 0;
+#define R_INTEGER(x) d->x = (int)(int32_t)fmic_r_u32(&r);
+#define R_BOOLEAN(x) d->x = fmic_r_u32(&r) != 0;
+#define R_STRING(x) fmic_r_str(&r, d->x, AP_FILE_MAX - 1);
+
+/* Parses and checks a serialized state into s; 0, or -1 with err. */
+static int parse_state(const void *buf, size_t len, saved *s, char *err, size_t errlen)
+{
+    memset(s, 0, sizeof *s);
+    fmic_reader r;
+    if (fmic_open(buf, len, STATE_MAGIC, STATE_VERSION, &r, err, errlen) != 0)
+        return -1;
+    char guid[64];
+    fmic_r_str(&r, guid, sizeof guid - 1);
+    if (!r.bad && strcmp(guid, ap_fmu_guid) != 0) {
+        snprintf(err, errlen, "state of another FMU (GUID %s, this is %s)", guid, ap_fmu_guid);
+        return -1;
+    }
+    uint32_t mode = fmic_r_u32(&r), nvars = fmic_r_u32(&r);
+    if (r.bad || !is_mode(mode) || nvars != AP_NVARS) {
+        snprintf(err, errlen, "state does not fit this FMU (mode %u, %u variables)",
+                 (unsigned)mode, (unsigned)nvars);
+        return -1;
+    }
+    s->mode = (int)mode;
+    ap_fmu_data *d = &s->d;
+    int finite = 1;
+#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) R_##TY(WH)
+#include "ap_variables.def"
+#undef AP_VAR
+    ap_loops_state *L = &d->st.loops;
+    r_pid(&r, &L->depth);
+    r_pid(&r, &L->pitch);
+    r_pid(&r, &L->heading);
+    r_pid(&r, &L->speed);
+    L->depth_rate.prev = fmic_r_f64(&r);
+    L->depth_rate.rate = fmic_r_f64(&r);
+    L->depth_rate.primed = fmic_r_u32(&r) != 0;
+    L->theta_cmd = fmic_r_f64(&r);
+    ap_los_state *S = &d->st.los;
+    S->started = fmic_r_u32(&r) != 0;
+    S->active = (int)fmic_r_u32(&r);
+    S->complete = fmic_r_u32(&r) != 0;
+    S->x0 = fmic_r_f64(&r);
+    S->y0 = fmic_r_f64(&r);
+    S->hold_heading = fmic_r_f64(&r);
+    d->st.samples = (long long)fmic_r_u64(&r);
+    s->t_start = fmic_r_f64(&r);
+    s->t = fmic_r_f64(&r);
+    s->init_dirty = fmic_r_u32(&r) != 0;
+    s->par_dirty = fmic_r_u32(&r) != 0;
+    if (r.bad || r.pos != r.len) {
+        snprintf(err, errlen, "serialized state is malformed");
+        return -1;
+    }
+    /* values a corrupted-but-checksummed buffer must not smuggle in */
+    const double internal[] = {L->depth.integ, L->depth.out, L->pitch.integ, L->pitch.out,
+                               L->heading.integ, L->heading.out, L->speed.integ, L->speed.out,
+                               L->depth_rate.prev, L->depth_rate.rate, L->theta_cmd, S->x0,
+                               S->y0, S->hold_heading, s->t_start, s->t};
+    for (size_t i = 0; i < sizeof internal / sizeof internal[0]; i++)
+        finite &= isfinite(internal[i]) != 0;
+    if (!finite) {
+        snprintf(err, errlen, "serialized state holds non-finite values");
+        return -1;
+    }
+    if (d->par.wp.count < 0 || d->par.wp.count > AP_MAX_WAYPOINTS || S->active < 0 ||
+        S->active >= AP_MAX_WAYPOINTS || d->st.samples < 0 ||
+        (S->started && d->par.mode == AP_MODE_WAYPOINT && S->active >= d->par.wp.count)) {
+        snprintf(err, errlen, "serialized state holds out-of-range waypoint data");
+        return -1;
+    }
+    if ((s->mode == FMIC_STEP_COMPLETE || s->mode == FMIC_STEP_FAILED) && !s->par_dirty &&
+        ap_params_check(&d->par, err, errlen) != 0)
+        return -1;
+    return 0;
+}
+
+static void apply_state(ap_instance *I, const saved *s)
+{
+    I->d = s->d;
+    I->t_start = s->t_start;
+    I->t = s->t;
+    I->init_dirty = s->init_dirty;
+    I->par_dirty = s->par_dirty;
+    I->base.state = s->mode;
+}
+
+static const state_blob *blob_of(ap_instance *I, fmi2FMUstate st, const char *fn)
+{
+    const state_blob *b = st;
+    if (!b || b->tag != BLOB_TAG) {
+        fmic_error(&I->base, "%s: not an FMU state of this FMU", fn);
+        return NULL;
+    }
+    return b;
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
+{
+    ap_instance *I = ap_of(c);
+    if (!I)
+        return fmi2Error;
+    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2GetFMUstate"))
+        return fmi2Error;
+    if (!FMUstate)
+        return fmic_error(&I->base, "fmi2GetFMUstate: FMUstate is NULL");
+    state_blob *b = make_blob(I);
+    if (!b)
+        return fmic_error(&I->base, "fmi2GetFMUstate: out of memory");
+    if (*FMUstate) {
+        /* the standard lets a host pass a previous state to be overwritten */
+        state_blob *old = *FMUstate;
+        if (old->tag == BLOB_TAG) {
+            old->tag = 0;
+            free(old);
+        }
+    }
+    *FMUstate = b;
+    return fmi2OK;
+}
+
+/* Parses a blob's bytes and applies them. */
+static fmi2Status restore(ap_instance *I, const void *buf, size_t len, const char *fn)
+{
+    saved *s = malloc(sizeof *s);
+    if (!s)
+        return fmic_error(&I->base, "%s: out of memory", fn);
+    char err[1024];
+    if (parse_state(buf, len, s, err, sizeof err) != 0) {
+        free(s);
+        return fmic_error(&I->base, "%s: %s", fn, err);
+    }
+    apply_state(I, s);
+    free(s);
+    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "FMU state restored at t = %.17g (%s)", I->t,
+             fmic_state_name(I->base.state));
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
+{
+    ap_instance *I = ap_of(c);
+    if (!I)
+        return fmi2Error;
+    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SetFMUstate"))
+        return fmi2Error;
+    const state_blob *b = blob_of(I, FMUstate, "fmi2SetFMUstate");
+    if (!b)
+        return fmi2Error;
+    return restore(I, b->data, b->len, "fmi2SetFMUstate");
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
+{
+    ap_instance *I = ap_of(c);
+    if (!I)
+        return fmi2Error;
+    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2FreeFMUstate"))
+        return fmi2Error;
+    if (!FMUstate || !*FMUstate)
+        return fmi2OK;
+    state_blob *b = *FMUstate;
+    if (b->tag != BLOB_TAG)
+        return fmic_error(&I->base, "fmi2FreeFMUstate: not an FMU state of this FMU");
+    b->tag = 0;
+    free(b);
+    *FMUstate = NULL;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
+{
+    ap_instance *I = ap_of(c);
+    if (!I)
+        return fmi2Error;
+    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SerializedFMUstateSize"))
+        return fmi2Error;
+    const state_blob *b = blob_of(I, FMUstate, "fmi2SerializedFMUstateSize");
+    if (!b)
+        return fmi2Error;
+    if (!size)
+        return fmic_error(&I->base, "fmi2SerializedFMUstateSize: size is NULL");
+    *size = b->len;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
+                                 size_t size)
+{
+    ap_instance *I = ap_of(c);
+    if (!I)
+        return fmi2Error;
+    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SerializeFMUstate"))
+        return fmi2Error;
+    const state_blob *b = blob_of(I, FMUstate, "fmi2SerializeFMUstate");
+    if (!b)
+        return fmi2Error;
+    if (!serializedState || size < b->len)
+        return fmic_error(&I->base, "fmi2SerializeFMUstate: buffer of %zu bytes, %zu needed",
+                          size, b->len);
+    memcpy(serializedState, b->data, b->len);
+    return fmi2OK;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
+                                   fmi2FMUstate *FMUstate)
+{
+    ap_instance *I = ap_of(c);
+    if (!I)
+        return fmi2Error;
+    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2DeSerializeFMUstate"))
+        return fmi2Error;
+    if (!serializedState || !FMUstate)
+        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: NULL argument");
+    saved *s = malloc(sizeof *s);
+    if (!s)
+        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: out of memory");
+    char err[1024];
+    int rc = parse_state(serializedState, size, s, err, sizeof err);
+    free(s);
+    if (rc != 0)
+        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: %s", err);
+    state_blob *b = malloc(sizeof *b + size);
+    if (!b)
+        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: out of memory");
+    b->tag = BLOB_TAG;
+    b->len = size;
+    memcpy(b->data, serializedState, size);
+    if (*FMUstate) {
+        state_blob *old = *FMUstate;
+        if (old->tag == BLOB_TAG) {
+            old->tag = 0;
+            free(old);
+        }
+    }
+    *FMUstate = b;
+    return fmi2OK;
+}

@@ -1,0 +1,153 @@
+/* Expansions of ap_variables.def: descriptors, value access, defaults, units. */
+#include "ap_fmu_vars.h"
+
+#include <string.h>
+
+void ap_fmu_data_default(ap_fmu_data *d)
+{
+    memset(d, 0, sizeof *d);
+    ap_params_default(&d->par);
+    ap_reset(&d->par, &d->st);
+}
+
+#define AP_T_REAL FMIC_REAL
+#define AP_T_INTEGER FMIC_INTEGER
+#define AP_T_BOOLEAN FMIC_BOOLEAN
+#define AP_T_STRING FMIC_STRING
+#define AP_C_PARAMETER FMIC_PARAMETER
+#define AP_C_INPUT FMIC_INPUT
+#define AP_C_OUTPUT FMIC_OUTPUT
+#define AP_V_FIXED FMIC_FIXED
+#define AP_V_TUNABLE FMIC_TUNABLE
+#define AP_V_CONTINUOUS FMIC_CONTINUOUS
+#define AP_V_DISCRETE FMIC_DISCRETE
+#define AP_I_EXACT FMIC_EXACT
+#define AP_I_CALCULATED FMIC_CALCULATED
+#define AP_I_INITIAL_NONE FMIC_INITIAL_NONE
+
+/* start value of a row read through its `where` (0 for strings; they use start_string) */
+#define AP_S_REAL(d, w) ((d)->w)
+#define AP_S_INTEGER(d, w) ((double)(d)->w)
+#define AP_S_BOOLEAN(d, w) ((double)((d)->w != 0))
+#define AP_S_STRING(d, w) 0.0
+#define AP_SS_REAL(d, w) NULL
+#define AP_SS_INTEGER(d, w) NULL
+#define AP_SS_BOOLEAN(d, w) NULL
+#define AP_SS_STRING(d, w) ((d)->w)
+
+void ap_fmu_describe(fmic_var out[AP_NVARS], const ap_fmu_data *d)
+{
+    size_t i = 0;
+#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH)                                   \
+    out[i].name = NM;                                                                    \
+    out[i].vr = VR;                                                                      \
+    out[i].type = AP_T_##TY;                                                             \
+    out[i].causality = AP_C_##CA;                                                        \
+    out[i].variability = AP_V_##VA;                                                      \
+    out[i].initial = AP_I_##IN;                                                          \
+    out[i].start = AP_S_##TY(d, WH);                                                     \
+    out[i].start_string = AP_SS_##TY(d, WH);                                             \
+    out[i].unit = UN;                                                                    \
+    out[i].display_unit = DU;                                                            \
+    out[i].description = DE;                                                             \
+    out[i].depends = "";                                                                 \
+    i++;
+#include "ap_variables.def"
+#undef AP_VAR
+}
+
+const fmic_var *ap_fmu_find(const fmic_var *vars, fmic_type type, fmi2ValueReference vr)
+{
+    for (size_t i = 0; i < AP_NVARS; i++)
+        if (vars[i].vr == vr && vars[i].type == type)
+            return &vars[i];
+    return NULL;
+}
+
+/* Accessors: one switch per type, so a vr of the wrong type is unknown. */
+#define AP_CASE_REAL(vref, where, want) AP_CASE_##want##_REAL(vref, where)
+#define AP_CASE_INTEGER(vref, where, want) AP_CASE_##want##_INTEGER(vref, where)
+#define AP_CASE_BOOLEAN(vref, where, want) AP_CASE_##want##_BOOLEAN(vref, where)
+#define AP_CASE_STRING(vref, where, want) AP_CASE_##want##_STRING(vref, where)
+#define AP_CASE_R_REAL(vref, where) case vref: return &d->where;
+#define AP_CASE_R_INTEGER(vref, where)
+#define AP_CASE_R_BOOLEAN(vref, where)
+#define AP_CASE_R_STRING(vref, where)
+#define AP_CASE_I_REAL(vref, where)
+#define AP_CASE_I_INTEGER(vref, where) case vref: return &d->where;
+#define AP_CASE_I_BOOLEAN(vref, where)
+#define AP_CASE_I_STRING(vref, where)
+#define AP_CASE_B_REAL(vref, where)
+#define AP_CASE_B_INTEGER(vref, where)
+#define AP_CASE_B_BOOLEAN(vref, where) case vref: return &d->where;
+#define AP_CASE_B_STRING(vref, where)
+#define AP_CASE_S_REAL(vref, where)
+#define AP_CASE_S_INTEGER(vref, where)
+#define AP_CASE_S_BOOLEAN(vref, where)
+#define AP_CASE_S_STRING(vref, where) case vref: return d->where;
+
+double *ap_fmu_real(ap_fmu_data *d, fmi2ValueReference vr)
+{
+    switch (vr) {
+#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
+    AP_CASE_##TY(VR, WH, R)
+#include "ap_variables.def"
+#undef AP_VAR
+    default: return NULL;
+    }
+}
+
+int *ap_fmu_int(ap_fmu_data *d, fmi2ValueReference vr)
+{
+    switch (vr) {
+#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
+    AP_CASE_##TY(VR, WH, I)
+#include "ap_variables.def"
+#undef AP_VAR
+    default: return NULL;
+    }
+}
+
+int *ap_fmu_bool(ap_fmu_data *d, fmi2ValueReference vr)
+{
+    switch (vr) {
+#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
+    AP_CASE_##TY(VR, WH, B)
+#include "ap_variables.def"
+#undef AP_VAR
+    default: return NULL;
+    }
+}
+
+char *ap_fmu_string(ap_fmu_data *d, fmi2ValueReference vr)
+{
+    switch (vr) {
+#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
+    AP_CASE_##TY(VR, WH, S)
+#include "ap_variables.def"
+#undef AP_VAR
+    default: return NULL;
+    }
+}
+
+#define DEG 57.29577951308232
+/* exponents: kg m s A K mol cd rad */
+static const fmic_unit units[] = {
+    {"m", {0, 1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"s", {0, 0, 1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"m/s", {0, 1, -1, 0, 0, 0, 0, 0}, 1, 0, {{"km/h", 3.6, 0}, {"kn", 3600.0 / 1852.0, 0}}, 2},
+    {"rad", {0, 0, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg", DEG, 0}}, 1},
+    {"rad/s", {0, 0, -1, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s", DEG, 0}}, 1},
+    {"1/s", {0, 0, -1, 0, 0, 0, 0, 0}, 1, 0, {{"rpm", 60.0, 0}}, 1},
+    {"rad/m", {0, -1, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg/m", DEG, 0}}, 1},
+    {"rad/(m.s)", {0, -1, -1, 0, 0, 0, 0, 1}, 1, 0, {{0}}, 0},
+    {"rad.s/m", {0, -1, 1, 0, 0, 0, 0, 1}, 1, 0, {{0}}, 0},
+    {"1/m", {0, -1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"1/(m.s)", {0, -1, -1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+};
+
+const fmic_unit *ap_fmu_units(size_t *n)
+{
+    *n = sizeof units / sizeof units[0];
+    return units;
+}
