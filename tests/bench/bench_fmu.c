@@ -1,0 +1,589 @@
+/* bench_fmu: the built REMUS100 FMU against issue 7's targets, loaded with dlopen as a host
+ * loads it. Measures, in one run: x real time of a 600 s manoeuvre at 0.05 s communication
+ * step and rtol 1e-6; CVODE steps and RHS evaluations per communication step (from the
+ * FMU's logSolver statistics line at fmi2Terminate); one idle fmi2DoStep; instantiate +
+ * initialise; memory per instance and 1000 instances in one process; and a plain
+ * fixed-step RK4 over the same RHS (linked from the model library) at equal end-point
+ * accuracy against a tight reference.
+ *
+ * Usage: bench_fmu [--fmu DIR] [--quick] [--instances N] [--profile manoeuvre|idle]
+ *   DIR       unpacked FMU (default: this build's fmu/REMUS100)
+ *   --quick   a tiny run that proves everything works (numbers are not meaningful)
+ *   --profile only the named part, once, for valgrind --tool=callgrind or perf
+ * Exit status: 0, or 1 when an FMI call fails, the reference runs disagree (the FMU and
+ * its model twin would not be solving the same problem), or instances that got identical
+ * inputs end in different states. Missing a target is reported, not an error. */
+#include <malloc.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "bench_common.h"
+#include "fmu_host.h"
+#include "manoeuvre.h"
+
+/* issue 7's targets */
+#define TARGET_XRT 20000.0      /* x real time */
+#define TARGET_IDLE_US 2.0      /* per idle fmi2DoStep */
+#define TARGET_INIT_MS 5.0      /* instantiate + initialise */
+#define TARGET_MEM_MIB 1.0      /* per instance */
+
+#define RTOL 1e-6
+#define REF_RTOL 1e-12          /* FMU reference run */
+#define REF_ATOL 1e-14
+#define REF_H 0.0025            /* RK4 reference step, s */
+#define MAX_REPS 31
+
+typedef struct {
+    bh_fmu f;
+    int quick;
+    double t_end;               /* manoeuvre length */
+    fmi2ValueReference vr_out[MAN_NOUT];
+    fmi2ValueReference vr_trim_speed, vr_z0, vr_atol, vr_dr, vr_ds, vr_trim_dr, vr_trim_ds;
+    man_model model;            /* the RK4 twin */
+    int failed;
+} bench;
+
+/* Result of one manoeuvre through the FMU. */
+typedef struct {
+    double secs;                /* CPU s, the DoStep loop including the host's Get/SetReal */
+    double out[MAN_NOUT];       /* outputs at t_end */
+    bh_solver_stats st;
+    long dosteps;
+} fmu_run;
+
+static int lookup(bench *b, const char *name, fmi2ValueReference *vr)
+{
+    if (bh_vr(&b->f, name, vr) == 0)
+        return 0;
+    fprintf(stderr, "bench_fmu: the FMU has no variable %s\n", name);
+    return -1;
+}
+
+/* Instantiates and initialises one instance at trim; atol <= 0 keeps the FMU default,
+ * stop <= 0 leaves the stop time undefined. NULL (and b->failed) on failure. */
+static fmi2Component start(bench *b, const fmi2CallbackFunctions *cb, const char *name,
+                           double rtol, double atol, double stop)
+{
+    bh_fmu *f = &b->f;
+    fmi2Component c = f->Instantiate(name, fmi2CoSimulation, f->guid, f->resource_uri, cb,
+                                     fmi2False, fmi2False);
+    if (!c) {
+        fprintf(stderr, "bench_fmu: fmi2Instantiate failed\n");
+        b->failed = 1;
+        return NULL;
+    }
+    const fmi2ValueReference vr[3] = {b->vr_trim_speed, b->vr_z0, b->vr_atol};
+    const double val[3] = {MAN_SPEED, MAN_Z0, atol};
+    if (f->SetupExperiment(c, fmi2True, rtol, 0.0, stop > 0.0, stop) != fmi2OK ||
+        f->SetReal(c, vr, atol > 0.0 ? 3 : 2, val) != fmi2OK ||
+        f->EnterInitializationMode(c) != fmi2OK || f->ExitInitializationMode(c) != fmi2OK) {
+        fprintf(stderr, "bench_fmu: initialisation of %s failed\n", name);
+        f->FreeInstance(c);
+        b->failed = 1;
+        return NULL;
+    }
+    return c;
+}
+
+/* Terminates with logSolver on (so the statistics line is logged) and frees. */
+static void finish(bench *b, fmi2Component c, bh_log *log, bh_solver_stats *st)
+{
+    static const fmi2String cats[] = {"logSolver"};
+    log->solver_line[0] = '\0';
+    if (b->f.SetDebugLogging(c, fmi2True, 1, cats) != fmi2OK || b->f.Terminate(c) != fmi2OK)
+        b->failed = 1;
+    if (st)
+        bh_parse_solver_line(log->solver_line, st);
+    b->f.FreeInstance(c);
+}
+
+/* Flies the manoeuvre to b->t_end on an initialised instance: inputs stepped at the
+ * schedule's times, all outputs read after every step as a host would. 0 or -1. */
+static int fly(bench *b, fmi2Component c, fmu_run *r)
+{
+    bh_fmu *f = &b->f;
+    const man_event *ev;
+    const size_t nev = man_schedule(&ev);
+    const fmi2ValueReference trim_vr[2] = {b->vr_trim_dr, b->vr_trim_ds};
+    const fmi2ValueReference in_vr[2] = {b->vr_dr, b->vr_ds};
+    double trim[2], out[MAN_NOUT];
+    if (f->GetReal(c, trim_vr, 2, trim) != fmi2OK)
+        return -1;
+    const long n = lround(b->t_end / MAN_DT);
+    size_t k = 0;
+    const double t0 = bench_now();
+    for (long i = 0; i < n; i++) {
+        const double t = (double)i * MAN_DT;
+        if (k < nev && fabs(ev[k].t - t) < 0.5 * MAN_DT) {
+            const double u[2] = {trim[0] + ev[k].dr, trim[1] + ev[k].ds};
+            if (f->SetReal(c, in_vr, 2, u) != fmi2OK)
+                return -1;
+            k++;
+        }
+        if (f->DoStep(c, t, MAN_DT, fmi2True) != fmi2OK ||
+            f->GetReal(c, b->vr_out, MAN_NOUT, out) != fmi2OK) {
+            fprintf(stderr, "bench_fmu: step at t = %g failed\n", t);
+            return -1;
+        }
+    }
+    r->secs = bench_now() - t0;
+    r->dosteps = n;
+    memcpy(r->out, out, sizeof out);
+    return 0;
+}
+
+/* One manoeuvre on a fresh instance at tolerance rtol (atol <= 0: FMU default). */
+static int fly_fresh(bench *b, double rtol, double atol, fmu_run *r)
+{
+    bh_log log = {0};
+    const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
+    fmi2Component c = start(b, &cb, "manoeuvre", rtol, atol, b->t_end);
+    if (!c)
+        return -1;
+    const int rc = fly(b, c, r);
+    finish(b, c, &log, &r->st);
+    if (rc != 0 || log.errors)
+        b->failed = 1;
+    return rc != 0 || log.errors ? -1 : 0;
+}
+
+/* ---- 1. x real time, solver counters -------------------------------------------------- */
+static int bench_speed(bench *b, fmu_run *med)
+{
+    const int reps = b->quick ? 1 : 5;
+    double secs[MAX_REPS];
+    for (int r = 0; r < reps; r++) {
+        if (fly_fresh(b, RTOL, 0.0, med) != 0)
+            return -1;
+        secs[r] = med->secs;
+    }
+    med->secs = bench_median(secs, (size_t)reps);
+    const bh_solver_stats *s = &med->st;
+    const double nc = (double)med->dosteps;
+    printf("\n[1] manoeuvre %.0f s, communication step %.3g s (%ld DoSteps), rtol %g, "
+           "median of %d runs\n", b->t_end, MAN_DT, med->dosteps, RTOL, reps);
+    printf("    CPU %.4f s -> %.0f x real time (%.3f us per DoStep incl. Get/SetReal)\n",
+           med->secs, b->t_end / med->secs, 1e6 * med->secs / nc);
+    if (s->steps < 0) {
+        printf("    solver counters: not available (no parsable logSolver 'terminated' line)\n");
+        return 0;
+    }
+    const long rhs_all = s->rhs + (long)VEH_NSTATE * s->jac;
+    printf("    CVODE: %ld steps, %ld RHS evaluations + %ld Jacobians (x%d RHS each, "
+           "difference quotients) = %ld RHS, %ld error-test fails, %ld convergence fails, "
+           "%ld restarts\n", s->steps, s->rhs, s->jac, VEH_NSTATE, rhs_all, s->errfails,
+           s->convfails, s->restarts);
+    printf("    per communication step: %.3f CVODE steps, %.3f RHS (solver), %.3f RHS "
+           "(solver + Jacobian), +1 force evaluation for the outputs\n", (double)s->steps / nc,
+           (double)s->rhs / nc, (double)rhs_all / nc);
+    printf("    mean internal step %.4g s; RHS per internal step %.2f (with Jacobian %.2f)\n",
+           b->t_end / (double)s->steps, (double)s->rhs / (double)s->steps,
+           (double)rhs_all / (double)s->steps);
+    return 0;
+}
+
+/* ---- 3. idle DoStep ---------------------------------------------------------------------- */
+static int bench_idle(bench *b, double *us_per_step)
+{
+    bh_log log = {0};
+    const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
+    fmi2Component c = start(b, &cb, "idle", RTOL, 0.0, 0.0);
+    if (!c)
+        return -1;
+    const long warm = b->quick ? 20 : 200, block = b->quick ? 100 : 4000;
+    const int reps = b->quick ? 2 : 9;
+    double out[MAN_NOUT], per[MAX_REPS];
+    long i = 0;
+    for (; i < warm; i++)
+        if (b->f.DoStep(c, (double)i * MAN_DT, MAN_DT, fmi2True) != fmi2OK)
+            goto fail;
+    for (int r = 0; r < reps; r++) {
+        const double t0 = bench_now();
+        for (long j = 0; j < block; j++, i++)
+            if (b->f.DoStep(c, (double)i * MAN_DT, MAN_DT, fmi2True) != fmi2OK)
+                goto fail;
+        per[r] = (bench_now() - t0) / (double)block;
+    }
+    if (b->f.GetReal(c, b->vr_out, MAN_NOUT, out) != fmi2OK)
+        goto fail;
+    bh_solver_stats st;
+    finish(b, c, &log, &st);
+    *us_per_step = 1e6 * bench_median(per, (size_t)reps);
+    printf("\n[3] idle fmi2DoStep (steady trim, inputs never set), %ld steps of %.3g s after "
+           "%ld warm-up steps, median of %d blocks\n", (long)reps * block, MAN_DT, warm, reps);
+    printf("    %.3f us per DoStep (outputs only, no GetReal); u = %.4f m/s at t = %.0f s\n",
+           *us_per_step, out[6], (double)i * MAN_DT);
+    if (st.steps >= 0)
+        printf("    CVODE over the whole idle run: %ld steps, %ld RHS, %ld Jacobians for %ld "
+               "DoSteps (%.4f steps per DoStep)\n", st.steps, st.rhs, st.jac, i,
+               (double)st.steps / (double)i);
+    return 0;
+fail:
+    fprintf(stderr, "bench_fmu: idle DoStep failed\n");
+    b->f.FreeInstance(c);
+    b->failed = 1;
+    return -1;
+}
+
+/* ---- 4. instantiate + initialise --------------------------------------------------------- */
+static int bench_instantiate(bench *b, double *ms_total)
+{
+    bh_log log = {0};
+    const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
+    const int reps = b->quick ? 3 : 31;
+    double ti[MAX_REPS], tn[MAX_REPS], tt[MAX_REPS], tf[MAX_REPS];
+    bh_fmu *f = &b->f;
+    const fmi2ValueReference vr[2] = {b->vr_trim_speed, b->vr_z0};
+    const double val[2] = {MAN_SPEED, MAN_Z0};
+    for (int r = 0; r < reps; r++) {
+        const double t0 = bench_now();
+        fmi2Component c = f->Instantiate("init", fmi2CoSimulation, f->guid, f->resource_uri,
+                                         &cb, fmi2False, fmi2False);
+        const double t1 = bench_now();
+        if (!c || f->SetupExperiment(c, fmi2True, RTOL, 0.0, fmi2False, 0.0) != fmi2OK ||
+            f->SetReal(c, vr, 2, val) != fmi2OK || f->EnterInitializationMode(c) != fmi2OK ||
+            f->ExitInitializationMode(c) != fmi2OK) {
+            fprintf(stderr, "bench_fmu: instantiate/initialise failed\n");
+            b->failed = 1;
+            if (c)
+                f->FreeInstance(c);
+            return -1;
+        }
+        const double t2 = bench_now();
+        if (f->DoStep(c, 0.0, MAN_DT, fmi2True) != fmi2OK) {
+            b->failed = 1;
+            f->FreeInstance(c);
+            return -1;
+        }
+        const double t3 = bench_now();
+        f->FreeInstance(c);
+        const double t4 = bench_now();
+        ti[r] = 1e3 * (t1 - t0);
+        tn[r] = 1e3 * (t2 - t1);
+        tt[r] = 1e3 * (t2 - t0);
+        tf[r] = 1e3 * (t3 - t2);
+        (void)t4;
+    }
+    const double first = tt[0];
+    *ms_total = bench_median(tt, (size_t)reps);
+    printf("\n[4] instantiate + initialise (trim at %.2f m/s), median of %d\n", MAN_SPEED, reps);
+    printf("    fmi2Instantiate %.3f ms, SetupExperiment..ExitInitializationMode (incl. trim) "
+           "%.3f ms, total %.3f ms (first one in the process %.3f ms); first DoStep (CVODE "
+           "init) %.3f ms\n", bench_median(ti, (size_t)reps), bench_median(tn, (size_t)reps),
+           *ms_total, first, bench_median(tf, (size_t)reps));
+    return 0;
+}
+
+/* ---- 5. memory per instance, N instances in one process ------------------------------------ */
+static double heap_bytes(void)
+{
+    struct mallinfo2 mi = mallinfo2();
+    return (double)mi.uordblks + (double)mi.hblkhd;
+}
+
+static double rss_bytes(void)
+{
+    FILE *fp = fopen("/proc/self/statm", "r");
+    long size = 0, res = 0;
+    if (fp) {
+        if (fscanf(fp, "%ld %ld", &size, &res) != 2)
+            res = 0;
+        fclose(fp);
+    }
+    return (double)res * (double)sysconf(_SC_PAGESIZE);
+}
+
+static int bench_instances(bench *b, long n, double *mib_per_instance)
+{
+    fmi2Component *c = calloc((size_t)n, sizeof *c);
+    bh_log *logs = calloc((size_t)n, sizeof *logs);
+    fmi2CallbackFunctions *cbs = malloc((size_t)n * sizeof *cbs);
+    double (*out)[MAN_NOUT] = malloc((size_t)n * sizeof *out);
+    int rc = -1;
+    if (!c || !logs || !cbs || !out) {
+        fprintf(stderr, "bench_fmu: out of memory for %ld instances\n", n);
+        goto done;
+    }
+    for (long i = 0; i < n; i++) {
+        const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &logs[i]};
+        memcpy(&cbs[i], &cb, sizeof cb);
+    }
+    const double heap0 = heap_bytes(), rss0 = rss_bytes();
+    const double t0 = bench_now();
+    char name[32];
+    for (long i = 0; i < n; i++) {
+        snprintf(name, sizeof name, "auv%ld", i);
+        c[i] = start(b, &cbs[i], name, RTOL, 0.0, 0.0);
+        if (!c[i])
+            goto done;
+        if (b->f.DoStep(c[i], 0.0, MAN_DT, fmi2True) != fmi2OK) /* CVODE allocates here */
+            goto done;
+    }
+    const double t1 = bench_now();
+    const double heap1 = heap_bytes(), rss1 = rss_bytes();
+    /* lockstep: every instance gets the same rudder step at 5 s, 10 s simulated each */
+    const long steps = b->quick ? 40 : 200, kick = steps / 2;
+    const fmi2ValueReference vr_dr = b->vr_dr;
+    const double dr = 0.1;
+    for (long k = 1; k < steps; k++) {
+        for (long i = 0; i < n; i++) {
+            if (k == kick && b->f.SetReal(c[i], &vr_dr, 1, &dr) != fmi2OK)
+                goto done;
+            if (b->f.DoStep(c[i], (double)k * MAN_DT, MAN_DT, fmi2True) != fmi2OK)
+                goto done;
+        }
+    }
+    const double t2 = bench_now();
+    long differ = 0;
+    for (long i = 0; i < n; i++) {
+        if (b->f.GetReal(c[i], b->vr_out, MAN_NOUT, out[i]) != fmi2OK)
+            goto done;
+        if (memcmp(out[i], out[0], sizeof out[0]) != 0)
+            differ++;
+    }
+    for (long i = 0; i < n; i++) {
+        b->f.FreeInstance(c[i]);
+        c[i] = NULL;
+    }
+    malloc_trim(0);
+    const double heap2 = heap_bytes(), rss2 = rss_bytes();
+    const double sim = (double)steps * MAN_DT;
+    *mib_per_instance = (heap1 - heap0) / (double)n / 1048576.0;
+    printf("\n[5] %ld instances in one process (instantiated, initialised, one step each)\n", n);
+    printf("    heap (mallinfo2) %.1f KiB per instance, RSS %.1f KiB per instance; total heap "
+           "%.1f MiB, RSS %.1f MiB\n", (heap1 - heap0) / (double)n / 1024.0,
+           (rss1 - rss0) / (double)n / 1024.0, (heap1 - heap0) / 1048576.0,
+           (rss1 - rss0) / 1048576.0);
+    printf("    creating them: %.3f s (%.3f ms each)\n", t1 - t0, 1e3 * (t1 - t0) / (double)n);
+    printf("    lockstep %.3g s simulated each with a rudder step at %.3g s: %.3f s CPU, %.0f x "
+           "real time aggregate, %.3f us per DoStep\n", sim, (double)kick * MAN_DT, t2 - t1,
+           (double)n * sim / (t2 - t1), 1e6 * (t2 - t1) / ((double)n * (double)(steps - 1)));
+    printf("    after freeing all: heap %+.1f KiB vs before (RSS %+.1f MiB); instances with "
+           "different end states: %ld of %ld\n", (heap2 - heap0) / 1024.0,
+           (rss2 - rss0) / 1048576.0, differ, n);
+    if (differ) {
+        fprintf(stderr, "bench_fmu: identical instances ended in different states\n");
+        goto done;
+    }
+    rc = 0;
+done:
+    if (c)
+        for (long i = 0; i < n; i++)
+            if (c[i])
+                b->f.FreeInstance(c[i]);
+    if (rc != 0)
+        b->failed = 1;
+    free(c);
+    free(logs);
+    free(cbs);
+    free(out);
+    return rc;
+}
+
+/* ---- 2. RK4 at equal end-point accuracy ---------------------------------------------------- */
+typedef struct {
+    double rhs_ratio;             /* FMU solver + Jacobian RHS / RK4 RHS at equal accuracy */
+    double rhs_ratio_outputs;     /* the same with the FMU's per-DoStep output evaluation */
+    double time_ratio;            /* FMU time / RK4 time at equal accuracy */
+    int valid;
+} rk4_result;
+
+static int bench_rk4(bench *b, const fmu_run *fmu, rk4_result *res)
+{
+    res->valid = 0;
+    double x[VEH_NSTATE], ref[MAN_NOUT], o[MAN_NOUT], att, vel;
+    long nrhs;
+    man_rk4(&b->model, b->t_end, REF_H, x, &nrhs);
+    man_outputs(x, ref);
+    /* the FMU's own tight run must land on the RK4 reference: same physics, same start */
+    fmu_run tight;
+    if (fly_fresh(b, REF_RTOL, REF_ATOL, &tight) != 0)
+        return -1;
+    double rk4_half[MAN_NOUT];
+    man_rk4(&b->model, b->t_end, 2.0 * REF_H, x, &nrhs);
+    man_outputs(x, rk4_half);
+    const double e_ref_rk4 = man_position_error(rk4_half, ref, NULL, NULL) / 15.0;
+    const double e_ref_fmu = man_position_error(tight.out, ref, &att, &vel);
+    const double e_fmu = man_position_error(fmu->out, ref, &att, &vel);
+    const double att_fmu = att, vel_fmu = vel;
+    printf("\n[2] end-point accuracy at t = %.0f s vs a reference (RK4, h = %g s; its own "
+           "error estimate (h vs 2h)/15 = %.2e m)\n", b->t_end, REF_H, e_ref_rk4);
+    printf("    reference end point: x %.6f y %.6f z %.6f m, psi %.6f rad, u %.6f m/s\n",
+           ref[0], ref[1], ref[2], ref[5], ref[6]);
+    printf("    FMU at rtol %g, atol %g: |dpos| %.3e m vs reference (check: same physics)\n",
+           REF_RTOL, REF_ATOL, e_ref_fmu);
+    printf("    FMU at rtol %g (default atol): |dpos| %.3e m, attitude %.2e rad, velocity "
+           "%.2e m/s\n", RTOL, e_fmu, att_fmu, vel_fmu);
+    if (!(e_ref_fmu <= fmax(0.05 * e_fmu, 1e-7))) {
+        fprintf(stderr, "bench_fmu: the FMU's tight run and the RK4 reference differ by %.3e m "
+                "(> 5%% of the error being measured): the twin does not solve the FMU's "
+                "problem\n", e_ref_fmu);
+        b->failed = 1;
+        return -1;
+    }
+    static const double hs[] = {2.0, 1.0, 0.5, 0.25, 0.2, 0.125, 0.1, 0.0625, 0.05, 0.04,
+                                0.025, 0.02, 0.0125, 0.01, 0.005};
+    const size_t nh = sizeof hs / sizeof hs[0];
+    double err[sizeof hs / sizeof hs[0]];
+    printf("    RK4 step h:   ");
+    for (size_t i = 0; i < nh; i++)
+        printf(" %9g", hs[i]);
+    printf("\n    |dpos| (m):   ");
+    size_t pick = nh;
+    for (size_t i = 0; i < nh; i++) {
+        man_rk4(&b->model, b->t_end, hs[i], x, &nrhs);
+        man_outputs(x, o);
+        err[i] = man_position_error(o, ref, NULL, NULL);
+        if (!isfinite(err[i]))
+            err[i] = INFINITY;
+        printf(" %9.2e", err[i]);
+        if (pick == nh && err[i] <= e_fmu)
+            pick = i;
+    }
+    printf("\n");
+    if (pick == nh) {
+        printf("    no RK4 step down to %g s reaches the FMU's error\n", hs[nh - 1]);
+        return 0;
+    }
+    /* equal accuracy step: log-log interpolation between the bracketing grid steps */
+    double h_eq = hs[pick];
+    if (pick > 0 && isfinite(err[pick - 1]) && err[pick] > 0.0 && err[pick - 1] > err[pick]) {
+        const double slope = log(err[pick - 1] / err[pick]) / log(hs[pick - 1] / hs[pick]);
+        h_eq = hs[pick] * pow(e_fmu / err[pick], 1.0 / slope);
+        printf("    local order %.2f between h = %g and %g s\n", slope, hs[pick - 1], hs[pick]);
+    }
+    const int reps = b->quick ? 1 : 5;
+    double tw[MAX_REPS];
+    for (int r = 0; r < reps; r++) {
+        const double t0 = bench_now();
+        man_rk4(&b->model, b->t_end, hs[pick], x, &nrhs);
+        tw[r] = bench_now() - t0;
+    }
+    const double t_grid = bench_median(tw, (size_t)reps);
+    const double rhs_eq = 4.0 * b->t_end / h_eq, t_eq = t_grid * hs[pick] / h_eq;
+    printf("    RK4 h = %g s (largest grid step with error <= FMU's): %ld RHS, %.4f s CPU "
+           "(%.0f x real time)\n", hs[pick], nrhs, t_grid, b->t_end / t_grid);
+    printf("    RK4 at equal error (h = %.4g s, interpolated): %.0f RHS, %.4f s CPU\n", h_eq,
+           rhs_eq, t_eq);
+    if (fmu->st.steps >= 0) {
+        const double fmu_rhs = (double)(fmu->st.rhs + (long)VEH_NSTATE * fmu->st.jac);
+        res->rhs_ratio = fmu_rhs / rhs_eq;
+        res->rhs_ratio_outputs = (fmu_rhs + (double)fmu->dosteps) / rhs_eq;
+        printf("    FMU: %.0f RHS (solver + Jacobian; +%ld output force evaluations), %.4f s "
+               "-> RHS ratio FMU/RK4 %.3f, time ratio %.3f\n", fmu_rhs, fmu->dosteps, fmu->secs,
+               res->rhs_ratio, fmu->secs / t_eq);
+    }
+    res->time_ratio = fmu->secs / t_eq;
+    res->valid = fmu->st.steps >= 0;
+    if (h_eq > MAN_DT)
+        printf("    note: h > %.3g s, so RK4 would also need dense output (no extra RHS) to "
+               "report every communication point\n", MAN_DT);
+    return 0;
+}
+
+/* ---- main ---------------------------------------------------------------------------- */
+/* Opens the FMU and finds its variables; with_twin also builds the RK4 twin (left out when
+ * profiling, so the profile holds only the FMU's own copy of the model). */
+static int setup(bench *b, const char *dir, int with_twin)
+{
+    char err[1024];
+    if (bh_open(&b->f, dir, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_fmu: %s\n", err);
+        return -1;
+    }
+    for (int i = 0; i < MAN_NOUT; i++)
+        if (lookup(b, man_output_names[i], &b->vr_out[i]) != 0)
+            return -1;
+    if (lookup(b, "trim_speed", &b->vr_trim_speed) || lookup(b, "z0", &b->vr_z0) ||
+        lookup(b, "atol", &b->vr_atol) || lookup(b, "delta_r", &b->vr_dr) ||
+        lookup(b, "delta_s", &b->vr_ds) || lookup(b, "trim_delta_r", &b->vr_trim_dr) ||
+        lookup(b, "trim_delta_s", &b->vr_trim_ds))
+        return -1;
+    if (!with_twin)
+        return 0;
+    /* the twin uses the set the FMU packages */
+    char set[4400];
+    snprintf(set, sizeof set, "%s/resources/remus100.xml", dir);
+    if (man_model_init(&b->model, set, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_fmu: model twin: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    bench b;
+    memset(&b, 0, sizeof b);
+    const char *dir = AUV_FMU_ROOT "/REMUS100", *profile = NULL;
+    long ninst = -1;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--quick") == 0)
+            b.quick = 1;
+        else if (strcmp(argv[i], "--fmu") == 0 && i + 1 < argc)
+            dir = argv[++i];
+        else if (strcmp(argv[i], "--instances") == 0 && i + 1 < argc)
+            ninst = atol(argv[++i]);
+        else if (strcmp(argv[i], "--profile") == 0 && i + 1 < argc)
+            profile = argv[++i];
+        else {
+            fprintf(stderr, "usage: %s [--fmu DIR] [--quick] [--instances N] "
+                    "[--profile manoeuvre|idle]\n", argv[0]);
+            return 2;
+        }
+    }
+    if (ninst <= 0)
+        ninst = b.quick ? 10 : 1000;
+    b.t_end = b.quick ? MAN_T_QUICK : MAN_T_END;
+    if (setup(&b, dir, profile == NULL) != 0) {
+        bh_close(&b.f);
+        man_model_free(&b.model);
+        return 1;
+    }
+    if (profile) {
+        fmu_run r;
+        double us;
+        int rc = strcmp(profile, "idle") == 0 ? bench_idle(&b, &us) : fly_fresh(&b, RTOL, 0.0, &r);
+        if (rc == 0 && strcmp(profile, "idle") != 0)
+            printf("profile: manoeuvre %.0f s in %.4f s\n", b.t_end, r.secs);
+        man_model_free(&b.model);
+        bh_close(&b.f);
+        return rc == 0 ? 0 : 1;
+    }
+    printf("bench_fmu: %s (%s)%s\n", b.f.id, dir, b.quick ? " [quick mode: numbers are not "
+           "meaningful]" : "");
+    if (!bench_optimised_build())
+        printf("  WARNING: the benchmark is not an optimised build (use CMAKE_BUILD_TYPE=Release; "
+               "the FMU is built with the same flags)\n");
+    fmu_run run;
+    rk4_result rk = {0};
+    double idle_us = NAN, init_ms = NAN, mem_mib = NAN;
+    const int ok = bench_speed(&b, &run) == 0;
+    if (ok)
+        bench_rk4(&b, &run, &rk);
+    bench_idle(&b, &idle_us);
+    bench_instantiate(&b, &init_ms);
+    bench_instances(&b, ninst, &mem_mib);
+
+    printf("\nsummary (issue 7 targets)                             measured unit          "
+           "target     ratio\n");
+    if (ok)
+        bench_row(b.quick ? "x real time, 60 s manoeuvre, rtol 1e-6" : "x real time, 600 s manoeuvre, rtol 1e-6",
+                  b.t_end / run.secs, "x", TARGET_XRT, 0);
+    bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
+    bench_row("instantiate + initialise", init_ms, "ms", TARGET_INIT_MS, 1);
+    bench_row("heap per instance", mem_mib, "MiB", TARGET_MEM_MIB, 1);
+    if (rk.valid) {
+        bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);
+        bench_row("  same, counting the FMU's output evaluations", rk.rhs_ratio_outputs, "", 1.0, 1);
+        printf("  %-44s %12.4g (FMU time / RK4 time at equal accuracy; no target)\n",
+               "time ratio FMU / RK4", rk.time_ratio);
+    }
+    printf("  (ratio < 1 meets the target; for x real time the ratio is target/measured)\n");
+    man_model_free(&b.model);
+    bh_close(&b.f);
+    return b.failed ? 1 : 0;
+}

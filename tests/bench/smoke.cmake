@@ -1,0 +1,16 @@
+# bench.smoke: every benchmark in --quick mode must run and exit 0 (see CMakeLists.txt).
+foreach(cmd RHS SOLVER FMU)
+  if(NOT ${cmd})
+    continue()
+  endif()
+  set(args --quick)
+  if(cmd STREQUAL "FMU")
+    list(APPEND args --fmu ${FMU_DIR})
+  endif()
+  execute_process(COMMAND ${${cmd}} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  message("${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${${cmd}} --quick failed (exit ${rc})")
+  endif()
+endforeach()
