@@ -5,7 +5,8 @@ include(GNUInstallDirs)
 
 add_library(fmurun_lib STATIC
   lib/fr_error.c lib/fr_archive.c lib/fr_md.c lib/fr_loader.c lib/fr_instance.c
-  lib/fr_values.c lib/fr_csv.c lib/fr_input.c lib/fr_output.c lib/fr_model.c lib/fr_run.c)
+  lib/fr_values.c lib/fr_csv.c lib/fr_input.c lib/fr_output.c lib/fr_model.c lib/fr_run.c
+  lib/fr_ssd.c lib/fr_ssp.c lib/fr_system.c)
 target_include_directories(fmurun_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(fmurun_lib PUBLIC PkgConfig::LIBXML2 PkgConfig::MINIZIP ZLIB::ZLIB ${CMAKE_DL_LIBS} m)
 
@@ -65,6 +66,31 @@ fr_add_test_fmu(Oscillator)
 fr_add_test_fmu(NoDoStep TESTFMU_OMIT_DOSTEP)
 fr_add_test_fmu(WrongVersion TESTFMU_WRONG_VERSION)
 
+# The system runner's test FMU (fmurun --system): testfmu/integrator.c, x' = g*u stepped
+# exactly, with x and u in UNIT (FACTOR m; display unit DISPLAY = 1000 UNIT).
+function(fr_add_integrator_fmu id unit factor display)
+  set(dir ${FR_TESTFMU_DIR}/${id})
+  add_library(testfmu_${id} SHARED testfmu/integrator.c)
+  target_include_directories(testfmu_${id} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(testfmu_${id} PRIVATE m)
+  if(NOT AUV_SANITIZE)
+    target_link_options(testfmu_${id} PRIVATE -Wl,--no-undefined)
+  endif()
+  set_target_properties(testfmu_${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${dir}/binaries/linux64)
+  set(MODEL_IDENTIFIER ${id})
+  set(X_UNIT ${unit})
+  set(X_FACTOR ${factor})
+  set(X_DISPLAY ${display})
+  configure_file(testfmu/integrator.xml ${dir}/modelDescription.xml @ONLY)
+  add_custom_command(OUTPUT ${FR_TESTFMU_DIR}/${id}.fmu
+    COMMAND mkfmu ${FR_TESTFMU_DIR}/${id}.fmu ${dir}
+    DEPENDS mkfmu testfmu_${id} ${dir}/modelDescription.xml VERBATIM)
+  add_custom_target(testfmu_${id}_fmu ALL DEPENDS ${FR_TESTFMU_DIR}/${id}.fmu)
+endfunction()
+fr_add_integrator_fmu(Integrator m 1 mm)
+fr_add_integrator_fmu(IntegratorKm km 1000 m)
+
 # ---- tests ----
 add_executable(harness_check tests/harness_check.c)
 target_link_libraries(harness_check PRIVATE fr_zipwrite m)
@@ -73,7 +99,7 @@ target_link_libraries(harness_lib_test PRIVATE fmurun_lib fr_zipwrite)
 
 set(FR_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(FR_CLI_TESTS
-  cli_help cli_usage_errors system_not_implemented
+  cli_help cli_usage_errors system_missing_file
   timing_exact default_experiment free_response damped_response
   input_ramp input_events set_display_units set_errors discard log_fmi_calls resource_uri plot
   zip_traversal zip_absolute zip_symlink zip_lying_size zip_declared_huge zip_ratio_bomb
@@ -86,6 +112,25 @@ foreach(t ${FR_CLI_TESTS})
 endforeach()
 add_test(NAME harness.lib COMMAND harness_lib_test ${FR_WORK}/lib)
 
+# fmurun --system: systems of the Integrator FMUs against closed-form master recurrences,
+# malformed .ssd/.ssp files, usage (tests/system_check.c).
+add_executable(system_check tests/system_check.c)
+target_link_libraries(system_check PRIVATE fr_zipwrite m)
+set(FR_SYSTEM_TESTS loop_jacobi loop_gauss_seidel loop_order chain default_columns ssp discard
+  bad_xml missing_component unknown_connector causality_mismatch type_mismatch structure_errors
+  binding_errors ssp_hostile usage)
+foreach(t ${FR_SYSTEM_TESTS})
+  add_test(NAME harness.system.${t}
+    COMMAND system_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/system_${t})
+endforeach()
+# The project's REMUS 100 + Autopilot system (fmu/ssp, target ssp) through fmurun --system.
+if(TARGET ssp)
+  add_test(NAME harness.system.remus_autopilot
+    COMMAND system_check remus_autopilot $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/system_remus_autopilot)
+  set_tests_properties(harness.system.remus_autopilot PROPERTIES
+    ENVIRONMENT "SYSTEM_CHECK_SSP=${CMAKE_BINARY_DIR}/fmu/REMUS100_autopilot.ssp")
+endif()
+
 # The same cases with fmurun under valgrind: no invalid access, no definite leak, on the
 # happy path and on the refusal paths (valgrind's own exit code 99 fails the check).
 find_program(FR_VALGRIND valgrind)
@@ -94,6 +139,12 @@ if(FR_VALGRIND)
     add_test(NAME harness.valgrind.${t}
       COMMAND harness_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/valgrind_${t})
     set_tests_properties(harness.valgrind.${t} PROPERTIES ENVIRONMENT
+      "HARNESS_WRAPPER=${FR_VALGRIND} --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect")
+  endforeach()
+  foreach(t loop_gauss_seidel discard ssp_hostile causality_mismatch)
+    add_test(NAME harness.valgrind.system_${t}
+      COMMAND system_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/valgrind_system_${t})
+    set_tests_properties(harness.valgrind.system_${t} PROPERTIES ENVIRONMENT
       "HARNESS_WRAPPER=${FR_VALGRIND} --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect")
   endforeach()
 else()

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "fr_run.h"
+#include "fr_system.h"
 
 #ifndef FMURUN_VERSION
 #define FMURUN_VERSION "unknown"
@@ -64,7 +65,18 @@ static void usage(FILE *f)
         "  --instance-name N    instanceName for fmi2Instantiate (default: modelIdentifier)\n"
         "  --plot FILE.png      plot the run with gnuplot (needs --output and gnuplot on PATH;\n"
         "                       on Debian: apt-get install gnuplot-nox)\n"
-        "  --system FILE        run a system of FMUs (SSP): not implemented yet\n"
+        "  --system FILE        run a system of FMUs instead of one FMU: an SSP .ssp archive\n"
+        "                       (SystemStructure.ssd + resources/*.fmu), a SystemStructure.ssd\n"
+        "                       (FMU sources relative to it) or an unpacked .ssp folder. Start,\n"
+        "                       stop and step default to the .ssd's DefaultExperiment and its\n"
+        "                       OSP base step (osp:FixedStepAlgorithm baseStepSize). --set and\n"
+        "                       --output-vars name variables as COMPONENT.NAME; the CSV has time\n"
+        "                       and every connected connector as COMPONENT.CONNECTOR (default)\n"
+        "  --master ALGORITHM   with --system: jacobi (default; all components read the outputs\n"
+        "                       at t, then all step) or gauss-seidel (components step one after\n"
+        "                       another, sources first; a loop starts at the component listed\n"
+        "                       first in the .ssd; later ones get the earlier ones' outputs at\n"
+        "                       t+step)\n"
         "  --help, --version\n"
         "\n"
         "Messages of the FMU are printed as \"[instance] status category: message\" on stderr.\n"
@@ -72,7 +84,8 @@ static void usage(FILE *f)
         "Exit status: 0 the run reached the stop time; 1 the FMU failed or stopped early\n"
         "(fmi2Discard, fmi2Error, fmi2Fatal; the CSV holds every row computed) or the plot\n"
         "failed, or a signal (Ctrl-C) stopped it; 2 bad usage or a feature not available;\n"
-        "3 the FMU, its modelDescription.xml, its binary or an input file was rejected.\n",
+        "3 the FMU, its modelDescription.xml, its binary or an input file was rejected (with\n"
+        "--system also: the .ssd/.ssp, or a component that does not match its declaration).\n",
         f);
 }
 
@@ -187,7 +200,7 @@ int main(int argc, char **argv)
 {
     enum {
         O_START = 256, O_STOP, O_STEP, O_TOL, O_SET, O_INPUT, O_OUTPUT, O_VARS, O_LOGCALLS, O_FMULOG, O_NAME,
-        O_PLOT, O_SYSTEM, O_HELP, O_VERSION
+        O_PLOT, O_SYSTEM, O_MASTER, O_HELP, O_VERSION
     };
     static const struct option longopts[] = {
         {"start", required_argument, NULL, O_START},
@@ -203,13 +216,14 @@ int main(int argc, char **argv)
         {"instance-name", required_argument, NULL, O_NAME},
         {"plot", required_argument, NULL, O_PLOT},
         {"system", required_argument, NULL, O_SYSTEM},
+        {"master", required_argument, NULL, O_MASTER},
         {"help", no_argument, NULL, O_HELP},
         {"version", no_argument, NULL, O_VERSION},
         {NULL, 0, NULL, 0},
     };
     fr_run_options opt = fr_run_defaults();
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    const char *plot = NULL, *system_file = NULL;
+    const char *plot = NULL, *system_file = NULL, *master = NULL;
     if (!sets) {
         fputs("fmurun: out of memory\n", stderr);
         return FR_EXIT_SIM_FAILED;
@@ -232,6 +246,7 @@ int main(int argc, char **argv)
         case O_NAME: opt.instance_name = optarg; break;
         case O_PLOT: plot = optarg; break;
         case O_SYSTEM: system_file = optarg; break;
+        case O_MASTER: master = optarg; break;
         case O_HELP: usage(stdout); free(sets); return FR_EXIT_OK;
         case O_VERSION: printf("fmurun %s (FMI 2.0 co-simulation host)\n", FMURUN_VERSION); free(sets); return FR_EXIT_OK;
         case ':':
@@ -250,14 +265,26 @@ int main(int argc, char **argv)
     }
     opt.sets = sets;
     int npos = argc - optind;
-    if (system_file) {
-        /* A master algorithm for SSP systems will be its own module beside fr_run (one
-         * fr_model and fr_instance per component); until then, say so plainly. */
-        fprintf(stderr, "fmurun: --system %s: running a system of FMUs (SSP) is not implemented yet\n", system_file);
+    fr_system_options sys = fr_system_defaults();
+    if (master && !system_file) {
+        fputs("fmurun: --master needs --system (a single FMU has no master algorithm)\n", stderr);
         free(sets);
         return FR_EXIT_USAGE;
     }
-    if (npos != 1) {
+    if (master && fr_master_parse(master, &sys.master) != 0) {
+        fprintf(stderr, "fmurun: --master '%s': expected jacobi or gauss-seidel\n", master);
+        free(sets);
+        return FR_EXIT_USAGE;
+    }
+    if (system_file) {
+        const char *bad = npos > 0 ? "an FMU argument" : plot ? "--plot (its panels look for single-FMU names)" : NULL;
+        if (bad) {
+            fprintf(stderr, "fmurun: --system cannot be combined with %s\n", bad);
+            free(sets);
+            return FR_EXIT_USAGE;
+        }
+    }
+    if (!system_file && npos != 1) {
         fprintf(stderr, npos == 0 ? "fmurun: no FMU given (see fmurun --help)\n"
                                   : "fmurun: exactly one FMU expected (see fmurun --help)\n");
         free(sets);
@@ -294,7 +321,13 @@ int main(int argc, char **argv)
     fr_error err;
     fr_error_clear(&err);
     fr_run_result res;
-    int code = fr_run_path(argv[optind], &opt, &res, &err);
+    int code;
+    if (system_file) {
+        sys.run = opt;
+        code = fr_system_run_path(system_file, &sys, &res, &err);
+    } else {
+        code = fr_run_path(argv[optind], &opt, &res, &err);
+    }
     if (code != FR_EXIT_OK) fprintf(stderr, "fmurun: %s\n", err.msg);
     if (code != FR_EXIT_OK && (code == FR_EXIT_SIM_FAILED && res.rows > 0) && opt.output_path)
         fprintf(stderr, "fmurun: %lu rows up to t=%.17g are in %s\n", res.rows, res.end_time, opt.output_path);

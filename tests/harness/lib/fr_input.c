@@ -79,6 +79,14 @@ static const fr_variable *header_variable(const fr_model_description *md, char *
     return fr_md_find(md, cell);
 }
 
+/* Slope of a segment; the difference of two finite values can overflow where the slope
+ * itself does not. Non-finite only when the slope is beyond a double (refused at load). */
+static double segment_slope(double x0, double x1, double dt)
+{
+    double s = (x1 - x0) / dt;
+    return isfinite(s) ? s : x1 / dt - x0 / dt;
+}
+
 static int grow(fr_input *in)
 {
     size_t cap = in->cap ? in->cap * 2 : 256;
@@ -178,14 +186,19 @@ fr_input *fr_input_load(const char *path, const fr_model_description *md, fr_err
                         fr_error_set(err, "%s:%ld: column '%s': only Real columns can have a unit", path, lineno, shown);
                         goto fail;
                     }
-                    /* Two conversions give the affine map display -> unit: si = a*x + b. */
-                    double s0, s1;
-                    if (fr_unit_to_si(v, unit, 0.0, &s0, err) != 0 || fr_unit_to_si(v, unit, 1.0, &s1, err) != 0) {
+                    /* Keep the display unit's own factor and offset (si = (x - offset) / factor,
+                       as fr_unit_to_si computes it): an affine map fitted through two points
+                       loses everything when offset/factor dwarfs 1/factor. */
+                    double s0;
+                    if (fr_unit_to_si(v, unit, 0.0, &s0, err) != 0) {
                         fr_error_prefix(err, "%s:%ld: ", path, lineno);
                         goto fail;
                     }
-                    factor[c] = s1 - s0;
-                    offset[c] = s0;
+                    const fr_display_unit *du = strcmp(unit, v->unit) == 0 ? NULL : fr_md_find_display_unit(v, unit);
+                    if (du) {
+                        factor[c] = du->factor;
+                        offset[c] = du->offset;
+                    }
                 }
                 if (v->type == FR_STRING) in->cols[c].str = calloc(1, sizeof(char *));
                 else in->cols[c].num = calloc(1, sizeof(double));
@@ -232,7 +245,14 @@ fr_input *fr_input_load(const char *path, const fr_model_description *md, fr_err
                                  col->var->name, cell);
                     goto fail;
                 }
-                col->num[r] = factor[c] * x + offset[c];
+                /* a finite cell can still overflow in the variable's unit (tiny factors) */
+                double si = (x - offset[c]) / factor[c];
+                if (!isfinite(si)) {
+                    fr_error_set(err, "%s:%ld: column '%s': '%s' is out of range once converted to %s", path,
+                                 lineno, col->var->name, cell, col->var->unit ? col->var->unit : "its unit");
+                    goto fail;
+                }
+                col->num[r] = si;
                 continue;
             }
             if (fr_value_parse(col->var, cell, &val, err) != 0) {
@@ -249,6 +269,18 @@ fr_input *fr_input_load(const char *path, const fr_model_description *md, fr_err
     if (in->nrows == 0) {
         fr_error_set(err, "%s: no data rows after the header", path);
         goto fail;
+    }
+    /* the derivative handed to fmi2SetRealInputDerivatives must exist */
+    for (size_t c = 0; c < in->ncols; c++) {
+        if (!in->cols[c].interpolate) continue;
+        for (size_t r = 0; r + 1 < in->nrows; r++) {
+            double dt = in->time[r + 1] - in->time[r];
+            if (dt > 0 && !isfinite(segment_slope(in->cols[c].num[r], in->cols[c].num[r + 1], dt))) {
+                fr_error_set(err, "%s: column '%s': the slope between t = %.17g and t = %.17g is beyond the range of a double",
+                             path, in->cols[c].var->name, in->time[r], in->time[r + 1]);
+                goto fail;
+            }
+        }
     }
     size_t n = in->ncols ? in->ncols : 1;
     in->vr = calloc(n, sizeof *in->vr);
@@ -311,8 +343,13 @@ void fr_input_value(const fr_input *in, size_t c, double t, fr_value *out, doubl
     if (col->interpolate && i >= 0 && r + 1 < in->nrows) {
         double t0 = in->time[r], t1 = in->time[r + 1];
         double x1 = col->num[r + 1];
-        double s = (x1 - x) / (t1 - t0);
-        if (t > t0) x = x + (x1 - x) * ((t - t0) / (t1 - t0));
+        double s = segment_slope(x, x1, t1 - t0);
+        if (t > t0) {
+            double w = (t - t0) / (t1 - t0), d = x1 - x;
+            double y = isfinite(d) ? x + d * w : x * (1.0 - w) + x1 * w;
+            /* stay within the segment's ends despite rounding */
+            x = fmin(fmax(y, fmin(x, x1)), fmax(x, x1));
+        }
         if (slope) *slope = s;
     }
     switch (out->type) {

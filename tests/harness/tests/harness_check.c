@@ -359,9 +359,10 @@ static void t_cli_usage_errors(void)
     free(f);
 }
 
-static void t_system_not_implemented(void)
+/* --system runs SSP systems (tested by system_check.c); a missing file is refused. */
+static void t_system_missing_file(void)
 {
-    expect_fail(RUN("--system", "plant.ssd"), 2, "not implemented yet");
+    expect_fail(RUN("--system", "plant.ssd"), 3, "cannot open 'plant.ssd'");
 }
 
 /* Communication points are exactly start + k*step (and stop at the end): the FMU checks
@@ -1133,7 +1134,7 @@ typedef struct test_entry {
 static const test_entry TESTS[] = {
     {"cli_help", t_cli_help},
     {"cli_usage_errors", t_cli_usage_errors},
-    {"system_not_implemented", t_system_not_implemented},
+    {"system_missing_file", t_system_missing_file},
     {"timing_exact", t_timing_exact},
     {"default_experiment", t_default_experiment},
     {"free_response", t_free_response},
