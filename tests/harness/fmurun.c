@@ -64,7 +64,9 @@ static void usage(FILE *f)
         "  --fmu-logging        instantiate with loggingOn=true (the FMU's debug messages)\n"
         "  --instance-name N    instanceName for fmi2Instantiate (default: modelIdentifier)\n"
         "  --plot FILE.png      plot the run with gnuplot (needs --output and gnuplot on PATH;\n"
-        "                       on Debian: apt-get install gnuplot-nox)\n"
+        "                       on Debian: apt-get install gnuplot-nox); with --system it\n"
+        "                       plots the component named by --plot-component\n"
+        "  --plot-component C   with --system and --plot: the component to plot (default vehicle)\n"
         "  --system FILE        run a system of FMUs instead of one FMU: an SSP .ssp archive\n"
         "                       (SystemStructure.ssd + resources/*.fmu), a SystemStructure.ssd\n"
         "                       (FMU sources relative to it) or an unpacked .ssp folder. Start,\n"
@@ -166,15 +168,18 @@ static size_t gp_quote(char *buf, size_t size, size_t used, const char *s)
     return used;
 }
 
-static int run_gnuplot(const char *script, const char *csv, const char *png)
+/* Plots csv into png; prefix ("" or "component.") selects one component of a system CSV. */
+static int run_gnuplot(const char *script, const char *csv, const char *png, const char *prefix)
 {
-    size_t size = strlen(csv) * 2 + strlen(png) * 2 + 64;
+    size_t size = strlen(csv) * 2 + strlen(png) * 2 + strlen(prefix) * 2 + 64;
     char *expr = malloc(size);
     if (!expr) return -1;
     size_t used = (size_t)snprintf(expr, size, "csv=");
     used = gp_quote(expr, size, used, csv);
     used += (size_t)snprintf(expr + used, size - used, "; png=");
     used = gp_quote(expr, size, used, png);
+    used += (size_t)snprintf(expr + used, used < size ? size - used : 0, "; prefix=");
+    used = gp_quote(expr, size, used, prefix);
     if (used >= size) {
         free(expr);
         return -1;
@@ -200,7 +205,7 @@ int main(int argc, char **argv)
 {
     enum {
         O_START = 256, O_STOP, O_STEP, O_TOL, O_SET, O_INPUT, O_OUTPUT, O_VARS, O_LOGCALLS, O_FMULOG, O_NAME,
-        O_PLOT, O_SYSTEM, O_MASTER, O_HELP, O_VERSION
+        O_PLOT, O_PLOT_COMPONENT, O_SYSTEM, O_MASTER, O_HELP, O_VERSION
     };
     static const struct option longopts[] = {
         {"start", required_argument, NULL, O_START},
@@ -215,6 +220,7 @@ int main(int argc, char **argv)
         {"fmu-logging", no_argument, NULL, O_FMULOG},
         {"instance-name", required_argument, NULL, O_NAME},
         {"plot", required_argument, NULL, O_PLOT},
+        {"plot-component", required_argument, NULL, O_PLOT_COMPONENT},
         {"system", required_argument, NULL, O_SYSTEM},
         {"master", required_argument, NULL, O_MASTER},
         {"help", no_argument, NULL, O_HELP},
@@ -223,7 +229,7 @@ int main(int argc, char **argv)
     };
     fr_run_options opt = fr_run_defaults();
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    const char *plot = NULL, *system_file = NULL, *master = NULL;
+    const char *plot = NULL, *system_file = NULL, *master = NULL, *plot_component = "vehicle";
     if (!sets) {
         fputs("fmurun: out of memory\n", stderr);
         return FR_EXIT_SIM_FAILED;
@@ -245,6 +251,7 @@ int main(int argc, char **argv)
         case O_FMULOG: opt.fmu_logging = true; break;
         case O_NAME: opt.instance_name = optarg; break;
         case O_PLOT: plot = optarg; break;
+        case O_PLOT_COMPONENT: plot_component = optarg; break;
         case O_SYSTEM: system_file = optarg; break;
         case O_MASTER: master = optarg; break;
         case O_HELP: usage(stdout); free(sets); return FR_EXIT_OK;
@@ -277,7 +284,7 @@ int main(int argc, char **argv)
         return FR_EXIT_USAGE;
     }
     if (system_file) {
-        const char *bad = npos > 0 ? "an FMU argument" : plot ? "--plot (its panels look for single-FMU names)" : NULL;
+        const char *bad = npos > 0 ? "an FMU argument" : NULL;
         if (bad) {
             fprintf(stderr, "fmurun: --system cannot be combined with %s\n", bad);
             free(sets);
@@ -332,7 +339,9 @@ int main(int argc, char **argv)
     if (code != FR_EXIT_OK && (code == FR_EXIT_SIM_FAILED && res.rows > 0) && opt.output_path)
         fprintf(stderr, "fmurun: %lu rows up to t=%.17g are in %s\n", res.rows, res.end_time, opt.output_path);
     if (script && (code == FR_EXIT_OK || (code == FR_EXIT_SIM_FAILED && res.rows > 0))) {
-        if (run_gnuplot(script, opt.output_path, plot) != 0) {
+        char prefix[256] = "";
+        if (system_file) snprintf(prefix, sizeof prefix, "%s.", plot_component);
+        if (run_gnuplot(script, opt.output_path, plot, prefix) != 0) {
             fprintf(stderr, "fmurun: gnuplot could not plot %s into %s\n", opt.output_path, plot);
             if (code == FR_EXIT_OK) code = FR_EXIT_SIM_FAILED;
         }

@@ -50,15 +50,32 @@ add_scenario(remus_turn_starboard ARGS --stop 60 --step 0.5 --tolerance 1e-9 ${S
 set_tests_properties(scenario.remus_turn_port PROPERTIES FIXTURES_SETUP turn_port)
 set_tests_properties(scenario.remus_turn_starboard PROPERTIES FIXTURES_REQUIRED turn_port)
 
-# README's main job: the default REMUS 100 manoeuvre -> build/demo/*.csv + *.png.
+# README's main job: the default REMUS 100 manoeuvre -> build/demo/*.csv + *.png. REMUS 100
+# (Prestero's coefficients) is open-loop unstable in both planes, so the manoeuvre is flown
+# by the autopilot FMU: start in trim at 1.54 m/s and 2 m depth, then turn to 180 deg and
+# change depth to 8 m, in the SSP system vehicle + autopilot (fmu/ssp).
 set(DEMO_DIR ${CMAKE_BINARY_DIR}/demo)
+set(DEMO_VARS vehicle.x,vehicle.y,vehicle.z,vehicle.phi,vehicle.theta,vehicle.psi,vehicle.u,vehicle.v,vehicle.w,vehicle.p,vehicle.q,vehicle.r,vehicle.U,vehicle.delta_r_actual,vehicle.delta_s_actual,vehicle.n,autopilot.delta_r,autopilot.delta_s)
 add_custom_target(demo
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${DEMO_DIR}
+  COMMAND $<TARGET_FILE:fmurun> --system ${CMAKE_BINARY_DIR}/fmu/REMUS100_autopilot.ssp
+          --stop 60 --set vehicle.z0=2 --set autopilot.depth_cmd=8 --set autopilot.heading_cmd=180deg
+          --output-vars ${DEMO_VARS}
+          --output ${DEMO_DIR}/remus100_manoeuvre.csv --plot ${DEMO_DIR}/remus100_manoeuvre.png
+  COMMAND ${CMAKE_COMMAND} -E echo "REMUS 100 manoeuvre (turn to 180 deg, 2 m -> 8 m depth, autopilot):"
+  COMMAND ${CMAKE_COMMAND} -E echo "  CSV:  ${DEMO_DIR}/remus100_manoeuvre.csv"
+  COMMAND ${CMAKE_COMMAND} -E echo "  plot: ${DEMO_DIR}/remus100_manoeuvre.png"
+  DEPENDS fmurun ssp
+  VERBATIM)
+
+# The open-loop version of the same kind of manoeuvre (trim fins, a stern-plane pulse, a port
+# turn) for users without the autopilot: it shows the open-loop instability.
+add_custom_target(demo_open_loop
   COMMAND ${CMAKE_COMMAND} -E make_directory ${DEMO_DIR}
   COMMAND $<TARGET_FILE:fmurun> --stop 60 --step 0.1 --set trim_speed=1.54 --set z0=5
           --input ${CMAKE_CURRENT_SOURCE_DIR}/remus100_manoeuvre_in.csv
-          --output ${DEMO_DIR}/remus100_manoeuvre.csv --plot ${DEMO_DIR}/remus100_manoeuvre.png
+          --output ${DEMO_DIR}/remus100_open_loop.csv --plot ${DEMO_DIR}/remus100_open_loop.png
           ${SC_FMU}
-  COMMAND ${CMAKE_COMMAND} -E echo "REMUS 100 manoeuvre: ${DEMO_DIR}/remus100_manoeuvre.csv"
-  COMMAND ${CMAKE_COMMAND} -E echo "plot:                ${DEMO_DIR}/remus100_manoeuvre.png"
+  COMMAND ${CMAKE_COMMAND} -E echo "open loop: ${DEMO_DIR}/remus100_open_loop.csv, .png"
   DEPENDS fmurun REMUS100_fmu
   VERBATIM)
