@@ -841,7 +841,7 @@ static void t_usage(void)
     expect_fail(RUN(f, "--master", "jacobi"), 2, "--master needs --system");
     expect_fail(RUN("--system", ssd, "--master", "newton"), 2, "expected jacobi or gauss-seidel");
     expect_fail(RUN("--system", ssd, f), 2, "cannot be combined with an FMU argument");
-    expect_fail(RUN("--system", ssd, "--plot", "x.png", "--output", "x.csv"), 2, "cannot be combined with --plot");
+    expect_fail(RUN("--system", ssd, "--plot", "x.png"), 2, "--plot needs --output");
     expect_fail(RUN("--system", ssd, "--input", "in.csv"), 2, "--input is not supported with --system");
     expect_fail(RUN("--system", ssd, "--instance-name", "n"), 2, "--instance-name is not used with --system");
     expect_fail(RUN("--system", ssd, "--set", "g=2"), 2, "name a variable as COMPONENT.NAME");
