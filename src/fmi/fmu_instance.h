@@ -9,6 +9,7 @@
 #include "integrator.h"
 #include "model/trim.h"
 #include "model/vehicle.h"
+#include "model/waves.h"
 
 /* Input channels that are clamped (log once per excursion beyond the limit). */
 enum { CL_RUDDER, CL_STERN, CL_BOW, CL_PROP, CL_THR0, CL_COUNT = CL_THR0 + VEH_MAX_THRUSTERS };
@@ -34,6 +35,7 @@ typedef struct {
     int enable[VF_COUNT];
     int enable_default[VF_COUNT];
     double thr_n[VEH_MAX_THRUSTERS];  /* per pkg thruster */
+    double thr_actual[VEH_MAX_THRUSTERS]; /* output n_<thruster>_actual, per pkg thruster */
     double forces[FMU_FORCE_ROWS][6];
     /* experiment */
     double t_start, t_stop;
@@ -41,8 +43,10 @@ typedef struct {
     double tolerance;
     int tolerance_defined;
     /* run */
-    vehicle_params params;           /* prepared parameters in use */
-    vehicle_inputs in;               /* inputs as the model sees them (clamped) */
+    vehicle_params params;           /* prepared parameters in use; params.sea = &sea */
+    veh_sea sea;                     /* built from the wave_* parameters with the params */
+    vehicle_inputs in;               /* inputs as the model sees them (clamped); in.t is
+                                        unused: every evaluation passes a copy with its time */
     integrator *integ;
     double t;                        /* time of the last communication point */
     double x[VEH_NSTATE];            /* state at t */
@@ -65,7 +69,8 @@ coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t
 int fmu_adopt_coeffset(fmu_instance *I, coeffset *cs, char *err, size_t errlen);
 /* Restores the start values of everything (fmi2Instantiate, fmi2Reset). */
 int fmu_reset_values(fmu_instance *I, char *err, size_t errlen);
-/* Builds the prepared parameters from the working set and the parameter values. */
+/* Builds the sea from the wave parameters and the prepared parameters from the working set
+ * and the parameter values. */
 int fmu_build_params(fmu_instance *I, char *err, size_t errlen);
 /* Params + inputs + trim + initial state + outputs: the work of leaving init mode. */
 int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen);

@@ -9,7 +9,6 @@
 
 #include "fmu_identity.h"
 #include "fmu_instance.h"
-#include "model/forces.h"
 
 coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t errlen)
 {
@@ -108,6 +107,66 @@ int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
     return fmu_adopt_coeffset(I, cs, err, errlen);
 }
 
+/* The sea kinds by their wave_spectrum numbers (the documented public values). */
+_Static_assert(SEA_REGULAR == 0 && SEA_JONSWAP == 1 && SEA_PM == 2, "wave_spectrum values");
+_Static_assert(WAVES_AT_CB == 0 && WAVES_ALONG_HULL == 1, "wave_mode values");
+
+/* Checks the wave parameters under their FMU names (sea_build knows only its own field
+ * names) and builds I->sea with gravity g when enable_waves is set. The names are checked
+ * whether or not it is set, so a bad value never waits silently for the switch. */
+static int build_sea(fmu_instance *I, double g, char *err, size_t errlen)
+{
+    const fmu_values *v = &I->vals;
+#define WAVE_CHECK(ok, name, ...)                                                          \
+    do {                                                                                   \
+        if (!(ok)) {                                                                       \
+            int n_ = snprintf(err, errlen, "wave parameter %s = ", name);                  \
+            if (n_ >= 0 && (size_t)n_ < errlen)                                            \
+                snprintf(err + n_, errlen - (size_t)n_, __VA_ARGS__);                      \
+            return -1;                                                                     \
+        }                                                                                  \
+    } while (0)
+    WAVE_CHECK(v->wave_Hs >= 0.0, "wave_Hs", "%g m: must be >= 0", v->wave_Hs);
+    WAVE_CHECK(v->wave_Tp > 0.0, "wave_Tp", "%g s: must be > 0", v->wave_Tp);
+    WAVE_CHECK(v->wave_gamma >= 1.0 && v->wave_gamma <= 20.0, "wave_gamma",
+               "%g: must be in [1, 20]", v->wave_gamma);
+    WAVE_CHECK(v->wave_spreading >= 0.0, "wave_spreading", "%g: must be >= 0",
+               v->wave_spreading);
+    WAVE_CHECK(v->water_depth >= 0.0, "water_depth", "%g m: must be >= 0 (0 = deep water)",
+               v->water_depth);
+    WAVE_CHECK(v->wave_components >= 1 && v->wave_components <= SEA_MAX_COMPONENTS,
+               "wave_components", "%d: must be in [1, %d]", v->wave_components,
+               SEA_MAX_COMPONENTS);
+    WAVE_CHECK(v->wave_spectrum >= SEA_REGULAR && v->wave_spectrum <= SEA_PM, "wave_spectrum",
+               "%d: must be 0 (regular), 1 (JONSWAP) or 2 (Pierson-Moskowitz)",
+               v->wave_spectrum);
+    WAVE_CHECK(v->wave_mode == WAVES_AT_CB || v->wave_mode == WAVES_ALONG_HULL, "wave_mode",
+               "%d: must be 0 (at the centre of buoyancy) or 1 (along the hull)", v->wave_mode);
+#undef WAVE_CHECK
+    if (!I->enable[VF_WAVES]) {
+        memset(&I->sea, 0, sizeof I->sea); /* calm: n = 0, never evaluated */
+        return 0;
+    }
+    sea_spec sp;
+    sea_spec_init(&sp);
+    sp.kind = v->wave_spectrum;
+    sp.Hs = v->wave_Hs;
+    sp.Tp = v->wave_Tp;
+    sp.gamma = v->wave_gamma;
+    sp.direction = v->wave_direction;
+    sp.spreading = v->wave_spreading;
+    sp.ncomponents = v->wave_components;
+    sp.seed = (uint64_t)(uint32_t)v->wave_seed; /* the Integer's 32 bits, sign included */
+    sp.water_depth = v->water_depth;
+    sp.g = g;
+    char e[512];
+    if (sea_build(&I->sea, &sp, e, sizeof e) != 0) {
+        snprintf(err, errlen, "wave parameters (wave_*, water_depth): %s", e);
+        return -1;
+    }
+    return 0;
+}
+
 int fmu_build_params(fmu_instance *I, char *err, size_t errlen)
 {
     vehicle_params p;
@@ -119,6 +178,10 @@ int fmu_build_params(fmu_instance *I, char *err, size_t errlen)
     for (int f = 0; f < VF_COUNT; f++)
         p.enable[f] = I->enable[f] ? 1 : 0;
     const fmu_values *v = &I->vals;
+    if (build_sea(I, p.g, err, errlen) != 0)
+        return -1;
+    p.sea = &I->sea;
+    p.wave_mode = v->wave_mode;
     if (!(v->fin_time_constant >= 0.0) || !(v->fin_rate_limit >= 0.0) || !(v->fin_max > 0.0)) {
         snprintf(err, errlen,
                  "fin actuator parameters need fin_time_constant >= 0, fin_rate_limit >= 0, "
@@ -176,29 +239,23 @@ void fmu_update_inputs(fmu_instance *I)
     in->current_ned[2] = v->current_down;
 }
 
-/* Rotation body -> NED of the state's quaternion. */
-static void rotation_of(const double x[VEH_NSTATE], double R[3][3])
+/* The model's inputs at time t (the sea is time-dependent; everything else is held). */
+static vehicle_inputs inputs_at(const fmu_instance *I, double t)
 {
-    double q[4];
-    kin_quat_normalise(x + S_Q0, q);
-    kin_rotation(q, R);
+    vehicle_inputs in = I->in;
+    in.t = t;
+    return in;
 }
 
-/* Velocity relative to the water in body axes, and the current in body axes. */
-static void relative_velocity(const fmu_instance *I, const double x[VEH_NSTATE], double vr[3],
-                              double vcb[3])
+/* 1 when the waves act on the vehicle (the RHS then depends on time). */
+static int waves_on(const fmu_instance *I)
 {
-    double R[3][3];
-    rotation_of(x, R);
-    for (int i = 0; i < 3; i++) {
-        vcb[i] = R[0][i] * I->in.current_ned[0] + R[1][i] * I->in.current_ned[1] +
-                 R[2][i] * I->in.current_ned[2];
-        vr[i] = x[S_U + i] - vcb[i];
-    }
+    return I->params.enable[VF_WAVES] && sea_active(&I->sea);
 }
 
 void fmu_compute_outputs(fmu_instance *I)
 {
+    const vehicle_inputs in = inputs_at(I, I->t);
     fmu_values *v = &I->vals;
     const double *x = I->x;
     v->x = x[S_X];
@@ -211,14 +268,20 @@ void fmu_compute_outputs(fmu_instance *I)
     v->p = x[S_P];
     v->q = x[S_Q];
     v->r = x[S_R];
-    double vr[3], vcb[3];
-    relative_velocity(I, x, vr, vcb);
-    v->U = sqrt(vr[0] * vr[0] + vr[1] * vr[1] + vr[2] * vr[2]);
-    v->delta_r_actual = fins_effective_delta(&I->params, FIN_RUDDER, x[S_DR], I->in.delta_cmd[FIN_RUDDER]);
-    v->delta_s_actual = fins_effective_delta(&I->params, FIN_STERN, x[S_DS], I->in.delta_cmd[FIN_STERN]);
-    v->delta_b_actual = fins_effective_delta(&I->params, FIN_BOW, x[S_DB], I->in.delta_cmd[FIN_BOW]);
+    vehicle_output_values o;
+    vehicle_outputs(&I->params, x, &in, &o);
+    v->U = o.U;
+    v->delta_r_actual = o.delta[FIN_RUDDER];
+    v->delta_s_actual = o.delta[FIN_STERN];
+    v->delta_b_actual = o.delta[FIN_BOW];
+    v->n_actual = o.n;
+    v->wave_elevation = o.zeta;
+    for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++) {
+        const long j = I->thr_map[t];
+        I->thr_actual[t] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
+    }
     vehicle_forces F;
-    vehicle_forces_eval(&I->params, x, &I->in, &F);
+    vehicle_forces_eval(&I->params, x, &in, &F);
     for (int f = 0; f < VF_COUNT; f++)
         memcpy(I->forces[f], F.tau[f], sizeof F.tau[f]);
     memcpy(I->forces[VF_COUNT], F.total, sizeof F.total);
@@ -251,7 +314,10 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
     if (v->trim_speed > 0.0) {
         veh_trim tr;
         char e[512];
-        if (vehicle_trim(&I->params, v->trim_speed, &I->in, &tr, e, sizeof e) != 0) {
+        /* the steady run of calm water: the mean state the waves then perturb */
+        vehicle_params calm = I->params;
+        calm.sea = NULL;
+        if (vehicle_trim(&calm, v->trim_speed, &I->in, &tr, e, sizeof e) != 0) {
             snprintf(err, errlen, "trim at trim_speed = %g m/s failed: %s", v->trim_speed, e);
             return -1;
         }
@@ -298,22 +364,50 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
 
 int fmu_rhs(double t, const double *x, double *dx, void *user)
 {
-    (void)t;
     const fmu_instance *I = user;
-    vehicle_derivatives(&I->params, x, &I->in, dx);
+    const vehicle_inputs in = inputs_at(I, t);
+    vehicle_derivatives(&I->params, x, &in, dx);
     for (int i = 0; i < VEH_NSTATE; i++)
         if (!isfinite(dx[i]))
             return 1; /* recoverable: CVODE retries with a smaller step */
     return 0;
 }
 
-/* Force-breakdown value of vr at state x. */
-static double force_at(const fmu_instance *I, const double x[VEH_NSTATE], unsigned idx)
+/* 1 for the value references of the F<dof>_<family|total> outputs. */
+static int is_force_vr(fmi2ValueReference vr)
 {
-    vehicle_forces F;
-    vehicle_forces_eval(&I->params, x, &I->in, &F);
-    const unsigned row = idx / 6, dof = idx % 6;
-    return row < VF_COUNT ? F.tau[row][dof] : F.total[dof];
+    return vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS;
+}
+
+/* Value of the output vr (a force-breakdown output, U or wave_elevation) at (t, x) with the
+ * inputs held. */
+static double output_at(const fmu_instance *I, const double x[VEH_NSTATE], double t,
+                        fmi2ValueReference vr)
+{
+    const vehicle_inputs in = inputs_at(I, t);
+    if (is_force_vr(vr)) {
+        vehicle_forces F;
+        vehicle_forces_eval(&I->params, x, &in, &F);
+        const unsigned row = (vr - FMU_VR_FORCE) / 6, dof = (vr - FMU_VR_FORCE) % 6;
+        return row < VF_COUNT ? F.tau[row][dof] : F.total[dof];
+    }
+    vehicle_output_values o;
+    vehicle_outputs(&I->params, x, &in, &o);
+    return vr == VR_U ? o.U : o.zeta;
+}
+
+/* d/dt of output_at along the trajectory (inputs held): central difference in time, the
+ * state stepped with its derivative dx and the time with it. */
+static double along_trajectory(const fmu_instance *I, const double dx[VEH_NSTATE],
+                               fmi2ValueReference vr)
+{
+    const double h = 1e-6;
+    double xp[VEH_NSTATE], xm[VEH_NSTATE];
+    for (int i = 0; i < VEH_NSTATE; i++) {
+        xp[i] = I->x[i] + h * dx[i];
+        xm[i] = I->x[i] - h * dx[i];
+    }
+    return (output_at(I, xp, I->t + h, vr) - output_at(I, xm, I->t - h, vr)) / (2 * h);
 }
 
 /* fmu_output_derivative maps value references to state indices by offset */
@@ -325,18 +419,16 @@ _Static_assert(VR_delta_b_actual - VR_delta_r_actual == FIN_BOW - FIN_RUDDER &&
 int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
 {
     double dx[VEH_NSTATE];
-    vehicle_derivatives(&I->params, I->x, &I->in, dx);
+    const vehicle_inputs in = inputs_at(I, I->t);
+    vehicle_derivatives(&I->params, I->x, &in, dx);
     const fmu_values *v = &I->vals;
     const double cph = cos(v->phi), sph = sin(v->phi), cth = cos(v->theta);
-    if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS) {
-        /* along the trajectory, inputs held: central difference in time */
-        const double h = 1e-6;
-        double xp[VEH_NSTATE], xm[VEH_NSTATE];
-        for (int i = 0; i < VEH_NSTATE; i++) {
-            xp[i] = I->x[i] + h * dx[i];
-            xm[i] = I->x[i] - h * dx[i];
-        }
-        *value = (force_at(I, xp, vr - FMU_VR_FORCE) - force_at(I, xm, vr - FMU_VR_FORCE)) / (2 * h);
+    if (is_force_vr(vr) || vr == VR_wave_elevation || (vr == VR_U && waves_on(I))) {
+        *value = along_trajectory(I, dx, vr);
+        return 0;
+    }
+    if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_THR_ACTUAL + I->nthr) {
+        *value = 0.0; /* a limited input, held over the step */
         return 0;
     }
     switch (vr) {
@@ -349,10 +441,13 @@ int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
     case VR_u: case VR_v: case VR_w: case VR_p: case VR_q: case VR_r:
         *value = dx[S_U + (int)(vr - VR_u)];
         return 0;
+    case VR_n_actual: *value = 0.0; return 0; /* a limited input, held over the step */
     case VR_U: {
-        /* d|v_r|/dt with dv_r/dt = dv/dt + omega x v_c,b for a current fixed in NED */
-        double vrel[3], vcb[3];
-        relative_velocity(I, I->x, vrel, vcb);
+        /* calm water: d|v_r|/dt with dv_r/dt = dv/dt + omega x v_c,b for a current fixed in
+           NED (with waves the central difference above) */
+        vehicle_output_values o;
+        vehicle_outputs(&I->params, I->x, &in, &o);
+        const double *vrel = o.v_rel, *vcb = o.v_water;
         const double *om = I->x + S_P;
         const double cr[3] = {om[1] * vcb[2] - om[2] * vcb[1], om[2] * vcb[0] - om[0] * vcb[2],
                               om[0] * vcb[1] - om[1] * vcb[0]};

@@ -5,7 +5,10 @@
  * communication point, never CVODE's history. Restoring a state always re-initialises
  * CVODE there, and capturing one (fmi2GetFMUstate) also makes the instance re-initialise at
  * that point before its next step, so the original run and any replay from the state
- * continue from the same restart point with the same calls: bit-identical results. */
+ * continue from the same restart point with the same calls: bit-identical results. The sea
+ * state is not stored: it is rebuilt from the wave parameters of the state, and building it
+ * is deterministic. */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,7 +17,7 @@
 #include "fmu_instance.h"
 
 #define STATE_MAGIC "AUVFMUST"
-#define STATE_VERSION 1u
+#define STATE_VERSION 2u /* 2: Integer parameters (wave_*) in the value table */
 #define BLOB_TAG 0x424f4c4253554d46ULL
 
 typedef struct {
@@ -47,6 +50,7 @@ static void write_state(const fmu_instance *I, fmic_writer *w)
     fmic_w_u32(w, (uint32_t)I->nthr);
     fmic_w_u32(w, (uint32_t)I->base.state);
 #define FMU_W_REAL(field) fmic_w_f64(w, I->vals.field);
+#define FMU_W_INTEGER(field) fmic_w_u32(w, (uint32_t)I->vals.field);
 #define FMU_W_BOOLEAN(field) fmic_w_u32(w, (uint32_t)I->vals.field);
 #define FMU_W_STRING(field) fmic_w_str(w, I->vals.field.s);
 #define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
@@ -107,6 +111,12 @@ static void saved_free(saved *s)
     free(s->coef_val);
 }
 
+/* Inverse of the (uint32_t) cast the writer applies to an int (two's complement). */
+static int int_of_u32(uint32_t u)
+{
+    return u <= (uint32_t)INT_MAX ? (int)u : -(int)(UINT32_MAX - u) - 1;
+}
+
 /* Parses and checks a serialized state; 0, or -1 with err (s is then freed). */
 static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved *s, char *err,
                        size_t errlen)
@@ -129,6 +139,7 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     }
     s->mode = (int)mode;
 #define FMU_R_REAL(field) s->vals.field = fmic_r_f64(&r);
+#define FMU_R_INTEGER(field) s->vals.field = int_of_u32(fmic_r_u32(&r));
 #define FMU_R_BOOLEAN(field) s->vals.field = fmic_r_u32(&r) != 0;
 #define FMU_R_STRING(field) fmic_r_str(&r, s->vals.field.s, FMU_STRING_MAX - 1);
 #define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \

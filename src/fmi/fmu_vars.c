@@ -17,6 +17,7 @@ void fmu_values_defaults(fmu_values *v, const vehicle_params *sp)
 {
     memset(v, 0, sizeof *v);
 #define FMU_DEF_REAL(field, start) v->field = (start);
+#define FMU_DEF_INTEGER(field, start) v->field = (start);
 #define FMU_DEF_BOOLEAN(field, start) v->field = (start) != 0;
 #define FMU_DEF_STRING(field, start) v->field.s[0] = '\0';
 #define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
@@ -32,6 +33,13 @@ void fmu_values_defaults(fmu_values *v, const vehicle_params *sp)
         v->fin_rate_limit = sp->act[ch].rate_limit;
         v->fin_max = sp->act[ch].max;
     }
+}
+
+void fmu_enable_defaults(const vehicle_params *sp, int enable[VF_COUNT])
+{
+    for (int f = 0; f < VF_COUNT; f++)
+        enable[f] = sp->enable[f] ? 1 : 0;
+    enable[VF_WAVES] = 0;
 }
 
 /* ---- units ----------------------------------------------------------------------------- */
@@ -144,7 +152,8 @@ static unsigned family_deps(int fam)
 {
     switch (fam) {
     case VF_RIGID_BODY:
-    case VF_HYDROSTATICS: return 0;
+    case VF_HYDROSTATICS:
+    case VF_WAVES: return 0; /* state and time only: the sea's acceleration, rho, volume, M_A */
     case VF_ADDED_MASS:
     case VF_CROSSFLOW: return DEP_CUR;
     case VF_THRUSTERS: return DEP_CUR | DEP_THR;
@@ -162,7 +171,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
 {
     memset(L, 0, sizeof *L);
     const size_t nthr = coeffset_thruster_count(pkg), ncoef = coeffset_count(pkg);
-    const size_t cap = FMU_NTABLE + VF_COUNT + 6 * FMU_FORCE_ROWS + nthr + ncoef;
+    const size_t cap = FMU_NTABLE + VF_COUNT + 6 * FMU_FORCE_ROWS + 2 * nthr + ncoef;
     L->v = calloc(cap, sizeof *L->v);
     L->by_vr = calloc(cap, sizeof *L->by_vr);
     if (!L->v || !L->by_vr)
@@ -172,6 +181,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
     size_t k = 0;
     /* 1. the table, in table order */
 #define FMU_START_REAL(field) defaults->field
+#define FMU_START_INTEGER(field) (double)defaults->field
 #define FMU_START_BOOLEAN(field) (double)defaults->field
 #define FMU_START_STRING(field) 0.0
 #define FMU_VAR(a_nm, a_vr, a_ty, a_ca, a_va, a_in, a_st, a_un, a_di, a_de, a_dp, a_fi)  \
@@ -219,7 +229,19 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
                         FMIC_INPUT, FMIC_CONTINUOUS, FMIC_INITIAL_NONE, 0.0, empty, "1/s", "rpm",
                         arena_add(L, ds, &fail), NULL};
     }
-    /* 5. coefficients */
+    /* 5. the thruster speeds the model uses (each depends on its own input only) */
+    for (size_t t = 0; t < nthr; t++) {
+        const char *tn = coeffset_thruster_name(pkg, t);
+        char dep[160];
+        snprintf(nm, sizeof nm, "n_%s_actual", tn);
+        snprintf(dep, sizeof dep, "n_%s", tn);
+        snprintf(ds, sizeof ds, "Speed of thruster %s the model uses (limited to its n_max)", tn);
+        fmic_var *v = &L->v[k++];
+        *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_THR_ACTUAL + (unsigned)t, FMIC_REAL,
+                        FMIC_OUTPUT, FMIC_CONTINUOUS, FMIC_CALCULATED, 0.0, empty, "1/s", "rpm",
+                        arena_add(L, ds, &fail), arena_add(L, dep, &fail)};
+    }
+    /* 6. coefficients */
     for (size_t i = 0; i < ncoef; i++) {
         fmic_unit u;
         char un[128], dn[64];

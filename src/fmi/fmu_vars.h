@@ -20,6 +20,7 @@ enum {
 #define FMU_VR_ENABLE   4000u   /* Boolean enable_<family>: + family */
 #define FMU_VR_FORCE    5000u   /* Real F<dof>_<family>: + 6 * row + dof, row VF_COUNT = total */
 #define FMU_VR_THRUSTER 50000u  /* Real n_<thruster>: + thruster index of the packaged set */
+#define FMU_VR_THR_ACTUAL 51000u /* Real output n_<thruster>_actual: + thruster index */
 #define FMU_VR_COEFF    100000u /* Real coefficient: + entry index of the packaged set */
 #define FMU_FORCE_ROWS  (VF_COUNT + 1)
 
@@ -27,6 +28,7 @@ enum {
 typedef struct { char s[FMU_STRING_MAX]; } fmu_string;
 
 #define FMU_CT_REAL double
+#define FMU_CT_INTEGER int
 #define FMU_CT_BOOLEAN int
 #define FMU_CT_STRING fmu_string
 
@@ -58,6 +60,10 @@ enum fmu_table_vr {
 /* Start values: the table's, then the set-dependent ones from the (unprepared) params of
  * the packaged set: fin actuator defaults. */
 void fmu_values_defaults(fmu_values *v, const vehicle_params *set_params);
+
+/* Start values of the enable_<family> switches: the set's, except enable_waves, which
+ * starts false (calm water unless the user asks for waves). */
+void fmu_enable_defaults(const vehicle_params *set_params, int enable[VF_COUNT]);
 
 /* The complete variable list, in modelDescription order. */
 typedef struct {

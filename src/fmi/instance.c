@@ -112,7 +112,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: packaged set: %s", err);
         goto fail;
     }
-    memcpy(I->enable_default, I->pkg_params.enable, sizeof I->enable_default);
+    fmu_enable_defaults(&I->pkg_params, I->enable_default);
     I->ncoef = coeffset_count(I->cs_pkg);
     I->nthr = coeffset_thruster_count(I->cs_pkg);
     if (I->nthr > VEH_MAX_THRUSTERS) {
@@ -263,12 +263,33 @@ static double *table_real(fmu_instance *I, fmi2ValueReference vr)
 {
     switch (vr) {
 #define FMU_CASE_REAL(vref, field) case vref: return &I->vals.field;
+#define FMU_CASE_INTEGER(vref, field)
 #define FMU_CASE_BOOLEAN(vref, field)
 #define FMU_CASE_STRING(vref, field)
 #define FMU_VAR(nm, vref, type, caus, var, init, start, unit, disp, descr, deps, field) \
     FMU_CASE_##type(vref, field)
 #include "variables.def"
 #undef FMU_VAR
+#undef FMU_CASE_REAL
+#undef FMU_CASE_INTEGER
+    default: return NULL;
+    }
+}
+
+/* The Integer variables all live in the table. */
+static int *table_integer(fmu_instance *I, fmi2ValueReference vr)
+{
+    switch (vr) {
+#define FMU_CASE_REAL(vref, field)
+#define FMU_CASE_INTEGER(vref, field) case vref: return &I->vals.field;
+#define FMU_VAR(nm, vref, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_CASE_##type(vref, field)
+#include "variables.def"
+#undef FMU_VAR
+#undef FMU_CASE_REAL
+#undef FMU_CASE_INTEGER
+#undef FMU_CASE_BOOLEAN
+#undef FMU_CASE_STRING
     default: return NULL;
     }
 }
@@ -294,6 +315,8 @@ static double real_value(const fmu_instance *I, fmi2ValueReference vr)
         return I->forces[(vr - FMU_VR_FORCE) / 6][(vr - FMU_VR_FORCE) % 6];
     if (vr >= FMU_VR_THRUSTER && vr < FMU_VR_THRUSTER + I->nthr)
         return I->thr_n[vr - FMU_VR_THRUSTER];
+    if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_THR_ACTUAL + I->nthr)
+        return I->thr_actual[vr - FMU_VR_THR_ACTUAL];
     if (vr >= FMU_VR_COEFF && vr < FMU_VR_COEFF + I->ncoef) {
         size_t i = vr - FMU_VR_COEFF;
         long j = I->coef_map[i];
@@ -360,9 +383,13 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetInteger") ||
         check_args(I, "fmi2GetInteger", nvr, vr, value))
         return fmi2Error;
-    if (nvr > 0)
-        return fmic_error(&I->base, "fmi2GetInteger: unknown value reference %u (no Integer variables)",
-                          vr[0]);
+    for (size_t k = 0; k < nvr; k++) {
+        const int *p = fmu_varlist_find(&I->vars, FMIC_INTEGER, vr[k]) ? table_integer(I, vr[k])
+                                                                        : NULL;
+        if (!p)
+            return fmic_error(&I->base, "fmi2GetInteger: unknown value reference %u", vr[k]);
+        value[k] = *p;
+    }
     return fmi2OK;
 }
 
@@ -507,9 +534,18 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetInteger") ||
         check_args(I, "fmi2SetInteger", nvr, vr, value))
         return fmi2Error;
-    if (nvr > 0)
-        return fmic_error(&I->base, "fmi2SetInteger: unknown value reference %u (no Integer variables)",
-                          vr[0]);
+    for (size_t k = 0; k < nvr; k++)
+        if (!settable(I, "fmi2SetInteger", FMIC_INTEGER, vr[k]) || !table_integer(I, vr[k]))
+            return fmi2Error;
+    /* ranges are checked where the values are used (fmi2ExitInitializationMode), as for
+       the Real parameters, so a host may set related values in any order */
+    for (size_t k = 0; k < nvr; k++) {
+        int *p = table_integer(I, vr[k]);
+        const int changed = *p != value[k];
+        *p = value[k];
+        I->host_set[table_index(vr[k])] = 1;
+        note_set(I, changed);
+    }
     return fmi2OK;
 }
 

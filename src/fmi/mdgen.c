@@ -75,8 +75,10 @@ int main(int argc, char **argv)
         return die(err);
     fmu_values defaults;
     fmu_values_defaults(&defaults, &p);
+    int enable[VF_COUNT];
+    fmu_enable_defaults(&p, enable);
     fmu_varlist L;
-    if (fmu_varlist_build(&L, cs, &defaults, p.enable, err, sizeof err) != 0)
+    if (fmu_varlist_build(&L, cs, &defaults, enable, err, sizeof err) != 0)
         return die(err);
     size_t nunits;
     char *unit_strings;

@@ -300,6 +300,34 @@ double vehicle_wave_elevation(const vehicle_params *p, const double x[VEH_NSTATE
     return sea_elevation(p->sea, pc[0], pc[1], t);
 }
 
+/* Output quantities from the RHS's own context, so plots show what the model uses. */
+void vehicle_outputs(const vehicle_params *p, const double x[VEH_NSTATE],
+                     const vehicle_inputs *in, vehicle_output_values *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!p->prepared) {
+        out->U = out->n = out->zeta = NAN;
+        for (int i = 0; i < 3; i++) out->v_rel[i] = out->v_water[i] = NAN;
+        for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = NAN;
+        for (int j = 0; j < VEH_MAX_THRUSTERS; j++) out->thr_n[j] = NAN;
+        return;
+    }
+    veh_ctx c;
+    kin_context(p, x, in, &c);
+    for (int i = 0; i < 3; i++) {
+        out->v_rel[i] = c.nu_r[i];
+        out->v_water[i] = c.vc_b[i];
+    }
+    out->U = sqrt(c.nu_r[0] * c.nu_r[0] + c.nu_r[1] * c.nu_r[1] + c.nu_r[2] * c.nu_r[2]);
+    for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = c.delta[ch];
+    out->n = c.n;
+    for (int j = 0; j < p->nthrusters && j < VEH_MAX_THRUSTERS; j++) {
+        const double lim = p->thr[j].n_max, n = c.in->thr_n[j]; /* as thrusters.c limits it */
+        out->thr_n[j] = lim > 0.0 ? fmax(-lim, fmin(lim, n)) : n;
+    }
+    out->zeta = c.zeta;
+}
+
 /* Fills a state from position, zyx Euler angles and body velocities; fins at zero. */
 void vehicle_state_from_euler(double x[VEH_NSTATE], const double pos[3], double phi,
                               double theta, double psi, const double nu[6])

@@ -260,6 +260,24 @@ double vehicle_volume_at(const vehicle_params *p, double z);
  * model sees, so 0 when the waves family is off or p->sea is NULL or calm. */
 double vehicle_wave_elevation(const vehicle_params *p, const double x[VEH_NSTATE], double t);
 
+/* Derived quantities of one state as the RHS uses them, for outputs and plots. */
+typedef struct {
+    double U;                         /* speed through the water |v_rel|, m/s */
+    double v_rel[3];                  /* body velocity minus the water velocity, body axes */
+    double v_water[3];                /* water velocity at the CB (current + waves), body axes */
+    double delta[FIN_NCHAN];          /* actual fin deflections used, rad */
+    double n;                         /* main propeller speed used (limited), rev/s */
+    double thr_n[VEH_MAX_THRUSTERS];  /* thruster speeds used (limited), rev/s; 0 beyond
+                                         p->nthrusters */
+    double zeta;                      /* wave elevation above the CB at in->t, m, up positive
+                                         (0 when the waves family is off or the sea calm) */
+} vehicle_output_values;
+
+/* Fills out from (p, x, in) with the same context the RHS builds; p must be prepared (else
+ * every value is NaN). Never allocates. */
+void vehicle_outputs(const vehicle_params *p, const double x[VEH_NSTATE],
+                     const vehicle_inputs *in, vehicle_output_values *out);
+
 /* Family names as used in FMI variable names (enable_<name>, F<dof>_<name>). */
 const char *vehicle_family_name(int family);
 

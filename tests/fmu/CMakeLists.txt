@@ -26,6 +26,13 @@ foreach(src ${AUV_FMU_TESTS})
   set_tests_properties(fmu.${short} PROPERTIES TIMEOUT 120)
 endforeach()
 
+# test_varlist links the variable-list machinery itself (no FMU needed for it).
+if(TARGET fmutest_varlist)
+  target_sources(fmutest_varlist PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi/fmu_vars.c)
+  target_include_directories(fmutest_varlist PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+  target_link_libraries(fmutest_varlist PRIVATE auv_fmi_mdgen)
+endif()
+
 add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE=${AUV_SANITIZE}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_elf.cmake)
 

@@ -169,12 +169,12 @@ int main(void)
         }
         /* breakdown */
         const char *fam[] = {"rigid_body", "hydrostatics", "added_mass", "damping", "crossflow",
-                             "propulsion", "thrusters", "fins"};
+                             "propulsion", "thrusters", "fins", "waves"};
         const char dofs[] = "XYZKMN";
         for (int k = 0; k < 6; k++) {
             char nm[64];
             double sum = 0;
-            for (int f = 0; f < 8; f++) {
+            for (int f = 0; f < 9; f++) {
                 snprintf(nm, sizeof nm, "F%c_%s", dofs[k], fam[f]);
                 sum += fmud_get(&F, c, nm);
             }
