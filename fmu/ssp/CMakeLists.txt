@@ -1,23 +1,37 @@
-# The SSP system REMUS 100 + Autopilot: target `ssp` packs SystemStructure.ssd and the two FMUs
-# (as resources/REMUS100.fmu and resources/Autopilot.fmu) into build/fmu/REMUS100_autopilot.ssp
-# with fmu/fmuzip (sorted entries, fixed time stamps). Added from src/autopilot/CMakeLists.txt,
-# because it needs the Autopilot FMU; REMUS100.fmu comes from fmu/CMakeLists.txt.
-set(SSP_NAME REMUS100_autopilot)
-set(SSP_STAGE ${CMAKE_BINARY_DIR}/fmu/ssp_stage/${SSP_NAME})
-set(SSP_OUT ${CMAKE_BINARY_DIR}/fmu/${SSP_NAME}.ssp)
-set(SSP_SSD ${CMAKE_CURRENT_SOURCE_DIR}/SystemStructure.ssd)
-set(SSP_FMUS ${CMAKE_BINARY_DIR}/fmu/REMUS100.fmu ${CMAKE_BINARY_DIR}/fmu/Autopilot.fmu)
+# The SSP systems vehicle + Autopilot: target `ssp` packs each system structure (as
+# SystemStructure.ssd) and its two FMUs (as resources/<vehicle>.fmu and
+# resources/Autopilot.fmu) with fmu/fmuzip (sorted entries, fixed time stamps):
+#   build/fmu/REMUS100_autopilot.ssp   from SystemStructure.ssd
+#   build/fmu/NPSAUV2_autopilot.ssp    from NPSAUV2_autopilot.ssd
+# Added from src/autopilot/CMakeLists.txt, because it needs the Autopilot FMU; the vehicle
+# FMUs come from fmu/CMakeLists.txt.
 
-add_custom_command(
-  OUTPUT ${SSP_OUT}
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SSP_STAGE}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${SSP_STAGE}/resources
-  COMMAND ${CMAKE_COMMAND} -E copy ${SSP_SSD} ${SSP_STAGE}/SystemStructure.ssd
-  COMMAND ${CMAKE_COMMAND} -E copy ${SSP_FMUS} ${SSP_STAGE}/resources/
-  COMMAND fmuzip ${SSP_OUT} ${SSP_STAGE}
-  DEPENDS fmuzip ${SSP_SSD} ${SSP_FMUS}
-  COMMENT "fmuzip: ${SSP_NAME}.ssp"
-  VERBATIM)
-add_custom_target(ssp ALL DEPENDS ${SSP_OUT})
+# auv_add_ssp(NAME SSD VEHICLE): build/fmu/NAME.ssp from SSD with VEHICLE.fmu and the autopilot.
+function(auv_add_ssp name ssd vehicle)
+  set(stage ${CMAKE_BINARY_DIR}/fmu/ssp_stage/${name})
+  set(out ${CMAKE_BINARY_DIR}/fmu/${name}.ssp)
+  set(fmus ${CMAKE_BINARY_DIR}/fmu/${vehicle}.fmu ${CMAKE_BINARY_DIR}/fmu/Autopilot.fmu)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${stage}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${stage}/resources
+    COMMAND ${CMAKE_COMMAND} -E copy ${ssd} ${stage}/SystemStructure.ssd
+    COMMAND ${CMAKE_COMMAND} -E copy ${fmus} ${stage}/resources/
+    COMMAND fmuzip ${out} ${stage}
+    DEPENDS fmuzip ${ssd} ${fmus}
+    COMMENT "fmuzip: ${name}.ssp"
+    VERBATIM)
+endfunction()
+
+auv_add_ssp(REMUS100_autopilot ${CMAKE_CURRENT_SOURCE_DIR}/SystemStructure.ssd REMUS100)
+set(_ssp_outputs ${CMAKE_BINARY_DIR}/fmu/REMUS100_autopilot.ssp)
+set(_ssp_vehicles REMUS100_fmu)
+# fmu/CMakeLists.txt builds NPSAUV2.fmu whenever its coefficient set exists
+if(EXISTS ${CMAKE_SOURCE_DIR}/resources/npsauv2.xml)
+  auv_add_ssp(NPSAUV2_autopilot ${CMAKE_CURRENT_SOURCE_DIR}/NPSAUV2_autopilot.ssd NPSAUV2)
+  list(APPEND _ssp_outputs ${CMAKE_BINARY_DIR}/fmu/NPSAUV2_autopilot.ssp)
+  list(APPEND _ssp_vehicles NPSAUV2_fmu)
+endif()
+add_custom_target(ssp ALL DEPENDS ${_ssp_outputs})
 # the FMUs are outputs of other directories: order by target, the files then exist
-add_dependencies(ssp Autopilot_fmu REMUS100_fmu)
+add_dependencies(ssp Autopilot_fmu ${_ssp_vehicles})

@@ -5,7 +5,7 @@
 #                          resources/)
 #   build/fmu/Autopilot.fmu
 # The SSP system (fmu/ssp) is added from here as well, since it needs this FMU.
-add_library(auv_autopilot STATIC control.c guidance.c waypoints_csv.c autopilot.c)
+add_library(auv_autopilot STATIC control.c guidance.c waypoints_csv.c autopilot.c manoeuvre.c)
 target_include_directories(auv_autopilot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auv_autopilot PUBLIC m)
 set_target_properties(auv_autopilot PROPERTIES C_VISIBILITY_PRESET hidden)

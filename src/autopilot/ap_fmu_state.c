@@ -9,7 +9,7 @@
 #include "ap_fmu.h"
 
 #define STATE_MAGIC "AUVAPST1"
-#define STATE_VERSION 1u
+#define STATE_VERSION 2u
 #define BLOB_TAG 0x5453504155414c42ULL
 
 typedef struct {
@@ -70,6 +70,13 @@ static void write_state(const ap_instance *I, fmic_writer *w)
     fmic_w_f64(w, S->x0);
     fmic_w_f64(w, S->y0);
     fmic_w_f64(w, S->hold_heading);
+    const ap_mnv_state *Z = &d->st.mnv;
+    fmic_w_f64(w, Z->time);
+    fmic_w_u32(w, (uint32_t)Z->executed);
+    fmic_w_u32(w, (uint32_t)(int32_t)Z->side);
+    fmic_w_u32(w, (uint32_t)Z->switches);
+    fmic_w_f64(w, Z->ref);
+    fmic_w_f64(w, Z->neutral);
     fmic_w_u64(w, (uint64_t)d->st.samples);
     fmic_w_f64(w, I->t_start);
     fmic_w_f64(w, I->t);
@@ -148,6 +155,13 @@ static int parse_state(const void *buf, size_t len, saved *s, char *err, size_t 
     S->x0 = fmic_r_f64(&r);
     S->y0 = fmic_r_f64(&r);
     S->hold_heading = fmic_r_f64(&r);
+    ap_mnv_state *Z = &d->st.mnv;
+    Z->time = fmic_r_f64(&r);
+    Z->executed = fmic_r_u32(&r) != 0;
+    Z->side = (int)(int32_t)fmic_r_u32(&r);
+    Z->switches = (int)fmic_r_u32(&r);
+    Z->ref = fmic_r_f64(&r);
+    Z->neutral = fmic_r_f64(&r);
     d->st.samples = (long long)fmic_r_u64(&r);
     s->t_start = fmic_r_f64(&r);
     s->t = fmic_r_f64(&r);
@@ -161,7 +175,8 @@ static int parse_state(const void *buf, size_t len, saved *s, char *err, size_t 
     const double internal[] = {L->depth.integ, L->depth.out, L->pitch.integ, L->pitch.out,
                                L->heading.integ, L->heading.out, L->speed.integ, L->speed.out,
                                L->depth_rate.prev, L->depth_rate.rate, L->theta_cmd, S->x0,
-                               S->y0, S->hold_heading, s->t_start, s->t};
+                               S->y0, S->hold_heading, Z->time, Z->ref, Z->neutral,
+                               s->t_start, s->t};
     for (size_t i = 0; i < sizeof internal / sizeof internal[0]; i++)
         finite &= isfinite(internal[i]) != 0;
     if (!finite) {
@@ -172,6 +187,10 @@ static int parse_state(const void *buf, size_t len, saved *s, char *err, size_t 
         S->active >= AP_MAX_WAYPOINTS || d->st.samples < 0 ||
         (S->started && d->par.mode == AP_MODE_WAYPOINT && S->active >= d->par.wp.count)) {
         snprintf(err, errlen, "serialized state holds out-of-range waypoint data");
+        return -1;
+    }
+    if ((Z->side != 1 && Z->side != -1) || Z->switches < 0) {
+        snprintf(err, errlen, "serialized state holds out-of-range manoeuvre data");
         return -1;
     }
     if ((s->mode == FMIC_STEP_COMPLETE || s->mode == FMIC_STEP_FAILED) && !s->par_dirty &&

@@ -18,12 +18,26 @@ void ap_params_default(ap_params *p)
     p->wp.count = 1;
     p->wp.x[0] = 100.0;
     p->wp.z[0] = 2.0;
+    ap_mnv_params_default(&p->mnv);
+}
+
+/* The manoeuvre a mode 2-4 runs. */
+static enum ap_mnv_kind mnv_kind(int mode)
+{
+    return mode == AP_MODE_ZIGZAG_H ? AP_MNV_ZIGZAG_HORIZONTAL
+         : mode == AP_MODE_ZIGZAG_V ? AP_MNV_ZIGZAG_VERTICAL : AP_MNV_TURN;
+}
+
+static int is_manoeuvre(int mode)
+{
+    return mode >= AP_MODE_ZIGZAG_H && mode <= AP_MODE_TURN;
 }
 
 int ap_params_check(const ap_params *p, char *err, size_t errlen)
 {
-    if (p->mode != AP_MODE_SETPOINT && p->mode != AP_MODE_WAYPOINT) {
-        snprintf(err, errlen, "mode = %d, must be 0 (setpoints) or 1 (waypoints)", p->mode);
+    if (p->mode < AP_MODE_SETPOINT || p->mode > AP_MODE_TURN) {
+        snprintf(err, errlen, "mode = %d, must be 0 (setpoints), 1 (waypoints), 2 (horizontal "
+                 "zig-zag), 3 (vertical zig-zag) or 4 (turning circle)", p->mode);
         return -1;
     }
     const double v[] = {p->depth_cmd, p->heading_cmd, p->speed_cmd, p->delta_r_trim,
@@ -38,6 +52,8 @@ int ap_params_check(const ap_params *p, char *err, size_t errlen)
         return -1;
     if (p->mode == AP_MODE_WAYPOINT && ap_los_check(&p->wp, &p->los, err, errlen))
         return -1;
+    if (is_manoeuvre(p->mode) && ap_mnv_check(&p->mnv, mnv_kind(p->mode), err, errlen))
+        return -1;
     return 0;
 }
 
@@ -47,6 +63,7 @@ void ap_reset(const ap_params *p, ap_state *s)
     memset(s, 0, sizeof *s);
     ap_loops_reset(&s->loops);
     ap_los_reset(&s->los);
+    ap_mnv_reset(&s->mnv);
     /* trimmed start: the integrals hold the trim deflections, so the first sample at
        zero error reproduces them instead of kicking the fins to zero */
     s->loops.heading.integ = p->delta_r_trim;
@@ -73,8 +90,51 @@ void ap_reset(const ap_params *p, ap_state *s)
     }
 }
 
+/* Modes 2-4: the mode-0 loops on the approach, then one fin channel from the manoeuvre.
+ * The propeller stays at the feed-forward speed (speed gains zero), and the loops of the
+ * channel taken over are frozen after execute (zero gains: the output stays at the
+ * integral), so their state does not wind up while unused. */
+static void step_manoeuvre(const ap_params *p, ap_state *s, const ap_inputs *in, double dt)
+{
+    const enum ap_mnv_kind kind = mnv_kind(p->mode);
+    ap_gains g = p->gains;
+    g.speed_kp = g.speed_ki = 0.0;
+    if (s->mnv.executed) {
+        if (kind == AP_MNV_ZIGZAG_VERTICAL) {
+            g.depth_kp = g.depth_ki = g.depth_kd = 0.0;
+            g.pitch_kp = g.pitch_ki = g.pitch_kd = 0.0;
+        } else {
+            g.heading_kp = g.heading_ki = g.heading_kd = 0.0;
+        }
+    }
+    const ap_meas m = {in->z, in->theta, in->psi, in->U, in->q, in->r};
+    ap_actuation a;
+    ap_loops_step(&g, &s->loops, &m, p->depth_cmd, p->heading_cmd, p->speed_cmd, dt, &a);
+    ap_outputs *o = &s->out;
+    if (kind == AP_MNV_ZIGZAG_VERTICAL)
+        a.delta_s = ap_mnv_step(&p->mnv, kind, &s->mnv, in->theta, a.delta_s, g.delta_s_max, dt);
+    else
+        a.delta_r = ap_mnv_step(&p->mnv, kind, &s->mnv, in->psi, a.delta_r, g.delta_r_max, dt);
+    o->delta_r = a.delta_r;
+    o->delta_s = a.delta_s;
+    o->n = a.n;
+    o->theta_cmd = a.theta_cmd;
+    o->psi_cmd = ap_wrap_pi(p->heading_cmd);
+    o->z_cmd = p->depth_cmd;
+    o->U_cmd = p->speed_cmd;
+    o->cross_track = 0.0;
+    o->active_waypoint = 0;
+    o->mission_complete = 0;
+    o->manoeuvre_phase = ap_mnv_phase(&s->mnv);
+    s->samples++;
+}
+
 void ap_step(const ap_params *p, ap_state *s, const ap_inputs *in, double dt)
 {
+    if (is_manoeuvre(p->mode)) {
+        step_manoeuvre(p, s, in, dt);
+        return;
+    }
     ap_outputs *o = &s->out;
     double psi_cmd = p->heading_cmd, z_cmd = p->depth_cmd;
     if (p->mode == AP_MODE_WAYPOINT) {

@@ -7,13 +7,23 @@
 #include <stddef.h>
 #include "control.h"
 #include "guidance.h"
+#include "manoeuvre.h"
 
-enum ap_mode { AP_MODE_SETPOINT = 0, AP_MODE_WAYPOINT = 1 };
+/* 0: hold the setpoints; 1: LOS waypoints; 2-4: ITTC manoeuvres (manoeuvre.h) at constant
+ * propeller speed: 2 horizontal zig-zag (rudder vs heading, depth held), 3 vertical zig-zag
+ * (stern plane vs pitch, heading held), 4 turning circle (fixed rudder, depth held). */
+enum ap_mode {
+    AP_MODE_SETPOINT = 0,
+    AP_MODE_WAYPOINT = 1,
+    AP_MODE_ZIGZAG_H = 2,
+    AP_MODE_ZIGZAG_V = 3,
+    AP_MODE_TURN = 4
+};
 
 /* Everything the host may set before the run (SI: m, rad, m/s, rev/s). */
 typedef struct {
     int mode;                     /* enum ap_mode */
-    double depth_cmd;             /* mode 0 setpoints */
+    double depth_cmd;             /* setpoints of modes 0 and 2-4 */
     double heading_cmd;
     double speed_cmd;             /* both modes */
     double delta_r_trim;          /* initial rudder integral (trimmed start), rad */
@@ -22,6 +32,7 @@ typedef struct {
     ap_gains gains;
     ap_los_params los;
     ap_waypoints wp;
+    ap_mnv_params mnv;            /* modes 2-4 */
 } ap_params;
 
 /* Inputs of one sample: the vehicle's outputs, named as the vehicle FMU names them. */
@@ -37,12 +48,14 @@ typedef struct {
     double cross_track;           /* LOS cross-track error (0 in mode 0) */
     int active_waypoint;          /* 1-based (0 in mode 0) */
     int mission_complete;         /* mode 1 only */
+    int manoeuvre_phase;          /* modes 2-4: 0 approach, 1 + fin reversals after execute */
 } ap_outputs;
 
 /* Whole controller state (plain data: memcpy-able, serializable field by field). */
 typedef struct {
     ap_loops_state loops;
     ap_los_state los;
+    ap_mnv_state mnv;
     ap_outputs out;               /* outputs of the last sample */
     long long samples;            /* samples taken since the reset */
 } ap_state;

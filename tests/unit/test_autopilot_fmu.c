@@ -122,7 +122,7 @@ static void test_description_matches_runtime(void)
     printf("modelDescription: %d variables (%d with start), %d outputs; table has %d\n", nvars,
            nstart, nout, (int)AP_NVARS);
     CHECK(nvars == AP_NVARS, "description lists the whole table (%d vs %d)", nvars, (int)AP_NVARS);
-    CHECK(nout == 10, "10 outputs (%d)", nout);
+    CHECK(nout == 11, "11 outputs (%d)", nout);
     fmi2FreeInstance(c);
     xmlFreeDoc(doc);
 }

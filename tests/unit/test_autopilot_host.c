@@ -128,7 +128,7 @@ int main(void)
         return tu_finish("test_autopilot_host");
     }
     CHECK(ap.md.cs.can_get_and_set_fmu_state && ap.md.cs.can_serialize_fmu_state, "state capabilities");
-    CHECK(ap.md.n_vars == 96, "96 variables (%zu)", ap.md.n_vars);
+    CHECK(ap.md.n_vars == 101, "101 variables (%zu)", ap.md.n_vars);
 
     /* depth step 0 -> 5 m, heading held at 0 */
     loop_run d = {60.0, 5.0, 0.0, 0.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
