@@ -6,9 +6,11 @@ include(GNUInstallDirs)
 add_library(fmurun_lib STATIC
   lib/fr_error.c lib/fr_archive.c lib/fr_md.c lib/fr_loader.c lib/fr_instance.c
   lib/fr_values.c lib/fr_csv.c lib/fr_input.c lib/fr_output.c lib/fr_model.c lib/fr_run.c
-  lib/fr_ssd.c lib/fr_ssp.c lib/fr_system.c)
+  lib/fr_ssd.c lib/fr_ssp.c lib/fr_system.c
+  lib/fr_linelog.c lib/fr_table.c lib/fr_sweep.c)
+find_package(Threads REQUIRED)
 target_include_directories(fmurun_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(fmurun_lib PUBLIC PkgConfig::LIBXML2 PkgConfig::MINIZIP ZLIB::ZLIB ${CMAKE_DL_LIBS} m)
+target_link_libraries(fmurun_lib PUBLIC PkgConfig::LIBXML2 PkgConfig::MINIZIP ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS} m)
 
 add_executable(fmurun fmurun.c)
 target_link_libraries(fmurun PRIVATE fmurun_lib)

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "fr_run.h"
+#include "fr_sweep.h"
 #include "fr_system.h"
 
 #ifndef FMURUN_VERSION
@@ -37,6 +38,7 @@ static void usage(FILE *f)
     fputs(
         "Usage: fmurun [options] MODEL.fmu|MODEL_DIR\n"
         "       fmurun --system FILE.ssd|FILE.ssp [options]\n"
+        "       fmurun --sweep TABLE.csv [--jobs N] [--output-dir DIR] [options] MODEL.fmu|DIR\n"
         "\n"
         "Runs an FMI 2.0 co-simulation FMU (any vendor's) from start to stop time and writes\n"
         "its outputs as CSV. A .fmu is unpacked into a private temporary folder that is removed\n"
@@ -78,16 +80,39 @@ static void usage(FILE *f)
         "                       at t, then all step) or gauss-seidel (components step one after\n"
         "                       another, sources first; a loop starts at the component listed\n"
         "                       first in the .ssd; later ones get the earlier ones' outputs at\n"
-        "                       t+step)\n"
+        "                       t+step)\n",
+        f);
+    fputs(
+        "  --sweep TABLE.csv    batch runs: one run per row of TABLE.csv, whose header names\n"
+        "                       the parameters/start values/inputs to set (\"NAME [UNIT]\" for a\n"
+        "                       column in a display unit; cells may also carry a unit like\n"
+        "                       --set: 10deg). The FMU is unpacked and loaded once; each row gets\n"
+        "                       its own instance. --set applies to every row, a column replaces\n"
+        "                       the --set of its variable; --start/--stop/--step/--tolerance,\n"
+        "                       --input (the same for every row) and --output-vars apply to all.\n"
+        "                       Row R (R = 1 for the first line after the header) writes\n"
+        "                       DIR/run_R.csv, the same file a single run with those --set\n"
+        "                       values writes; DIR/summary.csv has per row: row, status,\n"
+        "                       exit_code, end_time, wall_time_s, the final value of every\n"
+        "                       output column, message. Every line a run logs starts with\n"
+        "                       \"[run_R] \" (its instance is named MODEL#R); the last line says\n"
+        "                       \"N runs: K ok, M failed\". Exit 0 only if every row completed\n"
+        "  --jobs N             with --sweep: N worker threads, 1..64 (default: one per\n"
+        "                       processor); each takes the next row from a shared queue\n"
+        "  --output-dir DIR     with --sweep: where the CSVs go (default sweep_out; created)\n"
         "  --help, --version\n"
-        "\n"
+        "\n",
+        f);
+    fputs(
         "Messages of the FMU are printed as \"[instance] status category: message\" on stderr.\n"
         "\n"
         "Exit status: 0 the run reached the stop time; 1 the FMU failed or stopped early\n"
         "(fmi2Discard, fmi2Error, fmi2Fatal; the CSV holds every row computed) or the plot\n"
         "failed, or a signal (Ctrl-C) stopped it; 2 bad usage or a feature not available;\n"
         "3 the FMU, its modelDescription.xml, its binary or an input file was rejected (with\n"
-        "--system also: the .ssd/.ssp, or a component that does not match its declaration).\n",
+        "--system also: the .ssd/.ssp, or a component that does not match its declaration).\n"
+        "With --sweep: 0 every row completed; 1 a row failed (see the summary); 2 bad usage or\n"
+        "a bad table (nothing ran); 3 the FMU, the input file or the output folder was rejected.\n",
         f);
 }
 
@@ -201,11 +226,40 @@ static int run_gnuplot(const char *script, const char *csv, const char *png, con
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
+/* The --sweep options and what they exclude; *jobs gets the thread count. */
+static int sweep_check(const char *table, const char *jobs_text, const char *output_dir, const fr_run_options *opt,
+                       const char *plot, const char *system_file, unsigned *jobs)
+{
+    if (!table) {
+        const char *alone = jobs_text ? "--jobs" : output_dir ? "--output-dir" : NULL;
+        if (alone) fprintf(stderr, "fmurun: %s needs --sweep TABLE.csv\n", alone);
+        return alone ? -1 : 0;
+    }
+    const char *bad = system_file ? "--system" : plot ? "--plot" : opt->output_path ? "--output (use --output-dir)" : NULL;
+    if (bad) {
+        fprintf(stderr, "fmurun: --sweep cannot be combined with %s\n", bad);
+        return -1;
+    }
+    *jobs = fr_sweep_default_jobs();
+    if (jobs_text) {
+        char *end;
+        errno = 0;
+        long n = strtol(jobs_text, &end, 10);
+        if (end == jobs_text || *end || errno == ERANGE || n < 1 || n > FR_SWEEP_MAX_JOBS) {
+            fprintf(stderr, "fmurun: --jobs '%s': expected a whole number of threads from 1 to %d\n", jobs_text,
+                    FR_SWEEP_MAX_JOBS);
+            return -1;
+        }
+        *jobs = (unsigned)n;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     enum {
         O_START = 256, O_STOP, O_STEP, O_TOL, O_SET, O_INPUT, O_OUTPUT, O_VARS, O_LOGCALLS, O_FMULOG, O_NAME,
-        O_PLOT, O_PLOT_COMPONENT, O_SYSTEM, O_MASTER, O_HELP, O_VERSION
+        O_PLOT, O_PLOT_COMPONENT, O_SYSTEM, O_MASTER, O_SWEEP, O_JOBS, O_OUTPUT_DIR, O_HELP, O_VERSION
     };
     static const struct option longopts[] = {
         {"start", required_argument, NULL, O_START},
@@ -223,6 +277,9 @@ int main(int argc, char **argv)
         {"plot-component", required_argument, NULL, O_PLOT_COMPONENT},
         {"system", required_argument, NULL, O_SYSTEM},
         {"master", required_argument, NULL, O_MASTER},
+        {"sweep", required_argument, NULL, O_SWEEP},
+        {"jobs", required_argument, NULL, O_JOBS},
+        {"output-dir", required_argument, NULL, O_OUTPUT_DIR},
         {"help", no_argument, NULL, O_HELP},
         {"version", no_argument, NULL, O_VERSION},
         {NULL, 0, NULL, 0},
@@ -230,6 +287,7 @@ int main(int argc, char **argv)
     fr_run_options opt = fr_run_defaults();
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
     const char *plot = NULL, *system_file = NULL, *master = NULL, *plot_component = "vehicle";
+    const char *sweep_table = NULL, *output_dir = NULL, *jobs_text = NULL;
     if (!sets) {
         fputs("fmurun: out of memory\n", stderr);
         return FR_EXIT_SIM_FAILED;
@@ -254,6 +312,9 @@ int main(int argc, char **argv)
         case O_PLOT_COMPONENT: plot_component = optarg; break;
         case O_SYSTEM: system_file = optarg; break;
         case O_MASTER: master = optarg; break;
+        case O_SWEEP: sweep_table = optarg; break;
+        case O_JOBS: jobs_text = optarg; break;
+        case O_OUTPUT_DIR: output_dir = optarg; break;
         case O_HELP: usage(stdout); free(sets); return FR_EXIT_OK;
         case O_VERSION: printf("fmurun %s (FMI 2.0 co-simulation host)\n", FMURUN_VERSION); free(sets); return FR_EXIT_OK;
         case ':':
@@ -280,6 +341,11 @@ int main(int argc, char **argv)
     }
     if (master && fr_master_parse(master, &sys.master) != 0) {
         fprintf(stderr, "fmurun: --master '%s': expected jacobi or gauss-seidel\n", master);
+        free(sets);
+        return FR_EXIT_USAGE;
+    }
+    unsigned jobs = 0;
+    if (sweep_check(sweep_table, jobs_text, output_dir, &opt, plot, system_file, &jobs) != 0) {
         free(sets);
         return FR_EXIT_USAGE;
     }
@@ -329,6 +395,19 @@ int main(int argc, char **argv)
     fr_error_clear(&err);
     fr_run_result res;
     int code;
+    if (sweep_table) {
+        fr_sweep_options so = fr_sweep_defaults();
+        so.run = opt;
+        so.table_path = sweep_table;
+        so.output_dir = output_dir;
+        so.jobs = jobs;
+        fr_sweep_result sr;
+        code = fr_sweep_path(argv[optind], &so, &sr, &err);
+        /* after the runs the sweep has printed its "N runs: ..." line */
+        if (code != FR_EXIT_OK && sr.rows == 0) fprintf(stderr, "fmurun: %s\n", err.msg);
+        free(sets);
+        return code;
+    }
     if (system_file) {
         sys.run = opt;
         code = fr_system_run_path(system_file, &sys, &res, &err);

@@ -78,15 +78,9 @@ static int apply_sets(fr_instance *inst, const assignment *a, size_t n, bool inp
     return 0;
 }
 
-int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_error *err)
+int fr_run_resolve_times(const fr_model_description *md, const fr_run_options *opt, fr_run_times *t, fr_error *err)
 {
-    const fr_model_description *md = &m->md;
     const fr_default_experiment *de = &md->experiment;
-    FILE *log = opt->log ? opt->log : stderr;
-    fr_run_result local;
-    if (!res) res = &local;
-    memset(res, 0, sizeof *res);
-
     double start = opt->has_start ? opt->start : de->has_start ? de->start : 0.0;
     double stop = opt->has_stop ? opt->stop : de->has_stop && de->stop >= start ? de->stop : start + 1.0;
     double step = opt->has_step ? opt->step : de->has_step ? de->step : stop > start ? (stop - start) / 500.0 : 1.0;
@@ -94,10 +88,32 @@ int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_
     double tol = opt->has_tolerance ? opt->tolerance : de->has_tolerance ? de->tolerance : 0.0;
     if (tol_defined && !(tol > 0.0 && isfinite(tol))) {
         fr_error_set(err, "the tolerance must be > 0 (got %.17g)", tol);
-        return FR_EXIT_USAGE;
+        return -1;
     }
     unsigned long long n_steps;
-    if (fr_time_grid(start, stop, step, md->cs.can_handle_variable_step, &n_steps, err) != 0) return FR_EXIT_USAGE;
+    if (fr_time_grid(start, stop, step, md->cs.can_handle_variable_step, &n_steps, err) != 0) return -1;
+    t->start = start;
+    t->stop = stop;
+    t->step = step;
+    t->tolerance_defined = tol_defined;
+    t->tolerance = tol;
+    t->n_steps = n_steps;
+    return 0;
+}
+
+int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_error *err)
+{
+    const fr_model_description *md = &m->md;
+    FILE *log = opt->log ? opt->log : stderr;
+    fr_run_result local;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+
+    fr_run_times times;
+    if (fr_run_resolve_times(md, opt, &times, err) != 0) return FR_EXIT_USAGE;
+    const double start = times.start, stop = times.stop, step = times.step, tol = times.tolerance;
+    const bool tol_defined = times.tolerance_defined;
+    const unsigned long long n_steps = times.n_steps;
     res->start = start;
     res->stop = stop;
     res->step = step;

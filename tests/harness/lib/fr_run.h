@@ -44,6 +44,15 @@ typedef struct fr_run_result {
     unsigned long rows;        /* output rows written */
 } fr_run_result;
 
+/* The times and tolerance a run uses: the options, else the DefaultExperiment, else the
+ * built-in defaults (start 0, stop start + 1, 500 steps); n_steps as fr_time_grid. */
+typedef struct fr_run_times {
+    double start, stop, step;
+    bool tolerance_defined;
+    double tolerance;
+    unsigned long long n_steps;
+} fr_run_times;
+
 /* Zeroed options (every default). */
 fr_run_options fr_run_defaults(void);
 
@@ -52,6 +61,10 @@ int fr_run_path(const char *path, const fr_run_options *opt, fr_run_result *res,
 
 /* Runs an already opened model (a new instance, freed at the end). */
 int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_error *err);
+
+/* Resolves and checks the times of a run of md with opt (a sweep checks them once for
+ * all its rows). Returns -1 (err set) on a bad tolerance or time grid. */
+int fr_run_resolve_times(const fr_model_description *md, const fr_run_options *opt, fr_run_times *t, fr_error *err);
 
 /* The communication grid for [start, stop] with step: N intervals, t_k as above.
  * Returns -1 (err set) if stop-start is not a whole number of steps and variable steps
