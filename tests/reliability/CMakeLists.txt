@@ -1,0 +1,51 @@
+# Reliability tests: each test_<name>.c is an executable run as ctest test reliability.<name>
+# against the unpacked FMU trees in build/fmu/, through the host-side driver of tests/fmu.
+#   cycles        1000 instantiate/initialise/step/free cycles and a 600 s manoeuvre
+#   wrong_state   every fmi2 function in every state where the standard forbids it
+#   nonfinite     NaN/Inf on every Real input and parameter (coefficients included)
+#   clamp         out-of-range fin and propeller commands: clamped, one log line
+#   discard       CVODE failure from an absurd coefficient: fmi2Discard and recovery
+#   alloc         allocation failure (host allocateMemory, and malloc itself)
+#   callbacks     NULL logger / environment / instance name
+#   replay_*      call sequences of fmusim, FMPy, OMSimulator, libcosim, Simulink
+# plus reliability.valgrind_cycles (memcheck over fewer cycles) when valgrind is installed.
+if(NOT TARGET fmu_driver OR NOT DEFINED AUV_FMU_ROOT)
+  return()
+endif()
+
+add_library(rel_util STATIC rel_util.c)
+target_link_libraries(rel_util PUBLIC fmu_driver)
+target_compile_definitions(rel_util PUBLIC AUV_FMU_ROOT="${AUV_FMU_ROOT}")
+
+file(GLOB AUV_REL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${AUV_REL_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" short ${name})
+  add_executable(reltest_${short} ${src} ${CMAKE_SOURCE_DIR}/tests/unit/testutil.c)
+  target_link_libraries(reltest_${short} PRIVATE rel_util fmu_driver auv_model m)
+  target_compile_definitions(reltest_${short} PRIVATE
+    AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources" AUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(reltest_${short} fmus)
+  if(TARGET Autopilot_fmu)
+    add_dependencies(reltest_${short} Autopilot_fmu)
+  endif()
+  add_test(NAME reliability.${short} COMMAND reltest_${short})
+  set_tests_properties(reliability.${short} PROPERTIES TIMEOUT 300 LABELS reliability)
+endforeach()
+
+# malloc interposition (failing the k-th allocation inside the FMU) cannot coexist with
+# AddressSanitizer's own allocator, nor with valgrind's; only in plain builds.
+if(TARGET reltest_alloc AND NOT AUV_SANITIZE)
+  target_compile_definitions(reltest_alloc PRIVATE REL_INTERPOSE_MALLOC=1)
+endif()
+
+# valgrind memcheck over the cycle test with fewer cycles and a 60 s manoeuvre (CI < 2 min).
+find_program(AUV_VALGRIND valgrind)
+if(AUV_VALGRIND AND TARGET reltest_cycles AND NOT AUV_SANITIZE)
+  add_test(NAME reliability.valgrind_cycles
+           COMMAND ${AUV_VALGRIND} --error-exitcode=1 --leak-check=full
+                   --errors-for-leak-kinds=definite,indirect --track-origins=yes
+                   $<TARGET_FILE:reltest_cycles> 100 60)
+  set_tests_properties(reliability.valgrind_cycles PROPERTIES TIMEOUT 600
+                       LABELS "reliability;valgrind")
+endif()

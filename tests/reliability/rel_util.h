@@ -1,0 +1,55 @@
+/* Helpers shared by the reliability tests (tests/reliability): they drive the packaged FMU
+ * trees through tests/fmu/fmu_driver.h exactly as a host does, and add what those tests
+ * need on top: the motion outputs, log counting, a logger that keeps the raw (unformatted)
+ * message, bitwise snapshots of every Real, and timing. */
+#ifndef AUV_REL_UTIL_H
+#define AUV_REL_UTIL_H
+
+#include <stddef.h>
+#include "fmu_driver.h"
+
+#define REL_PI 3.14159265358979323846
+
+/* The twelve motion outputs (SNAME), in state order. */
+#define REL_NMOTION 12
+extern const char *const rel_motion_names[REL_NMOTION];
+
+/* Opens AUV_FMU_ROOT/<id>; 0 or -1 (a CHECK failure is recorded). */
+int rel_open(fmud_fmu *f, const char *id);
+
+/* Value references of the motion outputs. */
+void rel_motion_vrs(const fmud_fmu *f, fmi2ValueReference vr[REL_NMOTION]);
+
+/* Number of non-overlapping occurrences of needle in the log text. */
+int rel_count(const fmud_log *log, const char *needle);
+
+/* All Real variables of the FMU: vr list (malloc'ed, *n entries). */
+fmi2ValueReference *rel_real_vrs(const fmud_fmu *f, size_t *n);
+
+/* Real variables with the given causality ("parameter", "input", ...). */
+fmi2ValueReference *rel_real_vrs_of(const fmud_fmu *f, const char *causality, size_t *n);
+
+/* The variable of a Real vr (NULL if none). */
+const fmud_var *rel_real_var(const fmud_fmu *f, fmi2ValueReference vr);
+
+/* A logger that records the message exactly as passed (no printf formatting): the
+ * environment is an fmud_log. Lets a test see how the FMU escaped '%'. */
+void rel_raw_logger(fmi2ComponentEnvironment env, fmi2String instanceName, fmi2Status status,
+                    fmi2String category, fmi2String message, ...);
+
+/* Monotonic wall-clock seconds. */
+double rel_now(void);
+
+/* Makes <tmp>/<name>/ a copy (symlinks) of the FMU tree dir: modelDescription.xml,
+ * binaries/linux64/<id>.so and resources/ link to the originals. Returns 0 or -1.
+ * out receives the new tree's absolute path. */
+int rel_link_tree(const char *dir, const char *id, const char *name, char *out, size_t outlen);
+/* Removes what rel_link_tree made. */
+void rel_unlink_tree(const char *tree, const char *id);
+
+/* Percent-encodes path into out the way FMI Library's jm_create_URL_from_abs_path does
+ * (every byte outside [/A-Za-z0-9._~-] as %XX), prefixed by prefix. */
+void rel_encode_uri(const char *prefix, const char *path, const char *suffix, char *out,
+                    size_t outlen);
+
+#endif
