@@ -136,7 +136,8 @@ endif()
 # The same cases with fmurun under valgrind: no invalid access, no definite leak, on the
 # happy path and on the refusal paths (valgrind's own exit code 99 fails the check).
 find_program(FR_VALGRIND valgrind)
-if(FR_VALGRIND)
+# valgrind cannot run a sanitizer-instrumented program (both replace the allocator)
+if(FR_VALGRIND AND NOT AUV_SANITIZE)
   foreach(t discard log_fmi_calls zip_symlink zip_lying_size md_wrong_version zip_missing_binary)
     add_test(NAME harness.valgrind.${t}
       COMMAND harness_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/valgrind_${t})

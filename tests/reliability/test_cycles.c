@@ -190,8 +190,21 @@ int main(int argc, char **argv)
           ncycles);
     CHECK(ref[0] > 1.0 && ref[0] < 2.0 && ref[5] < 0.0,
           "1 s at about 1.5 m/s with a port rudder: x %g m, psi %g rad", ref[0], ref[5]);
-    /* a leak of even one coefficient set per instance would add megabytes over 900 cycles */
-    if (ncycles >= 200 && rss_early > 0)
+    /* a leak of even one coefficient set per instance would add megabytes over 900 cycles;
+     * under AddressSanitizer the freed-memory quarantine grows the resident set by design,
+     * and its leak checker at exit takes this check's place */
+#if defined(__SANITIZE_ADDRESS__)
+    const int rss_meaningful = 0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    const int rss_meaningful = 0;
+#else
+    const int rss_meaningful = 1;
+#endif
+#else
+    const int rss_meaningful = 1;
+#endif
+    if (rss_meaningful && ncycles >= 200 && rss_early > 0)
         CHECK(rss_late - rss_early < 4L * 1024 * 1024,
               "resident set grew by %ld kB between cycle %d and %d", (rss_late - rss_early) / 1024,
               ncycles / 10, ncycles);
