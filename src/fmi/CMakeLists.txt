@@ -12,7 +12,7 @@ if(NOT TARGET auv_coeffs OR NOT TARGET auv_model)
 endif()
 
 # The vehicle FMU's objects, shared by every vehicle's shared object (fmu/).
-add_library(auv_fmi_obj OBJECT instance.c cosim.c fmu_state.c fmu_run.c fmu_vars.c)
+add_library(auv_fmi_obj OBJECT instance.c cosim.c modex.c fmu_state.c fmu_run.c fmu_vars.c)
 target_include_directories(auv_fmi_obj PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auv_fmi_obj PUBLIC auv_fmi_common auv_solver auv_coeffs auv_model)
 set_target_properties(auv_fmi_obj PROPERTIES C_VISIBILITY_PRESET hidden)

@@ -196,6 +196,9 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
         return fmi2Error;
     if (!fmic_allowed(&I->base, FMIC_MASK_GetRealOutputDerivatives, "fmi2GetRealOutputDerivatives"))
         return fmi2Error;
+    if (I->is_me)
+        return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: co-simulation only (this "
+                          "instance is Model Exchange)");
     if (nvr > 0 && (!vr || !order || !value))
         return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: NULL array");
     if (I->inputs_dirty)
@@ -213,18 +216,4 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
                               d->name);
     }
     return fmi2OK;
-}
-
-fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
-                                        size_t nUnknown, const fmi2ValueReference vKnown_ref[],
-                                        size_t nKnown, const fmi2Real dvKnown[],
-                                        fmi2Real dvUnknown[])
-{
-    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown;
-    (void)dvUnknown;
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    return fmic_error(&I->base, "fmi2GetDirectionalDerivative: not provided "
-                      "(providesDirectionalDerivative=\"false\")");
 }

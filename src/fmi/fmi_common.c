@@ -39,6 +39,8 @@ const char *fmic_state_name(int state)
     case FMIC_TERMINATED: return "terminated";
     case FMIC_ERROR: return "error";
     case FMIC_FATAL: return "fatal";
+    case FMIC_EVENT_MODE: return "eventMode";
+    case FMIC_CT_MODE: return "continuousTimeMode";
     default: return "unknown";
     }
 }
@@ -310,8 +312,11 @@ int fmic_var_settable(const fmic_var *v, int state)
                (v->causality == FMIC_PARAMETER &&
                 (v->initial == FMIC_EXACT || v->initial == FMIC_APPROX));
     case FMIC_STEP_COMPLETE:
+    case FMIC_EVENT_MODE:
         return v->causality == FMIC_INPUT ||
                (v->causality == FMIC_PARAMETER && v->variability == FMIC_TUNABLE);
+    case FMIC_CT_MODE: /* continuous-time mode: only continuous inputs */
+        return v->causality == FMIC_INPUT && v->variability == FMIC_CONTINUOUS;
     default:
         return 0;
     }

@@ -24,7 +24,10 @@ const char *fmic_log_category_name(int cat);
 /* Description of a category for <LogCategories>. */
 const char *fmic_log_category_description(int cat);
 
-/* ---- the FMI 2.0 co-simulation states (bit flags) and allowed-call masks ------------ */
+/* ---- the FMI 2.0 states (bit flags) and allowed-call masks ----------------------------
+ * Co-simulation: instantiated -> initializationMode -> stepComplete/stepFailed ->
+ * terminated; Model Exchange: initializationMode -> eventMode <-> continuousTimeMode ->
+ * terminated. One instance is one or the other; a state of the other kind is never reached. */
 enum fmic_state {
     FMIC_INSTANTIATED = 1 << 0,
     FMIC_INIT_MODE = 1 << 1,
@@ -32,26 +35,43 @@ enum fmic_state {
     FMIC_STEP_FAILED = 1 << 3,
     FMIC_TERMINATED = 1 << 4,
     FMIC_ERROR = 1 << 5,
-    FMIC_FATAL = 1 << 6
+    FMIC_FATAL = 1 << 6,
+    FMIC_EVENT_MODE = 1 << 7,     /* Model Exchange */
+    FMIC_CT_MODE = 1 << 8         /* Model Exchange: continuous-time mode */
 };
-/* Masks from the standard's table of allowed calls (FMI 2.0.x, section 4.2.4). */
+/* Masks from the standard's tables of allowed calls (FMI 2.0.x, sections 3.2.3 and 4.2.4). */
+#define FMIC_ME_MODES (FMIC_EVENT_MODE | FMIC_CT_MODE)
 #define FMIC_ANY_LIVE (FMIC_INSTANTIATED | FMIC_INIT_MODE | FMIC_STEP_COMPLETE | \
-                       FMIC_STEP_FAILED | FMIC_TERMINATED | FMIC_ERROR)
+                       FMIC_STEP_FAILED | FMIC_TERMINATED | FMIC_ERROR | FMIC_ME_MODES)
 #define FMIC_MASK_SetDebugLogging FMIC_ANY_LIVE
 #define FMIC_MASK_SetupExperiment FMIC_INSTANTIATED
 #define FMIC_MASK_EnterInitializationMode FMIC_INSTANTIATED
 #define FMIC_MASK_ExitInitializationMode FMIC_INIT_MODE
-#define FMIC_MASK_Terminate (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED)
+#define FMIC_MASK_Terminate (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | FMIC_ME_MODES)
 #define FMIC_MASK_Reset FMIC_ANY_LIVE
 #define FMIC_MASK_Get (FMIC_INIT_MODE | FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | \
-                       FMIC_TERMINATED | FMIC_ERROR)
-#define FMIC_MASK_Set (FMIC_INSTANTIATED | FMIC_INIT_MODE | FMIC_STEP_COMPLETE)
+                       FMIC_TERMINATED | FMIC_ERROR | FMIC_ME_MODES)
+#define FMIC_MASK_Set (FMIC_INSTANTIATED | FMIC_INIT_MODE | FMIC_STEP_COMPLETE | FMIC_ME_MODES)
 #define FMIC_MASK_FMUstate FMIC_ANY_LIVE
 #define FMIC_MASK_SetRealInputDerivatives (FMIC_INSTANTIATED | FMIC_INIT_MODE | FMIC_STEP_COMPLETE)
 #define FMIC_MASK_GetRealOutputDerivatives (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | \
                                             FMIC_TERMINATED | FMIC_ERROR)
 #define FMIC_MASK_DoStep FMIC_STEP_COMPLETE
 #define FMIC_MASK_GetStatus (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | FMIC_TERMINATED)
+#define FMIC_MASK_GetDirectionalDerivative (FMIC_STEP_COMPLETE | FMIC_STEP_FAILED | \
+                                            FMIC_TERMINATED | FMIC_ERROR | FMIC_ME_MODES)
+/* Model Exchange only */
+#define FMIC_MASK_EnterEventMode FMIC_ME_MODES
+#define FMIC_MASK_NewDiscreteStates FMIC_EVENT_MODE
+#define FMIC_MASK_EnterContinuousTimeMode FMIC_EVENT_MODE
+#define FMIC_MASK_CompletedIntegratorStep FMIC_CT_MODE
+#define FMIC_MASK_SetTime FMIC_ME_MODES
+#define FMIC_MASK_SetContinuousStates FMIC_CT_MODE
+#define FMIC_MASK_GetEventIndicators (FMIC_INIT_MODE | FMIC_ME_MODES | FMIC_TERMINATED | FMIC_ERROR)
+#define FMIC_MASK_GetContinuousStates FMIC_MASK_GetEventIndicators
+#define FMIC_MASK_GetDerivatives (FMIC_ME_MODES | FMIC_TERMINATED | FMIC_ERROR)
+#define FMIC_MASK_GetNominalsOfContinuousStates (FMIC_INSTANTIATED | FMIC_ME_MODES | \
+                                                 FMIC_TERMINATED | FMIC_ERROR)
 
 /* Name of a state for messages. */
 const char *fmic_state_name(int state);
@@ -131,8 +151,11 @@ typedef struct {
     const char *unit;             /* NULL or "": none */
     const char *display_unit;     /* NULL or "": none */
     const char *description;      /* may be NULL */
-    const char *depends;          /* outputs: space-separated names of the inputs this output
-                                     depends on directly; NULL or "" = none */
+    const char *depends;          /* outputs and state derivatives: space-separated names of the
+                                     inputs and continuous states this variable depends on
+                                     directly; NULL or "" = none */
+    const char *derivative;       /* a state derivative: name of its continuous state (the
+                                     <Real derivative=...> attribute); NULL otherwise */
 } fmic_var;
 
 const char *fmic_type_name(fmic_type t);

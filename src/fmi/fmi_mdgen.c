@@ -114,13 +114,33 @@ static void fmt_real(char *buf, size_t n, double v)
     }
 }
 
-static int is_output_dep_ok(const fmic_var *vars, size_t nvars, const char *name, size_t *index)
+/* Index (1-based) of the variable called name, or 0. */
+static size_t index_of(const fmic_var *vars, size_t nvars, const char *name)
 {
     for (size_t i = 0; i < nvars; i++)
-        if (strcmp(vars[i].name, name) == 0 && vars[i].causality == FMIC_INPUT) {
-            *index = i + 1;
+        if (strcmp(vars[i].name, name) == 0)
+            return i + 1;
+    return 0;
+}
+
+/* 1 when vars[i] is a continuous state: some variable is its derivative. */
+static int is_state(const fmic_var *vars, size_t nvars, size_t i)
+{
+    for (size_t k = 0; k < nvars; k++)
+        if (vars[k].derivative && strcmp(vars[k].derivative, vars[i].name) == 0)
             return 1;
-        }
+    return 0;
+}
+
+/* A dependency must be a known of continuous-time mode / a communication point: an input
+ * or a continuous state (FMI 2.0 section 2.2.8). */
+static int is_output_dep_ok(const fmic_var *vars, size_t nvars, const char *name, size_t *index)
+{
+    size_t i = index_of(vars, nvars, name);
+    if (i && (vars[i - 1].causality == FMIC_INPUT || is_state(vars, nvars, i - 1))) {
+        *index = i;
+        return 1;
+    }
     return 0;
 }
 
@@ -221,8 +241,13 @@ static int check_var(const fmic_var *v, char *err, size_t errlen)
         ferr(err, errlen, "variable %s: start value is not finite", v->name);
         return -1;
     }
-    if (v->depends && v->depends[0] && c != FMIC_OUTPUT) {
-        ferr(err, errlen, "variable %s: only outputs have dependencies", v->name);
+    if (v->depends && v->depends[0] && c != FMIC_OUTPUT && !v->derivative) {
+        ferr(err, errlen, "variable %s: only outputs and state derivatives have dependencies",
+             v->name);
+        return -1;
+    }
+    if (v->derivative && (v->type != FMIC_REAL || va != FMIC_CONTINUOUS)) {
+        ferr(err, errlen, "variable %s: a state derivative must be a continuous Real", v->name);
         return -1;
     }
     for (const char *p = v->name; *p; p++)
@@ -285,11 +310,26 @@ static int check_vars(const fmic_var *vars, size_t nvars, const fmic_unit *units
             for (char *tok = strtok(buf, " "); tok; tok = strtok(NULL, " ")) {
                 size_t idx;
                 if (!is_output_dep_ok(vars, nvars, tok, &idx)) {
-                    ferr(err, errlen, "output %s depends on %s, which is not an input", v->name,
-                         tok);
+                    ferr(err, errlen, "%s depends on %s, which is neither an input nor a state",
+                         v->name, tok);
                     return -1;
                 }
             }
+        }
+        if (v->derivative) {
+            size_t s = index_of(vars, nvars, v->derivative);
+            if (!s || vars[s - 1].type != FMIC_REAL || vars[s - 1].variability != FMIC_CONTINUOUS ||
+                vars[s - 1].derivative) {
+                ferr(err, errlen, "%s: its state %s is not a continuous Real variable", v->name,
+                     v->derivative);
+                return -1;
+            }
+            for (size_t j = 0; j < i; j++)
+                if (vars[j].derivative && strcmp(vars[j].derivative, v->derivative) == 0) {
+                    ferr(err, errlen, "state %s has two derivatives, %s and %s", v->derivative,
+                         vars[j].name, v->name);
+                    return -1;
+                }
         }
     }
     return 0;
@@ -390,6 +430,8 @@ static int write_variables(FILE *out, const fmic_var *vars, size_t nvars)
             fprintf(out, " displayUnit=\"%s\"", u);
             free(u);
         }
+        if (v->derivative)
+            fprintf(out, " derivative=\"%zu\"", index_of(vars, nvars, v->derivative));
         int has_start = v->initial == FMIC_EXACT || v->initial == FMIC_APPROX ||
                         v->causality == FMIC_INPUT;
         if (has_start) {
@@ -420,15 +462,42 @@ static int cmp_size(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+/* Writes dependencies="..." of v: indices of its inputs and states, ascending. */
+static void write_dependencies(FILE *out, const fmic_var *vars, size_t nvars, const fmic_var *v)
+{
+    size_t idx[512], n = 0;
+    if (v->depends && v->depends[0]) {
+        char buf[4096];
+        snprintf(buf, sizeof buf, "%s", v->depends);
+        for (char *tok = strtok(buf, " "); tok && n < 512; tok = strtok(NULL, " "))
+            if (is_output_dep_ok(vars, nvars, tok, &idx[n]))
+                n++;
+    }
+    qsort(idx, n, sizeof idx[0], cmp_size);
+    fprintf(out, " dependencies=\"");
+    for (size_t k = 0; k < n; k++)
+        if (k == 0 || idx[k] != idx[k - 1])
+            fprintf(out, "%s%zu", k ? " " : "", idx[k]);
+    fprintf(out, "\"");
+}
+
+/* FMI 2.0 section 2.2.8: outputs and calculated parameters, plus the continuous states and
+ * state derivatives, whose initial value is calculated or approximate. */
+static int is_initial_unknown(const fmic_var *vars, size_t nvars, size_t i)
+{
+    const fmic_var *v = &vars[i];
+    const int calc = v->initial == FMIC_APPROX || v->initial == FMIC_CALCULATED;
+    return (v->causality == FMIC_OUTPUT && calc) || v->causality == FMIC_CALCULATED_PARAMETER ||
+           (calc && (v->derivative || is_state(vars, nvars, i)));
+}
+
 static int write_structure(FILE *out, const fmic_var *vars, size_t nvars)
 {
-    size_t nout = 0, ninit = 0;
+    size_t nout = 0, ninit = 0, nder = 0;
     for (size_t i = 0; i < nvars; i++) {
-        const fmic_var *v = &vars[i];
-        nout += v->causality == FMIC_OUTPUT;
-        ninit += (v->causality == FMIC_OUTPUT &&
-                  (v->initial == FMIC_APPROX || v->initial == FMIC_CALCULATED)) ||
-                 v->causality == FMIC_CALCULATED_PARAMETER;
+        nout += vars[i].causality == FMIC_OUTPUT;
+        nder += vars[i].derivative != NULL;
+        ninit += is_initial_unknown(vars, nvars, i) != 0;
     }
     if (!nout && !ninit) {
         fprintf(out, "<ModelStructure/>");
@@ -441,34 +510,30 @@ static int write_structure(FILE *out, const fmic_var *vars, size_t nvars)
             const fmic_var *v = &vars[i];
             if (v->causality != FMIC_OUTPUT)
                 continue;
-            size_t idx[256], n = 0;
-            if (v->depends && v->depends[0]) {
-                char buf[4096];
-                snprintf(buf, sizeof buf, "%s", v->depends);
-                for (char *tok = strtok(buf, " "); tok && n < 256; tok = strtok(NULL, " "))
-                    if (is_output_dep_ok(vars, nvars, tok, &idx[n]))
-                        n++;
-            }
-            qsort(idx, n, sizeof idx[0], cmp_size);
-            fprintf(out, "      <Unknown index=\"%zu\" dependencies=\"", i + 1);
-            for (size_t k = 0; k < n; k++)
-                if (k == 0 || idx[k] != idx[k - 1])
-                    fprintf(out, "%s%zu", k ? " " : "", idx[k]);
-            fprintf(out, "\"/>\n");
+            fprintf(out, "      <Unknown index=\"%zu\"", i + 1);
+            write_dependencies(out, vars, nvars, v);
+            fprintf(out, "/>\n");
         }
         fprintf(out, "    </Outputs>\n");
+    }
+    if (nder) {
+        fprintf(out, "    <Derivatives>\n");
+        for (size_t i = 0; i < nvars; i++) {
+            if (!vars[i].derivative)
+                continue;
+            fprintf(out, "      <Unknown index=\"%zu\"", i + 1);
+            write_dependencies(out, vars, nvars, &vars[i]);
+            fprintf(out, "/>\n");
+        }
+        fprintf(out, "    </Derivatives>\n");
     }
     if (ninit) {
         /* dependencies omitted: an initial unknown may depend on every known (parameters,
            inputs), which is what the standard assumes without the attribute */
         fprintf(out, "    <InitialUnknowns>\n");
-        for (size_t i = 0; i < nvars; i++) {
-            const fmic_var *v = &vars[i];
-            if ((v->causality == FMIC_OUTPUT &&
-                 (v->initial == FMIC_APPROX || v->initial == FMIC_CALCULATED)) ||
-                v->causality == FMIC_CALCULATED_PARAMETER)
+        for (size_t i = 0; i < nvars; i++)
+            if (is_initial_unknown(vars, nvars, i))
                 fprintf(out, "      <Unknown index=\"%zu\"/>\n", i + 1);
-        }
         fprintf(out, "    </InitialUnknowns>\n");
     }
     fprintf(out, "  </ModelStructure>");

@@ -16,6 +16,8 @@ enum { CL_RUDDER, CL_STERN, CL_BOW, CL_PROP, CL_THR0, CL_COUNT = CL_THR0 + VEH_M
 
 typedef struct {
     fmic_base base;                  /* must stay first */
+    int is_me;                       /* instantiated for Model Exchange (else co-simulation) */
+    int renorm_pending;              /* ME: |quat| drifted; renormalise at the next event */
     char resource_dir[PATH_MAX];     /* ends with '/' */
     /* coefficient sets: pkg defines the coefficient value references; base is the loaded
        coefficient_file (a copy of pkg by default); work = base + the host's overrides */
@@ -58,6 +60,7 @@ typedef struct {
     int outputs_stale;               /* step mode: inputs changed since outputs were computed */
     unsigned char clamped[CL_COUNT]; /* currently clamped: logged once per excursion */
     char err[1024];
+    void *states;                    /* live FMU states (fmu_state.c), freed with the instance */
 } fmu_instance;
 
 /* fmu_run.c ------------------------------------------------------------------------- */
@@ -84,9 +87,24 @@ int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen);
 int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value);
 /* The integrator's right-hand side. */
 int fmu_rhs(double t, const double *x, double *dx, void *user);
+/* State derivative at the instance's (t, x) with its current model inputs. */
+void fmu_derivatives(const fmu_instance *I, double dx[VEH_NSTATE]);
+/* fmi2GetDirectionalDerivative's work: dvUnknown = J dvKnown at the current point, J the
+ * partial derivatives of outputs / state derivatives w.r.t. inputs / continuous states.
+ * 0, or -1 with a message in err. */
+int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown[], size_t nu,
+                               const fmi2ValueReference known[], size_t nk, const double dv_known[],
+                               double dv_unknown[], char *err, size_t errlen);
+
+/* fmu_state.c ----------------------------------------------------------------------- */
+/* Frees the FMU states of I the host did not free (fmi2FreeInstance). */
+void fmu_states_free(fmu_instance *I);
 
 /* instance.c ------------------------------------------------------------------------ */
 /* Instance of an fmi2Component, or NULL (logged nowhere: no valid instance). */
 fmu_instance *fmu_of(fmi2Component c);
+/* In initialization mode, recomputes the calculated values from the values set so far;
+ * 0, or -1 (logged, error state). */
+int fmu_refresh_initial(fmu_instance *I, const char *fn);
 
 #endif

@@ -202,6 +202,12 @@ int fmu_build_params(fmu_instance *I, char *err, size_t errlen)
     return 0;
 }
 
+/* limit() without the log: the same value for the same arguments. */
+static double clamp_silent(double value, double lim)
+{
+    return (lim > 0.0 && fabs(value) > lim) ? copysign(lim, value) : value;
+}
+
 /* Clamps value to +-lim (lim <= 0: no limit) and logs once when a channel starts clamping. */
 static double limit(fmu_instance *I, int chan, const char *name, double value, double lim,
                     const char *unit)
@@ -217,26 +223,64 @@ static double limit(fmu_instance *I, int chan, const char *name, double value, d
     return value;
 }
 
-void fmu_update_inputs(fmu_instance *I)
+/* The model's Real input values in a fixed order: the table's inputs, then one per
+ * thruster of the packaged set (the knowns of directional derivatives). */
+enum { KI_DELTA_R, KI_DELTA_S, KI_DELTA_B, KI_N, KI_CUR_N, KI_CUR_E, KI_CUR_D, KI_THR0,
+       KI_COUNT = KI_THR0 + VEH_MAX_THRUSTERS };
+
+static void input_values(const fmu_instance *I, double u[KI_COUNT])
 {
     const fmu_values *v = &I->vals;
-    vehicle_inputs *in = &I->in;
+    u[KI_DELTA_R] = v->delta_r;
+    u[KI_DELTA_S] = v->delta_s;
+    u[KI_DELTA_B] = v->delta_b;
+    u[KI_N] = v->n;
+    u[KI_CUR_N] = v->current_north;
+    u[KI_CUR_E] = v->current_east;
+    u[KI_CUR_D] = v->current_down;
+    for (int t = 0; t < VEH_MAX_THRUSTERS; t++)
+        u[KI_THR0 + t] = I->thr_n[t];
+}
+
+/* The model's inputs from input values u: the limits applied, logged through I when log is
+ * set (once per excursion), silently otherwise (perturbed evaluations). */
+static void inputs_from(fmu_instance *I, const double u[KI_COUNT], int log, vehicle_inputs *in)
+{
     memset(in, 0, sizeof *in);
-    in->delta_cmd[FIN_RUDDER] = limit(I, CL_RUDDER, "delta_r", v->delta_r, I->params.act[FIN_RUDDER].max, "rad");
-    in->delta_cmd[FIN_STERN] = limit(I, CL_STERN, "delta_s", v->delta_s, I->params.act[FIN_STERN].max, "rad");
-    in->delta_cmd[FIN_BOW] = limit(I, CL_BOW, "delta_b", v->delta_b, I->params.act[FIN_BOW].max, "rad");
-    in->n = limit(I, CL_PROP, "n", v->n, I->params.has_propeller ? I->params.prop.n_max : 0.0, "1/s");
+    const veh_actuator *act = I->params.act;
+    static const char *const fin_name[FIN_NCHAN] = {"delta_r", "delta_s", "delta_b"};
+    for (int ch = 0; ch < FIN_NCHAN; ch++)
+        in->delta_cmd[ch] = log ? limit(I, CL_RUDDER + ch, fin_name[ch], u[KI_DELTA_R + ch],
+                                        act[ch].max, "rad")
+                                : clamp_silent(u[KI_DELTA_R + ch], act[ch].max);
+    const double nmax = I->params.has_propeller ? I->params.prop.n_max : 0.0;
+    in->n = log ? limit(I, CL_PROP, "n", u[KI_N], nmax, "1/s") : clamp_silent(u[KI_N], nmax);
     for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++) {
         long j = I->thr_map[t];
         if (j < 0 || j >= I->params.nthrusters)
             continue;
-        char name[96];
-        snprintf(name, sizeof name, "n_%s", coeffset_thruster_name(I->cs_pkg, t));
-        in->thr_n[j] = limit(I, CL_THR0 + (int)t, name, I->thr_n[t], I->params.thr[j].n_max, "1/s");
+        const double lim = I->params.thr[j].n_max;
+        if (log) {
+            char name[96];
+            snprintf(name, sizeof name, "n_%s", coeffset_thruster_name(I->cs_pkg, t));
+            in->thr_n[j] = limit(I, CL_THR0 + (int)t, name, u[KI_THR0 + t], lim, "1/s");
+        } else {
+            in->thr_n[j] = clamp_silent(u[KI_THR0 + t], lim);
+        }
     }
-    in->current_ned[0] = v->current_north;
-    in->current_ned[1] = v->current_east;
-    in->current_ned[2] = v->current_down;
+    in->current_ned[0] = u[KI_CUR_N];
+    in->current_ned[1] = u[KI_CUR_E];
+    in->current_ned[2] = u[KI_CUR_D];
+}
+
+_Static_assert(CL_STERN == CL_RUDDER + FIN_STERN && CL_BOW == CL_RUDDER + FIN_BOW,
+               "clamp channels follow the fin channels");
+
+void fmu_update_inputs(fmu_instance *I)
+{
+    double u[KI_COUNT];
+    input_values(I, u);
+    inputs_from(I, u, 1, &I->in);
 }
 
 /* The model's inputs at time t (the sea is time-dependent; everything else is held). */
@@ -362,6 +406,12 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
     return 0;
 }
 
+void fmu_derivatives(const fmu_instance *I, double dx[VEH_NSTATE])
+{
+    const vehicle_inputs in = inputs_at(I, I->t);
+    vehicle_derivatives(&I->params, I->x, &in, dx);
+}
+
 int fmu_rhs(double t, const double *x, double *dx, void *user)
 {
     const fmu_instance *I = user;
@@ -468,4 +518,167 @@ int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
     default:
         return -1;
     }
+}
+
+/* ---- directional derivatives ------------------------------------------------------------ */
+
+/* Relative step of the central differences. The RHS is smooth except where a velocity
+ * crosses zero (|v|, v|v| terms, also inside the cross-flow integral), a fin reaches its
+ * limit or a fin's flow reverses: within one step of such a kink the difference is off by
+ * O(step * coefficient); elsewhere the truncation error is O(step^2) and the rounding error
+ * O(eps / step). test_dirder measures agreement with a 4-point difference to 2.3e-7
+ * relative at random states (absolute rounding about 1e-10 on cancelling force terms). */
+#define DD_STEP 1e-6
+
+/* What an unknown is: a state (its own derivative is the seed), a state derivative, or an
+ * output computed from (x, inputs). */
+typedef struct {
+    int state;       /* >= 0: the unknown is this state variable */
+    int der;         /* >= 0: the unknown is der(state der) */
+    fmi2ValueReference vr;
+} dd_unknown;
+
+/* Values of the unknowns at (t, x, in). */
+static void dd_eval(const fmu_instance *I, double t, const double x[VEH_NSTATE],
+                    const vehicle_inputs *in0, const dd_unknown *u, size_t nu, int need_dx,
+                    int need_out, int need_forces, double *val)
+{
+    vehicle_inputs in = *in0;
+    in.t = t;
+    double dx[VEH_NSTATE];
+    vehicle_output_values o;
+    vehicle_forces F;
+    if (need_dx)
+        vehicle_derivatives(&I->params, x, &in, dx);
+    if (need_out)
+        vehicle_outputs(&I->params, x, &in, &o);
+    if (need_forces)
+        vehicle_forces_eval(&I->params, x, &in, &F);
+    double phi = 0, theta = 0, psi = 0;
+    for (size_t k = 0; k < nu; k++) {
+        const fmi2ValueReference vr = u[k].vr;
+        if (u[k].der >= 0) {
+            val[k] = dx[u[k].der];
+        } else if (is_force_vr(vr)) {
+            const unsigned row = (vr - FMU_VR_FORCE) / 6, dof = (vr - FMU_VR_FORCE) % 6;
+            val[k] = row < VF_COUNT ? F.tau[row][dof] : F.total[dof];
+        } else if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_THR_ACTUAL + I->nthr) {
+            const long j = I->thr_map[vr - FMU_VR_THR_ACTUAL];
+            val[k] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
+        } else {
+            switch (vr) {
+            case VR_phi: case VR_theta: case VR_psi:
+                vehicle_state_euler(x, &phi, &theta, &psi);
+                val[k] = vr == VR_phi ? phi : vr == VR_theta ? theta : psi;
+                break;
+            case VR_U: val[k] = o.U; break;
+            case VR_delta_r_actual: val[k] = o.delta[FIN_RUDDER]; break;
+            case VR_delta_s_actual: val[k] = o.delta[FIN_STERN]; break;
+            case VR_delta_b_actual: val[k] = o.delta[FIN_BOW]; break;
+            case VR_n_actual: val[k] = o.n; break;
+            case VR_wave_elevation: val[k] = o.zeta; break;
+            default: val[k] = NAN; break;
+            }
+        }
+    }
+}
+
+int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown[], size_t nu,
+                               const fmi2ValueReference known[], size_t nk, const double dv_known[],
+                               double dv_unknown[], char *err, size_t errlen)
+{
+    /* the seed split into states and input values */
+    double dxs[VEH_NSTATE] = {0}, du[KI_COUNT] = {0};
+    for (size_t j = 0; j < nk; j++) {
+        const fmi2ValueReference vr = known[j];
+        const int s = fmu_state_index(vr);
+        int ki = -1;
+        if (vr >= VR_delta_r && vr <= VR_current_down)
+            ki = KI_DELTA_R + (int)(vr - VR_delta_r);
+        else if (vr >= FMU_VR_THRUSTER && vr < FMU_VR_THRUSTER + I->nthr)
+            ki = KI_THR0 + (int)(vr - FMU_VR_THRUSTER);
+        if (s < 0 && ki < 0) {
+            const fmic_var *d = fmu_varlist_find(&I->vars, FMIC_REAL, vr);
+            snprintf(err, errlen, "known %u (%s) is neither a Real input nor a continuous state",
+                     vr, d ? d->name : "unknown value reference");
+            return -1;
+        }
+        if (!isfinite(dv_known[j])) {
+            snprintf(err, errlen, "dvKnown[%zu] is not finite", j);
+            return -1;
+        }
+        if (s >= 0)
+            dxs[s] += dv_known[j];
+        else
+            du[ki] += dv_known[j];
+    }
+    _Static_assert(VR_current_down - VR_delta_r == KI_CUR_D - KI_DELTA_R, "input order");
+    dd_unknown stack[64], *u = nu <= 64 ? stack : calloc(nu, sizeof *u);
+    double vstack[128], *vp = nu <= 64 ? vstack : calloc(2 * nu, sizeof *vp);
+    if (!u || !vp) {
+        if (u != stack) free(u);
+        if (vp != vstack) free(vp);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    int need_dx = 0, need_out = 0, need_forces = 0, rc = 0;
+    for (size_t k = 0; k < nu && rc == 0; k++) {
+        const fmi2ValueReference vr = unknown[k];
+        const fmic_var *d = fmu_varlist_find(&I->vars, FMIC_REAL, vr);
+        u[k] = (dd_unknown){fmu_state_index(vr), -1, vr};
+        if (d && d->derivative) {
+            u[k].der = (int)(vr - FMU_VR_DER);
+            need_dx = 1;
+        } else if (d && d->causality == FMIC_OUTPUT && u[k].state < 0) {
+            need_forces |= is_force_vr(vr);
+            need_out |= !is_force_vr(vr);
+        } else if (!d || u[k].state < 0) {
+            snprintf(err, errlen, "unknown %u (%s) is neither a Real output nor a state derivative",
+                     vr, d ? d->name : "unknown value reference");
+            rc = -1;
+        }
+    }
+    if (rc == 0) {
+        /* one central difference along the whole seed, its step scaled so that no
+           component moves by more than DD_STEP relative to max(|value|, 1) */
+        double u0[KI_COUNT], nu_max = 0.0;
+        input_values(I, u0);
+        for (int i = 0; i < VEH_NSTATE; i++)
+            nu_max = fmax(nu_max, fabs(dxs[i]) / fmax(fabs(I->x[i]), 1.0));
+        for (int i = 0; i < KI_COUNT; i++)
+            nu_max = fmax(nu_max, fabs(du[i]) / fmax(fabs(u0[i]), 1.0));
+        double *vplus = vp, *vminus = vp + nu;
+        if (nu_max > 0.0) {
+            const double h = DD_STEP / nu_max;
+            double xp[VEH_NSTATE], xm[VEH_NSTATE], up[KI_COUNT], um[KI_COUNT];
+            for (int i = 0; i < VEH_NSTATE; i++) {
+                xp[i] = I->x[i] + h * dxs[i];
+                xm[i] = I->x[i] - h * dxs[i];
+            }
+            for (int i = 0; i < KI_COUNT; i++) {
+                up[i] = u0[i] + h * du[i];
+                um[i] = u0[i] - h * du[i];
+            }
+            vehicle_inputs inp, inm;
+            inputs_from(I, up, 0, &inp);
+            inputs_from(I, um, 0, &inm);
+            dd_eval(I, I->t, xp, &inp, u, nu, need_dx, need_out, need_forces, vplus);
+            dd_eval(I, I->t, xm, &inm, u, nu, need_dx, need_out, need_forces, vminus);
+            for (size_t k = 0; k < nu; k++)
+                dv_unknown[k] = u[k].state >= 0 ? dxs[u[k].state]
+                                                : (vplus[k] - vminus[k]) / (2.0 * h);
+        } else {
+            for (size_t k = 0; k < nu; k++)
+                dv_unknown[k] = 0.0;
+        }
+        for (size_t k = 0; k < nu && rc == 0; k++)
+            if (!isfinite(dv_unknown[k])) {
+                snprintf(err, errlen, "the derivative of %u is not finite at this point",
+                         unknown[k]);
+                rc = -1;
+            }
+    }
+    if (u != stack) free(u);
+    if (vp != vstack) free(vp);
+    return rc;
 }

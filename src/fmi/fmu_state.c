@@ -17,18 +17,53 @@
 #include "fmu_instance.h"
 
 #define STATE_MAGIC "AUVFMUST"
-#define STATE_VERSION 2u /* 2: Integer parameters (wave_*) in the value table */
+#define STATE_VERSION 3u /* 2: Integer parameters (wave_*) in the value table; 3: interface
+                            type (Model Exchange / co-simulation) */
 #define BLOB_TAG 0x424f4c4253554d46ULL
 
-typedef struct {
-    uint64_t tag;
+typedef struct state_blob {
+    uint64_t tag;                    /* first: fmi2FreeFMUstate tells a blob by it */
+    struct state_blob *prev, *next;  /* the owner's live states: fmi2FreeInstance frees the
+                                        ones the host never freed (libcosim leaves them) */
+    fmu_instance *owner;
     size_t len;
     unsigned char data[];
 } state_blob;
 
+/* Makes b one of I's live states. */
+static void blob_link(fmu_instance *I, state_blob *b)
+{
+    b->owner = I;
+    b->prev = NULL;
+    b->next = I->states;
+    if (b->next)
+        b->next->prev = b;
+    I->states = b;
+}
+
+/* Unlinks b from its owner's live states and frees it. */
+static void blob_free(state_blob *b)
+{
+    if (b->prev)
+        b->prev->next = b->next;
+    else if (b->owner)
+        b->owner->states = b->next;
+    if (b->next)
+        b->next->prev = b->prev;
+    b->tag = 0;
+    free(b);
+}
+
+void fmu_states_free(fmu_instance *I)
+{
+    while (I->states)
+        blob_free(I->states);
+}
+
 /* Everything a state restores, parsed and checked before anything is applied. */
 typedef struct {
     int mode;
+    int is_me;
     fmu_values vals;
     unsigned char host_set[FMU_NTABLE];
     int enable[VF_COUNT];
@@ -49,6 +84,7 @@ static void write_state(const fmu_instance *I, fmic_writer *w)
     fmic_w_u32(w, (uint32_t)I->ncoef);
     fmic_w_u32(w, (uint32_t)I->nthr);
     fmic_w_u32(w, (uint32_t)I->base.state);
+    fmic_w_u32(w, (uint32_t)I->is_me);
 #define FMU_W_REAL(field) fmic_w_f64(w, I->vals.field);
 #define FMU_W_INTEGER(field) fmic_w_u32(w, (uint32_t)I->vals.field);
 #define FMU_W_BOOLEAN(field) fmic_w_u32(w, (uint32_t)I->vals.field);
@@ -99,10 +135,13 @@ static state_blob *make_blob(const fmu_instance *I)
     return b;
 }
 
-static int is_mode(uint32_t m)
+/* A state an instance of this kind can be in (Model Exchange or co-simulation). */
+static int is_mode(uint32_t m, int is_me)
 {
-    return m == FMIC_INSTANTIATED || m == FMIC_INIT_MODE || m == FMIC_STEP_COMPLETE ||
-           m == FMIC_STEP_FAILED || m == FMIC_TERMINATED || m == FMIC_ERROR;
+    if (m == FMIC_INSTANTIATED || m == FMIC_INIT_MODE || m == FMIC_TERMINATED || m == FMIC_ERROR)
+        return 1;
+    return is_me ? (m == FMIC_EVENT_MODE || m == FMIC_CT_MODE)
+                 : (m == FMIC_STEP_COMPLETE || m == FMIC_STEP_FAILED);
 }
 
 static void saved_free(saved *s)
@@ -132,12 +171,20 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
         return -1;
     }
     uint32_t ncoef = fmic_r_u32(&r), nthr = fmic_r_u32(&r), mode = fmic_r_u32(&r);
-    if (r.bad || ncoef != I->ncoef || nthr != I->nthr || !is_mode(mode)) {
+    uint32_t is_me = fmic_r_u32(&r);
+    if (!r.bad && is_me != (uint32_t)I->is_me) {
+        snprintf(err, errlen, "state of a %s instance, this instance is %s",
+                 is_me == 1 ? "Model Exchange" : is_me == 0 ? "co-simulation" : "unknown kind of",
+                 I->is_me ? "Model Exchange" : "co-simulation");
+        return -1;
+    }
+    if (r.bad || ncoef != I->ncoef || nthr != I->nthr || !is_mode(mode, I->is_me)) {
         snprintf(err, errlen, "state does not fit this FMU (coefficients %u, thrusters %u, mode %u)",
                  (unsigned)ncoef, (unsigned)nthr, (unsigned)mode);
         return -1;
     }
     s->mode = (int)mode;
+    s->is_me = (int)is_me;
 #define FMU_R_REAL(field) s->vals.field = fmic_r_f64(&r);
 #define FMU_R_INTEGER(field) s->vals.field = int_of_u32(fmic_r_u32(&r));
 #define FMU_R_BOOLEAN(field) s->vals.field = fmic_r_u32(&r) != 0;
@@ -227,7 +274,9 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     I->restart_pending = 1;
     I->inputs_dirty = 0;
     I->outputs_stale = 0;
+    I->renorm_pending = 0;
     if (s->mode == FMIC_STEP_COMPLETE || s->mode == FMIC_STEP_FAILED ||
+        s->mode == FMIC_EVENT_MODE || s->mode == FMIC_CT_MODE ||
         s->mode == FMIC_TERMINATED || s->mode == FMIC_ERROR) {
         if (fmu_build_params(I, err, errlen) != 0 || fmu_configure_solver(I, err, errlen) != 0)
             return -1;
@@ -264,11 +313,10 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
         return fmic_error(&I->base, "fmi2GetFMUstate: out of memory");
     if (*FMUstate) {
         state_blob *old = *FMUstate;
-        if (old->tag == BLOB_TAG) {
-            old->tag = 0;
-            free(old);
-        }
+        if (old->tag == BLOB_TAG)
+            blob_free(old);
     }
+    blob_link(I, b);
     *FMUstate = b;
     /* the original continues from this point exactly as a replay from the state will */
     I->restart_pending = 1;
@@ -311,9 +359,7 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
         /* the host passed the state itself instead of its address (fmusim 0.0.39 does):
            FMUstate then points at our blob, whose first word is the tag, never a valid
            pointer value */
-        state_blob *b = (state_blob *)(void *)FMUstate;
-        b->tag = 0;
-        free(b);
+        blob_free((state_blob *)(void *)FMUstate);
         fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
                  "fmi2FreeFMUstate: got the state instead of its address; freed it");
         return fmi2OK;
@@ -323,8 +369,7 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
     state_blob *b = *FMUstate;
     if (b->tag != BLOB_TAG)
         return fmic_error(&I->base, "fmi2FreeFMUstate: not an FMU state of this FMU");
-    b->tag = 0;
-    free(b);
+    blob_free(b);
     *FMUstate = NULL;
     return fmi2OK;
 }
@@ -388,12 +433,11 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     memcpy(b->data, serializedState, len);
     b->tag = BLOB_TAG;
     b->len = len;
+    blob_link(I, b);
     if (*FMUstate) {
         state_blob *old = *FMUstate;
-        if (old->tag == BLOB_TAG) {
-            old->tag = 0;
-            free(old);
-        }
+        if (old->tag == BLOB_TAG)
+            blob_free(old);
     }
     *FMUstate = b;
     return fmi2OK;

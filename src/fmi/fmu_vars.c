@@ -11,6 +11,38 @@
 
 struct arena_block;
 
+/* ---- continuous states --------------------------------------------------------------- */
+
+const fmi2ValueReference fmu_state_vr[VEH_NSTATE] = {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field)
+#define FMU_STATE(nm, idx, kind, vr, un, di, de, dvr, dun, ddi, dde, ddeps) [idx] = vr,
+#include "variables.def"
+#undef FMU_STATE
+#undef FMU_VAR
+};
+const fmi2ValueReference fmu_der_vr[VEH_NSTATE] = {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field)
+#define FMU_STATE(nm, idx, kind, vr, un, di, de, dvr, dun, ddi, dde, ddeps) [idx] = dvr,
+#include "variables.def"
+#undef FMU_STATE
+#undef FMU_VAR
+};
+static const char *const state_names[VEH_NSTATE] = {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field)
+#define FMU_STATE(nm, idx, kind, vr, un, di, de, dvr, dun, ddi, dde, ddeps) [idx] = #nm,
+#include "variables.def"
+#undef FMU_STATE
+#undef FMU_VAR
+};
+
+int fmu_state_index(fmi2ValueReference vr)
+{
+    for (int i = 0; i < VEH_NSTATE; i++)
+        if (fmu_state_vr[i] == vr)
+            return i;
+    return -1;
+}
+
 char fmu_dof_letter(int dof) { return "XYZKMN"[dof >= 0 && dof < 6 ? dof : 0]; }
 
 void fmu_values_defaults(fmu_values *v, const vehicle_params *sp)
@@ -51,6 +83,8 @@ static const fmic_unit table_units[] = {
     {"m/s", {0, 1, -1, 0, 0, 0, 0, 0}, 1, 0, {{"km/h", 3.6, 0}, {"kn", 3600.0 / 1852.0, 0}}, 2},
     {"rad", {0, 0, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg", DEG, 0}}, 1},
     {"rad/s", {0, 0, -1, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s", DEG, 0}}, 1},
+    {"m/s2", {0, 1, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"rad/s2", {0, 0, -2, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s2", DEG, 0}}, 1},
     {"1/s", {0, 0, -1, 0, 0, 0, 0, 0}, 1, 0, {{"rpm", 60.0, 0}}, 1},
     {"N", {1, 1, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
     {"N.m", {1, 2, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
@@ -137,6 +171,9 @@ static const char *dep_names(fmu_varlist *L, unsigned mask, const coeffset *pkg,
         ADD("current_east");
         ADD("current_down");
     }
+    for (int i = 0; i < VEH_NSTATE; i++)
+        if (mask & DEP_S(i))
+            ADD(state_names[i]);
 #undef ADD
     if (len >= sizeof buf) {
         *fail = 1;
@@ -150,17 +187,20 @@ static const char *dep_names(fmu_varlist *L, unsigned mask, const coeffset *pkg,
  * current through the relative velocity). */
 static unsigned family_deps(int fam)
 {
+    /* the water's velocity and density where the vehicle is: position (waves, depth
+       profiles), attitude (current and waves into body axes) */
+    const unsigned fluid = DEP_CUR | DEP_POS | DEP_QUAT | DEP_LIN | DEP_ANG;
     switch (fam) {
-    case VF_RIGID_BODY:
-    case VF_HYDROSTATICS:
-    case VF_WAVES: return 0; /* state and time only: the sea's acceleration, rho, volume, M_A */
+    case VF_RIGID_BODY: return DEP_LIN | DEP_ANG; /* -C_RB(nu) nu, absolute velocities */
+    case VF_HYDROSTATICS: return DEP_S(S_Z) | DEP_QUAT; /* rho(z), Vol(z), attitude */
+    case VF_WAVES: return DEP_POS | DEP_QUAT; /* the sea's acceleration where the CB is; time */
     case VF_ADDED_MASS:
-    case VF_CROSSFLOW: return DEP_CUR;
-    case VF_THRUSTERS: return DEP_CUR | DEP_THR;
+    case VF_CROSSFLOW: return fluid;
+    case VF_THRUSTERS: return fluid | DEP_THR;
     case VF_DAMPING:
     case VF_PROPULSION:
-    case VF_FINS: return DEP_CUR | DEP_FINS | DEP_PROP;
-    default: return DEP_CUR | DEP_FINS | DEP_PROP | DEP_THR; /* total */
+    case VF_FINS: return fluid | DEP_FINS | DEP_PROP | DEP_FIN_STATES;
+    default: return DEP_ALL_INPUTS | DEP_ALL_STATES; /* total */
     }
 }
 
@@ -171,7 +211,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
 {
     memset(L, 0, sizeof *L);
     const size_t nthr = coeffset_thruster_count(pkg), ncoef = coeffset_count(pkg);
-    const size_t cap = FMU_NTABLE + VF_COUNT + 6 * FMU_FORCE_ROWS + 2 * nthr + ncoef;
+    const size_t cap = FMU_NTABLE + 2 * VEH_NSTATE + VF_COUNT + 6 * FMU_FORCE_ROWS + 2 * nthr + ncoef;
     L->v = calloc(cap, sizeof *L->v);
     L->by_vr = calloc(cap, sizeof *L->by_vr);
     if (!L->v || !L->by_vr)
@@ -197,6 +237,25 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
     /* the only String start is coefficient_file's, a field of defaults */
     L->v[FMU_IDX_coefficient_file].start_string = defaults->coefficient_file.s;
     char nm[256], ds[512];
+    /* 1b. the continuous states that are not table outputs, then every state derivative */
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field)
+#define FMU_STATE(a_nm, a_idx, a_kind, a_vr, a_un, a_di, a_de, a_dvr, a_dun, a_ddi, a_dde, a_dd) \
+    if (FMU_KIND_##a_kind)                                                                      \
+        L->v[k++] = (fmic_var){#a_nm, a_vr, FMIC_REAL, FMIC_LOCAL, FMIC_CONTINUOUS,             \
+                               FMIC_CALCULATED, 0.0, empty, a_un, a_di, a_de, NULL, NULL};
+#define FMU_KIND_TABLE 0
+#define FMU_KIND_LOCAL 1
+#include "variables.def"
+#undef FMU_STATE
+#define FMU_STATE(a_nm, a_idx, a_kind, a_vr, a_un, a_di, a_de, a_dvr, a_dun, a_ddi, a_dde, a_dd) \
+    L->v[k++] = (fmic_var){"der(" #a_nm ")", a_dvr, FMIC_REAL, FMIC_LOCAL, FMIC_CONTINUOUS,     \
+                           FMIC_CALCULATED, 0.0, empty, a_dun, a_ddi, a_dde,                   \
+                           dep_names(L, a_dd, pkg, &fail), #a_nm};
+#include "variables.def"
+#undef FMU_STATE
+#undef FMU_KIND_TABLE
+#undef FMU_KIND_LOCAL
+#undef FMU_VAR
     /* 2. family switches */
     for (int f = 0; f < VF_COUNT; f++) {
         snprintf(nm, sizeof nm, "enable_%s", vehicle_family_name(f));
@@ -204,7 +263,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         fmic_var *v = &L->v[k++];
         *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_ENABLE + (unsigned)f, FMIC_BOOLEAN,
                         FMIC_PARAMETER, FMIC_FIXED, FMIC_EXACT, enable_defaults[f] ? 1.0 : 0.0,
-                        empty, NULL, NULL, arena_add(L, ds, &fail), NULL};
+                        empty, NULL, NULL, arena_add(L, ds, &fail), NULL, NULL};
     }
     /* 3. force breakdown outputs */
     for (int row = 0; row < FMU_FORCE_ROWS; row++) {
@@ -217,7 +276,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
             *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_FORCE + (unsigned)(6 * row + dof),
                             FMIC_REAL, FMIC_OUTPUT, FMIC_CONTINUOUS, FMIC_CALCULATED, 0.0, empty,
                             dof < 3 ? "N" : "N.m", NULL, arena_add(L, ds, &fail),
-                            dep_names(L, family_deps(row), pkg, &fail)};
+                            dep_names(L, family_deps(row), pkg, &fail), NULL};
         }
     }
     /* 4. thruster inputs */
@@ -227,7 +286,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         fmic_var *v = &L->v[k++];
         *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_THRUSTER + (unsigned)t, FMIC_REAL,
                         FMIC_INPUT, FMIC_CONTINUOUS, FMIC_INITIAL_NONE, 0.0, empty, "1/s", "rpm",
-                        arena_add(L, ds, &fail), NULL};
+                        arena_add(L, ds, &fail), NULL, NULL};
     }
     /* 5. the thruster speeds the model uses (each depends on its own input only) */
     for (size_t t = 0; t < nthr; t++) {
@@ -239,7 +298,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         fmic_var *v = &L->v[k++];
         *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_THR_ACTUAL + (unsigned)t, FMIC_REAL,
                         FMIC_OUTPUT, FMIC_CONTINUOUS, FMIC_CALCULATED, 0.0, empty, "1/s", "rpm",
-                        arena_add(L, ds, &fail), arena_add(L, dep, &fail)};
+                        arena_add(L, ds, &fail), arena_add(L, dep, &fail), NULL};
     }
     /* 6. coefficients */
     for (size_t i = 0; i < ncoef; i++) {
@@ -254,7 +313,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
                         FMIC_REAL, FMIC_PARAMETER, FMIC_FIXED, FMIC_EXACT, coeffset_value(pkg, i),
                         empty, nounit ? NULL : arena_add(L, un, &fail),
                         (nounit || !dn[0]) ? NULL : arena_add(L, dn, &fail),
-                        arena_add(L, ds, &fail), NULL};
+                        arena_add(L, ds, &fail), NULL, NULL};
     }
     L->n = k;
     if (fail)

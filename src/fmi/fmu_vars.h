@@ -10,11 +10,21 @@
 #include "fmi_mdgen.h"
 #include "model/vehicle.h"
 
-/* Direct-dependency groups of outputs on inputs (the DEPS column). */
+/* Direct-dependency groups of outputs and state derivatives on inputs and on continuous
+ * states (the DEPS columns). */
 enum {
     DEP_RUDDER = 1, DEP_STERN = 2, DEP_BOW = 4, DEP_PROP = 8, DEP_THR = 16, DEP_CUR = 32,
-    DEP_FINS = DEP_RUDDER | DEP_STERN | DEP_BOW
+    DEP_FINS = DEP_RUDDER | DEP_STERN | DEP_BOW,
+    DEP_ALL_INPUTS = DEP_FINS | DEP_PROP | DEP_THR | DEP_CUR
 };
+#define DEP_S(i) (1u << (8 + (i)))  /* the continuous state S_i */
+#define DEP_POS (DEP_S(S_X) | DEP_S(S_Y) | DEP_S(S_Z))
+#define DEP_QUAT (DEP_S(S_Q0) | DEP_S(S_Q1) | DEP_S(S_Q2) | DEP_S(S_Q3))
+#define DEP_LIN (DEP_S(S_U) | DEP_S(S_V) | DEP_S(S_W))
+#define DEP_ANG (DEP_S(S_P) | DEP_S(S_Q) | DEP_S(S_R))
+#define DEP_FIN_STATES (DEP_S(S_DR) | DEP_S(S_DS) | DEP_S(S_DB))
+#define DEP_ALL_STATES (DEP_POS | DEP_QUAT | DEP_LIN | DEP_ANG | DEP_FIN_STATES)
+_Static_assert(VEH_NSTATE + 8 <= 32, "state dependency bits fit an unsigned");
 
 /* Value references of the generated variables. */
 #define FMU_VR_ENABLE   4000u   /* Boolean enable_<family>: + family */
@@ -56,6 +66,14 @@ enum fmu_table_vr {
 #include "variables.def"
 #undef FMU_VAR
 };
+
+/* The continuous states: value reference of each state variable and of its derivative. */
+extern const fmi2ValueReference fmu_state_vr[VEH_NSTATE];
+extern const fmi2ValueReference fmu_der_vr[VEH_NSTATE];
+#define FMU_VR_DER 2200u          /* der(<state>): + state index */
+
+/* State index of a state variable's vr (table output or local), or -1. */
+int fmu_state_index(fmi2ValueReference vr);
 
 /* Start values: the table's, then the set-dependent ones from the (unprepared) params of
  * the packaged set: fin actuator defaults. */

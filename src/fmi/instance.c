@@ -26,6 +26,7 @@ static void free_instance(fmu_instance *I)
 {
     if (!I)
         return;
+    fmu_states_free(I);
     integ_free(I->integ);
     coeffset_free(I->cs_work);
     coeffset_free(I->cs_base);
@@ -85,12 +86,13 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     char err[1024];
     if (!functions)
         goto fail; /* nowhere to report to */
-    if (fmuType != fmi2CoSimulation) {
+    if (fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
-                 "fmi2Instantiate: %s supports co-simulation only (fmuType %d)",
-                 fmu_model_identifier, (int)fmuType);
+                 "fmi2Instantiate: unknown fmuType %d (%s supports fmi2ModelExchange and "
+                 "fmi2CoSimulation)", (int)fmuType, fmu_model_identifier);
         goto fail;
     }
+    I->is_me = fmuType == fmi2ModelExchange;
     if (!fmuGUID || strcmp(fmuGUID, fmu_guid) != 0) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
                  "fmi2Instantiate: GUID mismatch: the host passed %s, this binary is %s "
@@ -140,8 +142,10 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         goto fail;
     }
     I->base.state = FMIC_INSTANTIATED;
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "instantiated %s (%s), resources %s, %zu coefficients",
-             fmu_model_identifier, coeffset_vehicle(I->cs_pkg), I->resource_dir, I->ncoef);
+    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
+             "instantiated %s (%s) for %s, resources %s, %zu coefficients", fmu_model_identifier,
+             coeffset_vehicle(I->cs_pkg), I->is_me ? "Model Exchange" : "co-simulation",
+             I->resource_dir, I->ncoef);
     return I;
 fail:
     free_instance(I);
@@ -180,6 +184,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
                           tolerance);
     if (!isfinite(startTime))
         return fmic_error(&I->base, "fmi2SetupExperiment: startTime is not finite");
+    if (stopTimeDefined && stopTime == INFINITY)
+        stopTimeDefined = fmi2False; /* a host without an end (Simulink's stop time "inf") */
     if (stopTimeDefined && !(stopTime >= startTime && isfinite(stopTime)))
         return fmic_error(&I->base, "fmi2SetupExperiment: stopTime %g before startTime %g",
                           stopTime, startTime);
@@ -218,7 +224,9 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     if (I->init_dirty && fmu_prepare_initial(I, err, sizeof err) != 0)
         return fmic_error(&I->base, "fmi2ExitInitializationMode: %s", err);
     I->restart_pending = 1;
-    I->base.state = FMIC_STEP_COMPLETE;
+    I->renorm_pending = 0;
+    /* Model Exchange starts in event mode: the host integrates */
+    I->base.state = I->is_me ? FMIC_EVENT_MODE : FMIC_STEP_COMPLETE;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
              "initialized at t = %g: rtol %g, atol %g, max_step %g, depth %g m, u %g m/s", I->t,
              I->vals.rtol, I->vals.atol, I->vals.max_step, I->vals.z, I->vals.u);
@@ -322,11 +330,24 @@ static double real_value(const fmu_instance *I, fmi2ValueReference vr)
         long j = I->coef_map[i];
         return j >= 0 ? coeffset_value(I->cs_work, (size_t)j) : coeffset_value(I->cs_pkg, i);
     }
+    const int s = fmu_state_index(vr); /* the local states (the others are table outputs) */
+    if (s >= 0)
+        return I->x[s];
     return NAN;
 }
 
+/* Value of a state derivative der(...) at the current point, computing dx once per call. */
+static double derivative_value(const fmu_instance *I, fmi2ValueReference vr, double dx[VEH_NSTATE],
+                               int *have)
+{
+    if (!*have)
+        fmu_derivatives(I, dx);
+    *have = 1;
+    return dx[vr - FMU_VR_DER];
+}
+
 /* In initialization mode, calculated values follow the values set so far. */
-static int refresh_initial(fmu_instance *I, const char *fn)
+int fmu_refresh_initial(fmu_instance *I, const char *fn)
 {
     if (I->base.state != FMIC_INIT_MODE || !I->init_dirty)
         return 0;
@@ -356,20 +377,28 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetReal") ||
         check_args(I, "fmi2GetReal", nvr, vr, value))
         return fmi2Error;
+    double dx[VEH_NSTATE];
+    int have_dx = 0;
     for (size_t k = 0; k < nvr; k++) {
         const fmic_var *d = fmu_varlist_find(&I->vars, FMIC_REAL, vr[k]);
         if (!d)
             return fmic_error(&I->base, "fmi2GetReal: unknown value reference %u", vr[k]);
-        if ((d->causality == FMIC_OUTPUT || d->causality == FMIC_CALCULATED_PARAMETER) &&
-            refresh_initial(I, "fmi2GetReal"))
+        /* locals: the continuous states and their derivatives, calculated like outputs */
+        const int calculated = d->causality == FMIC_OUTPUT || d->causality == FMIC_LOCAL;
+        if ((calculated || d->causality == FMIC_CALCULATED_PARAMETER) &&
+            fmu_refresh_initial(I, "fmi2GetReal"))
             return fmi2Error;
-        if (d->causality == FMIC_OUTPUT && I->outputs_stale) {
-            /* direct feedthrough: outputs at this point follow the inputs just set */
+        if (calculated && I->outputs_stale) {
+            /* direct feedthrough: outputs at this point follow the inputs just set (and in
+               Model Exchange the time and states just set) */
             fmu_update_inputs(I);
             fmu_compute_outputs(I);
             I->outputs_stale = 0;
+            if (I->is_me)
+                I->inputs_dirty = 0; /* no solver restart to signal in Model Exchange */
+            have_dx = 0;
         }
-        value[k] = real_value(I, vr[k]);
+        value[k] = d->derivative ? derivative_value(I, vr[k], dx, &have_dx) : real_value(I, vr[k]);
     }
     return fmi2OK;
 }
@@ -447,7 +476,7 @@ static const fmic_var *settable(fmu_instance *I, const char *fn, fmic_type t,
 
 static void note_set(fmu_instance *I, int changed)
 {
-    if (I->base.state == FMIC_STEP_COMPLETE) {
+    if (I->base.state == FMIC_STEP_COMPLETE || (I->base.state & FMIC_ME_MODES)) {
         if (changed)
             I->inputs_dirty = I->outputs_stale = 1;
     } else {

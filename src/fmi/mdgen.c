@@ -126,7 +126,15 @@ int main(int argc, char **argv)
              "    canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"1\"\n"
              "    canRunAsynchronuously=\"false\"\n    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
              "    canNotUseMemoryManagementFunctions=\"true\"\n    canGetAndSetFMUstate=\"true\"\n"
-             "    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"false\"",
+             "    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"true\"",
+             name_x);
+    char me[1024];
+    snprintf(me, sizeof me,
+             "modelIdentifier=\"%s\"\n    needsExecutionTool=\"false\"\n"
+             "    completedIntegratorStepNotNeeded=\"false\"\n"
+             "    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
+             "    canNotUseMemoryManagementFunctions=\"true\"\n    canGetAndSetFMUstate=\"true\"\n"
+             "    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"true\"",
              name_x);
     const fmic_subst subst[] = {
         {"MODEL_NAME", name_x},
@@ -136,6 +144,7 @@ int main(int argc, char **argv)
         {"VERSION", version ? version : "0"},
         {"GENERATION_TOOL", "auv_fmu mdgen"},
         {"COSIM_CAPABILITIES", cosim},
+        {"ME_CAPABILITIES", me},
         {"DEFAULT_EXPERIMENT",
          "<DefaultExperiment startTime=\"0\" stopTime=\"100\" tolerance=\"1e-06\" stepSize=\"0.05\"/>"},
     };

@@ -49,12 +49,17 @@ static int parse_md(fmud_fmu *f, char *err, size_t errlen)
     }
     xmlNode *root = xmlDocGetRootElement(doc);
     copy_attr(root, "guid", f->guid, sizeof f->guid);
+    char nev[32];
+    copy_attr(root, "numberOfEventIndicators", nev, sizeof nev);
+    f->n_event_indicators = atoi(nev);
     size_t cap = 0;
     for (xmlNode *n = root->children; n; n = n->next) {
         if (n->type != XML_ELEMENT_NODE)
             continue;
         if (strcmp((const char *)n->name, "CoSimulation") == 0)
             copy_attr(n, "modelIdentifier", f->id, sizeof f->id);
+        if (strcmp((const char *)n->name, "ModelExchange") == 0)
+            copy_attr(n, "modelIdentifier", f->me_id, sizeof f->me_id);
         if (strcmp((const char *)n->name, "ModelVariables") == 0) {
             for (xmlNode *v = n->children; v; v = v->next) {
                 if (v->type != XML_ELEMENT_NODE)
@@ -78,6 +83,9 @@ static int parse_md(fmud_fmu *f, char *err, size_t errlen)
                     if (t->type != XML_ELEMENT_NODE)
                         continue;
                     snprintf(x->type, sizeof x->type, "%s", (const char *)t->name);
+                    char der[32];
+                    copy_attr(t, "derivative", der, sizeof der);
+                    x->derivative = atoi(der);
                     xmlChar *s = xmlGetProp(t, (const xmlChar *)"start");
                     if (s) {
                         x->has_start = 1;
@@ -97,6 +105,9 @@ static int parse_md(fmud_fmu *f, char *err, size_t errlen)
                     continue;
                 if (strcmp((const char *)s->name, "Outputs") == 0 &&
                     read_unknowns(s, f->outputs, &f->noutputs))
+                    goto bad;
+                if (strcmp((const char *)s->name, "Derivatives") == 0 &&
+                    read_unknowns(s, f->derivatives, &f->nderivatives))
                     goto bad;
                 if (strcmp((const char *)s->name, "InitialUnknowns") == 0 &&
                     read_unknowns(s, f->initial_unknowns, &f->ninitial))
@@ -123,7 +134,8 @@ int fmud_open(fmud_fmu *f, const char *dir, char *err, size_t errlen)
     snprintf(f->resource_uri, sizeof f->resource_uri, "file://%s/resources/", dir);
     f->outputs = calloc(FMUD_MAX_UNKNOWNS, sizeof *f->outputs);
     f->initial_unknowns = calloc(FMUD_MAX_UNKNOWNS, sizeof *f->initial_unknowns);
-    if (!f->outputs || !f->initial_unknowns) {
+    f->derivatives = calloc(FMUD_MAX_UNKNOWNS, sizeof *f->derivatives);
+    if (!f->outputs || !f->initial_unknowns || !f->derivatives) {
         snprintf(err, errlen, "out of memory");
         return -1;
     }
@@ -153,6 +165,10 @@ int fmud_open(fmud_fmu *f, const char *dir, char *err, size_t errlen)
     FMUD_FN(GetRealOutputDerivatives) FMUD_FN(DoStep) FMUD_FN(CancelStep) FMUD_FN(GetStatus)
     FMUD_FN(GetRealStatus) FMUD_FN(GetIntegerStatus) FMUD_FN(GetBooleanStatus)
     FMUD_FN(GetStringStatus)
+    FMUD_FN(EnterEventMode) FMUD_FN(NewDiscreteStates) FMUD_FN(EnterContinuousTimeMode)
+    FMUD_FN(CompletedIntegratorStep) FMUD_FN(SetTime) FMUD_FN(SetContinuousStates)
+    FMUD_FN(GetDerivatives) FMUD_FN(GetEventIndicators) FMUD_FN(GetContinuousStates)
+    FMUD_FN(GetNominalsOfContinuousStates)
 #undef FMUD_FN
     return 0;
 }
@@ -164,6 +180,7 @@ void fmud_close(fmud_fmu *f)
     free(f->vars);
     free(f->outputs);
     free(f->initial_unknowns);
+    free(f->derivatives);
     memset(f, 0, sizeof *f);
 }
 

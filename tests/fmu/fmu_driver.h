@@ -20,6 +20,7 @@ typedef struct {
     double start;
     char start_string[256];
     int index;            /* 1-based position in ModelVariables */
+    int derivative;       /* <Real derivative="i">: index of its state, 0 if none */
 } fmud_var;
 
 #define FMUD_MAX_UNKNOWNS 1024
@@ -37,8 +38,10 @@ typedef struct {
     char resource_uri[2200];
     fmud_var *vars;
     size_t nvars;
-    fmud_unknown *outputs, *initial_unknowns; /* FMUD_MAX_UNKNOWNS each */
-    size_t noutputs, ninitial;
+    fmud_unknown *outputs, *initial_unknowns, *derivatives; /* FMUD_MAX_UNKNOWNS each */
+    size_t noutputs, ninitial, nderivatives;
+    char me_id[128];      /* <ModelExchange modelIdentifier>, "" if absent */
+    int n_event_indicators;
 #define FMUD_FN(name) fmi2##name##TYPE *name;
     FMUD_FN(GetTypesPlatform) FMUD_FN(GetVersion) FMUD_FN(SetDebugLogging)
     FMUD_FN(Instantiate) FMUD_FN(FreeInstance) FMUD_FN(SetupExperiment)
@@ -51,6 +54,11 @@ typedef struct {
     FMUD_FN(GetRealOutputDerivatives) FMUD_FN(DoStep) FMUD_FN(CancelStep) FMUD_FN(GetStatus)
     FMUD_FN(GetRealStatus) FMUD_FN(GetIntegerStatus) FMUD_FN(GetBooleanStatus)
     FMUD_FN(GetStringStatus)
+    /* Model Exchange */
+    FMUD_FN(EnterEventMode) FMUD_FN(NewDiscreteStates) FMUD_FN(EnterContinuousTimeMode)
+    FMUD_FN(CompletedIntegratorStep) FMUD_FN(SetTime) FMUD_FN(SetContinuousStates)
+    FMUD_FN(GetDerivatives) FMUD_FN(GetEventIndicators) FMUD_FN(GetContinuousStates)
+    FMUD_FN(GetNominalsOfContinuousStates)
 #undef FMUD_FN
 } fmud_fmu;
 

@@ -100,8 +100,8 @@ int main(void)
     to_step(c);
     expect_error(c, F.DoStep(c, 0, NAN, fmi2True), "NaN step", "non-finite");
     to_step(c);
-    expect_error(c, F.GetDirectionalDerivative(c, &vr_u, 1, &vr_n, 1, &h, &v),
-                 "directional derivative", "not provided");
+    expect_error(c, F.GetDirectionalDerivative(c, &vr_n, 1, &vr_u, 1, &h, &v),
+                 "directional derivative of an input", "neither a Real output");
     to_step(c);
     expect_error(c, F.SetRealInputDerivatives(c, &vr_n, 1, (const fmi2Integer[]){1}, &h),
                  "input derivatives", "not supported");
@@ -242,8 +242,8 @@ int main(void)
         CHECK(d == NULL, "wrong GUID rejected");
         CHECK(fmud_log_has(&LOG, "GUID mismatch"), "GUID message: %s", LOG.text);
         fmud_log_clear(&LOG);
-        d = F.Instantiate("me", fmi2ModelExchange, F.guid, F.resource_uri, &CB, fmi2False, fmi2False);
-        CHECK(d == NULL && fmud_log_has(&LOG, "co-simulation only"), "model exchange rejected");
+        d = F.Instantiate("bad", (fmi2Type)7, F.guid, F.resource_uri, &CB, fmi2False, fmi2False);
+        CHECK(d == NULL && fmud_log_has(&LOG, "unknown fmuType"), "unknown fmuType rejected");
         CHECK(F.Instantiate("n", fmi2CoSimulation, F.guid, F.resource_uri, NULL, 0, 0) == NULL,
               "NULL callbacks rejected");
         CHECK(F.DoStep(NULL, 0, 1, fmi2True) == fmi2Error, "NULL instance");

@@ -1,9 +1,11 @@
 /* modelDescription.xml as a validator reads it: well-formed, unique names, value references
- * unique per type, legal causality/variability/initial, start values where required,
- * ModelStructure Outputs = exactly the outputs in order with dependencies on inputs only,
- * InitialUnknowns = exactly the outputs with initial calculated/approx and the calculated
- * parameters in index order; every declared variable is gettable with its type; parameter
- * start values are the values the FMU reports; and the .fmu archive holds what it must. */
+ * unique per type, legal causality/variability/initial, start values where required, both
+ * interfaces with the same modelIdentifier, ModelStructure Outputs = exactly the outputs in
+ * order with dependencies on inputs and states only, Derivatives = exactly the derivative
+ * variables (one per state of the state vector), InitialUnknowns = exactly the outputs,
+ * states and derivatives with initial calculated/approx and the calculated parameters in
+ * index order; every declared variable is gettable with its type; parameter start values
+ * are the values the FMU reports; and the .fmu archive holds what it must. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,6 +28,51 @@ static void check_fmu(const char *id, char *guid_out)
     }
     snprintf(guid_out, 64, "%s", F.guid);
     CHECK(is(F.id, id), "modelIdentifier %s", F.id);
+    CHECK(is(F.me_id, id), "ModelExchange modelIdentifier %s", F.me_id);
+    CHECK(F.n_event_indicators == 0, "numberOfEventIndicators %d", F.n_event_indicators);
+    /* the states: the variables some derivative names */
+    int *is_state = calloc(F.nvars + 1, sizeof *is_state);
+    size_t nder = 0;
+    for (size_t i = 0; i < F.nvars; i++) {
+        const fmud_var *v = &F.vars[i];
+        if (!v->derivative)
+            continue;
+        CHECK(v->derivative >= 1 && (size_t)v->derivative <= F.nvars, "%s: derivative index", v->name);
+        if (v->derivative < 1 || (size_t)v->derivative > F.nvars)
+            continue;
+        const fmud_var *st = &F.vars[v->derivative - 1];
+        char want[160];
+        snprintf(want, sizeof want, "der(%s)", st->name);
+        CHECK(is(v->name, want) && is(v->type, "Real") && is(st->type, "Real") &&
+              is(st->variability, "continuous") && !is_state[v->derivative],
+              "%s is the derivative of %s", v->name, st->name);
+        is_state[v->derivative] = 1;
+        CHECK(nder < F.nderivatives && F.derivatives[nder].index == v->index,
+              "Derivatives[%zu] is %s", nder, v->name);
+        if (nder < F.nderivatives)
+            CHECK(F.derivatives[nder].has_dependencies, "%s: dependencies attribute", v->name);
+        nder++;
+    }
+    CHECK(nder == 16 && F.nderivatives == 16, "16 states: %zu derivatives, %zu listed", nder,
+          F.nderivatives);
+    static const char *const states[16] = {"x", "y", "z", "quat0", "quat1", "quat2", "quat3",
+        "u", "v", "w", "p", "q", "r", "delta_r_state", "delta_s_state", "delta_b_state"};
+    for (size_t k = 0; k < 16 && k < F.nderivatives; k++) {
+        const int di = F.derivatives[k].index;
+        const int si = di >= 1 && (size_t)di <= F.nvars ? F.vars[di - 1].derivative : 0;
+        CHECK(si >= 1 && is(F.vars[si - 1].name, states[k]), "state %zu is %s", k, states[k]);
+        /* dependencies: ascending indices of inputs and states */
+        char buf[1024];
+        snprintf(buf, sizeof buf, "%s", F.derivatives[k].dependencies);
+        int last = 0;
+        for (char *t = strtok(buf, " "); t; t = strtok(NULL, " ")) {
+            int j = atoi(t);
+            CHECK(j > last && j >= 1 && (size_t)j <= F.nvars &&
+                  (is(F.vars[j - 1].causality, "input") || is_state[j]),
+                  "der %zu depends on index %d", k, j);
+            last = j;
+        }
+    }
     size_t nout = 0, nexpect_init = 0;
     for (size_t i = 0; i < F.nvars; i++) {
         const fmud_var *v = &F.vars[i];
@@ -36,7 +83,11 @@ static void check_fmu(const char *id, char *guid_out)
         }
         const int param = is(v->causality, "parameter"), calc = is(v->causality, "calculatedParameter"),
                   in = is(v->causality, "input"), out = is(v->causality, "output");
-        CHECK(param || calc || in || out, "%s: causality %s", v->name, v->causality);
+        const int local = is(v->causality, "local");
+        CHECK(param || calc || in || out || local, "%s: causality %s", v->name, v->causality);
+        if (local) CHECK(is(v->variability, "continuous") && is(v->initial, "calculated") &&
+                         (v->derivative || is_state[v->index]), "%s: local = state or derivative",
+                         v->name);
         if (param) CHECK((is(v->variability, "fixed") || is(v->variability, "tunable")) &&
                          is(v->initial, "exact") && v->has_start, "%s: parameter attributes", v->name);
         if (calc) CHECK(is(v->initial, "calculated") && !v->has_start, "%s: calculated parameter", v->name);
@@ -57,13 +108,14 @@ static void check_fmu(const char *id, char *guid_out)
                 for (char *t = strtok(buf, " "); t; t = strtok(NULL, " ")) {
                     int k = atoi(t);
                     CHECK(k > last && k >= 1 && (size_t)k <= F.nvars &&
-                          is(F.vars[k - 1].causality, "input"), "%s depends on index %d", v->name, k);
+                          (is(F.vars[k - 1].causality, "input") || is_state[k]),
+                          "%s depends on index %d", v->name, k);
                     last = k;
                 }
             }
             nout++;
         }
-        if ((out && (is(v->initial, "calculated") || is(v->initial, "approx"))) || calc) {
+        if (((out || local) && (is(v->initial, "calculated") || is(v->initial, "approx"))) || calc) {
             CHECK(nexpect_init < F.ninitial && F.initial_unknowns[nexpect_init].index == v->index,
                   "InitialUnknowns[%zu] is %s", nexpect_init, v->name);
             nexpect_init++;
@@ -71,11 +123,13 @@ static void check_fmu(const char *id, char *guid_out)
     }
     CHECK(nout == F.noutputs, "%zu outputs, %zu Outputs entries", nout, F.noutputs);
     CHECK(nexpect_init == F.ninitial, "%zu initial unknowns expected, %zu listed", nexpect_init, F.ninitial);
-    /* states have no direct feedthrough; U depends on the current; forces on what acts */
+    /* a state output depends on that state only (no input) */
     const fmud_var *x = fmud_var_by_name(&F, "x");
     for (size_t k = 0; x && k < F.noutputs; k++)
         if (F.outputs[k].index == x->index)
-            CHECK(F.outputs[k].dependencies[0] == '\0', "x has no direct dependency");
+            CHECK(atoi(F.outputs[k].dependencies) == x->index && !strchr(F.outputs[k].dependencies, ' '),
+                  "x depends on itself only: \"%s\"", F.outputs[k].dependencies);
+    free(is_state);
 
     /* every variable gettable; parameters and inputs read back their start values */
     fmud_log log = {0};

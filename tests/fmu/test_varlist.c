@@ -19,7 +19,10 @@ static const fmic_var *by_name(const fmu_varlist *L, const char *name)
     return NULL;
 }
 
-static int no_deps(const fmic_var *v) { return v && (!v->depends || !v->depends[0]); }
+static int deps_are(const fmic_var *v, const char *want)
+{
+    return v && v->depends && strcmp(v->depends, want) == 0;
+}
 
 int main(void)
 {
@@ -75,10 +78,13 @@ int main(void)
         char nm[32];
         snprintf(nm, sizeof nm, "F%c_waves", dofs[k]);
         const fmic_var *v = by_name(&L, nm);
-        CHECK(no_deps(v) && v->vr == FMU_VR_FORCE + 6u * VF_WAVES + (unsigned)k,
-              "%s: no direct dependency, vr %u", nm, v ? v->vr : 0);
+        /* no input: the sea where the vehicle is (position, attitude) */
+        CHECK(deps_are(v, "x y z quat0 quat1 quat2 quat3") &&
+              v->vr == FMU_VR_FORCE + 6u * VF_WAVES + (unsigned)k,
+              "%s: depends on position and attitude only, vr %u", nm, v ? v->vr : 0);
     }
-    CHECK(no_deps(by_name(&L, "wave_elevation")), "wave_elevation: no direct dependency");
+    CHECK(deps_are(by_name(&L, "wave_elevation"), "x y quat0 quat1 quat2 quat3"),
+          "wave_elevation: depends on the horizontal position and attitude only");
     const fmic_var *na = by_name(&L, "n_actual");
     CHECK(na && na->depends && strcmp(na->depends, "n") == 0, "n_actual depends on n");
     const fmic_var *tot = by_name(&L, "FX_total");

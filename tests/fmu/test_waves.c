@@ -477,13 +477,15 @@ static void test_variables(void)
     deps_of(&F, "n_actual", d, sizeof d);
     CHECK(strcmp(d, "n") == 0, "n_actual depends on n only: \"%s\"", d);
     deps_of(&F, "wave_elevation", d, sizeof d);
-    CHECK(d[0] == '\0', "wave_elevation has no direct dependency: \"%s\"", d);
+    CHECK(strcmp(d, "x y quat0 quat1 quat2 quat3") == 0,
+          "wave_elevation depends on no input, only on where the CB is: \"%s\"", d);
     const char dofs[] = "XYZKMN";
     for (int k = 0; k < 6; k++) {
         char nm[32];
         snprintf(nm, sizeof nm, "F%c_waves", dofs[k]);
         deps_of(&F, nm, d, sizeof d);
-        CHECK(d[0] == '\0', "%s has no direct dependency: \"%s\"", nm, d);
+        CHECK(strcmp(d, "x y z quat0 quat1 quat2 quat3") == 0,
+              "%s depends on no input, only on where the vehicle is: \"%s\"", nm, d);
     }
     deps_of(&F, "FX_total", d, sizeof d);
     CHECK(strstr(d, "n") != NULL, "FX_total still depends on the inputs: \"%s\"", d);

@@ -133,6 +133,14 @@ if(TARGET ssp)
     ENVIRONMENT "SYSTEM_CHECK_SSP=${CMAKE_BINARY_DIR}/fmu/REMUS100_autopilot.ssp")
 endif()
 
+# fmurun --me (Model Exchange with fmurun's own RK4/Euler) against co-simulation on REMUS 100.
+add_executable(me_check tests/me_check.c)
+target_link_libraries(me_check PRIVATE m)
+if(TARGET REMUS100_fmu)
+  add_test(NAME harness.me_remus COMMAND me_check $<TARGET_FILE:fmurun> ${AUV_FMU_ROOT}/REMUS100.fmu
+           ${FR_TESTFMU_DIR}/Oscillator.fmu ${FR_WORK}/me_remus)
+endif()
+
 # The same cases with fmurun under valgrind: no invalid access, no definite leak, on the
 # happy path and on the refusal paths (valgrind's own exit code 99 fails the check).
 find_program(FR_VALGRIND valgrind)

@@ -100,6 +100,16 @@ static void usage(FILE *f)
         "  --jobs N             with --sweep: N worker threads, 1..64 (default: one per\n"
         "                       processor); each takes the next row from a shared queue\n"
         "  --output-dir DIR     with --sweep: where the CSVs go (default sweep_out; created)\n"
+        "  --me, --interface me|cs\n"
+        "                       run the FMU's Model Exchange interface (same binary) with\n"
+        "                       fmurun's own fixed-step integrator, step = --step on the same\n"
+        "                       grid: continuous inputs at every stage time, steps cut at time\n"
+        "                       events and input jumps, state events handled at the step end,\n"
+        "                       event mode whenever fmi2CompletedIntegratorStep asks for it\n"
+        "                       (default --interface cs: co-simulation, fmi2DoStep)\n"
+        "  --integrator rk4|euler\n"
+        "                       with --me: classical 4th-order Runge-Kutta (default) or\n"
+        "                       explicit Euler\n"
         "  --help, --version\n"
         "\n",
         f);
@@ -259,7 +269,8 @@ int main(int argc, char **argv)
 {
     enum {
         O_START = 256, O_STOP, O_STEP, O_TOL, O_SET, O_INPUT, O_OUTPUT, O_VARS, O_LOGCALLS, O_FMULOG, O_NAME,
-        O_PLOT, O_PLOT_COMPONENT, O_SYSTEM, O_MASTER, O_SWEEP, O_JOBS, O_OUTPUT_DIR, O_HELP, O_VERSION
+        O_PLOT, O_PLOT_COMPONENT, O_SYSTEM, O_MASTER, O_SWEEP, O_JOBS, O_OUTPUT_DIR, O_HELP, O_VERSION,
+        O_ME, O_INTERFACE, O_INTEGRATOR
     };
     static const struct option longopts[] = {
         {"start", required_argument, NULL, O_START},
@@ -280,6 +291,9 @@ int main(int argc, char **argv)
         {"sweep", required_argument, NULL, O_SWEEP},
         {"jobs", required_argument, NULL, O_JOBS},
         {"output-dir", required_argument, NULL, O_OUTPUT_DIR},
+        {"me", no_argument, NULL, O_ME},
+        {"interface", required_argument, NULL, O_INTERFACE},
+        {"integrator", required_argument, NULL, O_INTEGRATOR},
         {"help", no_argument, NULL, O_HELP},
         {"version", no_argument, NULL, O_VERSION},
         {NULL, 0, NULL, 0},
@@ -287,7 +301,7 @@ int main(int argc, char **argv)
     fr_run_options opt = fr_run_defaults();
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
     const char *plot = NULL, *system_file = NULL, *master = NULL, *plot_component = "vehicle";
-    const char *sweep_table = NULL, *output_dir = NULL, *jobs_text = NULL;
+    const char *sweep_table = NULL, *output_dir = NULL, *jobs_text = NULL, *integrator = NULL;
     if (!sets) {
         fputs("fmurun: out of memory\n", stderr);
         return FR_EXIT_SIM_FAILED;
@@ -315,6 +329,24 @@ int main(int argc, char **argv)
         case O_SWEEP: sweep_table = optarg; break;
         case O_JOBS: jobs_text = optarg; break;
         case O_OUTPUT_DIR: output_dir = optarg; break;
+        case O_ME: opt.model_exchange = true; break;
+        case O_INTERFACE:
+            if (strcmp(optarg, "me") == 0 || strcmp(optarg, "cs") == 0) {
+                opt.model_exchange = optarg[0] == 'm';
+            } else {
+                fprintf(stderr, "fmurun: --interface '%s': expected me or cs\n", optarg);
+                bad = 1;
+            }
+            break;
+        case O_INTEGRATOR:
+            if (strcmp(optarg, "rk4") == 0 || strcmp(optarg, "euler") == 0) {
+                integrator = optarg;
+                opt.euler = optarg[0] == 'e';
+            } else {
+                fprintf(stderr, "fmurun: --integrator '%s': expected rk4 or euler\n", optarg);
+                bad = 1;
+            }
+            break;
         case O_HELP: usage(stdout); free(sets); return FR_EXIT_OK;
         case O_VERSION: printf("fmurun %s (FMI 2.0 co-simulation host)\n", FMURUN_VERSION); free(sets); return FR_EXIT_OK;
         case ':':
@@ -333,6 +365,13 @@ int main(int argc, char **argv)
     }
     opt.sets = sets;
     int npos = argc - optind;
+    if ((opt.model_exchange && system_file) || (integrator && !opt.model_exchange)) {
+        fputs(opt.model_exchange ? "fmurun: --me runs a single FMU, not a --system\n"
+                                 : "fmurun: --integrator needs --me (co-simulation FMUs integrate themselves)\n",
+              stderr);
+        free(sets);
+        return FR_EXIT_USAGE;
+    }
     fr_system_options sys = fr_system_defaults();
     if (master && !system_file) {
         fputs("fmurun: --master needs --system (a single FMU has no master algorithm)\n", stderr);

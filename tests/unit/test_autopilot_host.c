@@ -42,8 +42,8 @@ typedef struct {
 static void run_loop(fr_model *ap, fr_model *veh, loop_run *R)
 {
     fr_error err;
-    fr_instance_options oa = {"autopilot", false, false, false, NULL};
-    fr_instance_options ov = {"vehicle", false, false, false, NULL};
+    fr_instance_options oa = {"autopilot", false, false, false, NULL, false};
+    fr_instance_options ov = {"vehicle", false, false, false, NULL, false};
     fr_instance *A = fr_instance_new(&ap->fmu, &ap->md, &oa, &err);
     fr_instance *V = fr_instance_new(&veh->fmu, &veh->md, &ov, &err);
     CHECK(A && V, "instantiate: %s", err.msg);

@@ -406,3 +406,22 @@ fmi2Status fr_input_apply(fr_input *in, fr_instance *inst, double t, bool deriva
     }
     return worst;
 }
+
+bool fr_input_next_event(const fr_input *in, double after, double *te)
+{
+    for (size_t r = 1; r < in->nrows; r++) {
+        if (!(in->time[r] > after)) continue;
+        bool jump = in->time[r] == in->time[r - 1];
+        for (size_t c = 0; c < in->ncols && !jump; c++) {
+            const column *col = &in->cols[c];
+            if (col->interpolate) continue;
+            jump = col->str ? strcmp(col->str[r] ? col->str[r] : "", col->str[r - 1] ? col->str[r - 1] : "") != 0
+                            : memcmp(&col->num[r], &col->num[r - 1], sizeof(double)) != 0;
+        }
+        if (jump) {
+            *te = in->time[r];
+            return true;
+        }
+    }
+    return false;
+}

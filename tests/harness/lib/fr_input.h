@@ -32,6 +32,11 @@ bool fr_input_interpolated(const fr_input *in, size_t col);
  * column *slope (if not NULL) is the slope of the segment that starts at t, else 0. */
 void fr_input_value(const fr_input *in, size_t col, double t, fr_value *out, double *slope);
 
+/* The first time after `after` where an input jumps (two rows at one time, or a held
+ * column changing its value); false if there is none. A Model Exchange host enters event
+ * mode there. */
+bool fr_input_next_event(const fr_input *in, double after, double *te);
+
 /* Sets every column's value at t in the FMU (one fmi2Set call per type); with
  * derivatives, also the first derivative of the interpolated columns
  * (fmi2SetRealInputDerivatives, for FMUs with canInterpolateInputs). */

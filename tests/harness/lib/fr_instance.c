@@ -186,14 +186,15 @@ fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, 
         return NULL;
     }
     fmi2Boolean visible = opt && opt->visible, logging = opt && opt->logging_on;
-    i->c = fmu->api.Instantiate(i->name, fmi2CoSimulation, md->guid, fmu->resource_uri, &i->callbacks, visible,
-                                logging);
+    const bool me = opt && opt->model_exchange;
+    i->c = fmu->api.Instantiate(i->name, me ? fmi2ModelExchange : fmi2CoSimulation, md->guid, fmu->resource_uri,
+                                &i->callbacks, visible, logging);
     if (i->log_calls) {
         fprintf(i->log,
-                "fmi2Instantiate(instanceName=\"%s\", fmuType=fmi2CoSimulation, fmuGUID=\"%s\", "
+                "fmi2Instantiate(instanceName=\"%s\", fmuType=%s, fmuGUID=\"%s\", "
                 "fmuResourceLocation=\"%s\", functions=%p, visible=%s, loggingOn=%s) -> %p\n",
-                i->name, md->guid, fmu->resource_uri, (const void *)&i->callbacks, tf(visible), tf(logging),
-                i->c);
+                i->name, me ? "fmi2ModelExchange" : "fmi2CoSimulation", md->guid, fmu->resource_uri,
+                (const void *)&i->callbacks, tf(visible), tf(logging), i->c);
         fflush(i->log);
     }
     if (!i->c) {
@@ -576,3 +577,89 @@ fmi2Status fr_get_directional_derivative(fr_instance *i, const fmi2ValueReferenc
     }
     return track(i, s);
 }
+
+/* ---- Model Exchange ---- */
+
+fmi2Status fr_enter_event_mode(fr_instance *i)
+{
+    if (!ready(i, PRESENT(EnterEventMode), "fmi2EnterEventMode")) return fmi2Error;
+    fmi2Status s = i->fmu->api.EnterEventMode(i->c);
+    if (i->log_calls) log_call(i, "fmi2EnterEventMode", NULL, s);
+    return track(i, s);
+}
+
+fmi2Status fr_enter_continuous_time_mode(fr_instance *i)
+{
+    if (!ready(i, PRESENT(EnterContinuousTimeMode), "fmi2EnterContinuousTimeMode")) return fmi2Error;
+    fmi2Status s = i->fmu->api.EnterContinuousTimeMode(i->c);
+    if (i->log_calls) log_call(i, "fmi2EnterContinuousTimeMode", NULL, s);
+    return track(i, s);
+}
+
+fmi2Status fr_new_discrete_states(fr_instance *i, fmi2EventInfo *e)
+{
+    if (!ready(i, PRESENT(NewDiscreteStates), "fmi2NewDiscreteStates")) return fmi2Error;
+    fmi2Status s = i->fmu->api.NewDiscreteStates(i->c, e);
+    if (i->log_calls) {
+        sbuf b = {0};
+        if (s <= fmi2Warning)
+            sb_printf(&b, "newDiscreteStatesNeeded=%s, terminateSimulation=%s, nominalsOfContinuousStatesChanged=%s, "
+                      "valuesOfContinuousStatesChanged=%s, nextEventTimeDefined=%s, nextEventTime=%.17g",
+                      tf(e->newDiscreteStatesNeeded), tf(e->terminateSimulation),
+                      tf(e->nominalsOfContinuousStatesChanged), tf(e->valuesOfContinuousStatesChanged),
+                      tf(e->nextEventTimeDefined), e->nextEventTime);
+        log_call(i, "fmi2NewDiscreteStates", &b, s);
+    }
+    return track(i, s);
+}
+
+fmi2Status fr_completed_integrator_step(fr_instance *i, fmi2Boolean no_set_prior, fmi2Boolean *enter_event,
+                                        fmi2Boolean *terminate)
+{
+    if (!ready(i, PRESENT(CompletedIntegratorStep), "fmi2CompletedIntegratorStep")) return fmi2Error;
+    fmi2Status s = i->fmu->api.CompletedIntegratorStep(i->c, no_set_prior, enter_event, terminate);
+    if (i->log_calls) {
+        sbuf b = {0};
+        sb_printf(&b, "noSetFMUStatePriorToCurrentPoint=%s, enterEventMode=%s, terminateSimulation=%s",
+                  tf(no_set_prior), s <= fmi2Warning ? tf(*enter_event) : "?",
+                  s <= fmi2Warning ? tf(*terminate) : "?");
+        log_call(i, "fmi2CompletedIntegratorStep", &b, s);
+    }
+    return track(i, s);
+}
+
+fmi2Status fr_set_time(fr_instance *i, fmi2Real t)
+{
+    if (!ready(i, PRESENT(SetTime), "fmi2SetTime")) return fmi2Error;
+    fmi2Status s = i->fmu->api.SetTime(i->c, t);
+    if (i->log_calls) {
+        sbuf b = {0};
+        sb_printf(&b, "time=%.17g", t);
+        log_call(i, "fmi2SetTime", &b, s);
+    }
+    return track(i, s);
+}
+
+/* The calls with a Real array and its length, logged the same way. */
+#define ARRAY_CALL(wrapper, field, fname, label, out)                                   \
+    fmi2Status wrapper(fr_instance *i, ARRAY_CALL_T_##out x[], size_t n)                \
+    {                                                                                   \
+        if (!ready(i, PRESENT(field), fname)) return fmi2Error;                         \
+        fmi2Status s = i->fmu->api.field(i->c, x, n);                                   \
+        if (i->log_calls) {                                                             \
+            sbuf b = {0};                                                               \
+            sb_printf(&b, "n=%zu", n);                                                  \
+            sb_reals(&b, label, (out) && s > fmi2Warning ? NULL : x, n);                \
+            log_call(i, fname, &b, s);                                                  \
+        }                                                                               \
+        return track(i, s);                                                             \
+    }
+#define ARRAY_CALL_T_0 const fmi2Real
+#define ARRAY_CALL_T_1 fmi2Real
+ARRAY_CALL(fr_set_continuous_states, SetContinuousStates, "fmi2SetContinuousStates", "x", 0)
+ARRAY_CALL(fr_get_derivatives, GetDerivatives, "fmi2GetDerivatives", "derivatives", 1)
+ARRAY_CALL(fr_get_event_indicators, GetEventIndicators, "fmi2GetEventIndicators", "eventIndicators", 1)
+ARRAY_CALL(fr_get_continuous_states, GetContinuousStates, "fmi2GetContinuousStates", "x", 1)
+#undef ARRAY_CALL
+#undef ARRAY_CALL_T_0
+#undef ARRAY_CALL_T_1

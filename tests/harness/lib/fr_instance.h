@@ -21,9 +21,11 @@ typedef struct fr_instance_options {
     bool logging_on;  /* loggingOn argument of fmi2Instantiate */
     bool log_calls;   /* print every fmi2 call */
     FILE *log;        /* where the logger and call log write; NULL means stderr */
+    bool model_exchange; /* fmi2ModelExchange instead of fmi2CoSimulation */
 } fr_instance_options;
 
-/* Instantiates a co-simulation slave. fmu and md must outlive the instance. */
+/* Instantiates a co-simulation slave (or a Model Exchange model, opt->model_exchange).
+ * fmu and md must outlive the instance. */
 fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, const fr_instance_options *opt,
                              fr_error *err);
 
@@ -73,6 +75,17 @@ fmi2Status fr_free_fmu_state(fr_instance *i, fmi2FMUstate *s);
 fmi2Status fr_serialized_fmu_state_size(fr_instance *i, fmi2FMUstate s, size_t *size);
 fmi2Status fr_serialize_fmu_state(fr_instance *i, fmi2FMUstate s, fmi2Byte buf[], size_t size);
 fmi2Status fr_deserialize_fmu_state(fr_instance *i, const fmi2Byte buf[], size_t size, fmi2FMUstate *s);
+/* Model Exchange */
+fmi2Status fr_enter_event_mode(fr_instance *i);
+fmi2Status fr_new_discrete_states(fr_instance *i, fmi2EventInfo *info);
+fmi2Status fr_enter_continuous_time_mode(fr_instance *i);
+fmi2Status fr_completed_integrator_step(fr_instance *i, fmi2Boolean no_set_prior, fmi2Boolean *enter_event,
+                                        fmi2Boolean *terminate);
+fmi2Status fr_set_time(fr_instance *i, fmi2Real t);
+fmi2Status fr_set_continuous_states(fr_instance *i, const fmi2Real x[], size_t n);
+fmi2Status fr_get_derivatives(fr_instance *i, fmi2Real dx[], size_t n);
+fmi2Status fr_get_event_indicators(fr_instance *i, fmi2Real z[], size_t n);
+fmi2Status fr_get_continuous_states(fr_instance *i, fmi2Real x[], size_t n);
 fmi2Status fr_get_directional_derivative(fr_instance *i, const fmi2ValueReference unknown[], size_t nu,
                                          const fmi2ValueReference known[], size_t nk, const fmi2Real dv_known[],
                                          fmi2Real dv_unknown[]);

@@ -12,7 +12,7 @@
 
 _Static_assert(sizeof(void *) == sizeof(void (*)(void)), "dlsym results are stored as function pointers");
 
-typedef enum { REQ_ALWAYS, REQ_STATE, REQ_SERIALIZE, REQ_DIRDER, REQ_INTERP, REQ_OUTDER, REQ_ASYNC } requirement;
+typedef enum { REQ_ALWAYS, REQ_STATE, REQ_SERIALIZE, REQ_DIRDER, REQ_INTERP, REQ_OUTDER, REQ_ASYNC, REQ_ME } requirement;
 
 typedef struct sym_entry {
     const char *name;
@@ -33,12 +33,20 @@ static const sym_entry SYMBOLS[] = {
     SYM(SetRealInputDerivatives, REQ_INTERP), SYM(GetRealOutputDerivatives, REQ_OUTDER), SYM(DoStep, REQ_ALWAYS),
     SYM(CancelStep, REQ_ASYNC), SYM(GetStatus, REQ_ALWAYS), SYM(GetRealStatus, REQ_ALWAYS),
     SYM(GetIntegerStatus, REQ_ALWAYS), SYM(GetBooleanStatus, REQ_ALWAYS), SYM(GetStringStatus, REQ_ALWAYS),
+    SYM(EnterEventMode, REQ_ME), SYM(NewDiscreteStates, REQ_ME), SYM(EnterContinuousTimeMode, REQ_ME),
+    SYM(CompletedIntegratorStep, REQ_ME), SYM(SetTime, REQ_ME), SYM(SetContinuousStates, REQ_ME),
+    SYM(GetDerivatives, REQ_ME), SYM(GetEventIndicators, REQ_ME), SYM(GetContinuousStates, REQ_ME),
+    SYM(GetNominalsOfContinuousStates, REQ_ME),
 };
 #undef SYM
 
-static bool required(requirement r, const fr_cs_capabilities *cs, const char **why)
+static bool required(requirement r, const fr_model_description *md, const char **why)
 {
+    const fr_cs_capabilities *cs = &md->cs;
     switch (r) {
+    case REQ_ME: /* in the same binary only when both interfaces share the modelIdentifier */
+        *why = "<ModelExchange> with the same modelIdentifier";
+        return md->me.present && strcmp(md->me.model_identifier, md->model_identifier) == 0;
     case REQ_ALWAYS: *why = "every co-simulation FMU"; return true;
     case REQ_STATE: *why = "canGetAndSetFMUstate=\"true\""; return cs->can_get_and_set_fmu_state;
     case REQ_SERIALIZE: *why = "canSerializeFMUstate=\"true\""; return cs->can_serialize_fmu_state;
@@ -131,7 +139,7 @@ int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, f
         dlerror();
         void *sym = dlsym(fmu->handle, SYMBOLS[i].name);
         const char *why;
-        if (!sym && required(SYMBOLS[i].req, &md->cs, &why)) {
+        if (!sym && required(SYMBOLS[i].req, md, &why)) {
             fr_error_set(err, "binaries/linux64/%s.so does not export %s (required for %s)", md->model_identifier,
                          SYMBOLS[i].name, why);
             fr_fmu_unload(fmu);

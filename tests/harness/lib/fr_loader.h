@@ -47,6 +47,17 @@ typedef struct fr_fmi2_api {
     fmi2GetIntegerStatusTYPE *GetIntegerStatus;
     fmi2GetBooleanStatusTYPE *GetBooleanStatus;
     fmi2GetStringStatusTYPE *GetStringStatus;
+    /* Model Exchange (resolved when the modelDescription has <ModelExchange>) */
+    fmi2EnterEventModeTYPE *EnterEventMode;
+    fmi2NewDiscreteStatesTYPE *NewDiscreteStates;
+    fmi2EnterContinuousTimeModeTYPE *EnterContinuousTimeMode;
+    fmi2CompletedIntegratorStepTYPE *CompletedIntegratorStep;
+    fmi2SetTimeTYPE *SetTime;
+    fmi2SetContinuousStatesTYPE *SetContinuousStates;
+    fmi2GetDerivativesTYPE *GetDerivatives;
+    fmi2GetEventIndicatorsTYPE *GetEventIndicators;
+    fmi2GetContinuousStatesTYPE *GetContinuousStates;
+    fmi2GetNominalsOfContinuousStatesTYPE *GetNominalsOfContinuousStates;
 } fr_fmi2_api;
 
 typedef struct fr_fmu {

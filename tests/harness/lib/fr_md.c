@@ -646,6 +646,30 @@ static int parse_cosim(parse_ctx *c, const xmlNode *cs)
     return 0;
 }
 
+static int parse_me(parse_ctx *c, const xmlNode *me)
+{
+    fr_me_capabilities *k = &c->md->me;
+    k->present = true;
+    if (required_str(c, me, "modelIdentifier", &k->model_identifier) != 0) return -1;
+    if (!valid_identifier(k->model_identifier))
+        return fail(c, me, "modelIdentifier \"%s\" is not a valid C identifier", k->model_identifier);
+    return opt_bool(c, me, "needsExecutionTool", &k->needs_execution_tool) ||
+                   opt_bool(c, me, "completedIntegratorStepNotNeeded", &k->completed_integrator_step_not_needed) ||
+                   opt_bool(c, me, "canGetAndSetFMUstate", &k->can_get_and_set_fmu_state) ||
+                   opt_bool(c, me, "providesDirectionalDerivative", &k->provides_directional_derivative)
+               ? -1
+               : 0;
+}
+
+/* The number of continuous states: the <Derivatives> entries of <ModelStructure>. */
+static void count_states(parse_ctx *c, const xmlNode *ms)
+{
+    for (const xmlNode *n = ms->children; n; n = n->next)
+        if (is_elem(n, "Derivatives"))
+            for (const xmlNode *u = n->children; u; u = u->next)
+                if (is_elem(u, "Unknown")) c->md->n_states++;
+}
+
 static int parse_experiment(parse_ctx *c, const xmlNode *de)
 {
     fr_default_experiment *x = &c->md->experiment;
@@ -695,6 +719,17 @@ static int parse_root(parse_ctx *c, const xmlNode *root)
     if (found[0] && parse_units(c, found[0])) return -1;
     if (found[1] && parse_types(c, found[1])) return -1;
     if (parse_cosim(c, found[7])) return -1;
+    if (found[8] && parse_me(c, found[8])) return -1;
+    if (found[6]) count_states(c, found[6]);
+    char *nev = attr(root, "numberOfEventIndicators");
+    if (nev) {
+        int n = 0;
+        int r = parse_int_str(nev, &n);
+        if (r != 0 || n < 0) r = fail(c, root, "numberOfEventIndicators=\"%s\" is not a non-negative integer", nev);
+        free(nev);
+        if (r) return -1;
+        md->n_event_indicators = (size_t)n;
+    }
     if (found[3] && parse_experiment(c, found[3])) return -1;
     return parse_variables(c, found[5]);
 }
@@ -831,6 +866,7 @@ void fr_md_free(fr_model_description *md)
     free(md->guid);
     free(md->generation_tool);
     free(md->model_identifier);
+    free(md->me.model_identifier);
     memset(md, 0, sizeof *md);
 }
 

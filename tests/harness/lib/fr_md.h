@@ -69,6 +69,16 @@ typedef struct fr_cs_capabilities {
     bool provides_directional_derivative;
 } fr_cs_capabilities;
 
+/* <ModelExchange>, when the FMU also has that interface. */
+typedef struct fr_me_capabilities {
+    bool present;
+    char *model_identifier;
+    bool needs_execution_tool;
+    bool completed_integrator_step_not_needed;
+    bool can_get_and_set_fmu_state;
+    bool provides_directional_derivative;
+} fr_me_capabilities;
+
 typedef struct fr_default_experiment {
     bool has_start, has_stop, has_tolerance, has_step;
     double start, stop, tolerance, step;
@@ -82,6 +92,9 @@ typedef struct fr_model_description {
     char *generation_tool; /* NULL if absent */
     char *model_identifier; /* from <CoSimulation> */
     fr_cs_capabilities cs;
+    fr_me_capabilities me;
+    size_t n_states;           /* <ModelStructure><Derivatives> entries */
+    size_t n_event_indicators; /* numberOfEventIndicators */
     fr_default_experiment experiment;
     fr_unit *units;
     size_t n_units;

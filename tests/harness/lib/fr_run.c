@@ -91,7 +91,9 @@ int fr_run_resolve_times(const fr_model_description *md, const fr_run_options *o
         return -1;
     }
     unsigned long long n_steps;
-    if (fr_time_grid(start, stop, step, md->cs.can_handle_variable_step, &n_steps, err) != 0) return -1;
+    /* a Model Exchange host chooses its own steps: a shorter last step is always fine */
+    if (fr_time_grid(start, stop, step, md->cs.can_handle_variable_step || opt->model_exchange, &n_steps, err) != 0)
+        return -1;
     t->start = start;
     t->stop = stop;
     t->step = step;
@@ -99,6 +101,179 @@ int fr_run_resolve_times(const fr_model_description *md, const fr_run_options *o
     t->tolerance = tol;
     t->n_steps = n_steps;
     return 0;
+}
+
+/* ---- Model Exchange ---- */
+
+/* fmi2NewDiscreteStates until the FMU needs no more; *changed accumulates
+ * valuesOfContinuousStatesChanged. */
+static int event_iteration(fr_instance *inst, fmi2EventInfo *info, bool *changed, fr_error *err)
+{
+    for (int k = 0; k < 1000; k++) {
+        memset(info, 0, sizeof *info);
+        fmi2Status s = fr_new_discrete_states(inst, info);
+        if (s > fmi2Warning) {
+            fr_error_set(err, "fmi2NewDiscreteStates returned %s", fr_status_name(s));
+            return -1;
+        }
+        *changed = *changed || info->valuesOfContinuousStatesChanged;
+        if (!info->newDiscreteStatesNeeded || info->terminateSimulation) return 0;
+    }
+    fr_error_set(err, "fmi2NewDiscreteStates still needs new discrete states after 1000 iterations");
+    return -1;
+}
+
+typedef struct me_ctx {
+    fr_instance *inst;
+    fr_input *input;
+    size_t n;
+    double *x, *k[4], *y;
+    fr_error *err;
+} me_ctx;
+
+/* Derivatives at (t, y); the inputs at t_in (the left limit at a step's end). */
+static int me_rhs(me_ctx *c, double t, double t_in, const double *y, double *dy)
+{
+    fmi2Status s = fr_set_time(c->inst, t);
+    if (s <= fmi2Warning && c->input) s = fr_input_apply(c->input, c->inst, t_in, false);
+    if (s <= fmi2Warning && c->n) s = fr_set_continuous_states(c->inst, y, c->n);
+    if (s <= fmi2Warning && c->n) s = fr_get_derivatives(c->inst, dy, c->n);
+    if (s > fmi2Warning) {
+        fr_error_set(c->err, "evaluating the derivatives at t=%.17g failed (%s)", t, fr_status_name(s));
+        return -1;
+    }
+    return 0;
+}
+
+/* One explicit step from t to t1 of c->x; at an input jump at t1 (jump) the last stage
+ * sees the inputs' left limit (fr_input treats times within 1e-12 relative as equal). */
+static int me_step(me_ctx *c, double t, double t1, bool euler, bool jump)
+{
+    const double h = t1 - t, t1_in = jump ? fmax(t, t1 - 4e-12 * fmax(1.0, fabs(t1))) : t1;
+    const size_t n = c->n;
+    double **k = c->k;
+    if (me_rhs(c, t, t, c->x, k[0])) return -1;
+    if (euler) {
+        for (size_t i = 0; i < n; i++) c->x[i] += h * k[0][i];
+    } else {
+        for (size_t i = 0; i < n; i++) c->y[i] = c->x[i] + 0.5 * h * k[0][i];
+        if (me_rhs(c, t + 0.5 * h, t + 0.5 * h, c->y, k[1])) return -1;
+        for (size_t i = 0; i < n; i++) c->y[i] = c->x[i] + 0.5 * h * k[1][i];
+        if (me_rhs(c, t + 0.5 * h, t + 0.5 * h, c->y, k[2])) return -1;
+        for (size_t i = 0; i < n; i++) c->y[i] = c->x[i] + h * k[2][i];
+        if (me_rhs(c, t1, t1_in, c->y, k[3])) return -1;
+        for (size_t i = 0; i < n; i++) c->x[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+    }
+    fmi2Status s = fr_set_time(c->inst, t1);
+    if (s <= fmi2Warning && c->input) s = fr_input_apply(c->input, c->inst, t1_in, false);
+    if (s <= fmi2Warning && n) s = fr_set_continuous_states(c->inst, c->x, n);
+    if (s > fmi2Warning) {
+        fr_error_set(c->err, "setting the state at t=%.17g failed (%s)", t1, fr_status_name(s));
+        return -1;
+    }
+    return 0;
+}
+
+/* Event mode at t: the inputs' right limit, the event iteration, back to continuous time.
+ * Returns 1 if the FMU asks to terminate, -1 on failure. */
+static int me_event(me_ctx *c, double t, fmi2EventInfo *info, bool first)
+{
+    fmi2Status s = first ? fmi2OK : fr_enter_event_mode(c->inst);
+    if (s <= fmi2Warning && c->input && !first) s = fr_input_apply(c->input, c->inst, t, false);
+    if (s > fmi2Warning) {
+        fr_error_set(c->err, "entering event mode at t=%.17g failed (%s)", t, fr_status_name(s));
+        return -1;
+    }
+    bool changed = false;
+    if (event_iteration(c->inst, info, &changed, c->err)) return -1;
+    if (info->terminateSimulation) return 1;
+    s = fr_enter_continuous_time_mode(c->inst);
+    if (s <= fmi2Warning && (changed || first) && c->n) s = fr_get_continuous_states(c->inst, c->x, c->n);
+    if (s > fmi2Warning) {
+        fr_error_set(c->err, "leaving event mode at t=%.17g failed (%s)", t, fr_status_name(s));
+        return -1;
+    }
+    return 0;
+}
+
+static int me_loop(fr_instance *inst, const fr_model_description *md, const fr_run_options *opt, fr_input *input,
+                   fr_output *out, const fr_run_times *tm, fr_run_result *res, fr_error *err, bool *stepping)
+{
+    const size_t n = md->n_states, nz = md->n_event_indicators;
+    double *mem = calloc(6 * n + 2 * nz + 1, sizeof *mem);
+    if (!mem) {
+        fr_error_set(err, "out of memory");
+        return FR_EXIT_SIM_FAILED;
+    }
+    me_ctx c = {inst, input, n, mem, {mem + n, mem + 2 * n, mem + 3 * n, mem + 4 * n}, mem + 5 * n, err};
+    double *z = mem + 6 * n, *z_prev = z + nz;
+    int code = FR_EXIT_SIM_FAILED, r;
+    fmi2EventInfo info;
+    double t = tm->start;
+    if ((r = me_event(&c, t, &info, true)) < 0) goto fail;
+    if (r == 0 && nz && fr_get_event_indicators(inst, z_prev, nz) > fmi2Warning) {
+        fr_error_set(err, "fmi2GetEventIndicators failed at t=%.17g", t);
+        goto fail;
+    }
+    for (unsigned long long k = 0;; k++) {
+        const double tk = fr_time_at(tm->start, tm->stop, tm->step, tm->n_steps, k);
+        while (r == 0 && t < tk) {
+            double t1 = tk, te;
+            const bool time_event = info.nextEventTimeDefined && info.nextEventTime > t && info.nextEventTime <= t1;
+            if (time_event) t1 = info.nextEventTime;
+            const bool input_event = input && fr_input_next_event(input, t, &te) && te <= t1;
+            if (input_event) t1 = te;
+            if (me_step(&c, t, t1, opt->euler, input_event && t1 == te)) goto fail;
+            t = t1;
+            res->steps_done++;
+            res->end_time = t;
+            fmi2Boolean enter = fmi2False, terminate = fmi2False;
+            fmi2Status s = fr_completed_integrator_step(inst, fmi2True, &enter, &terminate);
+            if (s > fmi2Warning) {
+                fr_error_set(err, "fmi2CompletedIntegratorStep at t=%.17g returned %s", t, fr_status_name(s));
+                goto fail;
+            }
+            if (terminate) {
+                r = 1;
+                break;
+            }
+            bool state_event = false;
+            if (nz) {
+                if (fr_get_event_indicators(inst, z, nz) > fmi2Warning) {
+                    fr_error_set(err, "fmi2GetEventIndicators failed at t=%.17g", t);
+                    goto fail;
+                }
+                for (size_t i = 0; i < nz; i++)
+                    state_event = state_event || (z_prev[i] > 0.0) != (z[i] > 0.0);
+                memcpy(z_prev, z, nz * sizeof *z);
+            }
+            if (enter || state_event || (time_event && t == info.nextEventTime) || (input_event && t == te)) {
+                if ((r = me_event(&c, t, &info, false)) < 0) goto fail;
+                if (r == 0 && nz && fr_get_event_indicators(inst, z_prev, nz) > fmi2Warning) {
+                    fr_error_set(err, "fmi2GetEventIndicators failed at t=%.17g", t);
+                    goto fail;
+                }
+            }
+        }
+        if (fr_output_write(out, inst, t, err) > fmi2Warning) goto fail;
+        res->rows = fr_output_rows(out);
+        if (r == 1) {
+            fr_error_set(err, "the FMU asked to terminate the simulation at t=%.17g", t);
+            goto fail;
+        }
+        if (k == tm->n_steps) break;
+        if (opt->interrupted && *opt->interrupted) {
+            fr_error_set(err, "interrupted by a signal at t=%.17g", t);
+            goto fail;
+        }
+    }
+    code = FR_EXIT_OK;
+fail:
+    /* fmi2Terminate is legal after a completed run or the FMU's own request; after a failed
+       call only fmi2FreeInstance is */
+    *stepping = (code == FR_EXIT_OK || r == 1) && !fr_instance_fatal(inst);
+    free(mem);
+    return code;
 }
 
 int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_error *err)
@@ -174,7 +349,16 @@ int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_
     }
 
     code = FR_EXIT_SIM_FAILED;
-    fr_instance_options io = {opt->instance_name, false, opt->fmu_logging, opt->log_fmi_calls, log};
+    if (opt->model_exchange && (!md->me.present || strcmp(md->me.model_identifier, md->model_identifier) != 0)) {
+        fr_error_set(err, md->me.present ? "the Model Exchange interface has its own modelIdentifier \"%s\" (a second "
+                                           "binary), which fmurun does not load"
+                                         : "the FMU has no Model Exchange interface (no <ModelExchange>)%s",
+                     md->me.present ? md->me.model_identifier : "");
+        code = FR_EXIT_USAGE;
+        goto done;
+    }
+    fr_instance_options io = {opt->instance_name, false, opt->fmu_logging, opt->log_fmi_calls, log,
+                              opt->model_exchange};
     inst = fr_instance_new(&m->fmu, md, &io, err);
     if (!inst) goto done;
     if (apply_sets(inst, sets, opt->n_sets, false, err) != 0) goto done;
@@ -199,6 +383,10 @@ int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_
         goto done;
     }
     stepping = true;
+    if (opt->model_exchange) {
+        code = me_loop(inst, md, opt, input, out, &times, res, err, &stepping);
+        goto done;
+    }
     bool derivatives = false;
     for (size_t c = 0; input && c < fr_input_columns(input); c++)
         derivatives = derivatives || fr_input_interpolated(input, c);

@@ -1,7 +1,16 @@
 /* Running one FMU from start to stop: the fmurun command without its command line.
  * Communication points are t_k = start + k*step (k < N) and t_N = stop, each computed
  * from k, never by adding steps up. At every point the inputs are set, the output row is
- * written, then fmi2DoStep advances to the next point. */
+ * written, then fmi2DoStep advances to the next point.
+ *
+ * Model Exchange (model_exchange): the same grid is the integration grid of a fixed-step
+ * explicit integrator (classical RK4, or Euler) over fmi2GetDerivatives. Continuous inputs
+ * are evaluated at every stage time; a step is cut short at a time event
+ * (nextEventTime), at an input jump, and a state event (a sign change of an event
+ * indicator over a step) is handled at the end of that step (no root finding: the step is
+ * the resolution). At every event and when fmi2CompletedIntegratorStep asks for it, the
+ * FMU goes through event mode (fmi2NewDiscreteStates until it needs no more) and the host
+ * re-reads the states when valuesOfContinuousStatesChanged. */
 #ifndef FR_RUN_H
 #define FR_RUN_H
 
@@ -35,6 +44,8 @@ typedef struct fr_run_options {
     const fr_zip_limits *limits; /* NULL: defaults */
     FILE *log;                   /* logger, call log and notes; NULL: stderr */
     volatile sig_atomic_t *interrupted; /* if set and non-zero, stop at the next point (exit 1) */
+    bool model_exchange;         /* run the FMU's Model Exchange interface with our integrator */
+    bool euler;                  /* Model Exchange: explicit Euler instead of classical RK4 */
 } fr_run_options;
 
 typedef struct fr_run_result {

@@ -680,7 +680,7 @@ static int initialize(sys *S, double start, double stop)
     const fr_run_options *o = &S->opt->run;
     for (size_t i = 0; i < S->nc; i++) {
         comp *c = &S->c[i];
-        fr_instance_options io = {c->sc->name, false, o->fmu_logging, o->log_fmi_calls, S->log};
+        fr_instance_options io = {c->sc->name, false, o->fmu_logging, o->log_fmi_calls, S->log, false};
         c->inst = fr_instance_new(&c->m.fmu, &c->m.md, &io, S->err);
         if (!c->inst) {
             fr_error_prefix(S->err, "component '%s': ", c->sc->name);
