@@ -35,3 +35,25 @@ endif()
 add_custom_target(ssp ALL DEPENDS ${_ssp_outputs})
 # the FMUs are outputs of other directories: order by target, the files then exist
 add_dependencies(ssp Autopilot_fmu ${_ssp_vehicles})
+
+# The SSD files and the .ssp as built against the SSP 1.0 structure (fmu/ssp/schema/ssd.xsd,
+# the project's reading of the standard plus the OSP annotations) with xmllint; the
+# SystemStructure.ssd of every .ssp as shipped; broken copies must be refused.
+find_program(AUV_XMLLINT xmllint)
+if(AUV_XMLLINT)
+  set(_ssp_schema ${CMAKE_CURRENT_SOURCE_DIR}/schema/ssd.xsd)
+  set(_ssp_check ${CMAKE_CURRENT_SOURCE_DIR}/schema_check.cmake)
+  set(_ssp_work ${CMAKE_CURRENT_BINARY_DIR}/schema_check)
+  add_test(NAME ssp.schema_remus_ssd
+    COMMAND ${CMAKE_COMMAND} -DXMLLINT=${AUV_XMLLINT} -DSCHEMA=${_ssp_schema}
+            -DFILE=${CMAKE_CURRENT_SOURCE_DIR}/SystemStructure.ssd -DWORK=${_ssp_work}/remus_ssd
+            -DMUTATE=ON -P ${_ssp_check})
+  foreach(_out ${_ssp_outputs})
+    get_filename_component(_n ${_out} NAME_WE)
+    add_test(NAME ssp.schema_${_n}
+      COMMAND ${CMAKE_COMMAND} -DXMLLINT=${AUV_XMLLINT} -DSCHEMA=${_ssp_schema} -DFILE=${_out}
+              -DWORK=${_ssp_work}/${_n} -P ${_ssp_check})
+  endforeach()
+else()
+  message(WARNING "xmllint (libxml2-utils) not found: the ssp.schema_* tests are not defined")
+endif()

@@ -5,9 +5,13 @@
 #   ctest -R '^manoeuvre\.'            the manoeuvre tests (bands in scenarios/*.scn)
 #   cmake --build build --target manoeuvres   CSV + PNG per manoeuvre in build/manoeuvres,
 #                                      figures.md and validation.md (printed)
-#   cmake --build build --target crosscheck   build/crosscheck/<Model>/<manoeuvre>/...
+#   cmake --build build --target crosscheck   build/crosscheck/<manoeuvre>/fmus/2.0/cs/linux64/
+#                                      auv_fmu/<version>/<Model>/ (FMI cross-check layout)
 add_executable(manoeuvre_figures manoeuvre_figures.c mf_csv.c mf_figures.c mf_convert.c)
 target_link_libraries(manoeuvre_figures PRIVATE m)
+# one cross-check directory against the FMI cross-check rules (reads the FMU's description)
+add_executable(crosscheck_check crosscheck_check.c)
+target_link_libraries(crosscheck_check PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP m)
 
 # the manoeuvre logic of the autopilot on its own (pure C, no FMI)
 if(TARGET auv_autopilot)
@@ -78,6 +82,15 @@ add_test(NAME manoeuvre.ssp_npsauv2
   COMMAND fmurun --system ${MNV_FMU_DIR}/NPSAUV2_autopilot.ssp --stop 1 --output
           ${MNV_TEST_OUT}/ssp_npsauv2.csv)
 
+# the cross-check production of one manoeuvre (the survey: the vehicle in a current, set
+# as a constant input), its files against the cross-check rules, the replay from them alone
+add_test(NAME manoeuvre.crosscheck_remus_survey
+  COMMAND ${CMAKE_COMMAND} ${MNV_COMMON} -DRUNNER=${MNV_DIR}/run_manoeuvre.cmake
+          -DCHECKER=$<TARGET_FILE:crosscheck_check> -DTOOL_VERSION=${PROJECT_VERSION}
+          -DSCENARIO=${MNV_SCN}/remus_survey.scn -DNAME=remus_survey
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/crosscheck_test -P ${MNV_DIR}/crosscheck_test.cmake)
+set_tests_properties(manoeuvre.crosscheck_remus_survey PROPERTIES TIMEOUT 120)
+
 # ---- targets ---------------------------------------------------------------------------
 set(MNV_ALL_ARGS ${MNV_COMMON} -DRUNNER=${MNV_DIR}/run_manoeuvre.cmake -DSCN_DIR=${MNV_SCN}
     -DVALIDATION=${MNV_DIR}/validation.txt -DGNUPLOT=${MNV_GNUPLOT} -DPLOT_GP=${MNV_PLOT_GP}
@@ -95,7 +108,44 @@ add_custom_target(manoeuvres
 add_custom_target(crosscheck
   COMMAND ${CMAKE_COMMAND} ${MNV_ALL_ARGS} -DOUT=${CMAKE_BINARY_DIR}/crosscheck/runs
           -DMANOEUVRES=${_mnv_list} -DCROSSCHECK=${CMAKE_BINARY_DIR}/crosscheck
+          -DTOOL_VERSION=${PROJECT_VERSION} -DCHECKER=$<TARGET_FILE:crosscheck_check>
           -P ${MNV_DIR}/manoeuvres_all.cmake
-  DEPENDS fmurun manoeuvre_figures ssp REMUS100_fmu NPSAUV2_fmu
+  DEPENDS fmurun manoeuvre_figures crosscheck_check ssp REMUS100_fmu NPSAUV2_fmu
   COMMENT "crosscheck: FMI cross-check files into build/crosscheck"
   VERBATIM)
+
+# ---- surface waves (issue 8; helper "waves") ------------------------------------------------
+# REMUS 100 holding 2 m in sea state 3 vs calm water, and the e^(-kz) decay of the response to
+# a small regular wave between 2 m and 6 m, checked by waves_compare against linear wave
+# theory; `--target manoeuvre_waves` (also run by `manoeuvres`) plots depth and pitch of
+# both runs on the same axes into build/manoeuvres/remus_waves.png.
+add_executable(waves_compare waves_compare.c mf_csv.c)
+target_link_libraries(waves_compare PRIVATE m)
+set(MNV_WAVES remus_waves_calm remus_waves_ss3 remus_waves_regular_2m remus_waves_regular_6m)
+foreach(name ${MNV_WAVES})
+  add_test(NAME manoeuvre.${name}
+    COMMAND ${CMAKE_COMMAND} ${MNV_COMMON} -DSCENARIO=${MNV_SCN}/${name}.scn -DNAME=${name}
+            -DOUT=${MNV_TEST_OUT} -DCHECK=ON -P ${MNV_DIR}/run_manoeuvre.cmake)
+  # 100 wave components per right-hand side: the 600 s sea takes 8 s (Release), 17 s (ASan)
+  set_tests_properties(manoeuvre.${name} PROPERTIES TIMEOUT 120)
+endforeach()
+set_tests_properties(manoeuvre.remus_waves_calm manoeuvre.remus_waves_ss3 PROPERTIES
+                     FIXTURES_SETUP mnv_waves_sea)
+set_tests_properties(manoeuvre.remus_waves_regular_2m manoeuvre.remus_waves_regular_6m
+                     PROPERTIES FIXTURES_SETUP mnv_waves_decay)
+add_test(NAME manoeuvre.waves_sea
+  COMMAND waves_compare sea ${MNV_TEST_OUT}/remus_waves_calm.csv ${MNV_SCN}/remus_waves_ss3.scn
+          ${MNV_TEST_OUT}/remus_waves_ss3.csv)
+set_tests_properties(manoeuvre.waves_sea PROPERTIES FIXTURES_REQUIRED mnv_waves_sea)
+add_test(NAME manoeuvre.waves_decay
+  COMMAND waves_compare decay ${MNV_SCN}/remus_waves_regular_2m.scn
+          ${MNV_TEST_OUT}/remus_waves_regular_2m.csv ${MNV_TEST_OUT}/remus_waves_regular_6m.csv)
+set_tests_properties(manoeuvre.waves_decay PROPERTIES FIXTURES_REQUIRED mnv_waves_decay)
+add_custom_target(manoeuvre_waves
+  COMMAND ${CMAKE_COMMAND} ${MNV_ALL_ARGS} -DOUT=${CMAKE_BINARY_DIR}/manoeuvres
+          -DWAVES_TOOL=$<TARGET_FILE:waves_compare> -DWAVES_GP=${MNV_DIR}/waves_plot.gp
+          -P ${MNV_DIR}/waves_all.cmake
+  DEPENDS fmurun manoeuvre_figures waves_compare ssp REMUS100_fmu
+  COMMENT "manoeuvre_waves: REMUS 100 at 2 m in sea state 3 vs calm -> build/manoeuvres/remus_waves.png"
+  VERBATIM)
+add_dependencies(manoeuvres manoeuvre_waves)

@@ -13,7 +13,8 @@
  *     variables fig_NAME), --check SPEC (repeatable): NAME:LO:HI (either bound may be
  *     empty), A>B or A<B (figure names or numbers). Exit 1 if a check fails.
  *   manoeuvre_figures plain      SYS.csv OUT.csv      system CSV -> single-FMU names
- *   manoeuvre_figures crosscheck SYS.csv DIR MODEL    DIR/MODEL_in.csv, DIR/MODEL_ref.csv
+ *   manoeuvre_figures crosscheck SYS.csv DIR MODEL [IN,IN...]  DIR/MODEL_in.csv, _ref.csv;
+ *                                                     prints OutputIntervalLength of the ref
  *   manoeuvre_figures compare    REF.csv RUN.csv [POS_TOL ANG_TOL]
  *   manoeuvre_figures mirror     A.csv B.csv TOL      B is A mirrored in the x-z plane
  *   manoeuvre_figures table      OUT.md TITLE=FIG.tsv ...   markdown table of figure files
@@ -38,7 +39,7 @@ static int usage(void)
     fputs("usage: manoeuvre_figures turning|zigzag-h|zigzag-v|depth|survey|steady|hold RUN.csv "
           "[--execute T] [--angle DEG] [--target Z] [--waypoints F] [--radius R] [--from T] "
           "[--heading DEG] [--length L] [--out FIG.tsv] [--gp FIG.gp] [--check SPEC]...\n"
-          "       manoeuvre_figures plain SYS.csv OUT.csv | crosscheck SYS.csv DIR MODEL | "
+          "       manoeuvre_figures plain SYS.csv OUT.csv | crosscheck SYS.csv DIR MODEL [INPUTS] | "
           "compare REF RUN [POS_TOL ANG_TOL] | mirror A B TOL | table OUT.md TITLE=FIG.tsv... | "
           "validate ROWS.txt FIGDIR OUT.md\n",
           stderr);
@@ -393,7 +394,14 @@ int main(int argc, char **argv)
         if (!strcmp(cmd, "plain")) {
             rc = mf_write_plain(&a, argv[3]) ? 2 : 0;
         } else if (!strcmp(cmd, "crosscheck")) {
-            rc = argc == 5 && mf_write_crosscheck(&a, argv[3], argv[4]) == 0 ? 0 : 2;
+            double interval = 0.0;
+            rc = (argc == 5 || argc == 6) &&
+                         mf_write_crosscheck(&a, argv[3], argv[4], argc == 6 ? argv[5] : NULL,
+                                             &interval) == 0
+                     ? 0
+                     : 2;
+            if (rc == 0) /* for the _ref.opt (run_manoeuvre.cmake) */
+                printf("OutputIntervalLength %.15g\n", interval);
         } else {
             mf_csv b;
             if (mf_csv_read(argv[3], &b) == 0) {

@@ -1,6 +1,7 @@
 # Runs a list of manoeuvre scenarios (the `manoeuvres` and `crosscheck` targets).
 #   cmake -DRUNNER=run_manoeuvre.cmake -DSCN_DIR=... -DOUT=... -DMANOEUVRES=a,b,c
-#         [-DVALIDATION_RUNS=d,e -DVALIDATION=validation.txt] [-DCROSSCHECK=dir]
+#         [-DVALIDATION_RUNS=d,e -DVALIDATION=validation.txt]
+#         [-DCROSSCHECK=dir -DTOOL_VERSION=x.y.z -DCHECKER=crosscheck_check]
 #         -DFMURUN=... -DFIGTOOL=... -DFMU_DIR=... -DAP_RESOURCES=... [-DGNUPLOT=...
 #         -DPLOT_GP=... -DFIG_GP=...] -P manoeuvres_all.cmake
 # Writes OUT/<name>.csv, .png, _figures.png, _figures.tsv per manoeuvre, OUT/figures.md,
@@ -14,7 +15,7 @@ if(GNUPLOT AND NOT CROSSCHECK)
   list(APPEND pass -DGNUPLOT=${GNUPLOT} -DPLOT_GP=${PLOT_GP} -DFIG_GP=${FIG_GP})
 endif()
 if(CROSSCHECK)
-  list(APPEND pass -DCROSSCHECK=${CROSSCHECK})
+  list(APPEND pass -DCROSSCHECK=${CROSSCHECK} -DTOOL_VERSION=${TOOL_VERSION})
 endif()
 file(MAKE_DIRECTORY ${OUT})
 set(table_args "")
@@ -24,6 +25,17 @@ foreach(name IN LISTS names vnames)
                   RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "manoeuvre ${name} failed")
+  endif()
+  if(CROSSCHECK AND CHECKER)
+    # every tree must pass the cross-check rules before it is handed out
+    file(STRINGS ${SCN_DIR}/${name}.scn ml REGEX "^model[ \t]")
+    string(REGEX REPLACE "^model[ \t]+" "" ml "${ml}")
+    execute_process(COMMAND ${CHECKER}
+                            ${CROSSCHECK}/${name}/fmus/2.0/cs/linux64/auv_fmu/${TOOL_VERSION}/${ml}
+                    RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "manoeuvre ${name}: the cross-check files break the rules")
+    endif()
   endif()
   file(STRINGS ${SCN_DIR}/${name}.scn tl REGEX "^title[ \t]")
   string(REGEX REPLACE "^title[ \t]+" "" tl "${tl}")

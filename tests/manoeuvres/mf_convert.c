@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Name of column j without its "vehicle." prefix; "autopilot.X" -> "ap_X". */
@@ -53,67 +54,135 @@ int mf_write_plain(const mf_csv *c, const char *path)
     return close_out(f, path);
 }
 
+/* the vehicle inputs when the caller names none */
 static const char *const INPUTS[] = {"delta_r", "delta_s", "delta_b", "n", "current_north",
                                      "current_east", "current_down"};
-static const char *const OUTPUTS[] = {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w",
-                                      "p", "q", "r", "U"};
-#define NIN (sizeof INPUTS / sizeof INPUTS[0])
+/* The cross-check rules recommend at most 10 variables in the reference: position,
+ * attitude, surge speed, the pitch and yaw rates (the manoeuvres' own signals) and U. */
+static const char *const OUTPUTS[] = {"x", "y", "z", "phi", "theta", "psi", "u", "q", "r", "U"};
+#define NIN_DEFAULT (sizeof INPUTS / sizeof INPUTS[0])
+#define NIN 64
 #define NOUT (sizeof OUTPUTS / sizeof OUTPUTS[0])
+/* the rules' limit for a CSV file (1 MB), less a margin */
+#define MF_XC_MAX_BYTES 950000
 
-static void write_row(FILE *f, const mf_csv *c, double t, size_t row, const int *cols, int n)
+/* Shortest %g form that reads back as exactly v: a replay from the file then sees the very
+ * doubles of the run, and the file stays small. Returns the length. */
+static int fmt_exact(char *buf, size_t len, double v)
 {
-    fprintf(f, "%.17g", t);
+    int n = 0;
+    for (int p = 1; p <= 17; p++) {
+        n = snprintf(buf, len, "%.*g", p, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+    return n;
+}
+
+/* One CSV row (time, then columns cols of row) into f; returns the bytes written. */
+static size_t write_row(FILE *f, const mf_csv *c, size_t row, int jt, const int *cols, int n)
+{
+    char buf[40];
+    size_t bytes = (size_t)fmt_exact(buf, sizeof buf, mf_csv_at(c, row, jt)) + 1;
+    if (f)
+        fputs(buf, f);
+    for (int j = 0; j < n; j++) {
+        bytes += (size_t)fmt_exact(buf, sizeof buf, mf_csv_at(c, row, cols[j])) + 1;
+        if (f)
+            fprintf(f, ",%s", buf);
+    }
+    if (f)
+        fputc('\n', f);
+    return bytes;
+}
+
+/* Header line with every name in double quotes, as the cross-check CSV rules ask. */
+static void write_header(FILE *f, const char *const *names, int n)
+{
+    fprintf(f, "\"time\"");
     for (int j = 0; j < n; j++)
-        fprintf(f, ",%.17g", mf_csv_at(c, row, cols[j]));
+        fprintf(f, ",\"%s\"", names[j]);
     fputc('\n', f);
 }
 
-int mf_write_crosscheck(const mf_csv *c, const char *dir, const char *model)
+int mf_write_crosscheck(const mf_csv *c, const char *dir, const char *model, const char *inputs,
+                        double *interval)
 {
     const int jt = mf_csv_col(c, "time");
     int in[NIN], out[NOUT], nin = 0, nout = 0;
     const char *in_names[NIN], *out_names[NOUT];
-    for (size_t k = 0; k < NIN; k++) {
-        const int j = mf_csv_col(c, INPUTS[k]);
-        if (j >= 0) { in[nin] = j; in_names[nin++] = INPUTS[k]; }
+    char list[NIN * MF_MAX_NAME];
+    const char *names[NIN];
+    size_t nnames = 0;
+    if (inputs) {
+        snprintf(list, sizeof list, "%s", inputs);
+        char *save = NULL;
+        for (char *tok = strtok_r(list, ",", &save); tok && nnames < NIN;
+             tok = strtok_r(NULL, ",", &save))
+            names[nnames++] = tok;
+    } else {
+        for (size_t k = 0; k < NIN_DEFAULT; k++)
+            names[nnames++] = INPUTS[k];
+    }
+    for (size_t k = 0; k < nnames; k++) {
+        const int j = mf_csv_col(c, names[k]);
+        if (j >= 0) {
+            in[nin] = j;
+            in_names[nin++] = names[k];
+        } else if (inputs) { /* a named input must be in the run, or the replay would guess */
+            fprintf(stderr, "manoeuvre: crosscheck: the run did not record the input %s\n", names[k]);
+            return -1;
+        }
     }
     for (size_t k = 0; k < NOUT; k++) {
         const int j = mf_csv_col(c, OUTPUTS[k]);
         if (j >= 0) { out[nout] = j; out_names[nout++] = OUTPUTS[k]; }
     }
-    if (jt < 0 || nin == 0 || nout < 6) {
+    if (jt < 0 || nin == 0 || nout < 6 || c->nrows < 2) {
         fprintf(stderr, "manoeuvre: crosscheck: the run lacks time, the inputs or the outputs\n");
         return -1;
     }
+    /* The inputs of a co-simulation FMU are set at the communication points and held over
+     * each step, so one row per communication point is the exact input; it cannot be
+     * thinned without changing the run. */
+    size_t in_bytes = 0, ref_bytes = 0;
+    for (size_t i = 0; i < c->nrows; i++) {
+        in_bytes += write_row(NULL, c, i, jt, in, nin);
+        ref_bytes += write_row(NULL, c, i, jt, out, nout);
+    }
+    if (in_bytes > MF_XC_MAX_BYTES) {
+        fprintf(stderr, "manoeuvre: crosscheck: %s_in.csv would have %zu bytes, over the "
+                "cross-check limit of 1 MB: shorten the run or lengthen its step\n", model, in_bytes);
+        return -1;
+    }
+    /* The reference may be thinned: every stride-th communication point, a stride that
+     * divides the run where one does, and always the last row (the rules want StopTime). */
+    const size_t last = c->nrows - 1;
+    size_t stride = (ref_bytes + MF_XC_MAX_BYTES - 1) / MF_XC_MAX_BYTES;
+    if (stride < 1)
+        stride = 1;
+    for (size_t s = stride; s <= 2 * stride; s++)
+        if (last % s == 0) { stride = s; break; }
+    *interval = mf_csv_at(c, stride, jt) - mf_csv_at(c, 0, jt);
+
     char path[4096];
     snprintf(path, sizeof path, "%s/%s_in.csv", dir, model);
     FILE *f = open_out(path);
     if (!f)
         return -1;
-    fprintf(f, "time");
-    for (int j = 0; j < nin; j++)
-        fprintf(f, ",%s", in_names[j]);
-    fputc('\n', f);
-    for (size_t i = 0; i < c->nrows; i++) {
-        const double t = mf_csv_at(c, i, jt);
-        int changed = 0;
-        for (int j = 0; j < nin && i > 0; j++)
-            changed |= mf_csv_at(c, i, in[j]) != mf_csv_at(c, i - 1, in[j]);
-        if (changed) /* the previous value holds up to t, the new one from t on */
-            write_row(f, c, t, i - 1, in, nin);
-        write_row(f, c, t, i, in, nin);
-    }
+    write_header(f, in_names, nin);
+    for (size_t i = 0; i < c->nrows; i++)
+        write_row(f, c, i, jt, in, nin);
     if (close_out(f, path) != 0)
         return -1;
     snprintf(path, sizeof path, "%s/%s_ref.csv", dir, model);
     if (!(f = open_out(path)))
         return -1;
-    fprintf(f, "time");
-    for (int j = 0; j < nout; j++)
-        fprintf(f, ",%s", out_names[j]);
-    fputc('\n', f);
-    for (size_t i = 0; i < c->nrows; i++)
-        write_row(f, c, mf_csv_at(c, i, jt), i, out, nout);
+    write_header(f, out_names, nout);
+    for (size_t i = 0; i <= last; i += stride)
+        write_row(f, c, i, jt, out, nout);
+    if (last % stride != 0)
+        write_row(f, c, last, jt, out, nout);
     return close_out(f, path);
 }
 

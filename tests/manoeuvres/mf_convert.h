@@ -8,10 +8,14 @@
 /* Writes c to path with "vehicle.X" renamed X and "autopilot.X" renamed ap_X. 0 or -1. */
 int mf_write_plain(const mf_csv *c, const char *path);
 
-/* Writes DIR/MODEL_in.csv (time and the vehicle inputs the run recorded, each held over
- * its step: a changed value gets a second row at the same time) and DIR/MODEL_ref.csv
- * (time and the vehicle's motion outputs). 0 or -1. */
-int mf_write_crosscheck(const mf_csv *c, const char *dir, const char *model);
+/* Writes the FMI cross-check files DIR/MODEL_in.csv (time and the vehicle inputs: those of
+ * the comma-separated list inputs, each of which the run must have recorded, or with NULL
+ * those of the usual vehicle inputs it has; one row per communication point, each value
+ * held over the step that follows it) and DIR/MODEL_ref.csv (time and at most 10 motion outputs, thinned to every k-th
+ * communication point if needed to stay under the rules' 1 MB, *interval = the spacing),
+ * quoted names, numbers in the shortest form that reads back exactly. 0 or -1. */
+int mf_write_crosscheck(const mf_csv *c, const char *dir, const char *model, const char *inputs,
+                        double *interval);
 
 /* B against A mirrored in the vertical x-z plane (y v p r phi psi delta_r change sign).
  * Prints the largest difference per column; 0 if every one is <= tol, 1 if not, -1 on a

@@ -1,7 +1,8 @@
 # Runs one manoeuvre scenario (tests/manoeuvres/scenarios/NAME.scn) and computes its figures.
 #   cmake -DSCENARIO=... -DNAME=... -DOUT=dir -DFMURUN=... -DFIGTOOL=... -DFMU_DIR=build/fmu
 #         -DAP_RESOURCES=src/autopilot/resources [-DCHECK=ON] [-DGNUPLOT=... -DPLOT_GP=...
-#         -DFIG_GP=...] [-DCROSSCHECK=build/crosscheck] -P run_manoeuvre.cmake
+#         -DFIG_GP=...] [-DCROSSCHECK=build/crosscheck -DTOOL_VERSION=x.y.z]
+#         -P run_manoeuvre.cmake
 #
 # Scenario lines (# starts a comment):
 #   title TEXT               what the manoeuvre is (table heading, plots)
@@ -15,11 +16,13 @@
 #   vehicle NAME=VALUE       a vehicle parameter, in the trim run and the manoeuvre run
 #   set COMPONENT.NAME=VALUE a --set of the system run (after the trim values: overrides)
 #   run ARGS...              further fmurun arguments (--stop, --step, --master, --tolerance)
+#   output NAME...           further vehicle outputs in the CSV of a system run (wave_elevation)
 #   figures KIND ARGS...     manoeuvre_figures KIND RUN.csv ARGS (@RESOURCES@ = AP_RESOURCES)
 #   check SPEC               with CHECK=ON: manoeuvre_figures --check SPEC
 # Outputs in OUT: NAME.csv (the run), NAME.plain.csv (single-FMU names), NAME_figures.tsv,
 # NAME_figures.gp, NAME.png (plot_run.gp) and NAME_figures.png (manoeuvre_plot.gp) when
-# gnuplot is given; with CROSSCHECK the FMI cross-check files of the vehicle FMU.
+# gnuplot is given; with CROSSCHECK the FMI cross-check files of the vehicle FMU in
+# CROSSCHECK/NAME/fmus/2.0/cs/linux64/auv_fmu/TOOL_VERSION/MODEL and NAME_replay.csv in OUT.
 cmake_minimum_required(VERSION 3.25)
 foreach(v SCENARIO NAME OUT FMURUN FIGTOOL FMU_DIR)
   if(NOT DEFINED ${v})
@@ -34,6 +37,7 @@ set(trim "")
 set(vehicle_sets "")
 set(sys_sets "")
 set(run_args "")
+set(extra_out "")
 set(fig_kind "")
 set(fig_args "")
 set(checks "")
@@ -62,6 +66,8 @@ foreach(line IN LISTS lines)
     list(APPEND sys_sets --set ${rest})
   elseif(key STREQUAL "run")
     list(APPEND run_args ${words})
+  elseif(key STREQUAL "output")
+    list(APPEND extra_out ${words})
   elseif(key STREQUAL "figures")
     list(POP_FRONT words fig_kind)
     string(REPLACE "@RESOURCES@" "${AP_RESOURCES}" words "${words}")
@@ -77,6 +83,21 @@ if(model STREQUAL "")
 endif()
 set(fmu ${FMU_DIR}/${model}.fmu)
 file(MAKE_DIRECTORY ${OUT})
+# the vehicle's inputs, from the description the FMU was packed with (build/fmu/MODEL/):
+# recorded in every run, so that a cross-check _in.csv carries each of them
+set(inputs "")
+if(EXISTS ${FMU_DIR}/${model}/modelDescription.xml)
+  file(READ ${FMU_DIR}/${model}/modelDescription.xml md)
+  string(REPLACE ";" " " md "${md}") # entities such as &apos; would split the CMake list
+  string(REGEX MATCHALL "<ScalarVariable name=\"[^\"]+\"[^>]*causality=\"input\"" ins "${md}")
+  foreach(m IN LISTS ins)
+    string(REGEX REPLACE "^<ScalarVariable name=\"([^\"]+)\".*$" "\\1" m "${m}")
+    list(APPEND inputs ${m})
+  endforeach()
+endif()
+if(inputs STREQUAL "")
+  set(inputs delta_r delta_s delta_b n current_north current_east current_down)
+endif()
 set(csv ${OUT}/${NAME}.csv)
 
 # ---- the vehicle's trim, handed to the autopilot -------------------------------------
@@ -117,8 +138,8 @@ if(NOT system STREQUAL "")
     list(APPEND vs --set vehicle.${s})
   endforeach()
   set(ov "")
-  foreach(n x y z phi theta psi u v w p q r U delta_r delta_s n delta_r_actual delta_s_actual
-          current_north current_east)
+  foreach(n x y z phi theta psi u v w p q r U delta_r_actual delta_s_actual ${inputs}
+          ${extra_out})
     list(APPEND ov vehicle.${n})
   endforeach()
   foreach(n psi_ref z_ref theta_ref U_ref cross_track active_waypoint mission_complete
@@ -198,83 +219,145 @@ if(GNUPLOT)
 endif()
 
 # ---- FMI cross-check artefacts of the vehicle FMU -------------------------------------
+# One tree per manoeuvre in the layout of the FMI cross-check repository,
+#   CROSSCHECK/NAME/fmus/2.0/cs/linux64/auv_fmu/TOOL_VERSION/MODEL/
+#     MODEL.fmu  MODEL_in.csv  MODEL_ref.csv  MODEL_ref.opt  README.txt
+# (one model directory per FMU name is all that layout allows, hence a tree per manoeuvre).
 if(CROSSCHECK)
-  set(dir ${CROSSCHECK}/${model}/${NAME})
-  file(REMOVE_RECURSE ${dir})
+  if(NOT DEFINED TOOL_VERSION)
+    message(FATAL_ERROR "run_manoeuvre.cmake: -DTOOL_VERSION=... missing (with CROSSCHECK)")
+  endif()
+  set(dir ${CROSSCHECK}/${NAME}/fmus/2.0/cs/linux64/auv_fmu/${TOOL_VERSION}/${model})
+  file(REMOVE_RECURSE ${CROSSCHECK}/${NAME})
   file(MAKE_DIRECTORY ${dir})
-  execute_process(COMMAND ${FIGTOOL} crosscheck ${csv} ${dir} ${model} RESULT_VARIABLE rc)
+  file(COPY_FILE ${fmu} ${dir}/${model}.fmu)
+  string(REPLACE ";" "," in_arg "${inputs}")
+  execute_process(COMMAND ${FIGTOOL} crosscheck ${csv} ${dir} ${model} ${in_arg}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE xcout)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "${NAME}: cross-check files failed")
   endif()
+  string(REGEX MATCH "OutputIntervalLength ([^\n]*)" _ "${xcout}")
+  set(interval ${CMAKE_MATCH_1})
   # experiment: from the run's arguments
+  set(start 0)
   set(stop "")
   set(step "")
   set(tol 1e-6)
-  list(FIND run_args --stop i)
-  if(i GREATER -1)
-    math(EXPR i "${i} + 1")
-    list(GET run_args ${i} stop)
-  endif()
-  list(FIND run_args --step i)
-  if(i GREATER -1)
-    math(EXPR i "${i} + 1")
-    list(GET run_args ${i} step)
-  endif()
-  list(FIND run_args --tolerance i)
-  if(i GREATER -1)
-    math(EXPR i "${i} + 1")
-    list(GET run_args ${i} tol)
+  foreach(opt start stop step tolerance)
+    list(FIND run_args --${opt} i)
+    if(i GREATER -1)
+      math(EXPR i "${i} + 1")
+      list(GET run_args ${i} val)
+      if(opt STREQUAL "tolerance")
+        set(tol ${val})
+      else()
+        set(${opt} ${val})
+      endif()
+    endif()
+  endforeach()
+  if(stop STREQUAL "" OR step STREQUAL "")
+    message(FATAL_ERROR "${SCENARIO}: a cross-check needs --stop and --step in its 'run' line")
   endif()
   file(WRITE ${dir}/${model}_ref.opt
-       "StartTime,0\nStopTime,${stop}\nStepSize,${step}\nRelTol,${tol}\n")
-  # replay: the vehicle FMU alone, fed the recorded inputs, against the reference
-  execute_process(COMMAND ${FMURUN} --stop ${stop} --step ${step} --tolerance ${tol} ${veh_single}
-                          --input ${dir}/${model}_in.csv --output ${OUT}/${NAME}_replay.csv ${fmu}
+       "StartTime, ${start}\nStopTime, ${stop}\nStepSize, ${step}\nRelTol, ${tol}\nOutputIntervalLength, ${interval}\n")
+  # The start values the run set: parameters go to the README; inputs (a constant current)
+  # are already columns of _in.csv and must not be set twice.
+  set(params "")
+  if(NOT trim STREQUAL "")
+    list(APPEND params trim_speed=${trim})
+  endif()
+  set(all_sets ${vehicle_sets})
+  if(system STREQUAL "")
+    # the vehicle ran alone: the 'set' lines were its own start values
+    foreach(s IN LISTS sys_sets)
+      if(NOT s STREQUAL "--set")
+        list(APPEND all_sets ${s})
+      endif()
+    endforeach()
+  endif()
+  foreach(s IN LISTS all_sets)
+    string(REGEX MATCH "^[^=]+" pname "${s}")
+    list(FIND inputs ${pname} i)
+    if(i EQUAL -1)
+      list(APPEND params ${s})
+    endif()
+  endforeach()
+  # replay: the vehicle FMU alone, only what the cross-check files give, against the reference
+  set(replay_sets "")
+  set(param_lines "")
+  foreach(s IN LISTS params)
+    list(APPEND replay_sets --set ${s})
+    string(APPEND param_lines "    ${s}\n")
+  endforeach()
+  if(param_lines STREQUAL "")
+    set(param_lines "    (none: every parameter at its start value)\n")
+  endif()
+  set(replay ${OUT}/${NAME}_replay.csv)
+  execute_process(COMMAND ${FMURUN} --start ${start} --stop ${stop} --step ${step}
+                          --tolerance ${tol} ${replay_sets} --input ${dir}/${model}_in.csv
+                          --output ${replay} ${dir}/${model}.fmu
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "${NAME}: replay of ${model}_in.csv failed: ${err}")
   endif()
-  execute_process(COMMAND ${FIGTOOL} compare ${dir}/${model}_ref.csv ${OUT}/${NAME}_replay.csv
+  # The replay is the same FMU fed the same doubles at the same communication points, so it
+  # must give the reference to the last bit; 1e-9 m / rad leaves room for nothing but noise
+  # (a single wrong input sample grows far beyond it in an open-loop unstable vehicle).
+  execute_process(COMMAND ${FIGTOOL} compare ${dir}/${model}_ref.csv ${replay} 1e-9 1e-9
                   OUTPUT_VARIABLE cmp RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${NAME}: replay comparison failed")
+    message(FATAL_ERROR "${NAME}: the replay of the cross-check files differs from "
+                        "${model}_ref.csv:\n${cmp}")
   endif()
   string(REGEX MATCH "largest position difference [^\n]*" cmpline "${cmp}")
-  set(params "trim_speed = ${trim} m/s")
-  if(trim STREQUAL "")
-    set(params "none (FMU defaults)")
-  endif()
-  foreach(s IN LISTS vehicle_sets)
-    string(APPEND params ", ${s}")
-  endforeach()
   if(system STREQUAL "")
     set(how "The vehicle FMU ran alone with fmurun (scripted inputs).")
   else()
-    set(how "The vehicle FMU ran in closed loop with the project's Autopilot FMU (fmurun --system ${system}); _in.csv holds the commands the autopilot sent, so the vehicle can be replayed open loop.")
+    set(how "The vehicle FMU ran in closed loop with the project's Autopilot FMU
+(fmurun --system ${system}, master and step as in ${model}_ref.opt). ${model}_in.csv holds
+the commands the autopilot sent (and the constant current), so the vehicle is replayed
+open loop from it.")
   endif()
-  file(WRITE ${dir}/ReadMe.txt
+  file(STRINGS ${dir}/${model}_in.csv in_header LIMIT_COUNT 1)
+  string(REPLACE "\"" "" in_header "${in_header}")
+  string(REPLACE "," ";" in_header "${in_header}")
+  list(REMOVE_AT in_header 0)
+  list(JOIN in_header " " input_list)
+  file(WRITE ${dir}/README.txt
 "${model}: ${title}
 
-Model:       ${model}.fmu (FMI 2.0 co-simulation), built by this repository (auv_fmu).
-Manoeuvre:   ${NAME} (tests/manoeuvres/scenarios/${NAME}.scn).
+Model:       ${model}.fmu (FMI 2.0 co-simulation, linux64), exported by auv_fmu ${TOOL_VERSION}.
+Manoeuvre:   ${NAME} (tests/manoeuvres/scenarios/${NAME}.scn of the auv_fmu repository).
 ${how}
 
-Parameters to set before initialization (all others at their start values):
-  ${params}
+Start values to set before initialization (SI units; every other variable keeps the start
+value of the modelDescription):
+${param_lines}
+Files (FMI cross-check layout, fmus/2.0/cs/linux64/auv_fmu/${TOOL_VERSION}/${model}):
+  ${model}.fmu      the FMU.
+  ${model}_in.csv   time and the FMU inputs the run used: ${input_list}.
+                    One row per communication point: the value is the one set at that point
+                    and held over the step that follows (co-simulation inputs are constant
+                    within a step). Sampled at the communication points the file is exact;
+                    linear interpolation between rows is only an approximation inside a step.
+  ${model}_ref.csv  time and outputs: x y z (m, NED), phi theta psi (rad, zyx Euler), u (m/s,
+                    body x), q r (rad/s, body pitch and yaw rates), U (m/s through the water),
+                    every OutputIntervalLength s (a multiple of the communication step; the
+                    reference is thinned to stay under the rules' 1 MB) and at StopTime.
+  ${model}_ref.opt  StartTime, StopTime, StepSize (the communication step), RelTol (CVODE
+                    relative tolerance, parameter rtol of the FMU, set by fmi2SetupExperiment),
+                    OutputIntervalLength.
+Numbers are written in the shortest form that reads back as the same double.
 
-Files (FMI cross-check layout):
-  ${model}_in.csv   time and the FMU's inputs. Each value is held over its communication step;
-                    a change at a communication point is written as two rows at the same time
-                    (old value, then new), so linear interpolation reproduces the held signal.
-  ${model}_ref.csv  time and the FMU's motion outputs (x y z in m, NED; phi theta psi in rad;
-                    u v w in m/s, p q r in rad/s, body axes; U in m/s) at every communication point.
-  ${model}_ref.opt  StartTime, StopTime, StepSize (communication step), RelTol.
-
-Tool: fmurun (this repository), CVODE BDF inside the FMU, relative tolerance ${tol}.
-Replaying ${model}_in.csv into ${model}.fmu with fmurun reproduces ${model}_ref.csv to:
+Reference tool: fmurun (auv_fmu), CVODE BDF inside the FMU. Replaying ${model}_in.csv into
+${model}.fmu with fmurun, with the start values above and the settings of ${model}_ref.opt,
+gives ${model}_ref.csv to the last bit:
   ${cmpline}
-Compare positions to about 1e-3 m and angles to about 1e-4 rad; the REMUS 100 is open-loop
-unstable (Munk moment), so differences in integration grow over long open-loop replays.
+Another importer that sets the inputs at the communication points gets the same doubles;
+compare positions to about 1e-3 m and angles to about 1e-4 rad all the same: REMUS 100 is
+open-loop unstable (Munk moment), so any difference in the inputs grows over a long
+open-loop replay.
 ")
   message(STATUS "${NAME}: cross-check files in ${dir} (replay: ${cmpline})")
 endif()
