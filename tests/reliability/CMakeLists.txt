@@ -8,7 +8,8 @@
 #   alloc         allocation failure (host allocateMemory, and malloc itself)
 #   callbacks     NULL logger / environment / instance name
 #   replay_*      call sequences of fmusim, FMPy, OMSimulator, libcosim, Simulink
-# plus reliability.valgrind_cycles (memcheck over fewer cycles) when valgrind is installed.
+# plus reliability.valgrind_cycles (memcheck over the whole cycles test) when valgrind is
+# installed.
 if(NOT TARGET fmu_driver OR NOT DEFINED AUV_FMU_ROOT)
   return()
 endif()
@@ -33,19 +34,26 @@ foreach(src ${AUV_REL_TESTS})
   set_tests_properties(reliability.${short} PROPERTIES TIMEOUT 300 LABELS reliability)
 endforeach()
 
+# libcosim's worker threads
+if(TARGET reltest_replay_libcosim)
+  find_package(Threads REQUIRED)
+  target_link_libraries(reltest_replay_libcosim PRIVATE Threads::Threads)
+endif()
+
 # malloc interposition (failing the k-th allocation inside the FMU) cannot coexist with
 # AddressSanitizer's own allocator, nor with valgrind's; only in plain builds.
 if(TARGET reltest_alloc AND NOT AUV_SANITIZE)
   target_compile_definitions(reltest_alloc PRIVATE REL_INTERPOSE_MALLOC=1)
 endif()
 
-# valgrind memcheck over the cycle test with fewer cycles and a 60 s manoeuvre (CI < 2 min).
+# valgrind memcheck over the full cycle test: 1000 cycles and the 600 s manoeuvre (measured
+# 306 s on 2 busy cores; the longest test of the suite, so it is started first).
 find_program(AUV_VALGRIND valgrind)
 if(AUV_VALGRIND AND TARGET reltest_cycles AND NOT AUV_SANITIZE)
   add_test(NAME reliability.valgrind_cycles
            COMMAND ${AUV_VALGRIND} --error-exitcode=1 --leak-check=full
                    --errors-for-leak-kinds=definite,indirect --track-origins=yes
-                   $<TARGET_FILE:reltest_cycles> 100 60)
-  set_tests_properties(reliability.valgrind_cycles PROPERTIES TIMEOUT 600
+                   $<TARGET_FILE:reltest_cycles> 1000 600)
+  set_tests_properties(reliability.valgrind_cycles PROPERTIES TIMEOUT 1800 COST 1000
                        LABELS "reliability;valgrind")
 endif()

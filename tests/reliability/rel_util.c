@@ -1,7 +1,10 @@
 /* Reliability test helpers: see rel_util.h. */
+#define _XOPEN_SOURCE 700 /* realpath, symlink */
 #include "rel_util.h"
 
 #include <errno.h>
+#include <limits.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -155,4 +158,135 @@ void rel_encode_uri(const char *prefix, const char *path, const char *suffix, ch
     }
     if (j < outlen)
         snprintf(out + j, outlen - j, "%s", suffix);
+}
+
+int rel_importer_tree(const char *id, const char *setfile, const char *name, const char *coef,
+                      const char *value, char *out, size_t outlen)
+{
+    const char *tmp = getenv("TMPDIR");
+    if (!tmp || !tmp[0])
+        tmp = "/tmp";
+    char src[PATH_MAX], a[PATH_MAX + 1024], b[PATH_MAX + 1024];
+    snprintf(a, sizeof a, "%s/%s", AUV_FMU_ROOT, id);
+    if (!realpath(a, src)) /* src: PATH_MAX bytes, as realpath requires */
+        return -1;
+    if ((size_t)snprintf(out, outlen, "%s/%s", tmp, name) >= outlen)
+        return -1;
+    rel_importer_tree_remove(out, id, setfile);
+    const char *dirs[] = {"", "/binaries", "/binaries/linux64", "/resources"};
+    for (int i = 0; i < 4; i++) {
+        snprintf(b, sizeof b, "%s%s", out, dirs[i]);
+        if (mkdir(b, 0700) != 0 && errno != EEXIST)
+            return -1;
+    }
+    const char *links[] = {"modelDescription.xml", "resources/coeffset.xsd", NULL};
+    char so[512];
+    snprintf(so, sizeof so, "binaries/linux64/%s.so", id);
+    links[2] = so;
+    for (int i = 0; i < 3; i++) {
+        snprintf(a, sizeof a, "%s/%s", src, links[i]);
+        snprintf(b, sizeof b, "%s/%s", out, links[i]);
+        if (symlink(a, b) != 0)
+            return -1;
+    }
+    /* the coefficient set, with <coef>'s value attribute replaced */
+    snprintf(a, sizeof a, "%s/resources/%s", src, setfile);
+    FILE *in = fopen(a, "rb");
+    if (!in)
+        return -1;
+    static char text[1 << 20];
+    const size_t n = fread(text, 1, sizeof text - 1, in);
+    fclose(in);
+    text[n] = '\0';
+    char key[256];
+    snprintf(key, sizeof key, "name=\"%s\" value=\"", coef);
+    char *k = strstr(text, key);
+    char *vend = k ? strchr(k + strlen(key), '"') : NULL;
+    if (!vend)
+        return -1;
+    snprintf(b, sizeof b, "%s/resources/%s", out, setfile);
+    FILE *o = fopen(b, "wb");
+    if (!o)
+        return -1;
+    const size_t head = (size_t)(k - text) + strlen(key);
+    int ok = fwrite(text, 1, head, o) == head && fputs(value, o) >= 0 &&
+             fwrite(vend, 1, strlen(vend), o) == strlen(vend);
+    ok &= fclose(o) == 0;
+    return ok ? 0 : -1;
+}
+
+void rel_importer_tree_remove(const char *tree, const char *id, const char *setfile)
+{
+    char p[4096];
+    const char *files[] = {"modelDescription.xml", "resources/coeffset.xsd", NULL, NULL};
+    char so[512], set[512];
+    snprintf(so, sizeof so, "binaries/linux64/%s.so", id);
+    snprintf(set, sizeof set, "resources/%s", setfile);
+    files[2] = so;
+    files[3] = set;
+    for (int i = 0; i < 4; i++) {
+        snprintf(p, sizeof p, "%s/%s", tree, files[i]);
+        unlink(p);
+    }
+    const char *dirs[] = {"/binaries/linux64", "/binaries", "/resources", ""};
+    for (int i = 0; i < 4; i++) {
+        snprintf(p, sizeof p, "%s%s", tree, dirs[i]);
+        rmdir(p);
+    }
+}
+
+int rel_snap_get(const fmud_fmu *f, fmi2Component c, double t, rel_snap *s)
+{
+    fmi2ValueReference vr[REL_NMOTION + 1];
+    rel_motion_vrs(f, vr);
+    vr[REL_NMOTION] = fmud_vr(f, "U");
+    double v[REL_NMOTION + 1];
+    if (f->GetReal(c, vr, REL_NMOTION + 1, v) != fmi2OK)
+        return -1;
+    s->t = t;
+    memcpy(s->m, v, sizeof s->m);
+    s->U = v[REL_NMOTION];
+    return 0;
+}
+
+int rel_check_steady(const rel_snap *a, const rel_snap *b, double U, const char *who)
+{
+    const int before = tu_failures;
+    const double ph = a->m[3], th = a->m[4], ps = a->m[5];
+    const double u = a->m[6], v = a->m[7], w = a->m[8];
+    const double cf = cos(ph), sf = sin(ph), ct = cos(th), st = sin(th), cp = cos(ps),
+                 sp = sin(ps);
+    /* zyx Euler angles: NED velocity = Rz(psi) Ry(theta) Rx(phi) (u, v, w) */
+    const double vn = cp * ct * u + (cp * st * sf - sp * cf) * v + (cp * st * cf + sp * sf) * w;
+    const double ve = sp * ct * u + (sp * st * sf + cp * cf) * v + (sp * st * cf - cp * sf) * w;
+    const double vd = -st * u + ct * sf * v + ct * cf * w;
+    const double T = b->t - a->t;
+    CHECK_NEAR(sqrt(u * u + v * v + w * w), U, 1e-9 * U, "speed through the water |(u,v,w)|");
+    CHECK_NEAR(a->U, U, 1e-9 * U, "output U at the start");
+    CHECK_NEAR(b->U, U, 1e-9 * U, "output U at the end");
+    CHECK_NEAR(vd, 0.0, 1e-9 * U, "level run: NED vertical velocity");
+    for (int i = 3; i < REL_NMOTION; i++)
+        CHECK_NEAR(b->m[i], a->m[i], 1e-9, rel_motion_names[i]);
+    CHECK_NEAR(b->m[0] - a->m[0], vn * T, 1e-7 * U * T + 1e-9, "north travel = v_N T");
+    CHECK_NEAR(b->m[1] - a->m[1], ve * T, 1e-7 * U * T + 1e-9, "east travel = v_E T");
+    CHECK_NEAR(b->m[2] - a->m[2], 0.0, 1e-7 * U * T + 1e-9, "depth kept");
+    if (tu_failures != before)
+        fprintf(stderr, "%s: not the steady straight run (t %g -> %g)\n", who, a->t, b->t);
+    return tu_failures - before;
+}
+
+int rel_utf8_valid(const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        int n = *p < 0x80 ? 0 : (*p & 0xE0) == 0xC0 ? 1 : (*p & 0xF0) == 0xE0 ? 2
+                : (*p & 0xF8) == 0xF0 ? 3 : -1;
+        if (n < 0 || (n == 1 && *p < 0xC2))
+            return 0;
+        p++;
+        for (int i = 0; i < n; i++, p++)
+            if ((*p & 0xC0) != 0x80)
+                return 0;
+    }
+    return 1;
 }

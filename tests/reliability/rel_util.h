@@ -52,4 +52,37 @@ void rel_unlink_tree(const char *tree, const char *id);
 void rel_encode_uri(const char *prefix, const char *path, const char *suffix, char *out,
                     size_t outlen);
 
+/* ---- importer replays (test_replay_*.c) ---- */
+
+/* An unpacked FMU laid out the way an importer leaves it: <TMPDIR>/<name> (name may hold
+ * spaces) with modelDescription.xml and binaries/linux64/<id>.so linked to the build tree
+ * AUV_FMU_ROOT/<id>, and a real resources/ folder: the schema linked, and a copy of the
+ * packaged coefficient set <setfile> in which coefficient <coef> has the value <value>.
+ * The shared object's own fallback (its realpath) leads to the unmodified set, so a run
+ * that reads <coef> back as <value> got its coefficients through the resource URI.
+ * Returns 0 or -1; out receives the tree's absolute path. */
+int rel_importer_tree(const char *id, const char *setfile, const char *name, const char *coef,
+                      const char *value, char *out, size_t outlen);
+/* Removes what rel_importer_tree made. */
+void rel_importer_tree_remove(const char *tree, const char *id, const char *setfile);
+
+/* Motion outputs and U at one communication point. */
+typedef struct {
+    double t;
+    double m[REL_NMOTION]; /* x y z phi theta psi u v w p q r */
+    double U;
+} rel_snap;
+
+/* Reads the motion outputs and U; 0 or -1. */
+int rel_snap_get(const fmud_fmu *f, fmi2Component c, double t, rel_snap *s);
+
+/* Checks, by independent kinematics, that a -> b is a straight level run at the speed U
+ * through still water: |(u, v, w)| = U, the NED velocity R(phi, theta, psi) (u, v, w) is
+ * horizontal, every velocity and angle is unchanged, and the position moved by that NED
+ * velocity times (b.t - a.t). Returns the number of failed checks (0 = all passed). */
+int rel_check_steady(const rel_snap *a, const rel_snap *b, double U, const char *who);
+
+/* 1 if the bytes of s are valid UTF-8 (a Python host decodes every log message). */
+int rel_utf8_valid(const char *s);
+
 #endif

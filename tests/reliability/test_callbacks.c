@@ -105,8 +105,8 @@ int main(void)
         /* and instantiation failures with no logger to report to */
         CHECK(F.Instantiate("nolog", fmi2CoSimulation, "{bad}", F.resource_uri, &cb, 0, 1) == NULL,
               "wrong GUID without a logger: NULL");
-        CHECK(F.Instantiate("nolog", fmi2ModelExchange, F.guid, F.resource_uri, &cb, 0, 1) == NULL,
-              "model exchange without a logger: NULL");
+        CHECK(F.Instantiate("nolog", (fmi2Type)7, F.guid, F.resource_uri, &cb, 0, 1) == NULL,
+              "unknown fmuType without a logger: NULL");
     }
 
     /* NULL environment */

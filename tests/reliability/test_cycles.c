@@ -5,7 +5,7 @@
  * Every cycle must give bit-identical outputs (no state leaks between instances, no
  * uninitialised memory), and the resident set must not grow with the number of cycles.
  * Usage: reltest_cycles [cycles [manoeuvre_seconds]]; under valgrind the ctest
- * reliability.valgrind_cycles runs it with 100 cycles and 60 s. */
+ * reliability.valgrind_cycles runs it in full (1000 cycles, 600 s). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

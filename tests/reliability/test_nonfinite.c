@@ -149,8 +149,14 @@ static void times(fmi2Component c)
             fmud_log_clear(&LOG);
             const fmi2Status s = F.SetupExperiment(c, cases[k].tol_def, cases[k].tol, cases[k].start,
                                                    cases[k].stop_def, cases[k].stop);
-            CHECK(s == fmi2Error && LOG.errors == 1, "SetupExperiment case %zu with %s: %d: %s", k,
-                  BAD_NAME[b], (int)s, LOG.text);
+            /* stopTime = +Inf with stopTimeDefined is "no end" (Simulink's stop time "inf"
+               does that): accepted, as if undefined */
+            if (k == 2 && x == INFINITY)
+                CHECK(s == fmi2OK && LOG.errors == 0, "stopTime +Inf is no stop time: %d: %s",
+                      (int)s, LOG.text);
+            else
+                CHECK(s == fmi2Error && LOG.errors == 1, "SetupExperiment case %zu with %s: %d: %s",
+                      k, BAD_NAME[b], (int)s, LOG.text);
         }
         /* tolerance not defined: its value is to be ignored, whatever it is */
         drive(c, 0);

@@ -150,8 +150,9 @@ static const entry table[] = {
     {"fmi2SerializedFMUstateSize", LIVE, fmi2OK, NULL, c_SerializedSize},
     {"fmi2SerializeFMUstate", LIVE, fmi2OK, NULL, c_Serialize},
     {"fmi2DeSerializeFMUstate", LIVE, fmi2OK, NULL, c_DeSerialize},
-    /* providesDirectionalDerivative="false": an error wherever it is called */
-    {"fmi2GetDirectionalDerivative", ALL_GET, fmi2Error, "not provided", c_GetDirectionalDerivative},
+    /* providesDirectionalDerivative="true": at communication points (not in initialization) */
+    {"fmi2GetDirectionalDerivative", B(SS) | B(SF) | B(ST) | B(SE), fmi2OK, NULL,
+     c_GetDirectionalDerivative},
     {"fmi2SetRealInputDerivatives", ALL_SET, fmi2OK, NULL, c_SetRealInputDerivatives},
     {"fmi2GetRealOutputDerivatives", B(SS) | B(SF) | B(ST) | B(SE), fmi2OK, NULL,
      c_GetRealOutputDerivatives},
