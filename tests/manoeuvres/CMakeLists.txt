@@ -13,6 +13,12 @@ target_link_libraries(manoeuvre_figures PRIVATE m)
 add_executable(crosscheck_check crosscheck_check.c)
 target_link_libraries(crosscheck_check PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP m)
 
+# the figures on synthetic runs whose figures are known in closed form
+add_executable(test_mf_figures test_mf_figures.c mf_csv.c mf_figures.c)
+target_link_libraries(test_mf_figures PRIVATE m)
+add_test(NAME manoeuvre.figures_synthetic
+  COMMAND test_mf_figures ${CMAKE_CURRENT_BINARY_DIR})
+
 # the manoeuvre logic of the autopilot on its own (pure C, no FMI)
 if(TARGET auv_autopilot)
   add_executable(test_manoeuvre_modes test_manoeuvre_modes.c)
@@ -89,7 +95,8 @@ add_test(NAME manoeuvre.crosscheck_remus_survey
           -DCHECKER=$<TARGET_FILE:crosscheck_check> -DTOOL_VERSION=${PROJECT_VERSION}
           -DSCENARIO=${MNV_SCN}/remus_survey.scn -DNAME=remus_survey
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/crosscheck_test -P ${MNV_DIR}/crosscheck_test.cmake)
-set_tests_properties(manoeuvre.crosscheck_remus_survey PROPERTIES TIMEOUT 120)
+# four 420 s runs: generous for the sanitizer build
+set_tests_properties(manoeuvre.crosscheck_remus_survey PROPERTIES TIMEOUT 300)
 
 # ---- targets ---------------------------------------------------------------------------
 set(MNV_ALL_ARGS ${MNV_COMMON} -DRUNNER=${MNV_DIR}/run_manoeuvre.cmake -DSCN_DIR=${MNV_SCN}
