@@ -68,6 +68,8 @@ target_link_libraries(ap_mdgen PRIVATE auv_autopilot auv_fmi_mdgen)
 file(GLOB AP_HASHED CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/*.h ${CMAKE_CURRENT_SOURCE_DIR}/*.def
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_common.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_common.h
+  ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.h
+  ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.h
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_api.h)
 list(APPEND AP_HASHED ${AP_TEMPLATE} ${AP_MAP})
 string(REPLACE ";" "\n" _ap_hash_content "${AP_HASHED}")

@@ -64,98 +64,67 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2Boolean loggingOn)
 {
     (void)visible;
-    ap_instance *I = calloc(1, sizeof *I);
+    ap_instance *I = fmic_instance_new(sizeof *I, instanceName, "Autopilot", functions, loggingOn);
     if (!I)
         return NULL;
-    if (fmic_base_init(&I->base, instanceName, "Autopilot", functions, loggingOn) != 0) {
-        free(I);
-        return NULL;
-    }
-    if (!functions)
-        goto fail;
     if (fmuType != fmi2CoSimulation) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
                  "fmi2Instantiate: Autopilot supports co-simulation only (fmuType %d)",
                  (int)fmuType);
-        goto fail;
+        fmic_instance_delete(&I->base);
+        return NULL;
     }
-    if (!fmuGUID || strcmp(fmuGUID, ap_fmu_guid) != 0) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
-                 "fmi2Instantiate: GUID mismatch: the host passed %s, this binary is %s "
-                 "(modelDescription.xml and binary come from different builds)",
-                 fmuGUID ? fmuGUID : "(null)", ap_fmu_guid);
-        goto fail;
+    if (fmic_check_guid(&I->base, fmuGUID, ap_fmu_guid) != 0) {
+        fmic_instance_delete(&I->base);
+        return NULL;
     }
     find_resources(I, fmuResourceLocation);
     reset_values(I);
     ap_fmu_describe(I->vars, &I->d);
-    I->base.state = FMIC_INSTANTIATED;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "instantiated Autopilot, resources %s",
              I->resource_dir[0] ? I->resource_dir : "(none)");
     return I;
-fail:
-    fmic_base_free(&I->base);
-    free(I);
-    return NULL;
 }
 
 void fmi2FreeInstance(fmi2Component c)
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return;
-    fmic_base_free(&I->base);
-    free(I);
+    fmic_instance_delete(fmic_base_of(c));
 }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_SetDebugLogging, "fmi2SetDebugLogging"))
-        return fmi2Error;
-    return fmic_set_debug_logging(&I->base, loggingOn, nCategories, categories);
+    return fmic_set_debug_logging(c, loggingOn, nCategories, categories);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    ap_instance *I = ap_of(c);
+    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_SetupExperiment, "fmi2SetupExperiment");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_SetupExperiment, "fmi2SetupExperiment"))
         return fmi2Error;
     (void)toleranceDefined;
     (void)tolerance; /* a discrete controller has nothing to integrate */
-    if (!isfinite(startTime))
-        return fmic_error(&I->base, "fmi2SetupExperiment: startTime is not finite");
-    if (stopTimeDefined && !(stopTime >= startTime && isfinite(stopTime)))
-        return fmic_error(&I->base, "fmi2SetupExperiment: stopTime %g before startTime %g",
-                          stopTime, startTime);
+    if (fmic_check_experiment(&I->base, startTime, stopTimeDefined, stopTime) != 0)
+        return fmi2Error;
     I->t_start = I->t = startTime;
     return fmi2OK;
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
-    ap_instance *I = ap_of(c);
+    ap_instance *I = (ap_instance *)fmic_enter_initialization_mode(c);
     if (!I)
         return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_EnterInitializationMode, "fmi2EnterInitializationMode"))
-        return fmi2Error;
-    I->base.state = FMIC_INIT_MODE;
     I->init_dirty = 1;
     return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
-    ap_instance *I = ap_of(c);
+    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_ExitInitializationMode,
+                                               "fmi2ExitInitializationMode");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_ExitInitializationMode, "fmi2ExitInitializationMode"))
         return fmi2Error;
     char err[1024 + AP_FILE_MAX];
     if (I->d.waypoint_file[0]) {
@@ -182,10 +151,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
-    ap_instance *I = ap_of(c);
+    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_Terminate, "fmi2Terminate");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Terminate, "fmi2Terminate"))
         return fmi2Error;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "terminated at t = %g after %lld samples",
              I->t, I->d.st.samples);
@@ -195,10 +162,8 @@ fmi2Status fmi2Terminate(fmi2Component c)
 
 fmi2Status fmi2Reset(fmi2Component c)
 {
-    ap_instance *I = ap_of(c);
+    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_Reset, "fmi2Reset");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Reset, "fmi2Reset"))
         return fmi2Error;
     reset_values(I);
     I->base.state = FMIC_INSTANTIATED;
@@ -206,17 +171,9 @@ fmi2Status fmi2Reset(fmi2Component c)
     return fmi2OK;
 }
 
-/* ---- value access ---------------------------------------------------------------------- */
-
-static int check_args(ap_instance *I, const char *fn, size_t nvr, const void *vr,
-                      const void *value)
-{
-    if (nvr > 0 && (!vr || !value)) {
-        fmic_error(&I->base, "%s: NULL array with nvr = %zu", fn, nvr);
-        return -1;
-    }
-    return 0;
-}
+/* ---- value access ----------------------------------------------------------------------
+ * One Get and one Set for all four types: the table (ap_variables.def) says where each
+ * variable lives, so the types differ only in how a value is stored and checked. */
 
 /* Looks a variable up for a Get; in initialization mode the calculated outputs follow the
  * parameters set so far (they depend on no input). */
@@ -225,7 +182,7 @@ static const fmic_var *gettable(ap_instance *I, const char *fn, fmic_type t,
 {
     const fmic_var *d = ap_fmu_find(I->vars, t, vr);
     if (!d) {
-        fmic_error(&I->base, "%s: unknown value reference %u", fn, vr);
+        fmic_unknown_vr(&I->base, fn, vr);
         return NULL;
     }
     if (d->causality == FMIC_OUTPUT && I->base.state == FMIC_INIT_MODE && I->init_dirty) {
@@ -235,192 +192,142 @@ static const fmic_var *gettable(ap_instance *I, const char *fn, fmic_type t,
     return d;
 }
 
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
+static fmi2Status get_values(fmi2Component c, const char *fn, fmic_type t,
+                             const fmi2ValueReference vr[], size_t nvr, void *value)
 {
-    ap_instance *I = ap_of(c);
+    ap_instance *I = (ap_instance *)fmic_enter_vr(c, FMIC_MASK_Get, fn, nvr, vr, value);
     if (!I)
         return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetReal") ||
-        check_args(I, "fmi2GetReal", nvr, vr, value))
-        return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
-        if (!gettable(I, "fmi2GetReal", FMIC_REAL, vr[k]))
+        if (!gettable(I, fn, t, vr[k]))
             return fmi2Error;
-        value[k] = *ap_fmu_real(&I->d, vr[k]);
+        switch (t) {
+        case FMIC_REAL: ((fmi2Real *)value)[k] = *ap_fmu_real(&I->d, vr[k]); break;
+        case FMIC_INTEGER: ((fmi2Integer *)value)[k] = *ap_fmu_int(&I->d, vr[k]); break;
+        case FMIC_BOOLEAN:
+            ((fmi2Boolean *)value)[k] = *ap_fmu_bool(&I->d, vr[k]) ? fmi2True : fmi2False;
+            break;
+        case FMIC_STRING: ((fmi2String *)value)[k] = ap_fmu_string(&I->d, vr[k]); break;
+        }
     }
     return fmi2OK;
+}
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
+{
+    return get_values(c, "fmi2GetReal", FMIC_REAL, vr, nvr, value);
 }
 
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           fmi2Integer value[])
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetInteger") ||
-        check_args(I, "fmi2GetInteger", nvr, vr, value))
-        return fmi2Error;
-    for (size_t k = 0; k < nvr; k++) {
-        if (!gettable(I, "fmi2GetInteger", FMIC_INTEGER, vr[k]))
-            return fmi2Error;
-        value[k] = *ap_fmu_int(&I->d, vr[k]);
-    }
-    return fmi2OK;
+    return get_values(c, "fmi2GetInteger", FMIC_INTEGER, vr, nvr, value);
 }
 
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           fmi2Boolean value[])
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetBoolean") ||
-        check_args(I, "fmi2GetBoolean", nvr, vr, value))
-        return fmi2Error;
-    for (size_t k = 0; k < nvr; k++) {
-        if (!gettable(I, "fmi2GetBoolean", FMIC_BOOLEAN, vr[k]))
-            return fmi2Error;
-        value[k] = *ap_fmu_bool(&I->d, vr[k]) ? fmi2True : fmi2False;
-    }
-    return fmi2OK;
+    return get_values(c, "fmi2GetBoolean", FMIC_BOOLEAN, vr, nvr, value);
 }
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          fmi2String value[])
 {
-    ap_instance *I = ap_of(c);
+    return get_values(c, "fmi2GetString", FMIC_STRING, vr, nvr, value);
+}
+
+/* The value checks of a Set beyond the state machine: Reals must be finite, a waypoint
+ * file must fit and be readable (so that a bad file is reported where it is named).
+ * 0, or -1 (logged). */
+static int check_value(ap_instance *I, const char *fn, const fmic_var *d, const void *value,
+                       size_t k)
+{
+    if (d->type == FMIC_REAL) {
+        const double v = ((const fmi2Real *)value)[k];
+        if (!isfinite(v)) {
+            fmic_error(&I->base, "%s: %s = %g rejected (not finite); nothing was set", fn,
+                       d->name, v);
+            return -1;
+        }
+    } else if (d->type == FMIC_STRING) {
+        const char *s = ((const fmi2String *)value)[k];
+        s = s ? s : "";
+        if (strlen(s) >= AP_FILE_MAX) {
+            fmic_error(&I->base, "%s: %s is too long (max %d bytes)", fn, d->name,
+                       AP_FILE_MAX - 1);
+            return -1;
+        }
+        if (s[0]) {
+            ap_waypoints w;
+            char err[1024 + AP_FILE_MAX];
+            if (ap_load_waypoint_file(I, s, &w, err, sizeof err) != 0) {
+                fmic_error(&I->base, "%s: %s: %s", fn, d->name, err);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+static void store_value(ap_instance *I, fmic_type t, fmi2ValueReference vr, const void *value,
+                        size_t k)
+{
+    switch (t) {
+    case FMIC_REAL: *ap_fmu_real(&I->d, vr) = ((const fmi2Real *)value)[k]; break;
+    case FMIC_INTEGER: *ap_fmu_int(&I->d, vr) = ((const fmi2Integer *)value)[k]; break;
+    case FMIC_BOOLEAN: *ap_fmu_bool(&I->d, vr) = ((const fmi2Boolean *)value)[k] != fmi2False; break;
+    case FMIC_STRING: {
+        const char *s = ((const fmi2String *)value)[k];
+        snprintf(ap_fmu_string(&I->d, vr), AP_FILE_MAX, "%s", s ? s : "");
+        break;
+    }
+    }
+}
+
+static fmi2Status set_values(fmi2Component c, const char *fn, fmic_type t,
+                             const fmi2ValueReference vr[], size_t nvr, const void *value)
+{
+    ap_instance *I = (ap_instance *)fmic_enter_vr(c, FMIC_MASK_Set, fn, nvr, vr, value);
     if (!I)
         return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetString") ||
-        check_args(I, "fmi2GetString", nvr, vr, value))
-        return fmi2Error;
+    /* validate everything first: a rejected call changes nothing */
     for (size_t k = 0; k < nvr; k++) {
-        if (!gettable(I, "fmi2GetString", FMIC_STRING, vr[k]))
+        const fmic_var *d = fmic_settable(&I->base, ap_fmu_find(I->vars, t, vr[k]), fn, vr[k]);
+        if (!d || check_value(I, fn, d, value, k) != 0)
             return fmi2Error;
-        value[k] = ap_fmu_string(&I->d, vr[k]);
+    }
+    for (size_t k = 0; k < nvr; k++) {
+        store_value(I, t, vr[k], value, k);
+        /* a parameter changed between steps is re-checked before the next sample; any
+           change in initialization mode recomputes the initial outputs */
+        if (I->base.state != FMIC_STEP_COMPLETE)
+            I->init_dirty = 1;
+        else if (ap_fmu_find(I->vars, t, vr[k])->causality == FMIC_PARAMETER)
+            I->par_dirty = 1;
     }
     return fmi2OK;
-}
-
-/* Common checks of a Set: the variable exists and may be set in this state. */
-static const fmic_var *settable(ap_instance *I, const char *fn, fmic_type t,
-                                fmi2ValueReference vr)
-{
-    const fmic_var *d = ap_fmu_find(I->vars, t, vr);
-    if (!d) {
-        fmic_error(&I->base, "%s: unknown value reference %u", fn, vr);
-        return NULL;
-    }
-    if (!fmic_var_settable(d, I->base.state)) {
-        fmic_error(&I->base, "%s: %s (%s, %s) cannot be set in state %s", fn, d->name,
-                   fmic_causality_name(d->causality), fmic_variability_name(d->variability),
-                   fmic_state_name(I->base.state));
-        return NULL;
-    }
-    return d;
-}
-
-static void note_set(ap_instance *I, const fmic_var *d)
-{
-    if (I->base.state == FMIC_STEP_COMPLETE) {
-        if (d->causality == FMIC_PARAMETER)
-            I->par_dirty = 1;
-    } else {
-        I->init_dirty = 1;
-    }
 }
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                        const fmi2Real value[])
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetReal") ||
-        check_args(I, "fmi2SetReal", nvr, vr, value))
-        return fmi2Error;
-    /* validate everything first: a rejected call changes nothing */
-    for (size_t k = 0; k < nvr; k++) {
-        const fmic_var *d = settable(I, "fmi2SetReal", FMIC_REAL, vr[k]);
-        if (!d)
-            return fmi2Error;
-        if (!isfinite(value[k]))
-            return fmic_error(&I->base, "fmi2SetReal: %s = %g rejected (not finite); nothing "
-                              "was set", d->name, value[k]);
-    }
-    for (size_t k = 0; k < nvr; k++) {
-        *ap_fmu_real(&I->d, vr[k]) = value[k];
-        note_set(I, ap_fmu_find(I->vars, FMIC_REAL, vr[k]));
-    }
-    return fmi2OK;
+    return set_values(c, "fmi2SetReal", FMIC_REAL, vr, nvr, value);
 }
 
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           const fmi2Integer value[])
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetInteger") ||
-        check_args(I, "fmi2SetInteger", nvr, vr, value))
-        return fmi2Error;
-    for (size_t k = 0; k < nvr; k++)
-        if (!settable(I, "fmi2SetInteger", FMIC_INTEGER, vr[k]))
-            return fmi2Error;
-    for (size_t k = 0; k < nvr; k++) {
-        *ap_fmu_int(&I->d, vr[k]) = value[k];
-        note_set(I, ap_fmu_find(I->vars, FMIC_INTEGER, vr[k]));
-    }
-    return fmi2OK;
+    return set_values(c, "fmi2SetInteger", FMIC_INTEGER, vr, nvr, value);
 }
 
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           const fmi2Boolean value[])
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetBoolean") ||
-        check_args(I, "fmi2SetBoolean", nvr, vr, value))
-        return fmi2Error;
-    for (size_t k = 0; k < nvr; k++)
-        if (!settable(I, "fmi2SetBoolean", FMIC_BOOLEAN, vr[k]))
-            return fmi2Error;
-    for (size_t k = 0; k < nvr; k++) {
-        *ap_fmu_bool(&I->d, vr[k]) = value[k] != fmi2False;
-        note_set(I, ap_fmu_find(I->vars, FMIC_BOOLEAN, vr[k]));
-    }
-    return fmi2OK;
+    return set_values(c, "fmi2SetBoolean", FMIC_BOOLEAN, vr, nvr, value);
 }
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[])
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetString") ||
-        check_args(I, "fmi2SetString", nvr, vr, value))
-        return fmi2Error;
-    for (size_t k = 0; k < nvr; k++) {
-        const fmic_var *d = settable(I, "fmi2SetString", FMIC_STRING, vr[k]);
-        if (!d)
-            return fmi2Error;
-        const char *s = value[k] ? value[k] : "";
-        if (strlen(s) >= AP_FILE_MAX)
-            return fmic_error(&I->base, "fmi2SetString: %s is too long (max %d bytes)", d->name,
-                              AP_FILE_MAX - 1);
-        if (s[0]) {
-            /* read it now so that a bad file is reported where it is named */
-            ap_waypoints w;
-            char err[1024 + AP_FILE_MAX];
-            if (ap_load_waypoint_file(I, s, &w, err, sizeof err) != 0)
-                return fmic_error(&I->base, "fmi2SetString: %s: %s", d->name, err);
-        }
-    }
-    for (size_t k = 0; k < nvr; k++) {
-        snprintf(ap_fmu_string(&I->d, vr[k]), AP_FILE_MAX, "%s", value[k] ? value[k] : "");
-        note_set(I, ap_fmu_find(I->vars, FMIC_STRING, vr[k]));
-    }
-    return fmi2OK;
+    return set_values(c, "fmi2SetString", FMIC_STRING, vr, nvr, value);
 }

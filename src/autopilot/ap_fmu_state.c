@@ -1,22 +1,17 @@
-/* Autopilot FMU: FMU states. An fmi2FMUstate is the serialized byte image itself, so get,
- * set, serialize and deserialize share one format and one checker. The image holds every
+/* Autopilot FMU: FMU states (the blob handling is src/fmi/fmi_states.c). The image holds every
  * table variable (parameters, inputs, outputs) and the controller's internal state
  * (integrals, rate history, guidance leg), so a replay from a state is bit-identical. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ap_fmu.h"
+#include "fmi_states.h"
 
 #define STATE_MAGIC "AUVAPST1"
 #define STATE_VERSION 2u
 #define BLOB_TAG 0x5453504155414c42ULL
-
-typedef struct {
-    uint64_t tag;
-    size_t len;
-    unsigned char data[];
-} state_blob;
 
 typedef struct {
     int mode;
@@ -44,11 +39,10 @@ static void r_pid(fmic_reader *r, ap_pid_state *p)
 #define W_BOOLEAN(x) fmic_w_u32(w, (uint32_t)(d->x != 0));
 #define W_STRING(x) fmic_w_str(w, d->x);
 
-static void write_state(const ap_instance *I, fmic_writer *w)
+static void write_state(const fmic_base *b, fmic_writer *w)
 {
+    const ap_instance *I = (const ap_instance *)b;
     const ap_fmu_data *d = &I->d;
-    fmic_seal_begin(w, STATE_MAGIC, STATE_VERSION);
-    fmic_w_str(w, ap_fmu_guid);
     fmic_w_u32(w, (uint32_t)I->base.state);
     fmic_w_u32(w, (uint32_t)AP_NVARS);
 #define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) W_##TY(WH)
@@ -82,25 +76,6 @@ static void write_state(const ap_instance *I, fmic_writer *w)
     fmic_w_f64(w, I->t);
     fmic_w_u32(w, (uint32_t)I->init_dirty);
     fmic_w_u32(w, (uint32_t)I->par_dirty);
-    fmic_seal_finish(w);
-}
-
-static state_blob *make_blob(const ap_instance *I)
-{
-    fmic_writer m = {0};
-    write_state(I, &m);
-    state_blob *b = malloc(sizeof *b + m.len);
-    if (!b)
-        return NULL;
-    fmic_writer w = {b->data, m.len, 0, 0};
-    write_state(I, &w);
-    if (w.overflow || w.len != m.len) {
-        free(b);
-        return NULL;
-    }
-    b->tag = BLOB_TAG;
-    b->len = m.len;
-    return b;
 }
 
 static int is_mode(uint32_t m)
@@ -114,19 +89,18 @@ static int is_mode(uint32_t m)
 #define R_BOOLEAN(x) d->x = fmic_r_u32(&r) != 0;
 #define R_STRING(x) fmic_r_str(&r, d->x, AP_FILE_MAX - 1);
 
+static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
+
+static const fmic_state_codec codec = {STATE_MAGIC, STATE_VERSION, ap_fmu_guid, BLOB_TAG,
+                                       write_state, check_state};
+
 /* Parses and checks a serialized state into s; 0, or -1 with err. */
 static int parse_state(const void *buf, size_t len, saved *s, char *err, size_t errlen)
 {
     memset(s, 0, sizeof *s);
     fmic_reader r;
-    if (fmic_open(buf, len, STATE_MAGIC, STATE_VERSION, &r, err, errlen) != 0)
+    if (fmic_state_open(&codec, buf, len, &r, err, errlen) != 0)
         return -1;
-    char guid[64];
-    fmic_r_str(&r, guid, sizeof guid - 1);
-    if (!r.bad && strcmp(guid, ap_fmu_guid) != 0) {
-        snprintf(err, errlen, "state of another FMU (GUID %s, this is %s)", guid, ap_fmu_guid);
-        return -1;
-    }
     uint32_t mode = fmic_r_u32(&r), nvars = fmic_r_u32(&r);
     if (r.bad || !is_mode(mode) || nvars != AP_NVARS) {
         snprintf(err, errlen, "state does not fit this FMU (mode %u, %u variables)",
@@ -209,51 +183,50 @@ static void apply_state(ap_instance *I, const saved *s)
     I->base.state = s->mode;
 }
 
-static const state_blob *blob_of(ap_instance *I, fmi2FMUstate st, const char *fn)
+/* Parses s out of an image; 0, or -1 with err. */
+static int parse_alloc(const void *buf, size_t len, saved **s, char *err, size_t errlen)
 {
-    const state_blob *b = st;
-    if (!b || b->tag != BLOB_TAG) {
-        fmic_error(&I->base, "%s: not an FMU state of this FMU", fn);
-        return NULL;
+    *s = malloc(sizeof **s);
+    if (!*s) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
     }
-    return b;
+    if (parse_state(buf, len, *s, err, errlen) != 0) {
+        free(*s);
+        *s = NULL;
+        return -1;
+    }
+    return 0;
+}
+
+static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen)
+{
+    (void)b;
+    saved *s;
+    if (parse_alloc(buf, len, &s, err, errlen) != 0)
+        return -1;
+    free(s);
+    return 0;
 }
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2GetFMUstate"))
-        return fmi2Error;
-    if (!FMUstate)
-        return fmic_error(&I->base, "fmi2GetFMUstate: FMUstate is NULL");
-    state_blob *b = make_blob(I);
-    if (!b)
-        return fmic_error(&I->base, "fmi2GetFMUstate: out of memory");
-    if (*FMUstate) {
-        /* the standard lets a host pass a previous state to be overwritten */
-        state_blob *old = *FMUstate;
-        if (old->tag == BLOB_TAG) {
-            old->tag = 0;
-            free(old);
-        }
-    }
-    *FMUstate = b;
-    return fmi2OK;
+    return fmic_get_fmu_state(c, &codec, FMUstate);
 }
 
-/* Parses a blob's bytes and applies them. */
-static fmi2Status restore(ap_instance *I, const void *buf, size_t len, const char *fn)
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
-    saved *s = malloc(sizeof *s);
-    if (!s)
-        return fmic_error(&I->base, "%s: out of memory", fn);
+    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SetFMUstate");
+    if (!I)
+        return fmi2Error;
+    size_t len;
+    const void *buf = fmic_state_image(&I->base, &codec, FMUstate, "fmi2SetFMUstate", &len);
+    if (!buf)
+        return fmi2Error;
+    saved *s;
     char err[1024];
-    if (parse_state(buf, len, s, err, sizeof err) != 0) {
-        free(s);
-        return fmic_error(&I->base, "%s: %s", fn, err);
-    }
+    if (parse_alloc(buf, len, &s, err, sizeof err) != 0)
+        return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
     apply_state(I, s);
     free(s);
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "FMU state restored at t = %.17g (%s)", I->t,
@@ -261,102 +234,24 @@ static fmi2Status restore(ap_instance *I, const void *buf, size_t len, const cha
     return fmi2OK;
 }
 
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
-{
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SetFMUstate"))
-        return fmi2Error;
-    const state_blob *b = blob_of(I, FMUstate, "fmi2SetFMUstate");
-    if (!b)
-        return fmi2Error;
-    return restore(I, b->data, b->len, "fmi2SetFMUstate");
-}
-
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2FreeFMUstate"))
-        return fmi2Error;
-    if (!FMUstate || !*FMUstate)
-        return fmi2OK;
-    state_blob *b = *FMUstate;
-    if (b->tag != BLOB_TAG)
-        return fmic_error(&I->base, "fmi2FreeFMUstate: not an FMU state of this FMU");
-    b->tag = 0;
-    free(b);
-    *FMUstate = NULL;
-    return fmi2OK;
+    return fmic_free_fmu_state(c, &codec, FMUstate);
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SerializedFMUstateSize"))
-        return fmi2Error;
-    const state_blob *b = blob_of(I, FMUstate, "fmi2SerializedFMUstateSize");
-    if (!b)
-        return fmi2Error;
-    if (!size)
-        return fmic_error(&I->base, "fmi2SerializedFMUstateSize: size is NULL");
-    *size = b->len;
-    return fmi2OK;
+    return fmic_serialized_fmu_state_size(c, &codec, FMUstate, size);
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
                                  size_t size)
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SerializeFMUstate"))
-        return fmi2Error;
-    const state_blob *b = blob_of(I, FMUstate, "fmi2SerializeFMUstate");
-    if (!b)
-        return fmi2Error;
-    if (!serializedState || size < b->len)
-        return fmic_error(&I->base, "fmi2SerializeFMUstate: buffer of %zu bytes, %zu needed",
-                          size, b->len);
-    memcpy(serializedState, b->data, b->len);
-    return fmi2OK;
+    return fmic_serialize_fmu_state(c, &codec, FMUstate, serializedState, size);
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate *FMUstate)
 {
-    ap_instance *I = ap_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2DeSerializeFMUstate"))
-        return fmi2Error;
-    if (!serializedState || !FMUstate)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: NULL argument");
-    saved *s = malloc(sizeof *s);
-    if (!s)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: out of memory");
-    char err[1024];
-    int rc = parse_state(serializedState, size, s, err, sizeof err);
-    free(s);
-    if (rc != 0)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: %s", err);
-    state_blob *b = malloc(sizeof *b + size);
-    if (!b)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: out of memory");
-    b->tag = BLOB_TAG;
-    b->len = size;
-    memcpy(b->data, serializedState, size);
-    if (*FMUstate) {
-        state_blob *old = *FMUstate;
-        if (old->tag == BLOB_TAG) {
-            old->tag = 0;
-            free(old);
-        }
-    }
-    *FMUstate = b;
-    return fmi2OK;
+    return fmic_deserialize_fmu_state(c, &codec, serializedState, size, FMUstate);
 }

@@ -64,71 +64,23 @@ const fmic_var *ap_fmu_find(const fmic_var *vars, fmic_type type, fmi2ValueRefer
     return NULL;
 }
 
-/* Accessors: one switch per type, so a vr of the wrong type is unknown. */
-#define AP_CASE_REAL(vref, where, want) AP_CASE_##want##_REAL(vref, where)
-#define AP_CASE_INTEGER(vref, where, want) AP_CASE_##want##_INTEGER(vref, where)
-#define AP_CASE_BOOLEAN(vref, where, want) AP_CASE_##want##_BOOLEAN(vref, where)
-#define AP_CASE_STRING(vref, where, want) AP_CASE_##want##_STRING(vref, where)
-#define AP_CASE_R_REAL(vref, where) case vref: return &d->where;
-#define AP_CASE_R_INTEGER(vref, where)
-#define AP_CASE_R_BOOLEAN(vref, where)
-#define AP_CASE_R_STRING(vref, where)
-#define AP_CASE_I_REAL(vref, where)
-#define AP_CASE_I_INTEGER(vref, where) case vref: return &d->where;
-#define AP_CASE_I_BOOLEAN(vref, where)
-#define AP_CASE_I_STRING(vref, where)
-#define AP_CASE_B_REAL(vref, where)
-#define AP_CASE_B_INTEGER(vref, where)
-#define AP_CASE_B_BOOLEAN(vref, where) case vref: return &d->where;
-#define AP_CASE_B_STRING(vref, where)
-#define AP_CASE_S_REAL(vref, where)
-#define AP_CASE_S_INTEGER(vref, where)
-#define AP_CASE_S_BOOLEAN(vref, where)
-#define AP_CASE_S_STRING(vref, where) case vref: return d->where;
-
-double *ap_fmu_real(ap_fmu_data *d, fmi2ValueReference vr)
+/* Where (type, vr) lives: one switch over the table (value references are unique across
+ * types here), so a vr of the wrong type is unknown. */
+static void *where(ap_fmu_data *d, fmic_type type, fmi2ValueReference vr)
 {
     switch (vr) {
 #define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
-    AP_CASE_##TY(VR, WH, R)
+    case VR: return type == AP_T_##TY ? (void *)&d->WH : NULL;
 #include "ap_variables.def"
 #undef AP_VAR
     default: return NULL;
     }
 }
 
-int *ap_fmu_int(ap_fmu_data *d, fmi2ValueReference vr)
-{
-    switch (vr) {
-#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
-    AP_CASE_##TY(VR, WH, I)
-#include "ap_variables.def"
-#undef AP_VAR
-    default: return NULL;
-    }
-}
-
-int *ap_fmu_bool(ap_fmu_data *d, fmi2ValueReference vr)
-{
-    switch (vr) {
-#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
-    AP_CASE_##TY(VR, WH, B)
-#include "ap_variables.def"
-#undef AP_VAR
-    default: return NULL;
-    }
-}
-
-char *ap_fmu_string(ap_fmu_data *d, fmi2ValueReference vr)
-{
-    switch (vr) {
-#define AP_VAR(NM, VR, TY, CA, VA, IN, UN, DU, DE, WH) \
-    AP_CASE_##TY(VR, WH, S)
-#include "ap_variables.def"
-#undef AP_VAR
-    default: return NULL;
-    }
-}
+double *ap_fmu_real(ap_fmu_data *d, fmi2ValueReference vr) { return where(d, FMIC_REAL, vr); }
+int *ap_fmu_int(ap_fmu_data *d, fmi2ValueReference vr) { return where(d, FMIC_INTEGER, vr); }
+int *ap_fmu_bool(ap_fmu_data *d, fmi2ValueReference vr) { return where(d, FMIC_BOOLEAN, vr); }
+char *ap_fmu_string(ap_fmu_data *d, fmi2ValueReference vr) { return where(d, FMIC_STRING, vr); }
 
 #define DEG 57.29577951308232
 /* exponents: kg m s A K mol cd rad */

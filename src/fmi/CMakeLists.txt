@@ -1,6 +1,7 @@
 # Generic FMI plumbing, reusable by every FMU of the project (notes/fmi-for-autopilot.md):
-# logging, state machine, URI parsing, serialization envelope; and the generator core.
-add_library(auv_fmi_common STATIC fmi_common.c)
+# logging, state machine, status functions, URI parsing, serialization envelope, FMU-state
+# blobs (fmi_states.c); and the generator core with the generators' shared driver steps.
+add_library(auv_fmi_common STATIC fmi_common.c fmi_states.c)
 target_include_directories(auv_fmi_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(auv_fmi_common PROPERTIES C_VISIBILITY_PRESET hidden)
 add_library(auv_fmi_mdgen STATIC fmi_mdgen.c)

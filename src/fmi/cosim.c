@@ -4,7 +4,6 @@
  * CVODE is re-initialised at (t, x) only when an input changed, after a restored or
  * captured FMU state, after a failed step, and when leaving initialization; otherwise it
  * continues its own history ("step past and interpolate", FMI-NOTES). */
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -15,18 +14,13 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
     (void)noSetFMUStatePriorToCurrentPoint;
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_DoStep, "fmi2DoStep");
     if (!I)
         return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_DoStep, "fmi2DoStep"))
-        return fmi2Error;
     const double tc = currentCommunicationPoint, h = communicationStepSize;
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_ALL, "fmi2DoStep(%.17g, %.17g)", tc, h);
-    if (!isfinite(tc) || !isfinite(h))
-        return fmic_error(&I->base, "fmi2DoStep: non-finite time %g or step %g", tc, h);
-    if (h < 0.0)
-        return fmic_error(&I->base, "fmi2DoStep: negative communication step %g", h);
-    const double tol = 1e3 * DBL_EPSILON * fmax(1.0, fabs(I->t));
+    double tol;
+    if (fmic_do_step_begin(&I->base, tc, h, I->t, &tol) != 0)
+        return fmi2Error;
     if (fabs(tc - I->t) > tol) {
         /* a host that restored a state and kept its own clock: step by h from the FMU's
            time; log once per distinct offset */
@@ -84,94 +78,35 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     return fmi2OK;
 }
 
-fmi2Status fmi2CancelStep(fmi2Component c)
-{
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    /* steps are synchronous: there is never a step in progress to cancel */
-    return fmic_error(&I->base, "fmi2CancelStep: illegal call in state %s (no asynchronous steps)",
-                      fmic_state_name(I->base.state));
-}
+/* steps are synchronous: there is never a step in progress to cancel */
+fmi2Status fmi2CancelStep(fmi2Component c) { return fmic_cancel_step(c); }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_GetStatus, "fmi2GetStatus"))
-        return fmi2Error;
-    if (!value)
-        return fmic_error(&I->base, "fmi2GetStatus: value is NULL");
-    if (s == fmi2DoStepStatus) {
-        *value = I->base.state == FMIC_STEP_FAILED ? fmi2Discard : fmi2OK;
-        return fmi2OK;
-    }
-    fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING, "fmi2GetStatus: status kind %d not available",
-             (int)s);
-    return fmi2Discard;
+    fmic_base *b = fmic_base_of(c);
+    return fmic_get_status(b, s, value, b && b->state == FMIC_STEP_FAILED ? fmi2Discard : fmi2OK);
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_GetStatus, "fmi2GetRealStatus"))
-        return fmi2Error;
-    if (!value)
-        return fmic_error(&I->base, "fmi2GetRealStatus: value is NULL");
-    if (s == fmi2LastSuccessfulTime) {
-        *value = I->last_successful_time;
-        return fmi2OK;
-    }
-    fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,
-             "fmi2GetRealStatus: status kind %d not available", (int)s);
-    return fmi2Discard;
+    const fmu_instance *I = fmu_of(c);
+    return fmic_get_real_status(fmic_base_of(c), s, value, I ? I->last_successful_time : 0.0);
 }
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_GetStatus, "fmi2GetIntegerStatus"))
-        return fmi2Error;
-    (void)value;
-    fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,
-             "fmi2GetIntegerStatus: status kind %d not available", (int)s);
-    return fmi2Discard;
+    return fmic_get_integer_status(fmic_base_of(c), s, value);
 }
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_GetStatus, "fmi2GetBooleanStatus"))
-        return fmi2Error;
-    if (!value)
-        return fmic_error(&I->base, "fmi2GetBooleanStatus: value is NULL");
-    if (s == fmi2Terminated) {
-        *value = fmi2False; /* the vehicle never asks to end the simulation */
-        return fmi2OK;
-    }
-    fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,
-             "fmi2GetBooleanStatus: status kind %d not available", (int)s);
-    return fmi2Discard;
+    /* the vehicle never asks to end the simulation */
+    return fmic_get_boolean_status(fmic_base_of(c), s, value);
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_GetStatus, "fmi2GetStringStatus"))
-        return fmi2Error;
-    (void)value;
-    fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,
-             "fmi2GetStringStatus: status kind %d not available", (int)s);
-    return fmi2Discard;
+    return fmic_get_string_status(fmic_base_of(c), s, value);
 }
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
@@ -179,22 +114,16 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
                                        const fmi2Real value[])
 {
     (void)vr; (void)order; (void)value;
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (nvr == 0)
-        return fmi2OK;
-    return fmic_error(&I->base, "fmi2SetRealInputDerivatives: not supported "
-                      "(canInterpolateInputs=\"false\"): inputs are held over a step");
+    return fmic_not_provided(c, nvr, "fmi2SetRealInputDerivatives: not supported "
+                             "(canInterpolateInputs=\"false\"): inputs are held over a step");
 }
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
                                         size_t nvr, const fmi2Integer order[], fmi2Real value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_GetRealOutputDerivatives,
+                                                 "fmi2GetRealOutputDerivatives");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_GetRealOutputDerivatives, "fmi2GetRealOutputDerivatives"))
         return fmi2Error;
     if (I->is_me)
         return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: co-simulation only (this "

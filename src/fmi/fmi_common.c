@@ -1,9 +1,12 @@
 /* Generic FMI 2.0 plumbing: see fmi_common.h. */
 #define _GNU_SOURCE /* dladdr */
 #include "fmi_common.h"
+#include "fmi_states.h"
 
 #include <dlfcn.h>
+#include <float.h>
 #include <limits.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -64,6 +67,7 @@ int fmic_base_init(fmic_base *b, const char *instance_name, const char *fallback
 
 void fmic_base_free(fmic_base *b)
 {
+    fmic_states_free_all(b);
     free(b->instance_name);
     b->instance_name = NULL;
     b->magic = 0;
@@ -73,6 +77,44 @@ fmic_base *fmic_base_of(fmi2Component c)
 {
     fmic_base *b = c;
     return (b && b->magic == FMIC_MAGIC) ? b : NULL;
+}
+
+void *fmic_instance_new(size_t size, fmi2String instance_name, const char *fallback_name,
+                        const fmi2CallbackFunctions *cb, fmi2Boolean logging_on)
+{
+    if (size < sizeof(fmic_base))
+        return NULL;
+    fmic_base *b = calloc(1, size);
+    if (!b)
+        return NULL;
+    if (fmic_base_init(b, instance_name, fallback_name, cb, logging_on) != 0) {
+        free(b);
+        return NULL;
+    }
+    if (!cb) {
+        fmic_instance_delete(b);
+        return NULL;
+    }
+    return b;
+}
+
+void fmic_instance_delete(fmic_base *b)
+{
+    if (!b)
+        return;
+    fmic_base_free(b);
+    free(b);
+}
+
+int fmic_check_guid(fmic_base *b, fmi2String given, const char *expected)
+{
+    if (given && strcmp(given, expected) == 0)
+        return 0;
+    fmic_log(b, fmi2Error, FMIC_LOG_ERROR,
+             "fmi2Instantiate: GUID mismatch: the host passed %s, this binary is %s "
+             "(modelDescription.xml and binary come from different builds)",
+             given ? given : "(null)", expected);
+    return -1;
 }
 
 /* Copies src into dst doubling every '%'. */
@@ -123,9 +165,12 @@ fmi2Status fmic_error(fmic_base *b, const char *fmt, ...)
     return fmi2Error;
 }
 
-fmi2Status fmic_set_debug_logging(fmic_base *b, fmi2Boolean on, size_t n,
+fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,
                                   const fmi2String categories[])
 {
+    fmic_base *b = fmic_enter(c, FMIC_MASK_SetDebugLogging, "fmi2SetDebugLogging");
+    if (!b)
+        return fmi2Error;
     unsigned mask = b->cat_mask;
     if (n == 0) {
         mask = on ? (1u << FMIC_LOG_NCAT) - 1u : 0u;
@@ -156,6 +201,146 @@ int fmic_allowed(fmic_base *b, unsigned mask, const char *fn)
     int was = b->state;
     fmic_error(b, "%s: illegal call in state %s", fn, fmic_state_name(was));
     return 0;
+}
+
+fmic_base *fmic_enter(fmi2Component c, unsigned mask, const char *fn)
+{
+    fmic_base *b = fmic_base_of(c);
+    return (b && fmic_allowed(b, mask, fn)) ? b : NULL;
+}
+
+fmic_base *fmic_enter_vr(fmi2Component c, unsigned mask, const char *fn, size_t nvr,
+                         const void *vr, const void *value)
+{
+    fmic_base *b = fmic_enter(c, mask, fn);
+    if (b && nvr > 0 && (!vr || !value)) {
+        fmic_error(b, "%s: NULL array with nvr = %zu", fn, nvr);
+        return NULL;
+    }
+    return b;
+}
+
+fmic_base *fmic_enter_initialization_mode(fmi2Component c)
+{
+    fmic_base *b = fmic_enter(c, FMIC_MASK_EnterInitializationMode, "fmi2EnterInitializationMode");
+    if (b)
+        b->state = FMIC_INIT_MODE;
+    return b;
+}
+
+int fmic_check_experiment(fmic_base *b, double start, int stop_defined, double stop)
+{
+    if (!isfinite(start)) {
+        fmic_error(b, "fmi2SetupExperiment: startTime is not finite");
+        return -1;
+    }
+    if (stop_defined && !(stop >= start && isfinite(stop))) {
+        fmic_error(b, "fmi2SetupExperiment: stopTime %g before startTime %g", stop, start);
+        return -1;
+    }
+    return 0;
+}
+
+int fmic_do_step_begin(fmic_base *b, double tc, double h, double t, double *tol)
+{
+    fmic_log(b, fmi2OK, FMIC_LOG_ALL, "fmi2DoStep(%.17g, %.17g)", tc, h);
+    if (!isfinite(tc) || !isfinite(h)) {
+        fmic_error(b, "fmi2DoStep: non-finite time %g or step %g", tc, h);
+        return -1;
+    }
+    if (h < 0.0) {
+        fmic_error(b, "fmi2DoStep: negative communication step %g", h);
+        return -1;
+    }
+    *tol = 1e3 * DBL_EPSILON * fmax(1.0, fabs(t));
+    return 0;
+}
+
+/* ---- status functions --------------------------------------------------------------- */
+
+/* The checks every status function starts with; 1 to go on. */
+static int status_call(fmic_base *b, const char *fn, const void *value, int need_value)
+{
+    if (!b || !fmic_allowed(b, FMIC_MASK_GetStatus, fn))
+        return 0;
+    if (need_value && !value) {
+        fmic_error(b, "%s: value is NULL", fn);
+        return 0;
+    }
+    return 1;
+}
+
+static fmi2Status status_unavailable(fmic_base *b, const char *fn, fmi2StatusKind s)
+{
+    fmic_log(b, fmi2Discard, FMIC_LOG_WARNING, "%s: status kind %d not available", fn, (int)s);
+    return fmi2Discard;
+}
+
+fmi2Status fmic_get_status(fmic_base *b, fmi2StatusKind s, fmi2Status *value, fmi2Status dostep)
+{
+    if (!status_call(b, "fmi2GetStatus", value, 1))
+        return fmi2Error;
+    if (s == fmi2DoStepStatus) {
+        *value = dostep;
+        return fmi2OK;
+    }
+    return status_unavailable(b, "fmi2GetStatus", s);
+}
+
+fmi2Status fmic_get_real_status(fmic_base *b, fmi2StatusKind s, fmi2Real *value,
+                                double last_successful_time)
+{
+    if (!status_call(b, "fmi2GetRealStatus", value, 1))
+        return fmi2Error;
+    if (s == fmi2LastSuccessfulTime) {
+        *value = last_successful_time;
+        return fmi2OK;
+    }
+    return status_unavailable(b, "fmi2GetRealStatus", s);
+}
+
+fmi2Status fmic_get_integer_status(fmic_base *b, fmi2StatusKind s, fmi2Integer *value)
+{
+    if (!status_call(b, "fmi2GetIntegerStatus", value, 0))
+        return fmi2Error;
+    return status_unavailable(b, "fmi2GetIntegerStatus", s);
+}
+
+fmi2Status fmic_get_boolean_status(fmic_base *b, fmi2StatusKind s, fmi2Boolean *value)
+{
+    if (!status_call(b, "fmi2GetBooleanStatus", value, 1))
+        return fmi2Error;
+    if (s == fmi2Terminated) {
+        *value = fmi2False;
+        return fmi2OK;
+    }
+    return status_unavailable(b, "fmi2GetBooleanStatus", s);
+}
+
+fmi2Status fmic_get_string_status(fmic_base *b, fmi2StatusKind s, fmi2String *value)
+{
+    if (!status_call(b, "fmi2GetStringStatus", value, 0))
+        return fmi2Error;
+    return status_unavailable(b, "fmi2GetStringStatus", s);
+}
+
+fmi2Status fmic_cancel_step(fmi2Component c)
+{
+    fmic_base *b = fmic_base_of(c);
+    if (!b)
+        return fmi2Error;
+    return fmic_error(b, "fmi2CancelStep: illegal call in state %s (no asynchronous steps)",
+                      fmic_state_name(b->state));
+}
+
+fmi2Status fmic_not_provided(fmi2Component c, size_t n, const char *what)
+{
+    fmic_base *b = fmic_base_of(c);
+    if (!b)
+        return fmi2Error;
+    if (n == 0)
+        return fmi2OK;
+    return fmic_error(b, "%s", what);
 }
 
 /* ---- resource location ------------------------------------------------------------- */
@@ -320,6 +505,27 @@ int fmic_var_settable(const fmic_var *v, int state)
     default:
         return 0;
     }
+}
+
+const fmic_var *fmic_settable(fmic_base *b, const fmic_var *d, const char *fn,
+                              fmi2ValueReference vr)
+{
+    if (!d) {
+        fmic_unknown_vr(b, fn, vr);
+        return NULL;
+    }
+    if (!fmic_var_settable(d, b->state)) {
+        fmic_error(b, "%s: %s (%s, %s) cannot be set in state %s", fn, d->name,
+                   fmic_causality_name(d->causality), fmic_variability_name(d->variability),
+                   fmic_state_name(b->state));
+        return NULL;
+    }
+    return d;
+}
+
+fmi2Status fmic_unknown_vr(fmic_base *b, const char *fn, fmi2ValueReference vr)
+{
+    return fmic_error(b, "%s: unknown value reference %u", fn, vr);
 }
 
 /* ---- checked byte buffers ----------------------------------------------------------- */

@@ -85,6 +85,7 @@ typedef struct {
     unsigned cat_mask;                    /* enabled categories, bit per fmic_log_category */
     int state;                            /* enum fmic_state */
     unsigned long magic;                  /* guards against foreign pointers */
+    void *states;                         /* live FMU states (fmi_states.c), freed with it */
 } fmic_base;
 
 #define FMIC_MAGIC 0x41555646UL /* "AUVF" */
@@ -96,8 +97,18 @@ typedef struct {
  * Returns 0, or -1 when out of memory. State becomes FMIC_INSTANTIATED. */
 int fmic_base_init(fmic_base *b, const char *instance_name, const char *fallback_name,
                    const fmi2CallbackFunctions *cb, int logging_on);
-/* Releases what fmic_base_init allocated. */
+/* Releases what fmic_base_init allocated and the FMU states the host did not free. */
 void fmic_base_free(fmic_base *b);
+
+/* The start of every fmi2Instantiate: a zeroed instance of `size` bytes (an FMU struct whose
+ * first member is the fmic_base) with the base initialised. NULL when out of memory or when
+ * the host gave no callbacks (nowhere to report to). */
+void *fmic_instance_new(size_t size, fmi2String instance_name, const char *fallback_name,
+                        const fmi2CallbackFunctions *cb, fmi2Boolean logging_on);
+/* Frees an instance made by fmic_instance_new after its FMU-specific parts are released. */
+void fmic_instance_delete(fmic_base *b);
+/* fmi2Instantiate's GUID check: 0, or -1 with an error logged. */
+int fmic_check_guid(fmic_base *b, fmi2String given, const char *expected);
 
 /* Logs a printf-style message if the category is enabled (errors and warnings always).
  * '%' in the formatted text is escaped, since hosts treat the message as a format. */
@@ -107,8 +118,8 @@ void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, .
 /* Logs an error, moves the instance to FMIC_ERROR and returns fmi2Error. */
 fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Implements fmi2SetDebugLogging for the standard categories. */
-fmi2Status fmic_set_debug_logging(fmic_base *b, fmi2Boolean on, size_t n,
+/* fmi2SetDebugLogging for the standard categories (handle and state checked here). */
+fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,
                                   const fmi2String categories[]);
 
 /* 1 when the call is allowed in the current state; else logs "<fn>: illegal call in state
@@ -117,6 +128,42 @@ int fmic_allowed(fmic_base *b, unsigned mask, const char *fn);
 
 /* Validates an fmi2Component handle: non-NULL and carrying FMIC_MAGIC. */
 fmic_base *fmic_base_of(fmi2Component c);
+
+/* The opening of an fmi2 function: the instance behind c if the handle is valid and the call
+ * allowed in its state (fmic_allowed), else NULL (then return fmi2Error). */
+fmic_base *fmic_enter(fmi2Component c, unsigned mask, const char *fn);
+/* fmic_enter for the fmi2Get/Set functions: also rejects NULL arrays with nvr > 0. */
+fmic_base *fmic_enter_vr(fmi2Component c, unsigned mask, const char *fn, size_t nvr,
+                         const void *vr, const void *value);
+/* fmic_enter for fmi2EnterInitializationMode; moves the instance to FMIC_INIT_MODE. */
+fmic_base *fmic_enter_initialization_mode(fmi2Component c);
+
+/* fmi2SetupExperiment's checks of the times: 0, or -1 (logged, error state). */
+int fmic_check_experiment(fmic_base *b, double start, int stop_defined, double stop);
+
+/* The common part of fmi2DoStep(tc, h) for an FMU at time t: logs the call under logAll,
+ * rejects non-finite or negative arguments (-1, logged, error state) and gives in *tol how
+ * far tc may be from t and still count as the same time. */
+int fmic_do_step_begin(fmic_base *b, double tc, double h, double t, double *tol);
+
+/* ---- status functions of a co-simulation FMU with synchronous steps (b may be NULL:
+ * fmi2Error). Kinds other than those named are Discard, with a warning. ------------------ */
+/* fmi2GetStatus: fmi2DoStepStatus gives dostep. */
+fmi2Status fmic_get_status(fmic_base *b, fmi2StatusKind s, fmi2Status *value, fmi2Status dostep);
+/* fmi2GetRealStatus: fmi2LastSuccessfulTime gives last_successful_time. */
+fmi2Status fmic_get_real_status(fmic_base *b, fmi2StatusKind s, fmi2Real *value,
+                                double last_successful_time);
+/* fmi2GetIntegerStatus: no kind is available. */
+fmi2Status fmic_get_integer_status(fmic_base *b, fmi2StatusKind s, fmi2Integer *value);
+/* fmi2GetBooleanStatus: fmi2Terminated is false (the host decides when to end). */
+fmi2Status fmic_get_boolean_status(fmic_base *b, fmi2StatusKind s, fmi2Boolean *value);
+/* fmi2GetStringStatus: no kind is available. */
+fmi2Status fmic_get_string_status(fmic_base *b, fmi2StatusKind s, fmi2String *value);
+/* fmi2CancelStep: steps are synchronous, so there is never one to cancel. */
+fmi2Status fmic_cancel_step(fmi2Component c);
+/* A capability the FMU declares absent: OK for an empty call (n == 0), else an error
+ * "<what>". */
+fmi2Status fmic_not_provided(fmi2Component c, size_t n, const char *what);
 
 /* ---- resource location ------------------------------------------------------------- */
 
@@ -165,6 +212,13 @@ const char *fmic_initial_name(fmic_initial i);
 
 /* 1 if fmi2Set* may change v in the given state (FMI 2.0 section 2.2.7 / 4.2.4). */
 int fmic_var_settable(const fmic_var *v, int state);
+
+/* The checks of one value reference in an fmi2Set call: d is its descriptor as the FMU found
+ * it (NULL: unknown). Returns d, or NULL after logging why it cannot be set now. */
+const fmic_var *fmic_settable(fmic_base *b, const fmic_var *d, const char *fn,
+                              fmi2ValueReference vr);
+/* Logs "<fn>: unknown value reference <vr>" and returns fmi2Error (error state). */
+fmi2Status fmic_unknown_vr(fmic_base *b, const char *fn, fmi2ValueReference vr);
 
 /* ---- checked byte buffers for serialized FMU states ---------------------------------- */
 

@@ -104,6 +104,97 @@ void fmic_hash_guid(const fmic_hash *h, char out[39])
              (unsigned)(h->b & 0xffffffffu));
 }
 
+const char *fmic_arg(int argc, char **argv, const char *name)
+{
+    for (int i = 1; i + 1 < argc; i++)
+        if (strcmp(argv[i], name) == 0)
+            return argv[i + 1];
+    return NULL;
+}
+
+void fmic_hash_start(fmic_hash *h, const char *id, const char *flags, const char *tpl,
+                     size_t tlen)
+{
+    fmic_hash_init(h);
+    fmic_hash_add(h, id, strlen(id) + 1);
+    if (flags)
+        fmic_hash_add(h, flags, strlen(flags) + 1);
+    fmic_hash_add(h, tpl, tlen);
+}
+
+int fmic_hash_file_list(fmic_hash *h, const char *list, char *err, size_t errlen)
+{
+    size_t len;
+    char *names = fmic_read_file(list, &len, err, errlen);
+    if (!names)
+        return -1;
+    for (char *line = strtok(names, "\n;"); line; line = strtok(NULL, "\n;")) {
+        if (!line[0])
+            continue;
+        size_t n;
+        char *data = fmic_read_file(line, &n, err, errlen);
+        if (!data) {
+            free(names);
+            return -1;
+        }
+        const char *base = strrchr(line, '/');
+        base = base ? base + 1 : line;
+        fmic_hash_add(h, base, strlen(base) + 1);
+        fmic_hash_add(h, data, n);
+        free(data);
+    }
+    free(names);
+    return 0;
+}
+
+void fmic_cosim_capabilities(char *out, size_t outlen, const char *id_xml, int max_order,
+                             int directional)
+{
+    snprintf(out, outlen,
+             "modelIdentifier=\"%s\"\n    needsExecutionTool=\"false\"\n"
+             "    canHandleVariableCommunicationStepSize=\"true\"\n"
+             "    canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"%d\"\n"
+             "    canRunAsynchronuously=\"false\"\n    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
+             "    canNotUseMemoryManagementFunctions=\"true\"\n    canGetAndSetFMUstate=\"true\"\n"
+             "    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"%s\"",
+             id_xml, max_order, directional ? "true" : "false");
+}
+
+int fmic_mdgen_write_file(const char *path, const char *tpl, const fmic_subst *subst,
+                          size_t nsubst, const fmic_var *vars, size_t nvars,
+                          const fmic_unit *units, size_t nunits, char *err, size_t errlen)
+{
+    FILE *out = fopen(path, "w");
+    if (!out) {
+        ferr(err, errlen, "cannot write the modelDescription");
+        return -1;
+    }
+    int rc = fmic_mdgen_write(out, tpl, subst, nsubst, vars, nvars, units, nunits, err, errlen);
+    if (fclose(out) != 0 && rc == 0) {
+        ferr(err, errlen, "write error on the modelDescription");
+        return -1;
+    }
+    if (rc != 0)
+        remove(path);
+    return rc;
+}
+
+int fmic_write_text_file(const char *path, const char *text, const char *what, char *err,
+                         size_t errlen)
+{
+    FILE *out = fopen(path, "w");
+    if (!out) {
+        ferr(err, errlen, "cannot write the %s", what);
+        return -1;
+    }
+    fputs(text, out);
+    if (fclose(out) != 0) {
+        ferr(err, errlen, "write error on the %s", what);
+        return -1;
+    }
+    return 0;
+}
+
 /* Shortest "%.Ng" that reads back as the same double. */
 static void fmt_real(char *buf, size_t n, double v)
 {

@@ -53,4 +53,30 @@ void fmic_hash_add(fmic_hash *h, const void *data, size_t len);
 /* Formats as a GUID "{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}" (out: 39 bytes). */
 void fmic_hash_guid(const fmic_hash *h, char out[39]);
 
+/* ---- the generators' driver steps (mdgen, ap_mdgen) ----------------------------------- */
+
+/* Value of "--name VALUE" on a command line, or NULL. */
+const char *fmic_arg(int argc, char **argv, const char *name);
+/* Starts a GUID hash: the model identifier and the compiler flags (NULL: none), each with its
+ * NUL, then the template text. */
+void fmic_hash_start(fmic_hash *h, const char *id, const char *flags, const char *tpl,
+                     size_t tlen);
+/* Adds every file named in the list file (one per line or ';'-separated): base name with its
+ * NUL, then content. 0, or -1 with err. */
+int fmic_hash_file_list(fmic_hash *h, const char *list, char *err, size_t errlen);
+/* The co-simulation capability attributes of this project's FMUs, which differ only in the
+ * identifier (already XML-escaped), maxOutputDerivativeOrder and
+ * providesDirectionalDerivative. */
+void fmic_cosim_capabilities(char *out, size_t outlen, const char *id_xml, int max_order,
+                             int directional);
+/* fmic_mdgen_write into the file at path (removed again when generation fails). 0, or -1
+ * with err. */
+int fmic_mdgen_write_file(const char *path, const char *template_text, const fmic_subst *subst,
+                          size_t nsubst, const fmic_var *vars, size_t nvars,
+                          const fmic_unit *units, size_t nunits, char *err, size_t errlen);
+/* Writes text to the file at path ("cannot write the <what>" / "write error on the <what>").
+ * 0, or -1 with err. */
+int fmic_write_text_file(const char *path, const char *text, const char *what, char *err,
+                         size_t errlen);
+
 #endif

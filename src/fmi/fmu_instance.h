@@ -60,7 +60,6 @@ typedef struct {
     int outputs_stale;               /* step mode: inputs changed since outputs were computed */
     unsigned char clamped[CL_COUNT]; /* currently clamped: logged once per excursion */
     char err[1024];
-    void *states;                    /* live FMU states (fmu_state.c), freed with the instance */
 } fmu_instance;
 
 /* fmu_run.c ------------------------------------------------------------------------- */
@@ -95,10 +94,6 @@ void fmu_derivatives(const fmu_instance *I, double dx[VEH_NSTATE]);
 int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown[], size_t nu,
                                const fmi2ValueReference known[], size_t nk, const double dv_known[],
                                double dv_unknown[], char *err, size_t errlen);
-
-/* fmu_state.c ----------------------------------------------------------------------- */
-/* Frees the FMU states of I the host did not free (fmi2FreeInstance). */
-void fmu_states_free(fmu_instance *I);
 
 /* instance.c ------------------------------------------------------------------------ */
 /* Instance of an fmi2Component, or NULL (logged nowhere: no valid instance). */

@@ -1,5 +1,4 @@
-/* Vehicle FMU: FMU states. An fmi2FMUstate is the serialized byte image itself, so get,
- * set, serialize and deserialize share one format and one checker.
+/* Vehicle FMU: FMU states (the blob handling is fmi_states.c, shared with the autopilot).
  *
  * Replay bit-identity: the state holds the values and the state vector at the last
  * communication point, never CVODE's history. Restoring a state always re-initialises
@@ -15,50 +14,12 @@
 
 #include "fmu_identity.h"
 #include "fmu_instance.h"
+#include "fmi_states.h"
 
 #define STATE_MAGIC "AUVFMUST"
 #define STATE_VERSION 3u /* 2: Integer parameters (wave_*) in the value table; 3: interface
                             type (Model Exchange / co-simulation) */
 #define BLOB_TAG 0x424f4c4253554d46ULL
-
-typedef struct state_blob {
-    uint64_t tag;                    /* first: fmi2FreeFMUstate tells a blob by it */
-    struct state_blob *prev, *next;  /* the owner's live states: fmi2FreeInstance frees the
-                                        ones the host never freed (libcosim leaves them) */
-    fmu_instance *owner;
-    size_t len;
-    unsigned char data[];
-} state_blob;
-
-/* Makes b one of I's live states. */
-static void blob_link(fmu_instance *I, state_blob *b)
-{
-    b->owner = I;
-    b->prev = NULL;
-    b->next = I->states;
-    if (b->next)
-        b->next->prev = b;
-    I->states = b;
-}
-
-/* Unlinks b from its owner's live states and frees it. */
-static void blob_free(state_blob *b)
-{
-    if (b->prev)
-        b->prev->next = b->next;
-    else if (b->owner)
-        b->owner->states = b->next;
-    if (b->next)
-        b->next->prev = b->prev;
-    b->tag = 0;
-    free(b);
-}
-
-void fmu_states_free(fmu_instance *I)
-{
-    while (I->states)
-        blob_free(I->states);
-}
 
 /* Everything a state restores, parsed and checked before anything is applied. */
 typedef struct {
@@ -77,10 +38,9 @@ typedef struct {
     unsigned char clamped[CL_COUNT];
 } saved;
 
-static void write_state(const fmu_instance *I, fmic_writer *w)
+static void write_state(const fmic_base *b, fmic_writer *w)
 {
-    fmic_seal_begin(w, STATE_MAGIC, STATE_VERSION);
-    fmic_w_str(w, fmu_guid);
+    const fmu_instance *I = (const fmu_instance *)b;
     fmic_w_u32(w, (uint32_t)I->ncoef);
     fmic_w_u32(w, (uint32_t)I->nthr);
     fmic_w_u32(w, (uint32_t)I->base.state);
@@ -114,26 +74,12 @@ static void write_state(const fmu_instance *I, fmic_writer *w)
     fmic_w_f64(w, I->last_successful_time);
     fmic_w_u32(w, (uint32_t)I->init_dirty);
     fmic_w_bytes(w, I->clamped, CL_COUNT);
-    fmic_seal_finish(w);
 }
 
-static state_blob *make_blob(const fmu_instance *I)
-{
-    fmic_writer m = {0};
-    write_state(I, &m);
-    state_blob *b = malloc(sizeof *b + m.len);
-    if (!b)
-        return NULL;
-    fmic_writer w = {b->data, m.len, 0, 0};
-    write_state(I, &w);
-    if (w.overflow || w.len != m.len) {
-        free(b);
-        return NULL;
-    }
-    b->tag = BLOB_TAG;
-    b->len = m.len;
-    return b;
-}
+static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
+
+static const fmic_state_codec codec = {STATE_MAGIC, STATE_VERSION, fmu_guid, BLOB_TAG,
+                                       write_state, check_state};
 
 /* A state an instance of this kind can be in (Model Exchange or co-simulation). */
 static int is_mode(uint32_t m, int is_me)
@@ -162,14 +108,8 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
 {
     memset(s, 0, sizeof *s);
     fmic_reader r;
-    if (fmic_open(buf, len, STATE_MAGIC, STATE_VERSION, &r, err, errlen) != 0)
+    if (fmic_state_open(&codec, buf, len, &r, err, errlen) != 0)
         return -1;
-    char guid[64];
-    fmic_r_str(&r, guid, sizeof guid - 1);
-    if (!r.bad && strcmp(guid, fmu_guid) != 0) {
-        snprintf(err, errlen, "state of another FMU (GUID %s, this is %s)", guid, fmu_guid);
-        return -1;
-    }
     uint32_t ncoef = fmic_r_u32(&r), nthr = fmic_r_u32(&r), mode = fmic_r_u32(&r);
     uint32_t is_me = fmic_r_u32(&r);
     if (!r.bad && is_me != (uint32_t)I->is_me) {
@@ -289,53 +229,36 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     return 0;
 }
 
-static const state_blob *blob_of(fmu_instance *I, fmi2FMUstate st, const char *fn)
+static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen)
 {
-    const state_blob *b = st;
-    if (!b || b->tag != BLOB_TAG) {
-        fmic_error(&I->base, "%s: not an FMU state of this FMU", fn);
-        return NULL;
-    }
-    return b;
+    saved s;
+    if (parse_state((const fmu_instance *)b, buf, len, &s, err, errlen) != 0)
+        return -1;
+    saved_free(&s);
+    return 0;
 }
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2GetFMUstate"))
-        return fmi2Error;
-    if (!FMUstate)
-        return fmic_error(&I->base, "fmi2GetFMUstate: FMUstate is NULL");
-    state_blob *b = make_blob(I);
-    if (!b)
-        return fmic_error(&I->base, "fmi2GetFMUstate: out of memory");
-    if (*FMUstate) {
-        state_blob *old = *FMUstate;
-        if (old->tag == BLOB_TAG)
-            blob_free(old);
-    }
-    blob_link(I, b);
-    *FMUstate = b;
+    fmi2Status st = fmic_get_fmu_state(c, &codec, FMUstate);
     /* the original continues from this point exactly as a replay from the state will */
-    I->restart_pending = 1;
-    return fmi2OK;
+    if (st == fmi2OK)
+        fmu_of(c)->restart_pending = 1;
+    return st;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SetFMUstate");
     if (!I)
         return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SetFMUstate"))
-        return fmi2Error;
-    const state_blob *b = blob_of(I, FMUstate, "fmi2SetFMUstate");
-    if (!b)
+    size_t len;
+    const void *buf = fmic_state_image(&I->base, &codec, FMUstate, "fmi2SetFMUstate", &len);
+    if (!buf)
         return fmi2Error;
     saved s;
     char err[1024];
-    if (parse_state(I, b->data, b->len, &s, err, sizeof err) != 0)
+    if (parse_state(I, buf, len, &s, err, sizeof err) != 0)
         return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
     int rc = apply_state(I, &s, err, sizeof err);
     saved_free(&s);
@@ -348,97 +271,22 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2FreeFMUstate"))
-        return fmi2Error;
-    if (!FMUstate)
-        return fmi2OK;
-    if (((const state_blob *)(const void *)FMUstate)->tag == BLOB_TAG) {
-        /* the host passed the state itself instead of its address (fmusim 0.0.39 does):
-           FMUstate then points at our blob, whose first word is the tag, never a valid
-           pointer value */
-        blob_free((state_blob *)(void *)FMUstate);
-        fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
-                 "fmi2FreeFMUstate: got the state instead of its address; freed it");
-        return fmi2OK;
-    }
-    if (!*FMUstate)
-        return fmi2OK;
-    state_blob *b = *FMUstate;
-    if (b->tag != BLOB_TAG)
-        return fmic_error(&I->base, "fmi2FreeFMUstate: not an FMU state of this FMU");
-    blob_free(b);
-    *FMUstate = NULL;
-    return fmi2OK;
+    return fmic_free_fmu_state(c, &codec, FMUstate);
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SerializedFMUstateSize"))
-        return fmi2Error;
-    const state_blob *b = blob_of(I, FMUstate, "fmi2SerializedFMUstateSize");
-    if (!b)
-        return fmi2Error;
-    if (!size)
-        return fmic_error(&I->base, "fmi2SerializedFMUstateSize: size is NULL");
-    *size = b->len;
-    return fmi2OK;
+    return fmic_serialized_fmu_state_size(c, &codec, FMUstate, size);
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
                                  size_t size)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2SerializeFMUstate"))
-        return fmi2Error;
-    const state_blob *b = blob_of(I, FMUstate, "fmi2SerializeFMUstate");
-    if (!b)
-        return fmi2Error;
-    if (!serializedState || size < b->len)
-        return fmic_error(&I->base, "fmi2SerializeFMUstate: buffer of %zu bytes, %zu needed",
-                          serializedState ? size : 0, b->len);
-    memcpy(serializedState, b->data, b->len);
-    return fmi2OK;
+    return fmic_serialize_fmu_state(c, &codec, FMUstate, serializedState, size);
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate *FMUstate)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_FMUstate, "fmi2DeSerializeFMUstate"))
-        return fmi2Error;
-    if (!FMUstate)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: FMUstate is NULL");
-    saved s;
-    char err[1024];
-    if (parse_state(I, serializedState, size, &s, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: %s", err);
-    saved_free(&s);
-    fmic_reader r;
-    if (fmic_open(serializedState, size, STATE_MAGIC, STATE_VERSION, &r, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: %s", err);
-    const size_t len = r.len + FMIC_ENVELOPE_HEAD + FMIC_ENVELOPE_TAIL;
-    state_blob *b = malloc(sizeof *b + len);
-    if (!b)
-        return fmic_error(&I->base, "fmi2DeSerializeFMUstate: out of memory");
-    memcpy(b->data, serializedState, len);
-    b->tag = BLOB_TAG;
-    b->len = len;
-    blob_link(I, b);
-    if (*FMUstate) {
-        state_blob *old = *FMUstate;
-        if (old->tag == BLOB_TAG)
-            blob_free(old);
-    }
-    *FMUstate = b;
-    return fmi2OK;
+    return fmic_deserialize_fmu_state(c, &codec, serializedState, size, FMUstate);
 }

@@ -26,7 +26,6 @@ static void free_instance(fmu_instance *I)
 {
     if (!I)
         return;
-    fmu_states_free(I);
     integ_free(I->integ);
     coeffset_free(I->cs_work);
     coeffset_free(I->cs_base);
@@ -36,8 +35,7 @@ static void free_instance(fmu_instance *I)
     free(I->coef_set);
     free(I->coef_val);
     fmu_varlist_free(&I->vars);
-    fmic_base_free(&I->base);
-    free(I);
+    fmic_instance_delete(&I->base); /* with the FMU states the host did not free */
 }
 
 /* Finds the resources directory from the host's URI, falling back to the shared object's
@@ -76,16 +74,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2Boolean loggingOn)
 {
     (void)visible;
-    fmu_instance *I = calloc(1, sizeof *I);
+    fmu_instance *I = fmic_instance_new(sizeof *I, instanceName, fmu_model_identifier, functions,
+                                        loggingOn);
     if (!I)
         return NULL;
-    if (fmic_base_init(&I->base, instanceName, fmu_model_identifier, functions, loggingOn) != 0) {
-        free(I);
-        return NULL;
-    }
     char err[1024];
-    if (!functions)
-        goto fail; /* nowhere to report to */
     if (fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
                  "fmi2Instantiate: unknown fmuType %d (%s supports fmi2ModelExchange and "
@@ -93,13 +86,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         goto fail;
     }
     I->is_me = fmuType == fmi2ModelExchange;
-    if (!fmuGUID || strcmp(fmuGUID, fmu_guid) != 0) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
-                 "fmi2Instantiate: GUID mismatch: the host passed %s, this binary is %s "
-                 "(modelDescription.xml and binary come from different builds)",
-                 fmuGUID ? fmuGUID : "(null)", fmu_guid);
+    if (fmic_check_guid(&I->base, fmuGUID, fmu_guid) != 0)
         goto fail;
-    }
     if (find_resources(I, fmuResourceLocation) != 0)
         goto fail;
     char path[PATH_MAX + 64], xsd[PATH_MAX + 32];
@@ -141,7 +129,6 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
         goto fail;
     }
-    I->base.state = FMIC_INSTANTIATED;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
              "instantiated %s (%s) for %s, resources %s, %zu coefficients", fmu_model_identifier,
              coeffset_vehicle(I->cs_pkg), I->is_me ? "Model Exchange" : "co-simulation",
@@ -154,41 +141,29 @@ fail:
 
 void fmi2FreeInstance(fmi2Component c)
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return;
-    free_instance(I);
+    free_instance(fmu_of(c));
 }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
-    fmu_instance *I = fmu_of(c);
-    if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_SetDebugLogging, "fmi2SetDebugLogging"))
-        return fmi2Error;
-    return fmic_set_debug_logging(&I->base, loggingOn, nCategories, categories);
+    return fmic_set_debug_logging(c, loggingOn, nCategories, categories);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_SetupExperiment,
+                                                 "fmi2SetupExperiment");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_SetupExperiment, "fmi2SetupExperiment"))
         return fmi2Error;
     if (toleranceDefined && !(tolerance > 0.0 && isfinite(tolerance)))
         return fmic_error(&I->base, "fmi2SetupExperiment: tolerance %g must be finite and > 0",
                           tolerance);
-    if (!isfinite(startTime))
-        return fmic_error(&I->base, "fmi2SetupExperiment: startTime is not finite");
     if (stopTimeDefined && stopTime == INFINITY)
         stopTimeDefined = fmi2False; /* a host without an end (Simulink's stop time "inf") */
-    if (stopTimeDefined && !(stopTime >= startTime && isfinite(stopTime)))
-        return fmic_error(&I->base, "fmi2SetupExperiment: stopTime %g before startTime %g",
-                          stopTime, startTime);
+    if (fmic_check_experiment(&I->base, startTime, stopTimeDefined, stopTime) != 0)
+        return fmi2Error;
     I->tolerance_defined = toleranceDefined != 0;
     I->tolerance = toleranceDefined ? tolerance : 0.0;
     I->t_start = startTime;
@@ -203,22 +178,18 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_initialization_mode(c);
     if (!I)
         return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_EnterInitializationMode, "fmi2EnterInitializationMode"))
-        return fmi2Error;
-    I->base.state = FMIC_INIT_MODE;
     I->init_dirty = 1;
     return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_ExitInitializationMode,
+                                                 "fmi2ExitInitializationMode");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_ExitInitializationMode, "fmi2ExitInitializationMode"))
         return fmi2Error;
     char err[1024];
     if (I->init_dirty && fmu_prepare_initial(I, err, sizeof err) != 0)
@@ -235,10 +206,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_Terminate, "fmi2Terminate");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Terminate, "fmi2Terminate"))
         return fmi2Error;
     integ_stats s;
     integ_get_stats(I->integ, &s);
@@ -252,10 +221,8 @@ fmi2Status fmi2Terminate(fmi2Component c)
 
 fmi2Status fmi2Reset(fmi2Component c)
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_Reset, "fmi2Reset");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Reset, "fmi2Reset"))
         return fmi2Error;
     char err[1024];
     if (fmu_reset_values(I, err, sizeof err) != 0)
@@ -359,30 +326,17 @@ int fmu_refresh_initial(fmu_instance *I, const char *fn)
     return 0;
 }
 
-static int check_args(fmu_instance *I, const char *fn, size_t nvr, const void *vr,
-                      const void *value)
-{
-    if (nvr > 0 && (!vr || !value)) {
-        fmic_error(&I->base, "%s: NULL array with nvr = %zu", fn, nvr);
-        return -1;
-    }
-    return 0;
-}
-
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetReal", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetReal") ||
-        check_args(I, "fmi2GetReal", nvr, vr, value))
         return fmi2Error;
     double dx[VEH_NSTATE];
     int have_dx = 0;
     for (size_t k = 0; k < nvr; k++) {
         const fmic_var *d = fmu_varlist_find(&I->vars, FMIC_REAL, vr[k]);
         if (!d)
-            return fmic_error(&I->base, "fmi2GetReal: unknown value reference %u", vr[k]);
+            return fmic_unknown_vr(&I->base, "fmi2GetReal", vr[k]);
         /* locals: the continuous states and their derivatives, calculated like outputs */
         const int calculated = d->causality == FMIC_OUTPUT || d->causality == FMIC_LOCAL;
         if ((calculated || d->causality == FMIC_CALCULATED_PARAMETER) &&
@@ -406,17 +360,14 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           fmi2Integer value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetInteger", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetInteger") ||
-        check_args(I, "fmi2GetInteger", nvr, vr, value))
         return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         const int *p = fmu_varlist_find(&I->vars, FMIC_INTEGER, vr[k]) ? table_integer(I, vr[k])
                                                                         : NULL;
         if (!p)
-            return fmic_error(&I->base, "fmi2GetInteger: unknown value reference %u", vr[k]);
+            return fmic_unknown_vr(&I->base, "fmi2GetInteger", vr[k]);
         value[k] = *p;
     }
     return fmi2OK;
@@ -425,15 +376,12 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           fmi2Boolean value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetBoolean", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetBoolean") ||
-        check_args(I, "fmi2GetBoolean", nvr, vr, value))
         return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         if (!fmu_varlist_find(&I->vars, FMIC_BOOLEAN, vr[k]))
-            return fmic_error(&I->base, "fmi2GetBoolean: unknown value reference %u", vr[k]);
+            return fmic_unknown_vr(&I->base, "fmi2GetBoolean", vr[k]);
         value[k] = I->enable[vr[k] - FMU_VR_ENABLE] ? fmi2True : fmi2False;
     }
     return fmi2OK;
@@ -442,15 +390,12 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          fmi2String value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetString", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Get, "fmi2GetString") ||
-        check_args(I, "fmi2GetString", nvr, vr, value))
         return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         if (vr[k] != VR_coefficient_file)
-            return fmic_error(&I->base, "fmi2GetString: unknown value reference %u", vr[k]);
+            return fmic_unknown_vr(&I->base, "fmi2GetString", vr[k]);
         value[k] = I->vals.coefficient_file.s;
     }
     return fmi2OK;
@@ -460,18 +405,7 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 static const fmic_var *settable(fmu_instance *I, const char *fn, fmic_type t,
                                 fmi2ValueReference vr)
 {
-    const fmic_var *d = fmu_varlist_find(&I->vars, t, vr);
-    if (!d) {
-        fmic_error(&I->base, "%s: unknown value reference %u", fn, vr);
-        return NULL;
-    }
-    if (!fmic_var_settable(d, I->base.state)) {
-        fmic_error(&I->base, "%s: %s (%s, %s) cannot be set in state %s", fn, d->name,
-                   fmic_causality_name(d->causality), fmic_variability_name(d->variability),
-                   fmic_state_name(I->base.state));
-        return NULL;
-    }
-    return d;
+    return fmic_settable(&I->base, fmu_varlist_find(&I->vars, t, vr), fn, vr);
 }
 
 static void note_set(fmu_instance *I, int changed)
@@ -487,11 +421,8 @@ static void note_set(fmu_instance *I, int changed)
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                        const fmi2Real value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetReal", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetReal") ||
-        check_args(I, "fmi2SetReal", nvr, vr, value))
         return fmi2Error;
     /* validate everything first: a rejected call changes nothing */
     size_t ncoef_set = 0;
@@ -557,11 +488,8 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           const fmi2Integer value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetInteger", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetInteger") ||
-        check_args(I, "fmi2SetInteger", nvr, vr, value))
         return fmi2Error;
     for (size_t k = 0; k < nvr; k++)
         if (!settable(I, "fmi2SetInteger", FMIC_INTEGER, vr[k]) || !table_integer(I, vr[k]))
@@ -581,11 +509,8 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           const fmi2Boolean value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetBoolean", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetBoolean") ||
-        check_args(I, "fmi2SetBoolean", nvr, vr, value))
         return fmi2Error;
     for (size_t k = 0; k < nvr; k++)
         if (!settable(I, "fmi2SetBoolean", FMIC_BOOLEAN, vr[k]))
@@ -600,11 +525,8 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetString", nvr, vr, value);
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_Set, "fmi2SetString") ||
-        check_args(I, "fmi2SetString", nvr, vr, value))
         return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         if (!settable(I, "fmi2SetString", FMIC_STRING, vr[k]))

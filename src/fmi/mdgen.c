@@ -16,53 +16,20 @@
 #include "fmi_mdgen.h"
 #include "fmu_vars.h"
 
-static const char *arg(int argc, char **argv, const char *name)
-{
-    for (int i = 1; i + 1 < argc; i++)
-        if (strcmp(argv[i], name) == 0)
-            return argv[i + 1];
-    return NULL;
-}
-
 static int die(const char *msg)
 {
     fprintf(stderr, "mdgen: %s\n", msg);
     return 1;
 }
 
-/* Hashes every listed file (content and base name). */
-static int hash_files(fmic_hash *h, const char *list, char *err, size_t errlen)
-{
-    size_t len;
-    char *names = fmic_read_file(list, &len, err, errlen);
-    if (!names)
-        return -1;
-    for (char *line = strtok(names, "\n;"); line; line = strtok(NULL, "\n;")) {
-        if (!line[0])
-            continue;
-        size_t n;
-        char *data = fmic_read_file(line, &n, err, errlen);
-        if (!data) {
-            free(names);
-            return -1;
-        }
-        const char *base = strrchr(line, '/');
-        base = base ? base + 1 : line;
-        fmic_hash_add(h, base, strlen(base) + 1);
-        fmic_hash_add(h, data, n);
-        free(data);
-    }
-    free(names);
-    return 0;
-}
-
 int main(int argc, char **argv)
 {
-    const char *tpl_path = arg(argc, argv, "--template"), *set = arg(argc, argv, "--coeffset"),
-               *xsd = arg(argc, argv, "--xsd"), *id = arg(argc, argv, "--id"),
-               *list = arg(argc, argv, "--hash-list"), *flags = arg(argc, argv, "--flags"),
-               *version = arg(argc, argv, "--version"), *out_xml = arg(argc, argv, "--out-xml"),
-               *out_id = arg(argc, argv, "--out-identity");
+    const char *tpl_path = fmic_arg(argc, argv, "--template"),
+               *set = fmic_arg(argc, argv, "--coeffset"), *xsd = fmic_arg(argc, argv, "--xsd"),
+               *id = fmic_arg(argc, argv, "--id"), *list = fmic_arg(argc, argv, "--hash-list"),
+               *flags = fmic_arg(argc, argv, "--flags"), *version = fmic_arg(argc, argv, "--version"),
+               *out_xml = fmic_arg(argc, argv, "--out-xml"),
+               *out_id = fmic_arg(argc, argv, "--out-identity");
     if (!tpl_path || !set || !xsd || !id || !out_xml || !out_id)
         return die("usage: mdgen --template T --coeffset SET --xsd XSD --id NAME "
                    "[--hash-list FILE] [--flags F] [--version V] --out-xml X --out-identity C");
@@ -91,11 +58,7 @@ int main(int argc, char **argv)
         return die(err);
 
     fmic_hash h;
-    fmic_hash_init(&h);
-    fmic_hash_add(&h, id, strlen(id) + 1);
-    if (flags)
-        fmic_hash_add(&h, flags, strlen(flags) + 1);
-    fmic_hash_add(&h, tpl, tlen);
+    fmic_hash_start(&h, id, flags, tpl, tlen);
     /* the set and its schema always count, whatever the list holds */
     const char *own[] = {set, xsd};
     for (int i = 0; i < 2; i++) {
@@ -106,7 +69,7 @@ int main(int argc, char **argv)
         fmic_hash_add(&h, data, n);
         free(data);
     }
-    if (list && hash_files(&h, list, err, sizeof err) != 0)
+    if (list && fmic_hash_file_list(&h, list, err, sizeof err) != 0)
         return die(err);
     char guid[39];
     fmic_hash_guid(&h, guid);
@@ -120,14 +83,7 @@ int main(int argc, char **argv)
     char *descr_x = fmic_xml_escape(descr), *name_x = fmic_xml_escape(id);
     if (!descr_x || !name_x)
         return die("out of memory");
-    snprintf(cosim, sizeof cosim,
-             "modelIdentifier=\"%s\"\n    needsExecutionTool=\"false\"\n"
-             "    canHandleVariableCommunicationStepSize=\"true\"\n"
-             "    canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"1\"\n"
-             "    canRunAsynchronuously=\"false\"\n    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
-             "    canNotUseMemoryManagementFunctions=\"true\"\n    canGetAndSetFMUstate=\"true\"\n"
-             "    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"true\"",
-             name_x);
+    fmic_cosim_capabilities(cosim, sizeof cosim, name_x, 1, 1);
     char me[1024];
     snprintf(me, sizeof me,
              "modelIdentifier=\"%s\"\n    needsExecutionTool=\"false\"\n"
@@ -148,25 +104,16 @@ int main(int argc, char **argv)
         {"DEFAULT_EXPERIMENT",
          "<DefaultExperiment startTime=\"0\" stopTime=\"100\" tolerance=\"1e-06\" stepSize=\"0.05\"/>"},
     };
-    FILE *out = fopen(out_xml, "w");
-    if (!out)
-        return die("cannot write the modelDescription");
-    int rc = fmic_mdgen_write(out, tpl, subst, sizeof subst / sizeof subst[0], L.v, L.n, units,
-                              nunits, err, sizeof err);
-    if (fclose(out) != 0 && rc == 0)
-        return die("write error on the modelDescription");
-    if (rc != 0) {
-        remove(out_xml);
+    if (fmic_mdgen_write_file(out_xml, tpl, subst, sizeof subst / sizeof subst[0], L.v, L.n,
+                              units, nunits, err, sizeof err) != 0)
         return die(err);
-    }
-    out = fopen(out_id, "w");
-    if (!out)
-        return die("cannot write the identity source");
-    fprintf(out, "/* Generated by mdgen from %s; do not edit. */\n#include \"fmu_identity.h\"\n\n"
-                 "const char fmu_guid[] = \"%s\";\nconst char fmu_model_identifier[] = \"%s\";\n"
-                 "const char fmu_default_coeffset[] = \"%s\";\n", set_name, guid, id, set_name);
-    if (fclose(out) != 0)
-        return die("write error on the identity source");
+    char identity[4096];
+    snprintf(identity, sizeof identity,
+             "/* Generated by mdgen from %s; do not edit. */\n#include \"fmu_identity.h\"\n\n"
+             "const char fmu_guid[] = \"%s\";\nconst char fmu_model_identifier[] = \"%s\";\n"
+             "const char fmu_default_coeffset[] = \"%s\";\n", set_name, guid, id, set_name);
+    if (fmic_write_text_file(out_id, identity, "identity source", err, sizeof err) != 0)
+        return die(err);
     free(descr_x);
     free(name_x);
     free(tpl);

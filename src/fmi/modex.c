@@ -200,10 +200,9 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
                                         size_t nKnown, const fmi2Real dvKnown[],
                                         fmi2Real dvUnknown[])
 {
-    fmu_instance *I = fmu_of(c);
+    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_GetDirectionalDerivative,
+                                                 "fmi2GetDirectionalDerivative");
     if (!I)
-        return fmi2Error;
-    if (!fmic_allowed(&I->base, FMIC_MASK_GetDirectionalDerivative, "fmi2GetDirectionalDerivative"))
         return fmi2Error;
     if ((nUnknown && (!vUnknown_ref || !dvUnknown)) || (nKnown && (!vKnown_ref || !dvKnown)))
         return fmic_error(&I->base, "fmi2GetDirectionalDerivative: NULL array");

@@ -71,12 +71,7 @@ void fins_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
         const double f2 = qA * (CD * w2 - CL * w1) / V;
         const double F[3] = { f1 * e1[0] + f2 * e2[0], f1 * e1[1] + f2 * e2[1],
                               f1 * e1[2] + f2 * e2[2] };
-        tau[0] += F[0];
-        tau[1] += F[1];
-        tau[2] += F[2];
-        tau[3] += r[1] * F[2] - r[2] * F[1];
-        tau[4] += r[2] * F[0] - r[0] * F[2];
-        tau[5] += r[0] * F[1] - r[1] * F[0];
+        forces_add_at(tau, r, F);
     }
 }
 

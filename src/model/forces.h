@@ -5,6 +5,18 @@
 
 #include "vehicle.h"
 
+/* Adds a force F (body axes) acting at the body point r: F itself and its moment r x F
+ * about the origin (fins, thrusters). */
+static inline void forces_add_at(double tau[6], const double r[3], const double F[3])
+{
+    tau[0] += F[0];
+    tau[1] += F[1];
+    tau[2] += F[2];
+    tau[3] += r[1] * F[2] - r[2] * F[1];
+    tau[4] += r[2] * F[0] - r[0] * F[2];
+    tau[5] += r[0] * F[1] - r[1] * F[0];
+}
+
 /* kinematics.c: quaternion algebra and the per-call context */
 void kin_quat_normalise(const double q_in[4], double q[4]);
 void kin_rotation(const double q[4], double R[3][3]);            /* body -> NED */

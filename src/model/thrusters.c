@@ -21,11 +21,6 @@ void thrusters_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
         const double an = fabs(n);
         const double T = t->T_nn * n * an + t->T_nU * an * ua;
         const double F[3] = { T * e[0], T * e[1], T * e[2] };
-        tau[0] += F[0];
-        tau[1] += F[1];
-        tau[2] += F[2];
-        tau[3] += r[1] * F[2] - r[2] * F[1];
-        tau[4] += r[2] * F[0] - r[0] * F[2];
-        tau[5] += r[0] * F[1] - r[1] * F[0];
+        forces_add_at(tau, r, F);
     }
 }

@@ -1,0 +1,49 @@
+/* FMU states for any FMU of the project: an fmi2FMUstate is the serialized byte image
+ * itself (a tagged blob), so get, set, serialize and deserialize share one format and one
+ * checker. The image is the checked envelope of fmi_common.h (magic, version, size,
+ * checksum) whose payload starts with the FMU's GUID. The FMU supplies only how to write
+ * its image and how to check one (fmic_state_codec); the blobs an instance hands out are
+ * kept on its fmic_base and freed with it if the host never frees them (libcosim). */
+#ifndef AUV_FMI_STATES_H
+#define AUV_FMI_STATES_H
+
+#include "fmi_common.h"
+
+typedef struct {
+    const char *magic;      /* 8 bytes, no NUL needed */
+    uint32_t version;
+    const char *guid;       /* the FMU's GUID: states of other builds are refused */
+    uint64_t tag;           /* first word of this FMU's blobs */
+    /* Writes the payload after the GUID. Called twice, to measure and to write: it must
+     * write the same bytes both times. */
+    void (*write)(const fmic_base *inst, fmic_writer *w);
+    /* Parses and checks an image (fmic_state_open ...) without applying it; 0, or -1 with
+     * err. */
+    int (*check)(fmic_base *inst, const void *buf, size_t len, char *err, size_t errlen);
+} fmic_state_codec;
+
+/* Opens an image of this codec: envelope and GUID checked; r then reads the payload after
+ * the GUID. 0, or -1 with err. */
+int fmic_state_open(const fmic_state_codec *k, const void *buf, size_t len, fmic_reader *r,
+                    char *err, size_t errlen);
+
+/* The bytes of a state for fmi2SetFMUstate, or NULL (logged as "<fn>: not an FMU state of
+ * this FMU", error state). */
+const void *fmic_state_image(fmic_base *b, const fmic_state_codec *k, fmi2FMUstate st,
+                             const char *fn, size_t *len);
+
+/* The FMU-state functions of the standard, complete but for fmi2SetFMUstate (which applies
+ * the image and is the FMU's own). Handle and state are checked here. */
+fmi2Status fmic_get_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate *st);
+fmi2Status fmic_free_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate *st);
+fmi2Status fmic_serialized_fmu_state_size(fmi2Component c, const fmic_state_codec *k,
+                                          fmi2FMUstate st, size_t *size);
+fmi2Status fmic_serialize_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate st,
+                                    fmi2Byte buf[], size_t size);
+fmi2Status fmic_deserialize_fmu_state(fmi2Component c, const fmic_state_codec *k,
+                                      const fmi2Byte buf[], size_t size, fmi2FMUstate *st);
+
+/* Frees the states of b the host did not free (fmic_base_free calls it). */
+void fmic_states_free_all(fmic_base *b);
+
+#endif
