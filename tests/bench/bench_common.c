@@ -36,6 +36,11 @@ void bench_row(const char *label, double value, const char *unit, double target,
            ratio <= 1.0 ? "meets" : "MISSES");
 }
 
+void bench_row_info(const char *label, double value, const char *unit, const char *note)
+{
+    printf("  %-44s %12.4g %-9s %10s %9s  %s\n", label, value, unit, "-", "-", note);
+}
+
 int bench_optimised_build(void)
 {
 #ifdef NDEBUG

@@ -19,6 +19,10 @@ double bench_median(double *v, size_t n);
 void bench_row(const char *label, double value, const char *unit, double target,
                int lower_is_better);
 
+/* The same row for a measurement without a target: the note stands in the target and
+ * ratio columns. */
+void bench_row_info(const char *label, double value, const char *unit, const char *note);
+
 /* 1 for a build with optimisation (NDEBUG set by CMake's Release/RelWithDebInfo). */
 int bench_optimised_build(void);
 

@@ -6,7 +6,7 @@
  * fixed-step RK4 over the same RHS (linked from the model library) at equal end-point
  * accuracy against a tight reference.
  *
- * Usage: bench_fmu [--fmu DIR] [--quick] [--instances N] [--profile manoeuvre|idle]
+ * Usage: bench_fmu [--fmu DIR] [--quick] [--instances N] [--profile manoeuvre|closed-loop|idle]
  *   DIR       unpacked FMU (default: this build's fmu/REMUS100)
  *   --quick   a tiny run that proves everything works (numbers are not meaningful)
  *   --profile only the named part, once, for valgrind --tool=callgrind or perf
@@ -101,27 +101,39 @@ static void finish(bench *b, fmi2Component c, bh_log *log, bh_solver_stats *st)
 }
 
 /* Flies the manoeuvre to b->t_end on an initialised instance: inputs stepped at the
- * schedule's times, all outputs read after every step as a host would. 0 or -1. */
-static int fly(bench *b, fmi2Component c, fmu_run *r)
+ * schedule's times, all outputs read after every step as a host would. every_step: the
+ * host sets both fin commands before every step, alternating by 1e-6 rad around the
+ * schedule, as a controller in the loop does (the FMU then restarts CVODE at every
+ * step). 0 or -1. */
+static int fly(bench *b, fmi2Component c, fmu_run *r, int every_step)
 {
     bh_fmu *f = &b->f;
     const man_event *ev;
     const size_t nev = man_schedule(&ev);
     const fmi2ValueReference trim_vr[2] = {b->vr_trim_dr, b->vr_trim_ds};
     const fmi2ValueReference in_vr[2] = {b->vr_dr, b->vr_ds};
-    double trim[2], out[MAN_NOUT];
+    double trim[2], out[MAN_NOUT], cmd[2];
     if (f->GetReal(c, trim_vr, 2, trim) != fmi2OK)
         return -1;
+    cmd[0] = trim[0];
+    cmd[1] = trim[1];
     const long n = lround(b->t_end / MAN_DT);
     size_t k = 0;
     const double t0 = bench_now();
     for (long i = 0; i < n; i++) {
         const double t = (double)i * MAN_DT;
         if (k < nev && fabs(ev[k].t - t) < 0.5 * MAN_DT) {
-            const double u[2] = {trim[0] + ev[k].dr, trim[1] + ev[k].ds};
-            if (f->SetReal(c, in_vr, 2, u) != fmi2OK)
+            cmd[0] = trim[0] + ev[k].dr;
+            cmd[1] = trim[1] + ev[k].ds;
+            if (!every_step && f->SetReal(c, in_vr, 2, cmd) != fmi2OK)
                 return -1;
             k++;
+        }
+        if (every_step) {
+            const double wiggle = i % 2 ? 1e-6 : -1e-6;
+            const double u[2] = {cmd[0] + wiggle, cmd[1] + wiggle};
+            if (f->SetReal(c, in_vr, 2, u) != fmi2OK)
+                return -1;
         }
         if (f->DoStep(c, t, MAN_DT, fmi2True) != fmi2OK ||
             f->GetReal(c, b->vr_out, MAN_NOUT, out) != fmi2OK) {
@@ -136,14 +148,14 @@ static int fly(bench *b, fmi2Component c, fmu_run *r)
 }
 
 /* One manoeuvre on a fresh instance at tolerance rtol (atol <= 0: FMU default). */
-static int fly_fresh(bench *b, double rtol, double atol, fmu_run *r)
+static int fly_fresh(bench *b, double rtol, double atol, fmu_run *r, int every_step)
 {
     bh_log log = {0};
     const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
     fmi2Component c = start(b, &cb, "manoeuvre", rtol, atol, b->t_end);
     if (!c)
         return -1;
-    const int rc = fly(b, c, r);
+    const int rc = fly(b, c, r, every_step);
     finish(b, c, &log, &r->st);
     if (rc != 0 || log.errors)
         b->failed = 1;
@@ -156,7 +168,7 @@ static int bench_speed(bench *b, fmu_run *med)
     const int reps = b->quick ? 1 : 5;
     double secs[MAX_REPS];
     for (int r = 0; r < reps; r++) {
-        if (fly_fresh(b, RTOL, 0.0, med) != 0)
+        if (fly_fresh(b, RTOL, 0.0, med, 0) != 0)
             return -1;
         secs[r] = med->secs;
     }
@@ -182,6 +194,32 @@ static int bench_speed(bench *b, fmu_run *med)
     printf("    mean internal step %.4g s; RHS per internal step %.2f (with Jacobian %.2f)\n",
            b->t_end / (double)s->steps, (double)s->rhs / (double)s->steps,
            (double)rhs_all / (double)s->steps);
+    return 0;
+}
+
+/* ---- 1b. the same with a controller in the loop ------------------------------------------ */
+static int bench_closed_loop(bench *b, double *xrt, double *steps_per_cs)
+{
+    const int reps = b->quick ? 1 : 3;
+    double secs[MAX_REPS];
+    fmu_run r;
+    for (int k = 0; k < reps; k++) {
+        if (fly_fresh(b, RTOL, 0.0, &r, 1) != 0)
+            return -1;
+        secs[k] = r.secs;
+    }
+    const double t = bench_median(secs, (size_t)reps);
+    *xrt = b->t_end / t;
+    *steps_per_cs = r.st.steps >= 0 ? (double)r.st.steps / (double)r.dosteps : NAN;
+    printf("\n[1b] the same manoeuvre with the fin commands set before every DoStep (a controller "
+           "in the loop: CVODE restarts at every communication point), median of %d\n", reps);
+    printf("    CPU %.4f s -> %.0f x real time (%.3f us per DoStep)", t, *xrt,
+           1e6 * t / (double)r.dosteps);
+    if (r.st.steps >= 0)
+        printf("; %.3f CVODE steps, %.3f RHS + Jacobian RHS per DoStep, %ld restarts",
+               *steps_per_cs, (double)(r.st.rhs + (long)VEH_NSTATE * r.st.jac) / (double)r.dosteps,
+               r.st.restarts);
+    printf("\n");
     return 0;
 }
 
@@ -296,7 +334,12 @@ static double rss_bytes(void)
     return (double)res * (double)sysconf(_SC_PAGESIZE);
 }
 
-static int bench_instances(bench *b, long n, double *mib_per_instance)
+typedef struct {
+    double mib_per_instance, create_ms, lockstep_xrt, lockstep_us;
+    long differ;
+} inst_result;
+
+static int bench_instances(bench *b, long n, inst_result *ir)
 {
     fmi2Component *c = calloc((size_t)n, sizeof *c);
     bh_log *logs = calloc((size_t)n, sizeof *logs);
@@ -351,7 +394,11 @@ static int bench_instances(bench *b, long n, double *mib_per_instance)
     malloc_trim(0);
     const double heap2 = heap_bytes(), rss2 = rss_bytes();
     const double sim = (double)steps * MAN_DT;
-    *mib_per_instance = (heap1 - heap0) / (double)n / 1048576.0;
+    ir->mib_per_instance = (heap1 - heap0) / (double)n / 1048576.0;
+    ir->create_ms = 1e3 * (t1 - t0) / (double)n;
+    ir->lockstep_xrt = (double)n * sim / (t2 - t1);
+    ir->lockstep_us = 1e6 * (t2 - t1) / ((double)n * (double)(steps - 1));
+    ir->differ = differ;
     printf("\n[5] %ld instances in one process (instantiated, initialised, one step each)\n", n);
     printf("    heap (mallinfo2) %.1f KiB per instance, RSS %.1f KiB per instance; total heap "
            "%.1f MiB, RSS %.1f MiB\n", (heap1 - heap0) / (double)n / 1024.0,
@@ -400,7 +447,7 @@ static int bench_rk4(bench *b, const fmu_run *fmu, rk4_result *res)
     man_outputs(x, ref);
     /* the FMU's own tight run must land on the RK4 reference: same physics, same start */
     fmu_run tight;
-    if (fly_fresh(b, REF_RTOL, REF_ATOL, &tight) != 0)
+    if (fly_fresh(b, REF_RTOL, REF_ATOL, &tight, 0) != 0)
         return -1;
     double rk4_half[MAN_NOUT];
     man_rk4(&b->model, b->t_end, 2.0 * REF_H, x, &nrhs);
@@ -531,7 +578,7 @@ int main(int argc, char **argv)
             profile = argv[++i];
         else {
             fprintf(stderr, "usage: %s [--fmu DIR] [--quick] [--instances N] "
-                    "[--profile manoeuvre|idle]\n", argv[0]);
+                    "[--profile manoeuvre|closed-loop|idle]\n", argv[0]);
             return 2;
         }
     }
@@ -546,7 +593,8 @@ int main(int argc, char **argv)
     if (profile) {
         fmu_run r;
         double us;
-        int rc = strcmp(profile, "idle") == 0 ? bench_idle(&b, &us) : fly_fresh(&b, RTOL, 0.0, &r);
+        int rc = strcmp(profile, "idle") == 0 ? bench_idle(&b, &us)
+                 : fly_fresh(&b, RTOL, 0.0, &r, strcmp(profile, "closed-loop") == 0);
         if (rc == 0 && strcmp(profile, "idle") != 0)
             printf("profile: manoeuvre %.0f s in %.4f s\n", b.t_end, r.secs);
         man_model_free(&b.model);
@@ -560,28 +608,46 @@ int main(int argc, char **argv)
                "the FMU is built with the same flags)\n");
     fmu_run run;
     rk4_result rk = {0};
-    double idle_us = NAN, init_ms = NAN, mem_mib = NAN;
+    inst_result inst = {NAN, NAN, NAN, NAN, -1};
+    double idle_us = NAN, init_ms = NAN, cl_xrt = NAN, cl_steps = NAN;
     const int ok = bench_speed(&b, &run) == 0;
     if (ok)
         bench_rk4(&b, &run, &rk);
+    bench_closed_loop(&b, &cl_xrt, &cl_steps);
     bench_idle(&b, &idle_us);
     bench_instantiate(&b, &init_ms);
-    bench_instances(&b, ninst, &mem_mib);
+    bench_instances(&b, ninst, &inst);
 
+    const double ncs = ok ? (double)run.dosteps : NAN;
+    char label[96];
     printf("\nsummary (issue 7 targets)                             measured unit          "
            "target     ratio\n");
-    if (ok)
-        bench_row(b.quick ? "x real time, 60 s manoeuvre, rtol 1e-6" : "x real time, 600 s manoeuvre, rtol 1e-6",
-                  b.t_end / run.secs, "x", TARGET_XRT, 0);
+    if (ok) {
+        snprintf(label, sizeof label, "x real time, %.0f s manoeuvre, rtol %g", b.t_end, RTOL);
+        bench_row(label, b.t_end / run.secs, "x", TARGET_XRT, 0);
+        if (run.st.steps >= 0) {
+            bench_row_info("  CVODE steps per communication step", (double)run.st.steps / ncs, "",
+                           "no target");
+            bench_row_info("  RHS per communication step (solver+Jac)",
+                           (double)(run.st.rhs + (long)VEH_NSTATE * run.st.jac) / ncs, "",
+                           "+1 force evaluation for the outputs");
+        }
+    }
+    bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE restarts each step");
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
-    bench_row("instantiate + initialise", init_ms, "ms", TARGET_INIT_MS, 1);
-    bench_row("heap per instance", mem_mib, "MiB", TARGET_MEM_MIB, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);
         bench_row("  same, counting the FMU's output evaluations", rk.rhs_ratio_outputs, "", 1.0, 1);
-        printf("  %-44s %12.4g (FMU time / RK4 time at equal accuracy; no target)\n",
-               "time ratio FMU / RK4", rk.time_ratio);
+        bench_row_info("CPU time FMU / RK4 at equal accuracy", rk.time_ratio, "", "no target");
     }
+    bench_row("instantiate + initialise", init_ms, "ms", TARGET_INIT_MS, 1);
+    bench_row("heap per instance", inst.mib_per_instance, "MiB", TARGET_MEM_MIB, 1);
+    snprintf(label, sizeof label, "%ld instances: creating, per instance", ninst);
+    bench_row_info(label, inst.create_ms, "ms", "no target");
+    snprintf(label, sizeof label, "%ld instances: lockstep, aggregate", ninst);
+    bench_row_info(label, inst.lockstep_xrt, "x", "x real time summed");
+    snprintf(label, sizeof label, "%ld instances: different end states", ninst);
+    bench_row_info(label, (double)inst.differ, "", "must be 0 (same inputs)");
     printf("  (ratio < 1 meets the target; for x real time the ratio is target/measured)\n");
     man_model_free(&b.model);
     bh_close(&b.f);

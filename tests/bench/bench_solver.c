@@ -3,11 +3,16 @@
  * layer), the way the FMU's integrator does it: CV_NORMAL to every communication point,
  * step past and interpolate, re-initialise at every input change, stop time at the end.
  *
- * Configurations: BDF + Newton + dense difference-quotient Jacobian (what the FMU uses),
- * Adams + Newton, Adams + fixed-point iteration (no Jacobian, no linear algebra); each with
- * Debian's SUNDIALS kernels and with our own compiled kernels (fastops.c). Each is run at a
- * few tolerances and reports end-point error against the RK4 reference, internal steps,
- * RHS evaluations (including those of the Jacobian) and x real time.
+ * Configurations: BDF + Newton + dense difference-quotient Jacobian (what the FMU uses, and
+ * the same with CVODE's default Newton matrix / Jacobian reuse), Adams + Newton, Adams +
+ * fixed-point iteration (no Jacobian, no linear algebra); each with Debian's SUNDIALS
+ * kernels and with our own compiled kernels (fastops.c, which stand in for an optimised
+ * SUNDIALS build: Debian 12's is compiled without optimisation). Each is run at a few
+ * tolerances and reports end-point error against the RK4 reference, internal steps, RHS
+ * evaluations (including those of the Jacobian) and x real time. A second table compares
+ * ways of handling communication points: the FMU's, a restart at every point (what the FMU
+ * does when a host changes an input at every step) and stopping at every point without
+ * restarting.
  *
  * Usage: bench_solver [--quick] [--set FILE]   (default FILE: resources/remus100.xml) */
 #include <cvode/cvode.h>
@@ -29,10 +34,23 @@
 #define ATOL 1e-8
 #define MAX_REPS 9
 
-enum { CFG_BDF_NEWTON, CFG_ADAMS_NEWTON, CFG_ADAMS_FIXEDPOINT };
-static const char *const cfg_name[] = {"BDF + Newton + dense DQ Jacobian",
+/* The FMU's Newton matrix and Jacobian reuse (src/solver/integrator.c); CFG_BDF_DEFAULTS
+ * keeps CVODE's defaults (20 and 51 steps) for comparison. */
+#define FMU_LSETUP_FREQ 100
+#define FMU_JAC_FREQ 200
+#define NCFG 4
+enum { CFG_BDF_NEWTON, CFG_BDF_DEFAULTS, CFG_ADAMS_NEWTON, CFG_ADAMS_FIXEDPOINT };
+static const char *const cfg_name[] = {"BDF + Newton + DQ Jac (the FMU's)",
+                                       "  same, CVODE's setup/Jac frequency",
                                        "Adams + Newton + dense DQ Jacobian",
                                        "Adams + fixed-point (no Jacobian)"};
+
+/* How communication points and input changes are handled. */
+enum { MODE_STEP_PAST, MODE_RESTART_EACH, MODE_STOP_EACH };
+static const char *const mode_name[] = {
+    "step past, restart at input changes (the FMU's)",
+    "restart at every communication point (the FMU when a controller sets inputs every step)",
+    "stop at every communication point, never restart (inputs change inside CVODE's history)"};
 
 typedef struct {
     const man_model *m;
@@ -65,7 +83,7 @@ typedef struct {
     } while (0)
 
 /* One manoeuvre; r->ok = 0 on any CVODE failure. */
-static void run(const man_model *m, double t_end, int cfg, int fast, double rtol,
+static void run(const man_model *m, double t_end, int cfg, int fast, double rtol, int mode,
                 const double ref[MAN_NOUT], solver_run *r)
 {
     memset(r, 0, sizeof *r);
@@ -84,7 +102,7 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
     if (fast)
         fastops_vector(y);
     memcpy(N_VGetArrayPointer(y), m->x0, sizeof m->x0);
-    cv = CVodeCreate(cfg == CFG_BDF_NEWTON ? CV_BDF : CV_ADAMS, ctx);
+    cv = CVodeCreate(cfg == CFG_BDF_NEWTON || cfg == CFG_BDF_DEFAULTS ? CV_BDF : CV_ADAMS, ctx);
     if (!cv)
         goto done;
     const double t0 = bench_now();
@@ -105,6 +123,10 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
             fastops_dense_solver(LS);
         }
         CHECK_FLAG(CVodeSetLinearSolver(cv, LS, A));
+        if (cfg != CFG_BDF_DEFAULTS) {
+            CHECK_FLAG(CVodeSetLSetupFrequency(cv, FMU_LSETUP_FREQ));
+            CHECK_FLAG(CVodeSetJacEvalFrequency(cv, FMU_JAC_FREQ));
+        }
     }
     CHECK_FLAG(CVodeSetMaxNumSteps(cv, 100000));
     CHECK_FLAG(CVodeSStolerances(cv, rtol, ATOL));
@@ -118,10 +140,15 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
     long steps = 0, njac = 0, v;
     for (long i = 0; i < n; i++) {
         const double t = (double)i * MAN_DT;
-        if (k < nev && fabs(ev[k].t - t) < 0.5 * MAN_DT) {
+        const int event = k < nev && fabs(ev[k].t - t) < 0.5 * MAN_DT;
+        if (event) {
             man_inputs(m, ev[k].dr, ev[k].ds, &u.in);
             k++;
-            /* an input jump: restart from the last communication point, as the FMU does */
+        }
+        if (mode == MODE_STOP_EACH)
+            CHECK_FLAG(CVodeSetStopTime(cv, t + MAN_DT));
+        if (i > 0 && ((event && mode == MODE_STEP_PAST) || mode == MODE_RESTART_EACH)) {
+            /* restart from the last communication point, as the FMU does */
             CHECK_FLAG(CVodeGetNumSteps(cv, &v));
             steps += v;
             if (cfg != CFG_ADAMS_FIXEDPOINT) {
@@ -131,7 +158,7 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
             memcpy(N_VGetArrayPointer(y), x, sizeof x);
             CHECK_FLAG(CVodeReInit(cv, t, y));
             CHECK_FLAG(CVodeSStolerances(cv, rtol, ATOL));
-            CHECK_FLAG(CVodeSetStopTime(cv, t_end));
+            CHECK_FLAG(CVodeSetStopTime(cv, mode == MODE_STOP_EACH ? t + MAN_DT : t_end));
         }
         double tret;
         CHECK_FLAG(CVode(cv, t + MAN_DT, y, &tret, CV_NORMAL));
@@ -196,7 +223,7 @@ int main(int argc, char **argv)
     static const double rtols[] = {1e-5, 1e-6, 1e-7};
     const int reps = quick ? 1 : 5;
     int rc = 0;
-    for (int cfg = 0; cfg < 3; cfg++)
+    for (int cfg = 0; cfg < NCFG; cfg++)
         for (int fast = 0; fast < 2; fast++)
             for (size_t t = 0; t < sizeof rtols / sizeof rtols[0]; t++) {
                 if (quick && t != 1)
@@ -204,7 +231,7 @@ int main(int argc, char **argv)
                 solver_run r, best;
                 double secs_rep[MAX_REPS];
                 for (int k = 0; k < reps; k++) {
-                    run(&m, t_end, cfg, fast, rtols[t], ref, &r);
+                    run(&m, t_end, cfg, fast, rtols[t], MODE_STEP_PAST, ref, &r);
                     if (!r.ok)
                         break;
                     secs_rep[k] = r.secs;
@@ -224,6 +251,29 @@ int main(int argc, char **argv)
             }
     printf("  RHS counts include the Jacobian's difference quotients; RHS/cs = per "
            "communication step; us/step = CPU time per internal step (median of the repetitions)\n");
+    printf("\n  communication points and input changes (the FMU's solver settings, Debian's "
+           "kernels, rtol 1e-6):\n");
+    printf("  %-90s %10s %7s %8s %8s %9s\n", "strategy", "|dpos| m", "steps", "RHS", "RHS/cs",
+           "x real");
+    for (int mode = 0; mode < 3; mode++) {
+        solver_run r, best;
+        double secs_rep[MAX_REPS];
+        for (int k = 0; k < reps; k++) {
+            run(&m, t_end, CFG_BDF_NEWTON, 0, 1e-6, mode, ref, &r);
+            if (!r.ok)
+                break;
+            secs_rep[k] = r.secs;
+            best = r;
+        }
+        if (!r.ok) {
+            printf("  %-90s failed\n", mode_name[mode]);
+            rc = 1;
+            continue;
+        }
+        best.secs = bench_median(secs_rep, (size_t)reps);
+        printf("  %-90s %10.3e %7ld %8ld %8.3f %9.0f\n", mode_name[mode], best.err, best.steps,
+               best.nrhs, (double)best.nrhs / (t_end / MAN_DT), t_end / best.secs);
+    }
     man_model_free(&m);
     return rc;
 }

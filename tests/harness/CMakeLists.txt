@@ -141,6 +141,21 @@ if(TARGET REMUS100_fmu)
            ${FR_TESTFMU_DIR}/Oscillator.fmu ${FR_WORK}/me_remus)
 endif()
 
+# fmurun --sweep: per-row files against single runs and closed forms, --jobs 1/3/64 alike,
+# the summary, a failing row, bad tables, unit columns; remus: the vehicle FMU in 2 threads.
+add_executable(sweep_check tests/sweep_check.c)
+target_link_libraries(sweep_check PRIVATE m)
+foreach(t rows_match_single jobs_identical summary failing_row bad_table units)
+  add_test(NAME harness.sweep.${t}
+    COMMAND sweep_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/sweep_${t})
+endforeach()
+if(TARGET REMUS100_fmu)
+  add_test(NAME harness.sweep.remus
+    COMMAND sweep_check remus $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/sweep_remus)
+  set_tests_properties(harness.sweep.remus PROPERTIES
+    ENVIRONMENT "SWEEP_CHECK_REMUS=${AUV_FMU_ROOT}/REMUS100.fmu")
+endif()
+
 # The same cases with fmurun under valgrind: no invalid access, no definite leak, on the
 # happy path and on the refusal paths (valgrind's own exit code 99 fails the check).
 find_program(FR_VALGRIND valgrind)
