@@ -1,14 +1,63 @@
 /* Vehicle FMU: co-simulation stepping and status functions.
  *
  * A step integrates from the last communication point (t, x) to t + h with the inputs held.
- * CVODE is re-initialised at (t, x) only when an input changed, after a restored or
- * captured FMU state, after a failed step, and when leaving initialization; otherwise it
- * continues its own history ("step past and interpolate", FMI-NOTES). */
+ * CVODE is re-initialised at (t, x) after a restored or captured FMU state, after a failed
+ * step and when leaving initialization (restart_pending): the run from there depends only
+ * on (t, x) and the calls that follow, which makes FMU-state replays bit-identical.
+ *
+ * An input change makes the right-hand side jump at t. CVODE must be re-initialised at
+ * (t, x) when
+ *  - it has stepped past t ("step past and interpolate", FMI-NOTES): its history beyond t
+ *    was computed with the old inputs; or
+ *  - the jump is large: h |df| > FMU_JUMP_RESTART in CVODE's error norm (h the
+ *    communication step). CVODE's error estimate assumes a smooth solution, so it would
+ *    accept steps across such a jump whose real error is far above the tolerance, or run out
+ *    of error-test failures.
+ * Otherwise it continues without a restart (integrator.h). A restart begins again at order 1
+ * with a tiny step: with a controller in the loop, whose commands move a little at every
+ * point, restarts cost ~11 internal steps per communication step instead of ~3. To be at t
+ * when an input changes, CVODE must stop there, which costs speed when nothing changes; so
+ * it stops at every point only while the inputs change often: for FMU_STOP_STEPS steps after
+ * an input change that came less than FMU_STOP_STEPS steps after the previous one. Isolated
+ * changes (a manoeuvre schedule) are handled as before: a restart each, stepping past points
+ * in between. The counters are reset by every restart_pending restart (whatever the inputs
+ * did), so a replay from an FMU state repeats the original's stop points. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "fmu_instance.h"
+
+/* Communication steps in which CVODE stops at every point after a repeated input change,
+ * and the largest distance between two changes that counts as repeated. A restart costs
+ * about as much as ten stopped steps. */
+#define FMU_STOP_STEPS 20
+/* Largest jump of the right-hand side, h |df| over a communication step h in CVODE's error
+ * norm (1 = the tolerance), that CVODE continues through. It depends only on the state, the
+ * inputs and h, not on CVODE's step history (which differs, within the tolerance, between
+ * runs that should agree, such as mirror-image manoeuvres). Measured (tests/bench manoeuvre,
+ * fins set at every point, rtol 1e-6): the wiggles of 2e-6 rad are 0.3..4 and continuing
+ * through them is as accurate as restarting; the schedule's fin steps are 1e4..5e4 and
+ * continuing through them makes the end point 100 times worse; limits from 10 to 3000 give
+ * the same end point. The autopilot's commands (REMUS 100 SSP, 600 s): median 0.06, 90 %
+ * below 40, the largest 8e3 (in the first turn), so about 8 % of its steps restart. */
+#define FMU_JUMP_RESTART 100.0
+
+/* 1 when CVODE, stopped at the current point, can continue through the change from the
+ * inputs of the last step to the current ones over the step h. */
+static int can_continue(fmu_instance *I, double h)
+{
+    if (!integ_at_output(I->integ))
+        return 0;
+    vehicle_inputs a = I->in_step, b = I->in;
+    a.t = b.t = I->t;
+    double fa[VEH_NSTATE], fb[VEH_NSTATE];
+    vehicle_derivatives(&I->params, I->x, &a, fa);
+    vehicle_derivatives(&I->params, I->x, &b, fb);
+    for (int i = 0; i < VEH_NSTATE; i++)
+        fb[i] = h * (fb[i] - fa[i]);
+    return integ_error_norm(I->integ, I->x, fb) <= FMU_JUMP_RESTART;
+}
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
@@ -37,9 +86,23 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     if (!(tend > I->t))
         return fmic_error(&I->base, "fmi2DoStep: step %.17g is below the time resolution at %.17g",
                           h, I->t);
+    const int forced = I->restart_pending;
+    int changed = 0; /* the inputs changed at t without a forced restart */
     if (I->inputs_dirty) {
         fmu_update_inputs(I);
-        I->restart_pending = 1;
+        I->inputs_dirty = 0;
+        if (!forced) {
+            changed = 1;
+            if (I->steps_since_input < FMU_STOP_STEPS)
+                I->stop_steps = FMU_STOP_STEPS;
+            I->steps_since_input = 0;
+            if (!can_continue(I, h))
+                I->restart_pending = 1;
+        }
+    }
+    if (forced) {
+        I->steps_since_input = FMU_STOP_STEPS;
+        I->stop_steps = 0;
     }
     if (I->restart_pending) {
         if (tend - I->t <= tol) {
@@ -57,11 +120,22 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
         }
         fmic_log(&I->base, fmi2OK, FMIC_LOG_SOLVER, "solver restart at t = %.17g", I->t);
         I->restart_pending = 0;
-        I->inputs_dirty = 0;
+        changed = 0;
     }
     double xn[VEH_NSTATE];
     I->err[0] = '\0';
+    integ_set_stop_at_output(I->integ, I->stop_steps > 0);
     int rc = integ_advance(I->integ, tend, xn);
+    if (rc != 0 && changed && integ_restart(I->integ, I->t, I->x) == 0) {
+        /* CVODE cuts its step by a bounded factor per failed error test, so a large input
+           jump at a tight tolerance can exhaust its attempts while continuing: start afresh
+           at (t, x), as after a step past t */
+        fmic_log(&I->base, fmi2OK, FMIC_LOG_SOLVER, "solver restart at t = %.17g (continuing "
+                 "through the input change failed)", I->t);
+        I->err[0] = '\0';
+        integ_set_stop_at_output(I->integ, 1);
+        rc = integ_advance(I->integ, tend, xn);
+    }
     if (rc != 0) {
         I->restart_pending = 1; /* the next attempt starts fresh from the last good point */
         I->base.state = FMIC_STEP_FAILED;
@@ -73,6 +147,11 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     }
     memcpy(I->x, xn, sizeof xn);
     I->t = I->last_successful_time = tend;
+    I->in_step = I->in;
+    if (I->steps_since_input < FMU_STOP_STEPS)
+        I->steps_since_input++;
+    if (I->stop_steps > 0)
+        I->stop_steps--;
     fmu_compute_outputs(I);
     I->outputs_stale = 0;
     return fmi2OK;

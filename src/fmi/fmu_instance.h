@@ -49,13 +49,17 @@ typedef struct {
     veh_sea sea;                     /* built from the wave_* parameters with the params */
     vehicle_inputs in;               /* inputs as the model sees them (clamped); in.t is
                                         unused: every evaluation passes a copy with its time */
+    vehicle_inputs in_step;          /* the inputs of the last integration step */
     integrator *integ;
     double t;                        /* time of the last communication point */
     double x[VEH_NSTATE];            /* state at t */
     double last_successful_time;
     double clock_offset;             /* host time - FMU time last seen in fmi2DoStep */
     int restart_pending;             /* CVODE must be re-initialised at (t, x) */
-    int inputs_dirty;                /* an input changed since the last restart */
+    int inputs_dirty;                /* an input changed since the last step */
+    int steps_since_input;           /* steps since an input changed (saturates, cosim.c) */
+    int stop_steps;                  /* > 0: steps left in which CVODE stops at every point
+                                        (inputs change often, cosim.c) */
     int init_dirty;                  /* values changed since the last prepare */
     int outputs_stale;               /* step mode: inputs changed since outputs were computed */
     unsigned char clamped[CL_COUNT]; /* currently clamped: logged once per excursion */

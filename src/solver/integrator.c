@@ -37,6 +37,10 @@ struct integrator {
     int initialised;  /* CVodeInit done */
     double rtol, atol, hmax, horizon;
     double t;         /* last restart / output time */
+    int stop_at_output; /* the next advances stop at their output time */
+    int at_output;    /* CVODE's internal time is at t (not beyond it) */
+    double tstop;     /* stop time CVODE was last given; NAN = unknown (reached, so cleared
+                         by some SUNDIALS versions) */
     /* counters of the CVODE runs before the last restart (CVodeReInit zeroes them) */
     integ_stats acc;
     char err[256];
@@ -216,7 +220,10 @@ int integ_restart(integrator *it, double t, const double *x)
     double tstop = it->horizon > t ? it->horizon : INTEG_NO_HORIZON;
     flag = CVodeSetStopTime(it->cvode, tstop);
     if (flag != CV_SUCCESS) { set_err(it, "CVodeSetStopTime", flag); return -1; }
+    it->tstop = tstop;
     it->t = t;
+    it->stop_at_output = 0;
+    it->at_output = 1;
     it->acc.nrestarts++;
     it->err[0] = '\0';
     return 0;
@@ -232,22 +239,61 @@ int integ_advance(integrator *it, double tout, double *x_out)
         snprintf(it->err, sizeof it->err, "output time %.17g is not after %.17g", tout, it->t);
         return CV_ILL_INPUT;
     }
+    /* the horizon, or tout itself when the right-hand side may change there; the stop time
+       is only passed to CVODE when it differs from the one CVODE has (a stop time is
+       behind CVODE's internal time only when the host went beyond the horizon) */
+    double tstop = it->horizon > it->t ? it->horizon : INTEG_NO_HORIZON;
+    if (it->stop_at_output && tout < tstop)
+        tstop = tout;
+    int flag;
+    if (!(tstop == it->tstop)) {
+        flag = CVodeSetStopTime(it->cvode, tstop);
+        if (flag != CV_SUCCESS) { set_err(it, "CVodeSetStopTime", flag); return flag; }
+        it->tstop = tstop;
+    }
     double tret = it->t;
-    int flag = CVode(it->cvode, tout, it->y, &tret, CV_NORMAL);
+    flag = CVode(it->cvode, tout, it->y, &tret, CV_NORMAL);
+    if (flag == CV_TSTOP_RETURN)
+        it->tstop = NAN;
     if (flag == CV_TSTOP_RETURN && tret < tout) {
         /* The host went beyond the announced stop time: go on without a horizon. */
-        flag = CVodeSetStopTime(it->cvode, INTEG_NO_HORIZON);
+        tstop = it->stop_at_output ? tout : INTEG_NO_HORIZON;
+        flag = CVodeSetStopTime(it->cvode, tstop);
         if (flag != CV_SUCCESS) { set_err(it, "CVodeSetStopTime", flag); return flag; }
+        it->tstop = tstop;
         flag = CVode(it->cvode, tout, it->y, &tret, CV_NORMAL);
+        if (flag == CV_TSTOP_RETURN)
+            it->tstop = NAN;
     }
     if (flag < 0) {
+        it->at_output = 0;
         set_err(it, "CVode", flag);
         return flag;
     }
+    /* CVODE ends a step at a stop time within its round-off (CV_TSTOP_RETURN); otherwise its
+       last step ended at or beyond tout */
+    sunrealtype tn = tout;
+    if (flag != CV_TSTOP_RETURN && CVodeGetCurrentTime(it->cvode, &tn) != CV_SUCCESS)
+        tn = INFINITY;
+    it->at_output = flag == CV_TSTOP_RETURN || tn <= tout;
     memcpy(x_out, N_VGetArrayPointer(it->y), it->n * sizeof *x_out);
     it->t = tout;
     return 0;
 }
+
+double integ_error_norm(const integrator *it, const double *x, const double *v)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < it->n; i++) {
+        const double e = v[i] / (it->rtol * fabs(x[i]) + it->atol);
+        s += e * e;
+    }
+    return sqrt(s / (double)it->n);
+}
+
+void integ_set_stop_at_output(integrator *it, int on) { it->stop_at_output = on != 0; }
+
+int integ_at_output(const integrator *it) { return it->initialised && it->at_output; }
 
 double integ_time(const integrator *it) { return it->t; }
 

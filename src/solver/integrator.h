@@ -4,10 +4,19 @@
  *
  * Stepping strategy ("step past and interpolate", see shared/FMI-NOTES.md): CVODE runs in
  * CV_NORMAL mode and may step beyond a requested output time; the state at that time is
- * interpolated from its Nordsieck history. The caller restarts the integrator (integ_restart)
- * whenever the right-hand side changes discontinuously (an input jump, a restored state);
- * between restarts the sequence of internal steps depends only on the restart point, the
- * first output time after it, the tolerances, the maximum step and the horizon. */
+ * interpolated from its Nordsieck history. That history is only valid while the
+ * right-hand side stays the same, so a caller whose right-hand side may change at the next
+ * output time asks CVODE to stop there (integ_set_stop_at_output). If it then changes by a
+ * little, CVODE simply continues: its history covers no time after the change, and its error
+ * control handles a small jump in the derivative (a restart would throw away the order and
+ * step size and begin again at order 1 with a tiny step). The caller restarts the integrator
+ * (integ_restart) when the state itself was replaced, when the right-hand side changed while
+ * CVODE had already stepped past the output time (integ_at_output() == 0), and when it
+ * changed by so much (integ_error_norm) that CVODE's error estimate, which assumes a smooth
+ * solution, would no longer hold across the jump.
+ * Between restarts the sequence of internal steps depends only on the restart point, the
+ * output times and which of them were stop points, the tolerances, the maximum step, the
+ * horizon and the right-hand side. */
 #ifndef AUV_INTEGRATOR_H
 #define AUV_INTEGRATOR_H
 
@@ -53,6 +62,19 @@ int integ_set_horizon(integrator *it, double tstop);
 
 /* (Re)initialises CVODE at (t, x): the method's history is discarded. 0 or -1. */
 int integ_restart(integrator *it, double t, const double *x);
+
+/* on != 0: from the next integ_advance on, CVODE must not step beyond the output time (the
+ * caller may change the right-hand side there); 0: it may step past and interpolate. Cleared
+ * by integ_restart. */
+void integ_set_stop_at_output(integrator *it, int on);
+
+/* 1 if CVODE's internal time is at the last restart or output time (not beyond it), so the
+ * right-hand side may change from that time on without a restart. */
+int integ_at_output(const integrator *it);
+
+/* v in the weighted RMS norm of CVODE's error test at the state x (1 = the tolerance,
+ * rtol |x| + atol per component). */
+double integ_error_norm(const integrator *it, const double *x, const double *v);
 
 /* Advances to tout (> the last output time) and writes x(tout) into x_out.
  * Returns 0 on success, else the (negative) CVODE flag; the message is in integ_error(). */

@@ -103,8 +103,8 @@ static void finish(bench *b, fmi2Component c, bh_log *log, bh_solver_stats *st)
 /* Flies the manoeuvre to b->t_end on an initialised instance: inputs stepped at the
  * schedule's times, all outputs read after every step as a host would. every_step: the
  * host sets both fin commands before every step, alternating by 1e-6 rad around the
- * schedule, as a controller in the loop does (the FMU then restarts CVODE at every
- * step). 0 or -1. */
+ * schedule, as a controller in the loop does (the FMU then stops CVODE at every point
+ * and restarts it only on large jumps). 0 or -1. */
 static int fly(bench *b, fmi2Component c, fmu_run *r, int every_step)
 {
     bh_fmu *f = &b->f;
@@ -212,7 +212,7 @@ static int bench_closed_loop(bench *b, double *xrt, double *steps_per_cs)
     *xrt = b->t_end / t;
     *steps_per_cs = r.st.steps >= 0 ? (double)r.st.steps / (double)r.dosteps : NAN;
     printf("\n[1b] the same manoeuvre with the fin commands set before every DoStep (a controller "
-           "in the loop: CVODE restarts at every communication point), median of %d\n", reps);
+           "in the loop: CVODE stops at each point, restarts only on large jumps), median of %d\n", reps);
     printf("    CPU %.4f s -> %.0f x real time (%.3f us per DoStep)", t, *xrt,
            1e6 * t / (double)r.dosteps);
     if (r.st.steps >= 0)
@@ -633,7 +633,7 @@ int main(int argc, char **argv)
                            "+1 force evaluation for the outputs");
         }
     }
-    bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE restarts each step");
+    bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE stops at each point");
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);

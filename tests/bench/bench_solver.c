@@ -10,9 +10,10 @@
  * SUNDIALS build: Debian 12's is compiled without optimisation). Each is run at a few
  * tolerances and reports end-point error against the RK4 reference, internal steps, RHS
  * evaluations (including those of the Jacobian) and x real time. A second table compares
- * ways of handling communication points: the FMU's, a restart at every point (what the FMU
- * does when a host changes an input at every step) and stopping at every point without
- * restarting.
+ * ways of handling communication points: stepping past points with a restart at input
+ * changes, a restart at every point (what the FMU did before it learnt to stop at points
+ * when a host changes an input at every step) and stopping at every point without
+ * restarting (close to what the FMU does now in that case).
  *
  * Usage: bench_solver [--quick] [--set FILE]   (default FILE: resources/remus100.xml) */
 #include <cvode/cvode.h>
@@ -48,8 +49,8 @@ static const char *const cfg_name[] = {"BDF + Newton + DQ Jac (the FMU's)",
 /* How communication points and input changes are handled. */
 enum { MODE_STEP_PAST, MODE_RESTART_EACH, MODE_STOP_EACH };
 static const char *const mode_name[] = {
-    "step past, restart at input changes (the FMU's)",
-    "restart at every communication point (the FMU when a controller sets inputs every step)",
+    "step past, restart at input changes (the FMU with rare input changes)",
+    "restart at every communication point (the FMU before it stopped at points)",
     "stop at every communication point, never restart (inputs change inside CVODE's history)"};
 
 typedef struct {

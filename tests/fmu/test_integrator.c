@@ -1,6 +1,7 @@
 /* The CVODE wrapper against analytic solutions: decay and a harmonic oscillator (exact
  * solutions), tolerance scaling, determinism of restarts (the basis of FMU-state replay),
- * stepping past output points vs restarting at each, and failure reporting. */
+ * stepping past output points vs restarting at each, continuing through a jump of the
+ * right-hand side at a stop point, and failure reporting. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -9,7 +10,7 @@
 #include "testutil.h"
 
 /* y0' = -k y0; y1' = y2, y2' = -w^2 y1 */
-typedef struct { double k, w; int fail_after; int calls; } sys;
+typedef struct { double k, w; int fail_after; int calls; double u; } sys;
 
 static int rhs(double t, const double *x, double *dx, void *user)
 {
@@ -18,7 +19,7 @@ static int rhs(double t, const double *x, double *dx, void *user)
     s->calls++;
     if (s->fail_after > 0 && t > s->fail_after)
         return -1;
-    dx[0] = -s->k * x[0];
+    dx[0] = -s->k * x[0] + s->u;
     dx[1] = x[2];
     dx[2] = -s->w * s->w * x[1];
     return 0;
@@ -41,7 +42,7 @@ static void msg(void *user, int code, const char *m, const char *f, const char *
 /* Max error over outputs every dt up to T. */
 static double run_error(double rtol, double dt, double T)
 {
-    sys s = {0.7, 2.0, 0, 0};
+    sys s = {0.7, 2.0, 0, 0, 0.0};
     char err[256];
     integrator *it = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
     CHECK(it != NULL, "%s", err);
@@ -73,7 +74,7 @@ int main(void)
     /* output spacing does not change the internal steps (step past and interpolate):
        outputs at 0.01 s or 1 s agree at the common points to far below the tolerance */
     {
-        sys s1 = {0.7, 2.0, 0, 0}, s2 = s1;
+        sys s1 = {0.7, 2.0, 0, 0, 0.0}, s2 = s1;
         char err[256];
         integrator *a = integ_create(3, rhs, &s1, msg, NULL, err, sizeof err);
         integrator *b = integ_create(3, rhs, &s2, msg, NULL, err, sizeof err);
@@ -107,7 +108,7 @@ int main(void)
     /* determinism: a restart at (t, x) followed by the same calls gives identical bits,
        whatever the integrator did before */
     {
-        sys s = {0.7, 2.0, 0, 0};
+        sys s = {0.7, 2.0, 0, 0, 0.0};
         char err[256];
         integrator *a = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
         integrator *b = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
@@ -129,9 +130,53 @@ int main(void)
         integ_free(b);
     }
 
+    /* a jump of the right-hand side (u: 0 -> 1 at t = 1) without a restart: exact when CVODE
+       stopped at t = 1, wrong by about its step beyond t = 1 when it stepped past */
+    {
+        double emax[2] = {0, 0};
+        long restarts[2] = {0, 0};
+        for (int stop = 0; stop < 2; stop++) {
+            sys s = {0.7, 2.0, 0, 0, 0.0};
+            char err[256];
+            integrator *a = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
+            double x[3] = {1, 1, 0};
+            integ_set_tolerances(a, 1e-6, 1e-8);
+            CHECK(integ_restart(a, 0, x) == 0, "restart");
+            CHECK(integ_at_output(a), "at the restart point");
+            integ_set_stop_at_output(a, stop);
+            for (int k = 1; k <= 60; k++) {
+                const double t = 0.05 * k;
+                CHECK(integ_advance(a, t, x) == 0, "advance: %s", integ_error(a));
+                if (stop)
+                    CHECK(integ_at_output(a), "stopped at t = %g", t);
+                else if (k == 1)
+                    CHECK(!integ_at_output(a), "stepped past t = %g", t);
+                if (k == 20)
+                    s.u = 1.0;
+                /* y0 = e^{-kt} up to 1, then u/k + (e^{-k} - u/k) e^{-k(t-1)} */
+                const double y0 = t <= 1.0 ? exp(-s.k * t)
+                                 : 1 / s.k + (exp(-s.k) - 1 / s.k) * exp(-s.k * (t - 1));
+                double y[3];
+                exact(&s, t, y);
+                emax[stop] = fmax(emax[stop], fmax(fabs(x[0] - y0), fabs(x[1] - y[1])));
+            }
+            integ_stats st;
+            integ_get_stats(a, &st);
+            restarts[stop] = st.nrestarts;
+            integ_free(a);
+        }
+        printf("jump without restart: error %.3g stopped at t = 1, %.3g stepped past it\n",
+               emax[1], emax[0]);
+        CHECK(restarts[0] == 1 && restarts[1] == 1, "no restart at the jump");
+        CHECK(emax[1] < 1e-4, "stopped: continuing through the jump is exact to tolerance (%g)",
+              emax[1]);
+        CHECK(emax[0] > 100 * emax[1], "stepped past: the jump is missed (%g), which is why the "
+              "FMU restarts then", emax[0]);
+    }
+
     /* failure: a right-hand side that refuses beyond t = 1 makes advance fail, with a message */
     {
-        sys s = {0.7, 2.0, 1, 0};
+        sys s = {0.7, 2.0, 1, 0, 0.0};
         char err[256];
         nmsg = 0;
         integrator *a = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
@@ -150,7 +195,7 @@ int main(void)
 
     /* input checks */
     {
-        sys s = {1, 1, 0, 0};
+        sys s = {1, 1, 0, 0, 0.0};
         char err[256];
         integrator *a = integ_create(3, rhs, &s, msg, NULL, err, sizeof err);
         double x[3] = {NAN, 0, 0};

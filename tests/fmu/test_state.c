@@ -14,11 +14,17 @@ static fmud_fmu F;
 static fmi2ValueReference OUT[1024];
 static size_t NOUT;
 
+/* 1: a controller in the loop also moves the stern plane by up to 2e-5 rad at every point
+ * (small enough that CVODE continues through the changes without restarting, see
+ * src/fmi/cosim.c) */
+static int closed_loop;
+
 /* A manoeuvre: rudder and stern-plane changes at fixed times, a current from t = 6 s. */
 static void inputs_at(const fmud_fmu *f, fmi2Component c, double t)
 {
     fmud_set(f, c, "delta_r", t >= 2.0 ? 0.15 : 0.0);
-    fmud_set(f, c, "delta_s", t >= 4.0 ? -0.05 : 0.0);
+    fmud_set(f, c, "delta_s",
+             (t >= 4.0 ? -0.05 : 0.0) + (closed_loop ? 2e-5 * sin(3.0 * t) : 0.0));
     fmud_set(f, c, "current_east", t >= 6.0 ? 0.3 : 0.0);
 }
 
@@ -76,6 +82,27 @@ int main(void)
           "time restored: %g", tl);
     CHECK(run(c, 3.0, 8.0, h, b), "replay 3..8");
     CHECK(memcmp(a, b, bytes) == 0, "replay bit-identical to the original");
+
+    /* the same with inputs changing at every point: the snapshot is taken while CVODE stops
+       at every point and continues through the changes without restarting */
+    {
+        closed_loop = 1;
+        double *ca = malloc(bytes), *cb2 = malloc(bytes);
+        fmi2Component cl = start(&log, &cb);
+        fmi2FMUstate q = NULL;
+        CHECK(cl && ca && cb2 && run(cl, 0.0, 3.0, h, ca), "closed loop: first 3 s");
+        CHECK(F.GetFMUstate(cl, &q) == fmi2OK && q, "closed loop: get state");
+        CHECK(run(cl, 3.0, 8.0, h, ca), "closed loop: original 3..8");
+        CHECK(F.SetFMUstate(cl, q) == fmi2OK, "closed loop: set state");
+        CHECK(run(cl, 3.0, 8.0, h, cb2), "closed loop: replay 3..8");
+        CHECK(memcmp(ca, cb2, bytes) == 0, "closed loop: replay bit-identical to the original");
+        CHECK(memcmp(ca, a, bytes) != 0, "closed loop: the inputs did change the run");
+        F.FreeFMUstate(cl, &q);
+        F.FreeInstance(cl);
+        free(ca);
+        free(cb2);
+        closed_loop = 0;
+    }
 
     /* serialize: size, bytes stable, deserialize into a fresh instance, replay there */
     size_t sz = 0;
