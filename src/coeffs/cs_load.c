@@ -177,9 +177,34 @@ out:
     return rc;
 }
 
+/* Drops what libxml2 sends to its generic error channel (stderr by default, i.e. the
+ * host's): an input that cannot be converted from its declared encoding is reported there
+ * only; the load still fails through the structured callbacks with file:line. */
+static void quiet_generic(void *ctx, const char *msg, ...)
+{
+    (void)ctx;
+    (void)msg;
+}
+
+static coeffset *load_memory(const char *buf, size_t len, const char *name,
+                             const char *xsd_path, char *err, size_t errlen);
+
 /* Loads a set from memory; see coeffset.h. */
 coeffset *coeffset_load_memory(const char *buf, size_t len, const char *name,
                                const char *xsd_path, char *err, size_t errlen)
+{
+    pthread_once(&xml_once, xml_init_once);
+    /* libxml2 keeps the generic handler per thread: concurrent loads do not interfere */
+    xmlGenericErrorFunc old_fn = xmlGenericError;
+    void *old_ctx = xmlGenericErrorContext;
+    xmlSetGenericErrorFunc(NULL, quiet_generic);
+    coeffset *cs = load_memory(buf, len, name, xsd_path, err, errlen);
+    xmlSetGenericErrorFunc(old_ctx, old_fn);
+    return cs;
+}
+
+static coeffset *load_memory(const char *buf, size_t len, const char *name,
+                             const char *xsd_path, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
     cs_errs x = {name ? name : "<memory>", err, errlen, 0};

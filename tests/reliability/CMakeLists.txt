@@ -7,6 +7,7 @@
 #   discard       CVODE failure from an absurd coefficient: fmi2Discard and recovery
 #   alloc         allocation failure (host allocateMemory, and malloc itself)
 #   callbacks     NULL logger / environment / instance name
+#   quiet         nothing on the host's stdout/stderr, whatever fails (libxml2 included)
 #   replay_*      call sequences of fmusim, FMPy, OMSimulator, libcosim, Simulink
 # plus reliability.valgrind_cycles (memcheck over the whole cycles test) when valgrind is
 # installed.
