@@ -454,8 +454,7 @@ static int judge(op_id op, const report *r, tally *t)
     return 0;
 }
 
-/* Runs the failure points of op in child processes: one child runs points until it crashes,
-   then the next child goes on after the crashing point. */
+/* Runs the failure points of op, each in a child process of its own. */
 static void oom(op_id op, int exhaustive, tally *all)
 {
     const long n = measure(op);
@@ -485,14 +484,15 @@ static void oom(op_id op, int exhaustive, tally *all)
             signal(SIGBUS, on_crash);
             signal(SIGABRT, on_crash);
             signal(SIGFPE, on_crash);
-            for (long j = k; j < n; j = next_point(j, exhaustive)) {
-                memset(&REPORT, 0, sizeof REPORT);
-                REPORT.k = j;
-                tu_failures = 0;
-                iteration(op, j);
-                if (write(fd[1], &REPORT, sizeof REPORT) != (ssize_t)sizeof REPORT)
-                    _exit(97);
-            }
+            /* one point per child: libxml2's own out-of-memory bugs can corrupt the heap
+             * without crashing, and a later point in the same process would then abort in
+             * our code's free() and be blamed on it */
+            memset(&REPORT, 0, sizeof REPORT);
+            REPORT.k = k;
+            tu_failures = 0;
+            iteration(op, k);
+            if (write(fd[1], &REPORT, sizeof REPORT) != (ssize_t)sizeof REPORT)
+                _exit(97);
             _exit(0);
         }
         close(fd[1]);
@@ -517,13 +517,12 @@ static void oom(op_id op, int exhaustive, tally *all)
         close(fd[0]);
         int ws = 0;
         waitpid(pid, &ws, 0);
-        if (!crashed) {
-            CHECK(WIFEXITED(ws) && WEXITSTATUS(ws) == 0,
-                  "%s: a child died without a report after allocation point %ld (status %d)",
-                  op_name[op], last, ws);
+        if (!crashed && !(WIFEXITED(ws) && WEXITSTATUS(ws) == 0)) {
+            CHECK(0, "%s: a child died without a report at allocation point %ld (status %d)",
+                  op_name[op], k, ws);
             break;
         }
-        k = next_point(last, exhaustive);
+        k = next_point(last >= 0 ? last : k, exhaustive);
     }
     printf("%-32s %5ld allocations, %4d failure points: %4d errors, %3d coped, libxml2: %d leaking,"
            " %d crashing; %.2f s\n", op_name[op], n, t.points, t.errors, t.coped, t.leaks_xml,
