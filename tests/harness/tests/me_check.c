@@ -83,6 +83,15 @@ static int load(const char *path, table *t)
     return t->v ? 0 : -1;
 }
 
+/* Frees what load() allocated for the tables given. */
+static void unload(table *t, int n)
+{
+    for (int k = 0; k < n; k++) {
+        free(t[k].v);
+        t[k].v = NULL;
+    }
+}
+
 static int col(const table *t, const char *name)
 {
     for (int c = 0; c < t->ncol; c++)
@@ -152,7 +161,12 @@ int main(int argc, char **argv)
         snprintf(p2, sizeof p2, "%s/eu_%d.csv", work, k);
         CHECK(load(p2, &eu[k]) == 0, "Euler table %d", k);
     }
-    if (failures) return 1;
+    if (failures) {
+        unload(&cs, 1);
+        unload(me, 3);
+        unload(eu, 2);
+        return 1;
+    }
     double worst = 0.0, ratio_min = 1e300, ratio_max = 0.0, eratio_min = 1e300, eratio_max = 0.0;
     for (size_t j = 0; j < NCOLS; j++) {
         const int c = col(&cs, COLS[j]);
@@ -213,6 +227,9 @@ int main(int argc, char **argv)
     CHECK(run(args) == 2, "--me on an FMU without Model Exchange");
     snprintf(args, sizeof args, "--interface xx %s > /dev/null 2>&1", fmu);
     CHECK(run(args) == 2, "--interface xx");
+    unload(&cs, 1);
+    unload(me, 3);
+    unload(eu, 2);
     if (failures) fprintf(stderr, "harness.me_remus: %d check(s) failed\n", failures);
     else printf("harness.me_remus: all checks passed\n");
     return failures ? 1 : 0;
