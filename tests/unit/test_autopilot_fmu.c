@@ -358,12 +358,32 @@ static void test_waypoint_file(void)
     fmi2FreeInstance(c);
 }
 
+/* Host habits with FMU states: fmusim 0.0.39 hands fmi2FreeFMUstate the state itself
+ * instead of its address, and libcosim leaves states for fmi2FreeInstance to release (the
+ * sanitizer and valgrind builds of this test fail on a leak or a double free). */
+static void test_fmu_state_host_habits(void)
+{
+    logsink L = sink_of();
+    fmi2Component c = init_waypoint_instance(&L);
+    double out[8 * 10];
+    run_steps(c, 0, 10, out);
+    fmi2FMUstate a = NULL, b = NULL, kept = NULL;
+    CHECK(fmi2GetFMUstate(c, &a) == fmi2OK && a, "get state a");
+    CHECK(fmi2GetFMUstate(c, &b) == fmi2OK && b && b != a, "get state b");
+    CHECK(fmi2FreeFMUstate(c, (fmi2FMUstate *)a) == fmi2OK, "free given the state itself");
+    CHECK(fmi2SetFMUstate(c, b) == fmi2OK, "the other state is still usable");
+    CHECK(fmi2FreeFMUstate(c, &b) == fmi2OK && b == NULL, "free given its address");
+    CHECK(fmi2GetFMUstate(c, &kept) == fmi2OK && kept, "a state the host never frees");
+    fmi2FreeInstance(c); /* releases kept */
+}
+
 int main(void)
 {
     test_description_matches_runtime();
     test_instantiate_and_states();
     test_step_equals_core();
     test_fmu_state();
+    test_fmu_state_host_habits();
     test_waypoint_file();
     xmlCleanupParser();
     return tu_finish("test_autopilot_fmu");
