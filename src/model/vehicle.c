@@ -318,7 +318,8 @@ void vehicle_outputs(const vehicle_params *p, const double x[VEH_NSTATE],
         out->v_rel[i] = c.nu_r[i];
         out->v_water[i] = c.vc_b[i];
     }
-    out->U = sqrt(c.nu_r[0] * c.nu_r[0] + c.nu_r[1] * c.nu_r[1] + c.nu_r[2] * c.nu_r[2]);
+    /* hypot: a finite velocity beyond 1e154 m/s (a restored absurd state) must not give U = inf */
+    out->U = hypot(hypot(c.nu_r[0], c.nu_r[1]), c.nu_r[2]);
     for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = c.delta[ch];
     out->n = c.n;
     for (int j = 0; j < p->nthrusters && j < VEH_MAX_THRUSTERS; j++) {
