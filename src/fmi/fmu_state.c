@@ -125,12 +125,19 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     }
     s->mode = (int)mode;
     s->is_me = (int)is_me;
-#define FMU_R_REAL(field) s->vals.field = fmic_r_f64(&r);
-#define FMU_R_INTEGER(field) s->vals.field = int_of_u32(fmic_r_u32(&r));
-#define FMU_R_BOOLEAN(field) s->vals.field = fmic_r_u32(&r) != 0;
-#define FMU_R_STRING(field) fmic_r_str(&r, s->vals.field.s, FMU_STRING_MAX - 1);
+    /* what fmi2SetReal refuses (NaN/Inf on an input or parameter) a state must not bring in;
+     * outputs and calculated parameters may legitimately hold NaN (no trim yet) */
+    enum { FIN_INPUT = 1, FIN_PARAMETER = 1, FIN_OUTPUT = 0, FIN_CALCULATED_PARAMETER = 0 };
+    int finite_vals = 1;
+#define FMU_R_REAL(field, caus)                                                                   \
+    s->vals.field = fmic_r_f64(&r);                                                               \
+    if (FIN_##caus && !isfinite(s->vals.field))                                                   \
+        finite_vals = 0;
+#define FMU_R_INTEGER(field, caus) s->vals.field = int_of_u32(fmic_r_u32(&r));
+#define FMU_R_BOOLEAN(field, caus) s->vals.field = fmic_r_u32(&r) != 0;
+#define FMU_R_STRING(field, caus) fmic_r_str(&r, s->vals.field.s, FMU_STRING_MAX - 1);
 #define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
-    FMU_R_##type(field)
+    FMU_R_##type(field, caus)
 #include "variables.def"
 #undef FMU_VAR
     fmic_r_bytes(&r, s->host_set, FMU_NTABLE);
@@ -175,6 +182,15 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     if (!finite) {
         saved_free(s);
         snprintf(err, errlen, "serialized state holds non-finite time or state");
+        return -1;
+    }
+    for (size_t i = 0; i < I->ncoef; i++)
+        finite_vals &= isfinite(s->coef_val[i]) != 0;
+    for (size_t t = 0; t < I->nthr; t++)
+        finite_vals &= isfinite(s->thr_n[t]) != 0;
+    if (!finite_vals) {
+        saved_free(s);
+        snprintf(err, errlen, "serialized state holds a non-finite input, parameter or coefficient");
         return -1;
     }
     return 0;
