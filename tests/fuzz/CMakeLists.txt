@@ -45,12 +45,22 @@ if(AUV_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "AUV_FUZZ needs clang (configure with CC=clang-14), not ${CMAKE_C_COMPILER_ID}")
   endif()
-  set(AUV_FUZZ_CFLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+  set(AUV_SAN_CFLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
       -fno-omit-frame-pointer -g)
-  # Coverage and sanitizers in the code under test, not only in the entry points.
-  foreach(lib auv_coeffs auv_model fmurun_lib auv_fmi_obj auv_fmi_common auv_solver)
+  set(AUV_FUZZ_CFLAGS -fsanitize=fuzzer-no-link ${AUV_SAN_CFLAGS})
+  # Coverage and sanitizers in the parsers under test, not only in the entry points.
+  foreach(lib auv_coeffs fmurun_lib auv_fmi_obj auv_fmi_common)
     if(TARGET ${lib})
       target_compile_options(${lib} PRIVATE ${AUV_FUZZ_CFLAGS})
+      target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+    endif()
+  endforeach()
+  # The physics and the solver only run what a parser accepted: sanitizers, no coverage.
+  # Their numeric branches would give the fuzzer thousands of features that say nothing
+  # about the input format, and the instrumentation made fuzz_fmustate 3x slower.
+  foreach(lib auv_model auv_solver)
+    if(TARGET ${lib})
+      target_compile_options(${lib} PRIVATE ${AUV_SAN_CFLAGS})
       target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
     endif()
   endforeach()

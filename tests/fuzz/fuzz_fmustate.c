@@ -75,7 +75,7 @@ static void step_and_read(void)
         free(y);
         return;
     }
-    fmi2Status s = fmi2DoStep(fz.c, t, 0.05, fmi2True);
+    fmi2Status s = fmi2DoStep(fz.c, t, FUZZ_STATE_STEP_H, fmi2True);
     fmi2Status g = fmi2GetReal(fz.c, fz.out, fz.nout, y);
     if (s == fmi2OK && g == fmi2OK)
         for (size_t i = 0; i < fz.nout; i++)
@@ -128,6 +128,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     /* whatever happened, the instance takes the good state back and steps on */
     FUZZ_CHECK(fmi2SetFMUstate(fz.c, fz.good) == fmi2OK);
-    if (flags & FUZZ_STATE_STEP) FUZZ_CHECK(fmi2DoStep(fz.c, 0.1, 0.05, fmi2True) == fmi2OK);
+    if (flags & FUZZ_STATE_STEP) FUZZ_CHECK(fmi2DoStep(fz.c, 0.1, FUZZ_STATE_STEP_H, fmi2True) == fmi2OK);
     return 0;
 }
