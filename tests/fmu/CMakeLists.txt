@@ -15,7 +15,7 @@ file(GLOB AUV_FMU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${AUV_FMU_TESTS})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^test_" "" short ${name})
-  add_executable(fmutest_${short} ${src} ${CMAKE_SOURCE_DIR}/tests/unit/testutil.c)
+  add_executable(fmutest_${short} ${src} ${CMAKE_SOURCE_DIR}/tests/unit/testutil.c ${CMAKE_SOURCE_DIR}/tests/unit/testcheck.c)
   target_link_libraries(fmutest_${short} PRIVATE fmu_driver auv_fmi_common auv_solver auv_coeffs
                         auv_model Threads::Threads PkgConfig::MINIZIP)
   target_compile_definitions(fmutest_${short} PRIVATE

@@ -94,10 +94,14 @@ fr_add_integrator_fmu(Integrator m 1 mm)
 fr_add_integrator_fmu(IntegratorKm km 1000 m)
 
 # ---- tests ----
+# What the test programs share: files, running fmurun, and the project's CHECK
+# (tests/unit/testcheck.h; the harness tests do not link the vehicle model).
+add_library(fr_check_util STATIC tests/check_util.c)
+target_include_directories(fr_check_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/unit)
 add_executable(harness_check tests/harness_check.c)
-target_link_libraries(harness_check PRIVATE fr_zipwrite m)
+target_link_libraries(harness_check PRIVATE fr_check_util fr_zipwrite m)
 add_executable(harness_lib_test tests/harness_lib_test.c)
-target_link_libraries(harness_lib_test PRIVATE fmurun_lib fr_zipwrite)
+target_link_libraries(harness_lib_test PRIVATE fr_check_util fmurun_lib fr_zipwrite)
 
 set(FR_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(FR_CLI_TESTS
@@ -117,7 +121,7 @@ add_test(NAME harness.lib COMMAND harness_lib_test ${FR_WORK}/lib)
 # fmurun --system: systems of the Integrator FMUs against closed-form master recurrences,
 # malformed .ssd/.ssp files, usage (tests/system_check.c).
 add_executable(system_check tests/system_check.c)
-target_link_libraries(system_check PRIVATE fr_zipwrite m)
+target_link_libraries(system_check PRIVATE fr_check_util fr_zipwrite m)
 set(FR_SYSTEM_TESTS loop_jacobi loop_gauss_seidel loop_order chain default_columns ssp discard
   bad_xml missing_component unknown_connector causality_mismatch type_mismatch structure_errors
   binding_errors ssp_hostile usage)
@@ -135,7 +139,7 @@ endif()
 
 # fmurun --me (Model Exchange with fmurun's own RK4/Euler) against co-simulation on REMUS 100.
 add_executable(me_check tests/me_check.c)
-target_link_libraries(me_check PRIVATE m)
+target_link_libraries(me_check PRIVATE fr_check_util m)
 if(TARGET REMUS100_fmu)
   add_test(NAME harness.me_remus COMMAND me_check $<TARGET_FILE:fmurun> ${AUV_FMU_ROOT}/REMUS100.fmu
            ${FR_TESTFMU_DIR}/Oscillator.fmu ${FR_WORK}/me_remus)
@@ -144,7 +148,7 @@ endif()
 # fmurun --sweep: per-row files against single runs and closed forms, --jobs 1/3/64 alike,
 # the summary, a failing row, bad tables, unit columns; remus: the vehicle FMU in 2 threads.
 add_executable(sweep_check tests/sweep_check.c)
-target_link_libraries(sweep_check PRIVATE m)
+target_link_libraries(sweep_check PRIVATE fr_check_util m)
 foreach(t rows_match_single jobs_identical summary failing_row bad_table units)
   add_test(NAME harness.sweep.${t}
     COMMAND sweep_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/sweep_${t})

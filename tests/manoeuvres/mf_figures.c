@@ -320,12 +320,13 @@ int mf_zigzag(const mf_csv *c, int vertical, double execute, double angle, mf_fi
         lag = fmax(lag, l);
         lagmin = fmin(lagmin, l);
     }
-    double other = 0.0, speed_end = k.U[n - 1];
-    for (size_t i = ie; i < n; i++)
-        other = fmax(other, vertical ? fabs(wrap(k.psi[i] - k.psi[ie])) : fabs(k.z[i] - k.z[ie]));
-    double zmax = 0.0;
-    for (size_t i = ie; i < n; i++)
+    /* the excursions after execute: heading and depth, whichever plane the zig-zag is in */
+    double psimax = 0.0, zmax = 0.0, speed_end = k.U[n - 1];
+    for (size_t i = ie; i < n; i++) {
+        psimax = fmax(psimax, fabs(wrap(k.psi[i] - k.psi[ie])));
         zmax = fmax(zmax, fabs(k.z[i] - k.z[ie]));
+    }
+    const double other = vertical ? psimax : zmax; /* the plane the autopilot holds */
     char d1[200];
     mf_add(F, "execute_time", t0, "s", "time of the first fin execute");
     snprintf(d1, sizeof d1, "%s at execute (neutral of the zig-zag)", fname);

@@ -23,7 +23,7 @@ file(GLOB AUV_REL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${AUV_REL_TESTS})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^test_" "" short ${name})
-  add_executable(reltest_${short} ${src} ${CMAKE_SOURCE_DIR}/tests/unit/testutil.c)
+  add_executable(reltest_${short} ${src} ${CMAKE_SOURCE_DIR}/tests/unit/testutil.c ${CMAKE_SOURCE_DIR}/tests/unit/testcheck.c)
   target_link_libraries(reltest_${short} PRIVATE rel_util fmu_driver auv_model m)
   target_compile_definitions(reltest_${short} PRIVATE
     AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources" AUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

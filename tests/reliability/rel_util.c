@@ -235,6 +235,45 @@ void rel_importer_tree_remove(const char *tree, const char *id, const char *setf
     }
 }
 
+int rel_replay_open(fmud_fmu *f, const char *name, char *tree, size_t treelen)
+{
+    if (rel_open(f, "REMUS100") != 0)
+        return -1;
+    if (rel_importer_tree("REMUS100", "remus100.xml", name, "Xuu", REL_REPLAY_XUU_TEXT, tree,
+                          treelen) != 0) {
+        CHECK(0, "cannot make the unpacked tree");
+        fmud_close(f);
+        return -1;
+    }
+    return 0;
+}
+
+void rel_replay_close(fmud_fmu *f, const char *tree)
+{
+    rel_importer_tree_remove(tree, "REMUS100", "remus100.xml");
+    fmud_close(f);
+}
+
+const char *const rel_input_names[REL_NINPUT] = {"delta_r", "delta_s", "delta_b", "n",
+                                                 "current_north", "current_east", "current_down"};
+
+void rel_trim_inputs(const fmud_fmu *f, fmi2Component c, double v[REL_NINPUT])
+{
+    v[0] = fmud_get(f, c, "trim_delta_r");
+    v[1] = fmud_get(f, c, "trim_delta_s");
+    v[2] = fmud_get(f, c, "trim_delta_b");
+    v[3] = fmud_get(f, c, "trim_n");
+    v[4] = v[5] = v[6] = 0.0;
+}
+
+int rel_set_inputs(const fmud_fmu *f, fmi2Component c, const double v[REL_NINPUT])
+{
+    fmi2ValueReference vr[REL_NINPUT];
+    for (int i = 0; i < REL_NINPUT; i++)
+        vr[i] = fmud_vr(f, rel_input_names[i]);
+    return f->SetReal(c, vr, REL_NINPUT, v) == fmi2OK;
+}
+
 int rel_snap_get(const fmud_fmu *f, fmi2Component c, double t, rel_snap *s)
 {
     fmi2ValueReference vr[REL_NMOTION + 1];

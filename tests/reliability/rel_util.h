@@ -66,6 +66,29 @@ int rel_importer_tree(const char *id, const char *setfile, const char *name, con
 /* Removes what rel_importer_tree made. */
 void rel_importer_tree_remove(const char *tree, const char *id, const char *setfile);
 
+/* The marked coefficient of the replays' trees: Xuu of remus100.xml set to this value, which
+ * the packaged set does not have, so reading it back proves the resource URI was used (the
+ * same number as written into the XML, and as the checks compare it). */
+#define REL_REPLAY_XUU_TEXT "-2.025"
+#define REL_REPLAY_XUU (-2.025)
+
+/* Opens REMUS100 into f and makes its importer tree <TMPDIR>/<name> with the marked Xuu
+ * (rel_importer_tree); 0, or -1 with a CHECK failure recorded. tree receives its path. */
+int rel_replay_open(fmud_fmu *f, const char *name, char *tree, size_t treelen);
+/* Removes the tree of rel_replay_open and closes f. */
+void rel_replay_close(fmud_fmu *f, const char *tree);
+
+/* The vehicle's seven Real inputs in the order a connected controller feeds them. */
+#define REL_NINPUT 7
+extern const char *const rel_input_names[REL_NINPUT];
+
+/* What a connected controller holding the trim feeds: the trim fin angles and propeller
+ * speed the FMU reports (four fmi2GetReal calls, in rel_input_names order), zero current. */
+void rel_trim_inputs(const fmud_fmu *f, fmi2Component c, double v[REL_NINPUT]);
+
+/* Sets all seven inputs in one fmi2SetReal call, as libcosim and OMSimulator do; 1 if fmi2OK. */
+int rel_set_inputs(const fmud_fmu *f, fmi2Component c, const double v[REL_NINPUT]);
+
 /* Motion outputs and U at one communication point. */
 typedef struct {
     double t;

@@ -117,7 +117,8 @@ static void simulate_fmu(const char *uri, const fmpy_opts *o, fmpy_result *r)
     r->U = fmud_get(&F, c, "U");
     r->rtol = fmud_get(&F, c, "rtol");
     if (!o->bad_coef)
-        CHECK(fmud_get(&F, c, "Xuu") == -2.025, "the coefficient set came through the URI");
+        CHECK(fmud_get(&F, c, "Xuu") == REL_REPLAY_XUU,
+              "the coefficient set came through the URI");
     /* recorder.sample(time, force=True): the outputs */
     CHECK(rel_snap_get(&F, c, start_time, &r->first) == 0, "first sample");
     double time = start_time;
@@ -160,14 +161,9 @@ static void simulate_fmu(const char *uri, const fmpy_opts *o, fmpy_result *r)
 
 int main(void)
 {
-    if (rel_open(&F, "REMUS100") != 0)
-        return tu_finish("reliability.replay_fmpy");
     char tree[4096], uri[13000], res[4200];
-    if (rel_importer_tree("REMUS100", "remus100.xml", "tmp fmpy+9x\xc3\xb8q", "Xuu", "-2.025", tree,
-                          sizeof tree) != 0) {
-        CHECK(0, "cannot make the unpacked tree");
+    if (rel_replay_open(&F, "tmp fmpy+9x\xc3\xb8q", tree, sizeof tree) != 0)
         return tu_finish("reliability.replay_fmpy");
-    }
     snprintf(res, sizeof res, "%s/resources", tree);
     rel_encode_uri("file://", res, "", uri, sizeof uri); /* Path.as_uri() */
     CHECK(strstr(uri, "%20") && strstr(uri, "%2B") && strstr(uri, "%C3%B8") &&
@@ -214,7 +210,6 @@ int main(void)
           "a run after an abandoned instance is bit-identical to the first run");
     if (r2.abandoned)
         F.FreeInstance(r2.abandoned); /* FMPy never does; freed here only for the leak checkers */
-    rel_importer_tree_remove(tree, "REMUS100", "remus100.xml");
-    fmud_close(&F);
+    rel_replay_close(&F, tree);
     return tu_finish("reliability.replay_fmpy");
 }

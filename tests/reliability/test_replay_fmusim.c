@@ -142,7 +142,8 @@ static void run_trimmed(const char *unzipdir, bool loggingOn)
     CHECK(F.EnterInitializationMode(c) == fmi2OK, "enter init");
     CHECK(F.ExitInitializationMode(c) == fmi2OK, "exit init: %s", S.last);
     CHECK(sample_all(c), "initial recorder: every variable of every type readable");
-    CHECK_NEAR(fmud_get(&F, c, "Xuu"), -2.025, 0, "the coefficient set came through the URI");
+    CHECK_NEAR(fmud_get(&F, c, "Xuu"), REL_REPLAY_XUU, 0,
+               "the coefficient set came through the URI");
     CHECK_NEAR(fmud_get(&F, c, "z"), z0, 0, "start value z0");
     /* the default of rtol must hold when the host defines no tolerance */
     CHECK(fmud_get(&F, c, "rtol") > 0 && fmud_get(&F, c, "rtol") <= 1e-4, "rtol default");
@@ -255,19 +256,13 @@ static void run_discarded(const char *unzipdir)
 
 int main(void)
 {
-    if (rel_open(&F, "REMUS100") != 0)
-        return tu_finish("reliability.replay_fmusim");
     char tree[4096];
     /* fmusim unpacks into a mkdtemp folder; this one has a space to exercise the encoding */
-    if (rel_importer_tree("REMUS100", "remus100.xml", "fmusim tmp.a1b2", "Xuu", "-2.025", tree,
-                          sizeof tree) != 0) {
-        CHECK(0, "cannot make the unpacked tree");
+    if (rel_replay_open(&F, "fmusim tmp.a1b2", tree, sizeof tree) != 0)
         return tu_finish("reliability.replay_fmusim");
-    }
     run_trimmed(tree, false);
     run_trimmed(tree, true);
     run_discarded(tree);
-    rel_importer_tree_remove(tree, "REMUS100", "remus100.xml");
-    fmud_close(&F);
+    rel_replay_close(&F, tree);
     return tu_finish("reliability.replay_fmusim");
 }

@@ -89,12 +89,9 @@ typedef struct {
     fmi2Integer *iv;
     fmi2Boolean *bv;
     fmi2String *sv;
-    double in[7];
+    double in[REL_NINPUT];
     int ok;
 } slave;
-
-static const char *const IN_NAMES[7] = {"delta_r", "delta_s", "delta_b", "n",
-                                        "current_north", "current_east", "current_down"};
 
 /* get_variables: everything the observers watch */
 static int get_variables(slave *s)
@@ -103,14 +100,6 @@ static int get_variables(slave *s)
            F.GetInteger(s->c, s->integer, s->ninteger, s->iv) == fmi2OK &&
            F.GetBoolean(s->c, s->boolean, s->nboolean, s->bv) == fmi2OK &&
            F.GetString(s->c, s->string, s->nstring, s->sv) == fmi2OK;
-}
-
-static int set_inputs(slave *s)
-{
-    fmi2ValueReference vr[7];
-    for (int i = 0; i < 7; i++)
-        vr[i] = fmud_vr(&F, IN_NAMES[i]);
-    return F.SetReal(s->c, vr, 7, s->in) == fmi2OK;
 }
 
 static void collect(slave *s)
@@ -154,12 +143,8 @@ static int start(slave *s, const char *uri)
     ok &= F.EnterInitializationMode(s->c) == fmi2OK;
     ok &= get_variables(s);
     /* the connected controller holds the trim (read from the slave in initialization) */
-    s->in[0] = fmud_get(&F, s->c, "trim_delta_r");
-    s->in[1] = fmud_get(&F, s->c, "trim_delta_s");
-    s->in[2] = fmud_get(&F, s->c, "trim_delta_b");
-    s->in[3] = fmud_get(&F, s->c, "trim_n");
-    s->in[4] = s->in[5] = s->in[6] = 0.0;
-    ok &= set_inputs(s);
+    rel_trim_inputs(&F, s->c, s->in);
+    ok &= rel_set_inputs(&F, s->c, s->in);
     ok &= F.ExitInitializationMode(s->c) == fmi2OK;
     ok &= get_variables(s);
     return ok;
@@ -172,7 +157,8 @@ static int do_step(slave *s, int64_t t_ns, int64_t dt_ns)
 {
     const double t = to_double_time_point(t_ns);
     const double dt = to_double_time_point(t_ns + dt_ns) - t; /* to_double_duration */
-    return set_inputs(s) && F.DoStep(s->c, t, dt, fmi2True) == fmi2OK && get_variables(s);
+    return rel_set_inputs(&F, s->c, s->in) && F.DoStep(s->c, t, dt, fmi2True) == fmi2OK &&
+           get_variables(s);
 }
 
 /* The worker threads of the fixed-step algorithm: each step, every slave steps on its own
@@ -229,14 +215,9 @@ static void snap_of(const slave *s, double t, rel_snap *r)
 
 int main(void)
 {
-    if (rel_open(&F, "REMUS100") != 0)
-        return tu_finish("reliability.replay_libcosim");
     char tree[4096], res[4200], uri[13000];
-    if (rel_importer_tree("REMUS100", "remus100.xml", "cosim cache fmu_1", "Xuu", "-2.025", tree,
-                          sizeof tree) != 0) {
-        CHECK(0, "cannot make the unpacked tree");
+    if (rel_replay_open(&F, "cosim cache fmu_1", tree, sizeof tree) != 0)
         return tu_finish("reliability.replay_libcosim");
-    }
     snprintf(res, sizeof res, "%s/resources", tree);
     rel_encode_uri("file://", res, "", uri, sizeof uri); /* jm_create_URL_from_abs_path */
 
@@ -245,8 +226,8 @@ int main(void)
     for (int i = 0; i < 2; i++) {
         collect(&s[i]);
         CHECK(start(&s[i], uri), "%s: setup and start_simulation: %s", s[i].name, g_log.last[i]);
-        CHECK(real_of(&s[i], "Xuu") == -2.025, "%s: the coefficient set came through the URI",
-              s[i].name);
+        CHECK(real_of(&s[i], "Xuu") == REL_REPLAY_XUU,
+              "%s: the coefficient set came through the URI", s[i].name);
     }
     if (!s[0].c || !s[1].c)
         return tu_finish("reliability.replay_libcosim");
@@ -300,7 +281,6 @@ int main(void)
     }
     CHECK(g_log.bad == 0 && g_log.errors == 0, "logger: %d bad, %d errors", g_log.bad, g_log.errors);
     CHECK(g_log.messages > 0, "loggingOn: messages (%d)", g_log.messages);
-    rel_importer_tree_remove(tree, "REMUS100", "remus100.xml");
-    fmud_close(&F);
+    rel_replay_close(&F, tree);
     return tu_finish("reliability.replay_libcosim");
 }

@@ -71,39 +71,17 @@ static void oms_fmi2logger(fmi2ComponentEnvironment env, fmi2String instanceName
     snprintf(OMS.last, sizeof OMS.last, "[%d] %s/%s: %s", (int)status, instanceName, category, msg);
 }
 
-/* The controller's outputs connected to the vehicle's inputs: the trim fin angles and
- * propeller speed, zero current. */
-static const char *const IN_NAMES[7] = {"delta_r", "delta_s", "delta_b", "n",
-                                        "current_north", "current_east", "current_down"};
-
-static void connected_inputs(fmi2Component c, double v[7])
-{
-    v[0] = fmud_get(&F, c, "trim_delta_r");
-    v[1] = fmud_get(&F, c, "trim_delta_s");
-    v[2] = fmud_get(&F, c, "trim_delta_b");
-    v[3] = fmud_get(&F, c, "trim_n");
-    v[4] = v[5] = v[6] = 0.0;
-}
-
-static int set_inputs(fmi2Component c, const double v[7])
-{
-    fmi2ValueReference vr[7];
-    for (int i = 0; i < 7; i++)
-        vr[i] = fmud_vr(&F, IN_NAMES[i]);
-    return F.SetReal(c, vr, 7, v) == fmi2OK;
-}
-
 /* SystemWC: initialize + stepUntil(stop) with a fixed master step; a and b receive the
  * motion at the start and end. Returns 1 if every call returned fmi2OK. */
 static int run_system(fmi2Component c, double stop, double step, rel_snap *a, rel_snap *b,
                       double *clock)
 {
     int ok = 1;
-    double in[7];
+    double in[REL_NINPUT];
     /* initialization: outputs read, connections resolved, inputs set, in init mode */
     ok &= isfinite(fmud_get(&F, c, "U")) && isfinite(fmud_get(&F, c, "x"));
-    connected_inputs(c, in);
-    ok &= set_inputs(c, in);
+    rel_trim_inputs(&F, c, in); /* the connected controller holds the trim */
+    ok &= rel_set_inputs(&F, c, in);
     ok &= F.ExitInitializationMode(c) == fmi2OK;
     ok &= rel_snap_get(&F, c, 0.0, a) == 0;
     double time = 0.0;
@@ -111,7 +89,7 @@ static int run_system(fmi2Component c, double stop, double step, rel_snap *a, re
         double tNext = time + step;
         if (tNext > stop)
             tNext = stop;
-        ok &= set_inputs(c, in);
+        ok &= rel_set_inputs(&F, c, in);
         const double hdef = (tNext - time) / 1.0;
         ok &= F.DoStep(c, time, hdef, fmi2True) == fmi2OK;
         time += hdef;
@@ -124,15 +102,10 @@ static int run_system(fmi2Component c, double stop, double step, rel_snap *a, re
 
 int main(void)
 {
-    if (rel_open(&F, "REMUS100") != 0)
-        return tu_finish("reliability.replay_omsimulator");
     char tree[4096], uri[4300];
     /* in practice a subfolder of OMSimulator's temp folder; one level with a space here */
-    if (rel_importer_tree("REMUS100", "remus100.xml", "oms temp vehicle", "Xuu", "-2.025", tree,
-                          sizeof tree) != 0) {
-        CHECK(0, "cannot make the unpacked tree");
+    if (rel_replay_open(&F, "oms temp vehicle", tree, sizeof tree) != 0)
         return tu_finish("reliability.replay_omsimulator");
-    }
     snprintf(uri, sizeof uri, "file:///%s/resources", tree); /* fmi4c: "file:///" + abs path */
     CHECK(strncmp(uri, "file:////", 9) == 0 && strchr(uri, ' '), "fmi4c's spelling: %s", uri);
 
@@ -151,7 +124,8 @@ int main(void)
               "Real start values");
         CHECK(F.SetupExperiment(c, fmi2True, 1e-4, 0.0, fmi2False, 1.0) == fmi2OK, "setupExperiment");
         CHECK(F.EnterInitializationMode(c) == fmi2OK, "enterInitializationMode");
-        CHECK_NEAR(fmud_get(&F, c, "Xuu"), -2.025, 0, "the coefficient set came through the URI");
+        CHECK_NEAR(fmud_get(&F, c, "Xuu"), REL_REPLAY_XUU, 0,
+                   "the coefficient set came through the URI");
         rel_snap a, b, a2, b2;
         double clock = 0;
         CHECK(run_system(c, 60.0, 0.1, &a, &b, &clock), "system run: %s", OMS.last);
@@ -164,14 +138,14 @@ int main(void)
 
         /* rollback: saveState, step, restoreState, redo the step */
         fmi2FMUstate st = NULL;
-        double in[7];
-        connected_inputs(c, in);
+        double in[REL_NINPUT];
+        rel_trim_inputs(&F, c, in); /* the connected controller holds the trim */
         rel_snap s1, s2;
         CHECK(F.GetFMUstate(c, &st) == fmi2OK && st, "saveState");
-        CHECK(set_inputs(c, in) && F.DoStep(c, clock, 0.1, fmi2True) == fmi2OK, "step");
+        CHECK(rel_set_inputs(&F, c, in) && F.DoStep(c, clock, 0.1, fmi2True) == fmi2OK, "step");
         CHECK(rel_snap_get(&F, c, clock + 0.1, &s1) == 0, "outputs");
         CHECK(F.SetFMUstate(c, st) == fmi2OK, "restoreState");
-        CHECK(set_inputs(c, in) && F.DoStep(c, clock, 0.1, fmi2True) == fmi2OK, "redo");
+        CHECK(rel_set_inputs(&F, c, in) && F.DoStep(c, clock, 0.1, fmi2True) == fmi2OK, "redo");
         CHECK(rel_snap_get(&F, c, clock + 0.1, &s2) == 0, "outputs");
         CHECK(memcmp(s1.m, s2.m, sizeof s1.m) == 0, "the redone step is bit-identical");
 
@@ -209,7 +183,6 @@ int main(void)
         if (oms_debug)
             CHECK(OMS.formatted == OMS.calls, "debug: every message formatted");
     }
-    rel_importer_tree_remove(tree, "REMUS100", "remus100.xml");
-    fmud_close(&F);
+    rel_replay_close(&F, tree);
     return tu_finish("reliability.replay_omsimulator");
 }

@@ -73,13 +73,10 @@ typedef struct {
     fmi2Component c;
     double time;    /* instance->time of FMI2.c */
     int initialized;
-    double u[7], preU[7];
+    double u[REL_NINPUT], preU[REL_NINPUT];
     int have_preU;
     rel_snap y;     /* the output port, as last written */
 } block;
-
-static const char *const IN_NAMES[7] = {"delta_r", "delta_s", "delta_b", "n",
-                                        "current_north", "current_east", "current_down"};
 
 static int getOutput(block *b)
 {
@@ -90,9 +87,9 @@ static int getOutput(block *b)
 static int setInput(block *b)
 {
     int ok = 1;
-    for (int i = 0; i < 7; i++)
+    for (int i = 0; i < REL_NINPUT; i++)
         if (!b->have_preU || memcmp(&b->u[i], &b->preU[i], sizeof(double)) != 0) {
-            ok &= fmud_set(&F, b->c, IN_NAMES[i], b->u[i]) == fmi2OK;
+            ok &= fmud_set(&F, b->c, rel_input_names[i], b->u[i]) == fmi2OK;
             b->preU[i] = b->u[i];
         }
     b->have_preU = 1;
@@ -139,14 +136,24 @@ static int simulate(block *b, double t0, double t1, double dt, rel_snap *first)
         if (k == 0) {
             *first = b->y;
             /* the controller's outputs from the trim the block's outputs show */
-            b->u[0] = fmud_get(&F, b->c, "trim_delta_r");
-            b->u[1] = fmud_get(&F, b->c, "trim_delta_s");
-            b->u[2] = fmud_get(&F, b->c, "trim_delta_b");
-            b->u[3] = fmud_get(&F, b->c, "trim_n");
-            b->u[4] = b->u[5] = b->u[6] = 0.0;
+            rel_trim_inputs(&F, b->c, b->u);
         }
         ok &= setInput(b); /* mdlUpdate */
     }
+    return ok;
+}
+
+/* simulate() from t0 to t1, and the steady straight run over it by independent kinematics:
+ * the outputs of the first major step (returned in first) against the last ones. */
+static int steady_run(block *b, double t0, double t1, double dt, const char *who, rel_snap *first)
+{
+    const int ok = simulate(b, t0, t1, dt, first);
+    rel_snap end = b->y;
+    end.t = t1;
+    first->t = t0;
+    char what[128];
+    snprintf(what, sizeof what, "%s %g-%g s", who, t0, t1);
+    rel_check_steady(first, &end, 1.54, what);
     return ok;
 }
 
@@ -166,26 +173,20 @@ static void fmikit(const char *tree)
     CHECK(mdlOutputs(&b, 0.0), "mdlOutputs at t = 0 in initialization mode");
     CHECK_NEAR(b.y.m[2], 3.0, 0, "the initialization-mode output z is z0");
     CHECK_NEAR(b.y.U, 1.54, 1e-12, "the initialization-mode output U is the trim speed");
-    CHECK(fmud_get(&F, b.c, "Xuu") == -2.025, "FMIKit: the coefficient set came through the URI");
-    rel_snap first, end;
-    CHECK(simulate(&b, 0.0, 5.0, 0.01, &first), "FMIKit: steps to 5 s: %s", L.last);
-    end = b.y;
-    end.t = 5.0;
-    first.t = 0.0;
-    rel_check_steady(&first, &end, 1.54, "FMIKit 0-5 s");
+    CHECK(fmud_get(&F, b.c, "Xuu") == REL_REPLAY_XUU,
+          "FMIKit: the coefficient set came through the URI");
+    rel_snap first;
+    CHECK(steady_run(&b, 0.0, 5.0, 0.01, "FMIKit", &first), "FMIKit: steps to 5 s: %s", L.last);
     /* mdlEnable at t = 5: reset, re-initialize at the current time */
     CHECK(F.Reset(b.c) == fmi2OK, "mdlEnable: fmi2Reset");
     b.have_preU = 0;
     CHECK(initialize(&b, 5.0, INFINITY, 0.0), "mdlEnable: initialize at t = 5: %s", L.last);
-    CHECK(simulate(&b, 5.0, 10.0, 0.01, &first), "FMIKit: steps 5-10 s after the reset: %s", L.last);
+    CHECK(steady_run(&b, 5.0, 10.0, 0.01, "FMIKit after reset", &first),
+          "FMIKit: steps 5-10 s after the reset: %s", L.last);
     fmi2Real tl = -1;
     CHECK(F.GetRealStatus(b.c, fmi2LastSuccessfulTime, &tl) == fmi2OK && fabs(tl - 10.0) < 1e-9,
           "the FMU's clock restarted at the host's 5 s (last successful time %.17g)", tl);
-    end = b.y;
-    end.t = 10.0;
-    first.t = 5.0;
     CHECK_NEAR(first.m[0], 0.0, 0, "after the reset the vehicle starts again at x0");
-    rel_check_steady(&first, &end, 1.54, "FMIKit 5-10 s after reset");
     CHECK(F.Terminate(b.c) == fmi2OK, "mdlTerminate: terminate");
     F.FreeInstance(b.c);
     CHECK(L.bad == 0 && L.errors == 0, "FMIKit logger: %d bad, %d errors: %s", L.bad, L.errors, L.last);
@@ -214,13 +215,11 @@ static void mathworks(const char *tree)
     b.time = 0.0;
     CHECK(getOutput(&b), "outputs before initialization ends");
     CHECK_NEAR(b.y.U, 1.54, 1e-12, "the trimmed speed is visible in initialization mode");
-    CHECK(fmud_get(&F, b.c, "Xuu") == -2.025, "MathWorks: the coefficient set came through the URI");
-    rel_snap first, end;
-    CHECK(simulate(&b, 0.0, 20.0, 0.05, &first), "MathWorks: steps to 20 s: %s", L.last);
-    end = b.y;
-    end.t = 20.0;
-    first.t = 0.0;
-    rel_check_steady(&first, &end, 1.54, "MathWorks block 0-20 s");
+    CHECK(fmud_get(&F, b.c, "Xuu") == REL_REPLAY_XUU,
+          "MathWorks: the coefficient set came through the URI");
+    rel_snap first;
+    CHECK(steady_run(&b, 0.0, 20.0, 0.05, "MathWorks block", &first),
+          "MathWorks: steps to 20 s: %s", L.last);
     CHECK(F.Terminate(b.c) == fmi2OK, "terminate");
     F.FreeInstance(b.c);
     CHECK(L.bad == 0 && L.errors == 0 && L.messages == 0, "logging off: no message, none bad: %s",
@@ -229,17 +228,11 @@ static void mathworks(const char *tree)
 
 int main(void)
 {
-    if (rel_open(&F, "REMUS100") != 0)
-        return tu_finish("reliability.replay_simulink");
     char tree[4096];
-    if (rel_importer_tree("REMUS100", "remus100.xml", "slprj fmu REMUS100", "Xuu", "-2.025", tree,
-                          sizeof tree) != 0) {
-        CHECK(0, "cannot make the unpacked tree");
+    if (rel_replay_open(&F, "slprj fmu REMUS100", tree, sizeof tree) != 0)
         return tu_finish("reliability.replay_simulink");
-    }
     fmikit(tree);
     mathworks(tree);
-    rel_importer_tree_remove(tree, "REMUS100", "remus100.xml");
-    fmud_close(&F);
+    rel_replay_close(&F, tree);
     return tu_finish("reliability.replay_simulink");
 }

@@ -2,18 +2,6 @@
 #include <math.h>
 #include "testutil.h"
 
-int tu_failures = 0;
-
-int tu_finish(const char *name)
-{
-    if (tu_failures) {
-        printf("%s: %d check(s) failed\n", name, tu_failures);
-        return 1;
-    }
-    printf("%s: all checks passed\n", name);
-    return 0;
-}
-
 void tu_rk4(const vehicle_params *p, double x[VEH_NSTATE], const vehicle_inputs *in,
             double t_end, double dt,
             void (*cb)(double t, const double *x, void *user), void *user)

@@ -3,228 +3,38 @@
  * must be empty again afterwards) and checks its exit status, its messages and the
  * numbers in its CSV against closed-form solutions of the test FMU's oscillator, never
  * against numbers fmurun printed. Hostile zips are crafted here at run time. */
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
-#include <sys/wait.h>
-#include <signal.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "check_util.h"
 #include "zipwrite.h"
 
 #define PI 3.14159265358979323846
 
 static const char *g_fmurun, *g_fmudir, *g_work; /* set once in main, read-only after */
-static int g_failures;                            /* test-local counter (single-threaded runner) */
-
-#define CHECK(cond, ...)                                                   \
-    do {                                                                   \
-        if (!(cond)) {                                                     \
-            fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                  \
-            fputc('\n', stderr);                                           \
-            g_failures++;                                                  \
-        }                                                                  \
-    } while (0)
-
-static char *path_in(const char *dir, const char *name)
-{
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *p = malloc(n);
-    snprintf(p, n, "%s/%s", dir, name);
-    return p;
-}
-
-static char *work_path(const char *name) { return path_in(g_work, name); }
-
-static char *read_text(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    size_t k;
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n < 2) buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    if (len) *len = n;
-    return buf;
-}
-
-static int write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f) return -1;
-    fputs(text, f);
-    return fclose(f);
-}
-
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d) return -1;
-    int n = 0;
-    for (struct dirent *e; (e = readdir(d));)
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
-    closedir(d);
-    return n;
-}
-
-static void rm_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0) return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        if (d) {
-            for (struct dirent *e; (e = readdir(d));) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                char *sub = path_in(path, e->d_name);
-                rm_tree(sub);
-                free(sub);
-            }
-            closedir(d);
-        }
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
+static char *work_path(const char *name) { return cu_path(g_work, name); }
 
 /* ---- running fmurun ---- */
 
-typedef struct run_result {
-    int code;     /* exit status, or -1 if it died from a signal */
-    char *out;    /* stdout */
-    char *err;    /* stderr */
-} run_result;
-
-static void free_result(run_result *r)
+/* Runs fmurun with args; path_env, if not NULL, replaces PATH. */
+static cu_result run_env(const char *path_env, const char *const *args)
 {
-    free(r->out);
-    free(r->err);
-}
-
-/* Runs fmurun with args (NULL-terminated, without argv[0]). path_env, if not NULL,
- * replaces PATH. Checks that the private TMPDIR is empty afterwards. */
-static run_result run_env(const char *path_env, const char *const *args)
-{
-    run_result r = {-1, NULL, NULL};
-    char *tmp = work_path("tmp");
-    rm_tree(tmp);
-    mkdir(tmp, 0700);
-    char *out = work_path("stdout.txt"), *err = work_path("stderr.txt");
-    size_t n = 0;
-    while (args[n]) n++;
-    /* HARNESS_WRAPPER="valgrind --error-exitcode=99 ..." runs fmurun under a checker. */
-    const char *wrapper = getenv("HARNESS_WRAPPER");
-    char *wcopy = wrapper ? strdup(wrapper) : NULL;
-    char *wwords[32];
-    size_t nw = 0;
-    for (char *save = NULL, *tok = wcopy ? strtok_r(wcopy, " ", &save) : NULL; tok && nw < 32;
-         tok = strtok_r(NULL, " ", &save))
-        wwords[nw++] = tok;
-    char **argv = calloc(nw + n + 2, sizeof *argv);
-    for (size_t i = 0; i < nw; i++) argv[i] = wwords[i];
-    argv[nw] = (char *)g_fmurun;
-    for (size_t i = 0; i < n; i++) argv[nw + i + 1] = (char *)args[i];
-    fprintf(stderr, "$ fmurun");
-    for (size_t i = 0; i < n; i++) fprintf(stderr, " %s", args[i]);
-    fputc('\n', stderr);
-    pid_t pid = fork();
-    if (pid == 0) {
-        setenv("TMPDIR", tmp, 1);
-        if (path_env) setenv("PATH", path_env, 1);
-        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int fe = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fo < 0 || fe < 0) _exit(126);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        if (nw) execvp(argv[0], argv);
-        else execv(g_fmurun, argv);
-        _exit(127);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (WIFSIGNALED(status)) fprintf(stderr, "fmurun died from signal %d\n", WTERMSIG(status));
-    r.out = read_text(out, NULL);
-    r.err = read_text(err, NULL);
-    if (!r.out) r.out = strdup("");
-    if (!r.err) r.err = strdup("");
-    fprintf(stderr, "  exit %d; stderr:\n%s", r.code, r.err);
-    int left = count_entries(tmp);
-    CHECK(left == 0, "fmurun left %d entries in its TMPDIR %s", left, tmp);
-    free(argv);
-    free(wcopy);
-    free(tmp);
-    free(out);
-    free(err);
-    return r;
+    const cu_fmurun how = {g_fmurun, g_work, path_env, 0};
+    return cu_run(&how, args);
 }
 
 #define RUN(...) run_env(NULL, (const char *const[]){__VA_ARGS__, NULL})
 
 /* Starts fmurun, sends SIGINT after delay_ms, and collects it like run_env. */
-static run_result run_interrupted(int delay_ms, const char *const *args)
+static cu_result run_interrupted(int delay_ms, const char *const *args)
 {
-    run_result r = {-1, NULL, NULL};
-    char *tmp = work_path("tmp");
-    rm_tree(tmp);
-    mkdir(tmp, 0700);
-    char *out = work_path("stdout.txt"), *err = work_path("stderr.txt");
-    size_t n = 0;
-    while (args[n]) n++;
-    char **argv = calloc(n + 2, sizeof *argv);
-    argv[0] = (char *)g_fmurun;
-    for (size_t i = 0; i < n; i++) argv[i + 1] = (char *)args[i];
-    pid_t pid = fork();
-    if (pid == 0) {
-        setenv("TMPDIR", tmp, 1);
-        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int fe = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fo < 0 || fe < 0) _exit(126);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        execv(g_fmurun, argv);
-        _exit(127);
-    }
-    struct timespec ts = {delay_ms / 1000, (long)(delay_ms % 1000) * 1000000L};
-    nanosleep(&ts, NULL);
-    kill(pid, SIGINT);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(out, NULL);
-    r.err = read_text(err, NULL);
-    if (!r.out) r.out = strdup("");
-    if (!r.err) r.err = strdup("");
-    fprintf(stderr, "  exit %d; stderr:\n%s", r.code, r.err);
-    int left = count_entries(tmp);
-    CHECK(left == 0, "fmurun left %d entries in its TMPDIR after SIGINT", left);
-    free(argv);
-    free(tmp);
-    free(out);
-    free(err);
-    return r;
-}
-
-static void expect_fail(run_result r, int code, const char *what)
-{
-    CHECK(r.code == code, "exit status %d, expected %d", r.code, code);
-    CHECK(strstr(r.err, what) != NULL, "stderr lacks \"%s\"", what);
-    free_result(&r);
+    const cu_fmurun how = {g_fmurun, g_work, NULL, delay_ms};
+    return cu_run(&how, args);
 }
 
 /* ---- reading the result CSV (plain: our outputs need no quoting here) ---- */
@@ -258,7 +68,7 @@ static size_t split(char *line, char **out, size_t max)
 static int csv_read(const char *path, csv *c)
 {
     memset(c, 0, sizeof *c);
-    char *text = read_text(path, NULL);
+    char *text = cu_read_text(path, NULL);
     if (!text) return -1;
     char *save = NULL;
     char *fields[256];
@@ -320,41 +130,36 @@ static double x_damped(double t, double w, double zeta, double x0, double v0)
     return exp(-zeta * w * t) * (x0 * cos(wd * t) + (v0 + zeta * w * x0) / wd * sin(wd * t));
 }
 
-static char *fmu(const char *id)
-{
-    char name[128];
-    snprintf(name, sizeof name, "%s.fmu", id);
-    return path_in(g_fmudir, name);
-}
+static char *fmu(const char *id) { return cu_fmu_path(g_fmudir, id); }
 
 /* ---- tests: command line ---- */
 
 static void t_cli_help(void)
 {
-    run_result r = RUN("--help");
+    cu_result r = RUN("--help");
     CHECK(r.code == 0, "--help exit %d", r.code);
     CHECK(strstr(r.out, "--system") && strstr(r.out, "--log-fmi-calls") && strstr(r.out, "Exit status"),
           "--help text incomplete");
-    free_result(&r);
+    cu_free_result(&r);
     r = RUN("--version");
     CHECK(r.code == 0 && strncmp(r.out, "fmurun ", 7) == 0, "--version: exit %d, '%s'", r.code, r.out);
-    free_result(&r);
+    cu_free_result(&r);
 }
 
 static void t_cli_usage_errors(void)
 {
     char *f = fmu("Oscillator");
-    expect_fail(RUN(f, "--step", "-1"), 2, "must be > 0");
-    expect_fail(RUN(f, "--start", "2", "--stop", "1"), 2, "before the start time");
-    expect_fail(RUN(f, "--step", "abc"), 2, "not a finite number");
-    expect_fail(RUN(f, "--bogus"), 2, "unknown option");
-    expect_fail(RUN(f, "--output"), 2, "needs a value");
-    expect_fail(RUN("--stop", "1"), 2, "no FMU given");
-    expect_fail(RUN(f, f), 2, "exactly one FMU");
-    expect_fail(RUN(f, "--output-vars", "x,nosuch"), 2, "no variable 'nosuch'");
-    expect_fail(RUN(f, "--plot", "x.png"), 2, "--plot needs --output");
+    cu_expect_fail(RUN(f, "--step", "-1"), 2, "must be > 0");
+    cu_expect_fail(RUN(f, "--start", "2", "--stop", "1"), 2, "before the start time");
+    cu_expect_fail(RUN(f, "--step", "abc"), 2, "not a finite number");
+    cu_expect_fail(RUN(f, "--bogus"), 2, "unknown option");
+    cu_expect_fail(RUN(f, "--output"), 2, "needs a value");
+    cu_expect_fail(RUN("--stop", "1"), 2, "no FMU given");
+    cu_expect_fail(RUN(f, f), 2, "exactly one FMU");
+    cu_expect_fail(RUN(f, "--output-vars", "x,nosuch"), 2, "no variable 'nosuch'");
+    cu_expect_fail(RUN(f, "--plot", "x.png"), 2, "--plot needs --output");
     char *missing = work_path("does-not-exist.fmu");
-    expect_fail(RUN(missing), 3, "cannot open");
+    cu_expect_fail(RUN(missing), 3, "cannot open");
     free(missing);
     free(f);
 }
@@ -362,7 +167,7 @@ static void t_cli_usage_errors(void)
 /* --system runs SSP systems (tested by system_check.c); a missing file is refused. */
 static void t_system_missing_file(void)
 {
-    expect_fail(RUN("--system", "plant.ssd"), 3, "cannot open 'plant.ssd'");
+    cu_expect_fail(RUN("--system", "plant.ssd"), 3, "cannot open 'plant.ssd'");
 }
 
 /* Communication points are exactly start + k*step (and stop at the end): the FMU checks
@@ -377,10 +182,10 @@ static void t_timing_exact(void)
         {"0", "3", "0.003", 0.0, 0.003, 3.0, 1001},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        run_result r = RUN(f, "--start", cases[c].start, "--stop", cases[c].stop, "--step", cases[c].step,
+        cu_result r = RUN(f, "--start", cases[c].start, "--stop", cases[c].stop, "--step", cases[c].step,
                            "--output", o, "--output-vars", "time_out,steps");
         CHECK(r.code == 0, "exit %d", r.code);
-        free_result(&r);
+        cu_free_result(&r);
         csv d;
         CHECK(csv_read(o, &d) == 0, "cannot read %s", o);
         CHECK(d.nrows == cases[c].rows, "case %zu: %zu rows, expected %zu", c, d.nrows, cases[c].rows);
@@ -411,12 +216,12 @@ static void t_timing_exact(void)
 static void t_default_experiment(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv");
-    run_result r = RUN(f, "--output", o, "--log-fmi-calls");
+    cu_result r = RUN(f, "--output", o, "--log-fmi-calls");
     CHECK(r.code == 0, "exit %d", r.code);
     CHECK(strstr(r.err, "toleranceDefined=fmi2True, tolerance=9.9999999999999995e-07, startTime=0, "
                         "stopTimeDefined=fmi2True, stopTime=2)"),
           "fmi2SetupExperiment does not carry the DefaultExperiment (tolerance 1e-6, stop 2)");
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "no csv");
     CHECK(d.nrows == 201, "%zu rows, expected 201 (stop 2, stepSize 0.01)", d.nrows);
@@ -443,9 +248,9 @@ static double ex_damped(double t, const double *p) { return x_damped(t, p[0], p[
 static void t_free_response(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv");
-    run_result r = RUN(f, "--stop", "10", "--step", "0.01", "--output", o);
+    cu_result r = RUN(f, "--stop", "10", "--step", "0.01", "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "no csv");
     const double p1[] = {2.0, 1.0, 1.0, 0.0, 0.0, 0.0};
@@ -455,7 +260,7 @@ static void t_free_response(void)
     csv_free(&d);
     r = RUN(f, "--stop", "10", "--step", "0.05", "--set", "x=0.5", "--set", "v=1", "--set", "w0=3", "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     CHECK(csv_read(o, &d) == 0, "no csv");
     const double p2[] = {3.0, 1.0, 0.5, 1.0, 0.0, 0.0};
     e = max_err_x(&d, ex_undamped, p2);
@@ -473,9 +278,9 @@ static void t_damped_response(void)
     for (int i = 0; i < 2; i++) {
         char zset[32];
         snprintf(zset, sizeof zset, "zeta=%s", zetas[i]);
-        run_result r = RUN(f, "--stop", "10", "--step", "0.1", "--set", "damped=true", "--set", zset, "--output", o);
+        cu_result r = RUN(f, "--stop", "10", "--step", "0.1", "--set", "damped=true", "--set", zset, "--output", o);
         CHECK(r.code == 0, "exit %d", r.code);
-        free_result(&r);
+        cu_free_result(&r);
         csv d;
         CHECK(csv_read(o, &d) == 0, "no csv");
         const double p[] = {2.0, strtod(zetas[i], NULL), 1.0, 0.0};
@@ -495,12 +300,12 @@ static void t_damped_response(void)
 static void t_input_ramp(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv"), *in = work_path("ramp.csv");
-    write_text(in, "time,F\n0,0.5\n10,20.5\n");
-    run_result r = RUN(f, "--stop", "10", "--step", "0.1", "--input", in, "--output", o, "--log-fmi-calls");
+    cu_write_text(in, "time,F\n0,0.5\n10,20.5\n");
+    cu_result r = RUN(f, "--stop", "10", "--step", "0.1", "--input", in, "--output", o, "--log-fmi-calls");
     CHECK(r.code == 0, "exit %d", r.code);
     CHECK(strstr(r.err, "fmi2SetRealInputDerivatives(vr=[2], nvr=1, order=[1], value=[2]) -> fmi2OK"),
           "no input derivative dF/dt = 2 was passed");
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "no csv");
     const double p[] = {2.0, 1.0, 1.0, 0.0, 0.5, 2.0};
@@ -524,7 +329,7 @@ static void t_input_ramp(void)
 static void t_input_events(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv"), *in = work_path("events.csv");
-    write_text(in,
+    cu_write_text(in,
                "time,F,count\n"
                "0,0,0\n"
                "0.25,1,0\n"
@@ -533,9 +338,9 @@ static void t_input_events(void)
                "0.75,5,7\n"
                "0.75,5,9\n"
                "1,3,9\n");
-    run_result r = RUN(f, "--stop", "1.2", "--step", "0.1", "--input", in, "--output", o);
+    cu_result r = RUN(f, "--stop", "1.2", "--step", "0.1", "--input", in, "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "no csv");
     static const double F[] = {0, 0.4, 0.8, 1, 1, 5, 5, 5, 4.6, 3.8, 3, 3, 3};
@@ -548,18 +353,18 @@ static void t_input_events(void)
     }
     csv_free(&d);
     /* malformed input files */
-    write_text(in, "time,F\n0,1\n-1,2\n");
-    expect_fail(RUN(f, "--input", in), 3, "times must not decrease");
-    write_text(in, "time,x\n0,1\n");
-    expect_fail(RUN(f, "--input", in), 3, "column 'x' is not an input");
-    write_text(in, "time,nosuch\n0,1\n");
-    expect_fail(RUN(f, "--input", in), 3, "not a variable of the model");
-    write_text(in, "time,F\n0,abc\n");
-    expect_fail(RUN(f, "--input", in), 3, "is not a finite number");
-    write_text(in, "time,F,count\n0,1\n");
-    expect_fail(RUN(f, "--input", in), 3, "2 fields, the header has 3");
-    write_text(in, "time,F\n");
-    expect_fail(RUN(f, "--input", in), 3, "no data rows");
+    cu_write_text(in, "time,F\n0,1\n-1,2\n");
+    cu_expect_fail(RUN(f, "--input", in), 3, "times must not decrease");
+    cu_write_text(in, "time,x\n0,1\n");
+    cu_expect_fail(RUN(f, "--input", in), 3, "column 'x' is not an input");
+    cu_write_text(in, "time,nosuch\n0,1\n");
+    cu_expect_fail(RUN(f, "--input", in), 3, "not a variable of the model");
+    cu_write_text(in, "time,F\n0,abc\n");
+    cu_expect_fail(RUN(f, "--input", in), 3, "is not a finite number");
+    cu_write_text(in, "time,F,count\n0,1\n");
+    cu_expect_fail(RUN(f, "--input", in), 3, "2 fields, the header has 3");
+    cu_write_text(in, "time,F\n");
+    cu_expect_fail(RUN(f, "--input", in), 3, "no data rows");
     free(f);
     free(o);
     free(in);
@@ -568,11 +373,11 @@ static void t_input_events(void)
 static void t_set_display_units(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv");
-    run_result r = RUN(f, "--stop", "0.1", "--step", "0.1", "--set", "angle=90deg", "--set", "speed=1500rpm",
+    cu_result r = RUN(f, "--stop", "0.1", "--step", "0.1", "--set", "angle=90deg", "--set", "speed=1500rpm",
                        "--set", "temp=20degC", "--set", "x=0.25 m", "--set", "label=hello world", "--set", "damped=1",
                        "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "no csv");
     double a = csv_num(&d, 0, "angle_out"), s = csv_num(&d, 0, "speed_out"), T = csv_num(&d, 0, "temp_out");
@@ -588,7 +393,7 @@ static void t_set_display_units(void)
     r = RUN(f, "--stop", "0.1", "--step", "0.1", "--set", "angle=1.5707963267948966 rad", "--set", "speed=25",
             "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     CHECK(csv_read(o, &d) == 0, "no csv");
     CHECK(csv_num(&d, 0, "angle_out") == 1.5707963267948966 && csv_num(&d, 0, "speed_out") == 25.0, "SI values");
     csv_free(&d);
@@ -599,18 +404,18 @@ static void t_set_display_units(void)
 static void t_set_errors(void)
 {
     char *f = fmu("Oscillator"), *in = work_path("in.csv");
-    expect_fail(RUN(f, "--set", "angle=90rpm"), 2, "'rpm' is neither that unit nor one of its display units");
-    expect_fail(RUN(f, "--set", "zeta=3deg"), 2, "has no unit");
-    expect_fail(RUN(f, "--set", "nosuch=1"), 2, "no variable 'nosuch'");
-    expect_fail(RUN(f, "--set", "angle_out=1"), 2, "cannot be set");
-    expect_fail(RUN(f, "--set", "damped=maybe"), 2, "is not a Boolean");
-    expect_fail(RUN(f, "--set", "count=1.5"), 2, "is not an Integer");
-    expect_fail(RUN(f, "--set", "w0"), 2, "expected NAME=VALUE");
-    expect_fail(RUN(f, "--set", "w0=1", "--set", "w0=2"), 2, "set twice");
-    write_text(in, "time,F\n0,1\n");
-    expect_fail(RUN(f, "--set", "F=2", "--input", in), 2, "both by --set and by the input file");
+    cu_expect_fail(RUN(f, "--set", "angle=90rpm"), 2, "'rpm' is neither that unit nor one of its display units");
+    cu_expect_fail(RUN(f, "--set", "zeta=3deg"), 2, "has no unit");
+    cu_expect_fail(RUN(f, "--set", "nosuch=1"), 2, "no variable 'nosuch'");
+    cu_expect_fail(RUN(f, "--set", "angle_out=1"), 2, "cannot be set");
+    cu_expect_fail(RUN(f, "--set", "damped=maybe"), 2, "is not a Boolean");
+    cu_expect_fail(RUN(f, "--set", "count=1.5"), 2, "is not an Integer");
+    cu_expect_fail(RUN(f, "--set", "w0"), 2, "expected NAME=VALUE");
+    cu_expect_fail(RUN(f, "--set", "w0=1", "--set", "w0=2"), 2, "set twice");
+    cu_write_text(in, "time,F\n0,1\n");
+    cu_expect_fail(RUN(f, "--set", "F=2", "--input", in), 2, "both by --set and by the input file");
     /* the FMU itself refuses w0 = 0 when leaving initialization */
-    expect_fail(RUN(f, "--set", "w0=0"), 1, "fmi2ExitInitializationMode returned fmi2Error");
+    cu_expect_fail(RUN(f, "--set", "w0=0"), 1, "fmi2ExitInitializationMode returned fmi2Error");
     free(f);
     free(in);
 }
@@ -618,12 +423,12 @@ static void t_set_errors(void)
 static void t_discard(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv");
-    run_result r = RUN(f, "--stop", "1", "--step", "0.1", "--set", "discard_at=0.35", "--output", o);
+    cu_result r = RUN(f, "--stop", "1", "--step", "0.1", "--set", "discard_at=0.35", "--output", o);
     CHECK(r.code == 1, "exit %d, expected 1", r.code);
     CHECK(strstr(r.err, "[Oscillator] Discard logStatusDiscard: "), "the FMU's message is not logged as [instance] status category: message");
     CHECK(strstr(r.err, "returned fmi2Discard; last successful time 0.34999999999999998"), "no Discard report");
     CHECK(strstr(r.err, "rows up to t=0.34999999999999998"), "no note on the rows written");
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "no csv");
     CHECK(d.nrows == 5, "%zu rows, expected 5 (0, 0.1, 0.2, 0.3 and the last good time 0.35)", d.nrows);
@@ -639,7 +444,7 @@ static void t_discard(void)
 static void t_log_fmi_calls(void)
 {
     char *f = fmu("Oscillator");
-    run_result r = RUN(f, "--stop", "0.2", "--step", "0.1", "--set", "w0=3", "--log-fmi-calls", "--output", "-");
+    cu_result r = RUN(f, "--stop", "0.2", "--step", "0.1", "--set", "w0=3", "--log-fmi-calls", "--output", "-");
     CHECK(r.code == 0, "exit %d", r.code);
     static const char *const want[] = {
         "fmi2Instantiate(instanceName=\"Oscillator\", fmuType=fmi2CoSimulation, fmuGUID=\"{",
@@ -660,20 +465,8 @@ static void t_log_fmi_calls(void)
         if (q) p = q;
     }
     CHECK(strncmp(r.out, "time,x,v,", 9) == 0, "CSV on stdout: '%.40s'", r.out);
-    free_result(&r);
+    cu_free_result(&r);
     free(f);
-}
-
-static int copy_file(const char *from, const char *to)
-{
-    size_t n;
-    char *data = read_text(from, &n);
-    if (!data) return -1;
-    FILE *f = fopen(to, "wb");
-    int rc = f && fwrite(data, 1, n, f) == n ? 0 : -1;
-    if (f && fclose(f) != 0) rc = -1;
-    free(data);
-    return rc;
 }
 
 /* An unpacked FMU in a folder whose name needs percent-encoding: the FMU decodes the
@@ -682,31 +475,31 @@ static void t_resource_uri(void)
 {
     char *base = work_path("dir with space%#");
     mkdir(base, 0755);
-    char *root = path_in(base, "Osc");
-    char *bin = path_in(root, "binaries"), *lin = path_in(bin, "linux64"), *res = path_in(root, "resources");
+    char *root = cu_path(base, "Osc");
+    char *bin = cu_path(root, "binaries"), *lin = cu_path(bin, "linux64"), *res = cu_path(root, "resources");
     mkdir(root, 0755);
     mkdir(bin, 0755);
     mkdir(lin, 0755);
     mkdir(res, 0755);
-    char *src = path_in(g_fmudir, "Oscillator");
+    char *src = cu_path(g_fmudir, "Oscillator");
     const char *files[] = {"modelDescription.xml", "binaries/linux64/Oscillator.so", "resources/value.txt"};
     for (int i = 0; i < 3; i++) {
-        char *a = path_in(src, files[i]), *b = path_in(root, files[i]);
-        CHECK(copy_file(a, b) == 0, "copy %s", a);
+        char *a = cu_path(src, files[i]), *b = cu_path(root, files[i]);
+        CHECK(cu_copy_file(a, b) == 0, "copy %s", a);
         free(a);
         free(b);
     }
     char *o = work_path("out.csv");
-    run_result r = RUN(root, "--stop", "0.1", "--step", "0.1", "--output", o, "--log-fmi-calls");
+    cu_result r = RUN(root, "--stop", "0.1", "--step", "0.1", "--output", o, "--log-fmi-calls");
     CHECK(r.code == 0, "exit %d", r.code);
     CHECK(strstr(r.err, "/dir%20with%20space%25%23/Osc/resources/\""), "resource URI not percent-encoded");
     CHECK(strstr(r.err, "fmuResourceLocation=\"file:///"), "resource URI is not file:///");
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "no csv");
     CHECK(csv_num(&d, 0, "resource_value") == 42.5, "resource_value %g", csv_num(&d, 0, "resource_value"));
     csv_free(&d);
-    char *md = path_in(root, "modelDescription.xml");
+    char *md = cu_path(root, "modelDescription.xml");
     struct stat st;
     CHECK(stat(md, &st) == 0, "an unpacked FMU folder must not be removed");
     free(md);
@@ -723,11 +516,11 @@ static void t_plot(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv"), *png = work_path("out.png");
     unlink(png);
-    run_result r = RUN(f, "--stop", "1", "--step", "0.1", "--output", o, "--plot", png);
+    cu_result r = RUN(f, "--stop", "1", "--step", "0.1", "--output", o, "--plot", png);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     size_t n = 0;
-    char *data = read_text(png, &n);
+    char *data = cu_read_text(png, &n);
     CHECK(data && n > 1000 && memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0, "no PNG written (%zu bytes)", n);
     free(data);
     char *vcsv = work_path("vehicle.csv"), *vpng = work_path("vehicle.png");
@@ -750,11 +543,11 @@ static void t_plot(void)
     int rc = system(cmd);
     CHECK(rc == 0, "gnuplot on a vehicle-like CSV returned %d", rc);
     n = 0;
-    data = read_text(vpng, &n);
+    data = cu_read_text(vpng, &n);
     CHECK(data && n > 1000 && memcmp(data, "\x89PNG", 4) == 0, "no vehicle PNG (%zu bytes)", n);
     free(data);
     r = run_env("/nonexistent", (const char *const[]){f, "--output", o, "--plot", png, NULL});
-    expect_fail(r, 2, "gnuplot is not on PATH");
+    cu_expect_fail(r, 2, "gnuplot is not on PATH");
     free(vcsv);
     free(vpng);
     free(f);
@@ -766,8 +559,8 @@ static void t_plot(void)
 
 static char *fixture_md(void)
 {
-    char *p = path_in(g_fmudir, "Oscillator/modelDescription.xml");
-    char *t = read_text(p, NULL);
+    char *p = cu_path(g_fmudir, "Oscillator/modelDescription.xml");
+    char *t = cu_read_text(p, NULL);
     free(p);
     return t;
 }
@@ -777,22 +570,22 @@ static zw *base_zip(const char *path, const char *md, int with_md, int with_bina
 {
     zw *z = zw_open(path);
     if (!z) return NULL;
-    char *src = path_in(g_fmudir, "Oscillator");
+    char *src = cu_path(g_fmudir, "Oscillator");
     if (with_md) {
         if (md) {
             zw_add_bytes(z, "modelDescription.xml", md, strlen(md), ZW_MODE_FILE);
         } else {
-            char *p = path_in(src, "modelDescription.xml");
+            char *p = cu_path(src, "modelDescription.xml");
             zw_add_file(z, "modelDescription.xml", p);
             free(p);
         }
     }
     if (with_binary) {
-        char *p = path_in(src, "binaries/linux64/Oscillator.so");
+        char *p = cu_path(src, "binaries/linux64/Oscillator.so");
         zw_add_file(z, "binaries/linux64/Oscillator.so", p);
         free(p);
     }
-    char *p = path_in(src, "resources/value.txt");
+    char *p = cu_path(src, "resources/value.txt");
     zw_add_file(z, "resources/value.txt", p);
     free(p);
     free(src);
@@ -805,7 +598,7 @@ static void zip_case(const char *entry, const void *data, size_t n, unsigned mod
     zw *w = base_zip(z, NULL, 1, 1);
     CHECK(w && zw_add_bytes(w, entry, data, n, mode) == 0, "cannot craft %s", entry);
     CHECK(zw_close(w) == 0, "cannot close zip");
-    expect_fail(RUN(z, "--stop", "0.1"), 3, what);
+    cu_expect_fail(RUN(z, "--stop", "0.1"), 3, what);
     free(z);
 }
 
@@ -850,7 +643,7 @@ static void t_zip_lying_size(void)
     stat(z, &st);
     fprintf(stderr, "crafted zip: %lld bytes for 100 MiB of zeros\n", (long long)st.st_size);
     CHECK(st.st_size < (1 << 20), "the crafted zip is too large");
-    expect_fail(RUN(z), 3, "'resources/big.bin' inflates beyond its declared size of 1000 bytes");
+    cu_expect_fail(RUN(z), 3, "'resources/big.bin' inflates beyond its declared size of 1000 bytes");
     free(z);
 }
 
@@ -860,7 +653,7 @@ static void t_zip_declared_huge(void)
     zw *w = base_zip(z, NULL, 1, 1);
     CHECK(w && zw_add_zeros(w, "resources/huge.bin", 1024, 600ull << 20) == 0, "cannot craft");
     CHECK(zw_close(w) == 0, "close");
-    expect_fail(RUN(z), 3, "declares 629145600 bytes, beyond the limit of 536870912 bytes per entry");
+    cu_expect_fail(RUN(z), 3, "declares 629145600 bytes, beyond the limit of 536870912 bytes per entry");
     free(z);
 }
 
@@ -871,7 +664,7 @@ static void t_zip_ratio_bomb(void)
     zw *w = base_zip(z, NULL, 1, 1);
     CHECK(w && zw_add_zeros(w, "resources/zeros.bin", 100u << 20, 100u << 20) == 0, "cannot craft");
     CHECK(zw_close(w) == 0, "close");
-    expect_fail(RUN(z), 3, "'resources/zeros.bin' has a compression ratio beyond 200:1 (zip bomb refused)");
+    cu_expect_fail(RUN(z), 3, "'resources/zeros.bin' has a compression ratio beyond 200:1 (zip bomb refused)");
     free(z);
 }
 
@@ -888,7 +681,7 @@ static void t_zip_too_many_entries(void)
         }
     }
     CHECK(zw_close(w) == 0, "close");
-    expect_fail(RUN(z), 3, "has 10003 entries, more than the limit of 10000");
+    cu_expect_fail(RUN(z), 3, "has 10003 entries, more than the limit of 10000");
     free(z);
 }
 
@@ -905,8 +698,8 @@ static void t_zip_backslash(void)
 static void t_zip_not_a_zip(void)
 {
     char *z = work_path("bad.fmu");
-    write_text(z, "this is not a zip archive\n");
-    expect_fail(RUN(z), 3, "is not a readable zip archive");
+    cu_write_text(z, "this is not a zip archive\n");
+    cu_expect_fail(RUN(z), 3, "is not a readable zip archive");
     free(z);
 }
 
@@ -915,13 +708,13 @@ static void t_zip_missing_description(void)
     char *z = work_path("bad.fmu");
     zw *w = base_zip(z, NULL, 0, 1);
     CHECK(w && zw_close(w) == 0, "craft");
-    expect_fail(RUN(z), 3, "has no modelDescription.xml at its top level");
+    cu_expect_fail(RUN(z), 3, "has no modelDescription.xml at its top level");
     /* a description in a subfolder does not count */
     w = base_zip(z, NULL, 0, 1);
     char *md = fixture_md();
     zw_add_bytes(w, "sub/modelDescription.xml", md, strlen(md), ZW_MODE_FILE);
     CHECK(zw_close(w) == 0, "close");
-    expect_fail(RUN(z), 3, "has no modelDescription.xml at its top level");
+    cu_expect_fail(RUN(z), 3, "has no modelDescription.xml at its top level");
     free(md);
     free(z);
 }
@@ -931,15 +724,15 @@ static void t_zip_missing_binary(void)
     char *z = work_path("bad.fmu");
     zw *w = base_zip(z, NULL, 1, 0);
     CHECK(w && zw_close(w) == 0, "craft");
-    expect_fail(RUN(z), 3, "has no Linux binary binaries/linux64/Oscillator.so (it has no binaries/ folder)");
+    cu_expect_fail(RUN(z), 3, "has no Linux binary binaries/linux64/Oscillator.so (it has no binaries/ folder)");
     w = base_zip(z, NULL, 1, 0);
     zw_add_bytes(w, "binaries/win64/Oscillator.dll", "MZ", 2, ZW_MODE_FILE);
     CHECK(zw_close(w) == 0, "close");
-    expect_fail(RUN(z), 3, "(it has binaries for: win64)");
+    cu_expect_fail(RUN(z), 3, "(it has binaries for: win64)");
     w = base_zip(z, NULL, 1, 0);
     zw_add_bytes(w, "binaries/linux64/Oscillator.so", "not an ELF file", 15, ZW_MODE_FILE);
     CHECK(zw_close(w) == 0, "close");
-    expect_fail(RUN(z), 3, "cannot load binaries/linux64/Oscillator.so");
+    cu_expect_fail(RUN(z), 3, "cannot load binaries/linux64/Oscillator.so");
     free(z);
 }
 
@@ -978,7 +771,7 @@ static void md_case(const char *md, int line, const char *what)
     char want[512];
     if (line > 0) snprintf(want, sizeof want, "modelDescription.xml:%d: %s", line, what);
     else snprintf(want, sizeof want, "%s", what);
-    expect_fail(RUN(z), 3, want);
+    cu_expect_fail(RUN(z), 3, want);
     free(z);
 }
 
@@ -1036,9 +829,9 @@ static void t_md_duplicate_vr(void)
     char *z = work_path("alias.fmu");
     zw *w = base_zip(z, alias, 1, 1);
     CHECK(w && zw_close(w) == 0, "craft");
-    run_result r = RUN(z, "--stop", "0.1", "--step", "0.1", "--output", "-");
+    cu_result r = RUN(z, "--stop", "0.1", "--step", "0.1", "--output", "-");
     CHECK(r.code == 0, "an alias set with one start value was rejected (exit %d)", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     free(z);
     free(alias);
     bad = replace(md, "name=\"v\"", "name=\"x\"");
@@ -1094,14 +887,14 @@ static void t_md_no_cosimulation(void)
 static void t_missing_symbol(void)
 {
     char *f = fmu("NoDoStep");
-    expect_fail(RUN(f), 3, "binaries/linux64/NoDoStep.so does not export fmi2DoStep (required for every co-simulation FMU)");
+    cu_expect_fail(RUN(f), 3, "binaries/linux64/NoDoStep.so does not export fmi2DoStep (required for every co-simulation FMU)");
     free(f);
 }
 
 static void t_wrong_version(void)
 {
     char *f = fmu("WrongVersion");
-    expect_fail(RUN(f), 3, "fmi2GetVersion() returned \"1.0\", expected \"2.0\"");
+    cu_expect_fail(RUN(f), 3, "fmi2GetVersion() returned \"1.0\", expected \"2.0\"");
     free(f);
 }
 
@@ -1110,13 +903,13 @@ static void t_wrong_version(void)
 static void t_interrupt(void)
 {
     char *f = fmu("Oscillator"), *o = work_path("out.csv");
-    run_result r = run_interrupted(400, (const char *const[]){f, "--stop", "1e9", "--step", "0.001", "--output", o,
+    cu_result r = run_interrupted(400, (const char *const[]){f, "--stop", "1e9", "--step", "0.001", "--output", o,
                                                              "--output-vars", "x", "--log-fmi-calls", NULL});
     CHECK(r.code == 1, "exit %d, expected 1", r.code);
     CHECK(strstr(r.err, "fmurun: interrupted by a signal at t="), "no interruption message");
     CHECK(strstr(r.err, "fmi2Terminate() -> fmi2OK") && strstr(r.err, "fmi2FreeInstance()"),
           "the FMU was not terminated and freed");
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0 && d.nrows > 10, "rows before the signal were lost");
     fprintf(stderr, "%zu rows written before SIGINT\n", d.nrows);
@@ -1126,12 +919,7 @@ static void t_interrupt(void)
     free(o);
 }
 
-typedef struct test_entry {
-    const char *name;
-    void (*fn)(void);
-} test_entry;
-
-static const test_entry TESTS[] = {
+static const cu_case TESTS[] = {
     {"cli_help", t_cli_help},
     {"cli_usage_errors", t_cli_usage_errors},
     {"system_missing_file", t_system_missing_file},
@@ -1173,35 +961,6 @@ static const test_entry TESTS[] = {
 
 int main(int argc, char **argv)
 {
-    if (argc != 5) {
-        fprintf(stderr, "usage: harness_check TEST FMURUN FMUDIR WORKDIR\n");
-        return 2;
-    }
-    g_fmurun = argv[2];
-    g_fmudir = argv[3];
-    g_work = argv[4];
-    rm_tree(g_work);
-    char *parent = strdup(g_work);
-    char *slash = strrchr(parent, '/');
-    if (slash) {
-        *slash = '\0';
-        mkdir(parent, 0755);
-    }
-    free(parent);
-    if (mkdir(g_work, 0755) != 0) {
-        fprintf(stderr, "cannot create %s: %s\n", g_work, strerror(errno));
-        return 2;
-    }
-    for (size_t i = 0; i < sizeof TESTS / sizeof TESTS[0]; i++) {
-        if (strcmp(TESTS[i].name, argv[1]) != 0) continue;
-        struct timespec t0, t1;
-        clock_gettime(CLOCK_MONOTONIC, &t0);
-        TESTS[i].fn();
-        clock_gettime(CLOCK_MONOTONIC, &t1);
-        double dt = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-        fprintf(stderr, "%s: %s (%d failed checks, %.2f s)\n", argv[1], g_failures ? "FAILED" : "passed", g_failures, dt);
-        return g_failures ? 1 : 0;
-    }
-    fprintf(stderr, "unknown test '%s'\n", argv[1]);
-    return 2;
+    return cu_main(argc, argv, "harness_check", TESTS, sizeof TESTS / sizeof TESTS[0], &g_fmurun,
+                   &g_fmudir, &g_work);
 }

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "check_util.h"
 #include "fr_archive.h"
 #include "fr_csv.h"
 #include "fr_input.h"
@@ -17,18 +18,6 @@
 #include "zipwrite.h"
 
 #define PI 3.14159265358979323846
-
-static int g_failures; /* single-threaded test counter */
-
-#define CHECK(cond, ...)                                                   \
-    do {                                                                   \
-        if (!(cond)) {                                                     \
-            fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                  \
-            fputc('\n', stderr);                                           \
-            g_failures++;                                                  \
-        }                                                                  \
-    } while (0)
 
 static const char *MD_HEAD =
     "<?xml version=\"1.0\"?>\n"
@@ -419,6 +408,6 @@ int main(int argc, char **argv)
     test_grid();
     test_csv_split();
     test_extract(argv[1]);
-    fprintf(stderr, "harness.lib: %s (%d failed checks)\n", g_failures ? "FAILED" : "passed", g_failures);
-    return g_failures ? 1 : 0;
+    fprintf(stderr, "harness.lib: %s (%d failed checks)\n", tu_failures ? "FAILED" : "passed", tu_failures);
+    return tu_failures ? 1 : 0;
 }

@@ -15,32 +15,9 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
-static int failures;
-#define CHECK(cond, ...)                                                                \
-    do {                                                                                \
-        if (!(cond)) {                                                                  \
-            failures++;                                                                 \
-            fprintf(stderr, "%s:%d: CHECK failed: %s: ", __FILE__, __LINE__, #cond);    \
-            fprintf(stderr, __VA_ARGS__);                                               \
-            fputc('\n', stderr);                                                        \
-        }                                                                               \
-    } while (0)
+#include "check_util.h"
 
 static const char *fmurun, *fmu, *osc, *work;
-
-/* mkdir -p */
-static void make_dirs(const char *dir)
-{
-    char p[4096];
-    snprintf(p, sizeof p, "%s", dir);
-    for (char *s = p + 1; *s; s++)
-        if (*s == '/') {
-            *s = '\0';
-            mkdir(p, 0755);
-            *s = '/';
-        }
-    mkdir(p, 0755);
-}
 
 static int run(const char *args)
 {
@@ -121,7 +98,7 @@ int main(int argc, char **argv)
     fmu = argv[2];
     osc = argv[3];
     work = argv[4];
-    make_dirs(work);
+    cu_make_dirs(work);
     char path[4096], args[8192];
     snprintf(path, sizeof path, "%s/rudder_step.csv", work);
     FILE *f = fopen(path, "w");
@@ -161,7 +138,7 @@ int main(int argc, char **argv)
         snprintf(p2, sizeof p2, "%s/eu_%d.csv", work, k);
         CHECK(load(p2, &eu[k]) == 0, "Euler table %d", k);
     }
-    if (failures) {
+    if (tu_failures) {
         unload(&cs, 1);
         unload(me, 3);
         unload(eu, 2);
@@ -230,7 +207,7 @@ int main(int argc, char **argv)
     unload(&cs, 1);
     unload(me, 3);
     unload(eu, 2);
-    if (failures) fprintf(stderr, "harness.me_remus: %d check(s) failed\n", failures);
+    if (tu_failures) fprintf(stderr, "harness.me_remus: %d check(s) failed\n", tu_failures);
     else printf("harness.me_remus: all checks passed\n");
-    return failures ? 1 : 0;
+    return tu_failures ? 1 : 0;
 }

@@ -12,174 +12,37 @@
  *     anything runs.
  * The remus case sweeps the project's REMUS100.fmu (SWEEP_CHECK_REMUS) over two threads
  * against single runs, and checks that a positive rudder turns the vehicle to port. */
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/types.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-static const char *g_fmurun, *g_fmudir, *g_work; /* set once in main, read-only after */
-static int g_failures;                            /* test-local counter (single-threaded runner) */
+#include "check_util.h"
 
-#define CHECK(cond, ...)                                                   \
-    do {                                                                   \
-        if (!(cond)) {                                                     \
-            fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                  \
-            fputc('\n', stderr);                                           \
-            g_failures++;                                                  \
-        }                                                                  \
-    } while (0)
+static const char *g_fmurun, *g_fmudir, *g_work; /* set once in main, read-only after */
 
 /* The oscillator's display units as its modelDescription.xml defines them. */
 #define DEG_FACTOR 57.29577951308232
 #define RPM_FACTOR 60.0
 #define DEGC_OFFSET (-273.15)
 
-static char *cat_path(const char *dir, const char *name)
-{
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *p = malloc(n);
-    snprintf(p, n, "%s/%s", dir, name);
-    return p;
-}
-
-static char *wpath(const char *name) { return cat_path(g_work, name); }
-
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0, k;
-    char *buf = malloc(cap);
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n < 2) buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    return buf;
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f) {
-        fprintf(stderr, "cannot write %s: %s\n", path, strerror(errno));
-        exit(1);
-    }
-    fputs(text, f);
-    fclose(f);
-}
-
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d) return -1;
-    int n = 0;
-    for (struct dirent *e; (e = readdir(d));)
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
-    closedir(d);
-    return n;
-}
-
-static void rm_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0) return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        if (d) {
-            for (struct dirent *e; (e = readdir(d));) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                char *sub = cat_path(path, e->d_name);
-                rm_tree(sub);
-                free(sub);
-            }
-            closedir(d);
-        }
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
+static char *wpath(const char *name) { return cu_path(g_work, name); }
 
 /* ---- running fmurun ---- */
 
-typedef struct run_result {
-    int code;
-    char *out, *err;
-} run_result;
-
-static void free_result(run_result *r)
+static cu_result run_args(const char *const *args)
 {
-    free(r->out);
-    free(r->err);
-}
-
-static run_result run_args(const char *const *args)
-{
-    run_result r = {-1, NULL, NULL};
-    char *tmp = wpath("tmp"), *out = wpath("stdout.txt"), *err = wpath("stderr.txt");
-    rm_tree(tmp);
-    mkdir(tmp, 0700);
-    size_t n = 0;
-    while (args[n]) n++;
-    const char *wrapper = getenv("HARNESS_WRAPPER");
-    char *wcopy = wrapper ? strdup(wrapper) : NULL;
-    char *words[32];
-    size_t nw = 0;
-    for (char *save = NULL, *tok = wcopy ? strtok_r(wcopy, " ", &save) : NULL; tok && nw < 32;
-         tok = strtok_r(NULL, " ", &save))
-        words[nw++] = tok;
-    char **argv = calloc(nw + n + 2, sizeof *argv);
-    for (size_t i = 0; i < nw; i++) argv[i] = words[i];
-    argv[nw] = (char *)g_fmurun;
-    for (size_t i = 0; i < n; i++) argv[nw + 1 + i] = (char *)args[i];
-    fprintf(stderr, "$ fmurun");
-    for (size_t i = 0; i < n; i++) fprintf(stderr, " %s", args[i]);
-    fputc('\n', stderr);
-    pid_t pid = fork();
-    if (pid == 0) {
-        setenv("TMPDIR", tmp, 1);
-        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644), fe = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fo < 0 || fe < 0) _exit(126);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        if (nw) execvp(argv[0], argv);
-        else execv(g_fmurun, argv);
-        _exit(127);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (WIFSIGNALED(status)) fprintf(stderr, "fmurun died from signal %d\n", WTERMSIG(status));
-    r.out = read_text(out);
-    r.err = read_text(err);
-    if (!r.out) r.out = strdup("");
-    if (!r.err) r.err = strdup("");
-    fprintf(stderr, "  exit %d; stderr:\n%s", r.code, r.err);
-    int left = count_entries(tmp);
-    CHECK(left == 0, "fmurun left %d entries in its TMPDIR %s", left, tmp);
-    free(argv);
-    free(wcopy);
-    free(tmp);
-    free(out);
-    free(err);
-    return r;
+    const cu_fmurun how = {g_fmurun, g_work, NULL, 0};
+    return cu_run(&how, args);
 }
 
 /* Runs fmurun with args and checks its exit status; returns stderr (malloc'd). */
 static char *run_expect(int code, const char *const *args)
 {
-    run_result r = run_args(args);
+    cu_result r = run_args(args);
     CHECK(r.code == code, "exit status %d, expected %d", r.code, code);
     free(r.out);
     return r.err;
@@ -225,7 +88,7 @@ static void csv_free(csv *c)
 static int csv_read(const char *path, csv *c)
 {
     memset(c, 0, sizeof *c);
-    char *text = read_text(path);
+    char *text = cu_read_text(path, NULL);
     if (!text) return -1;
     char *fields[256];
     char *save = NULL;
@@ -293,24 +156,19 @@ static double max_err_x(const csv *d, const osc_case *p)
     return e;
 }
 
-static char *fmu(const char *id)
-{
-    char name[128];
-    snprintf(name, sizeof name, "%s.fmu", id);
-    return cat_path(g_fmudir, name);
-}
+static char *fmu(const char *id) { return cu_fmu_path(g_fmudir, id); }
 
 static char *run_file(const char *dir, size_t row)
 {
     char name[48];
     snprintf(name, sizeof name, "run_%zu.csv", row);
-    return cat_path(dir, name);
+    return cu_path(dir, name);
 }
 
 /* 1 if both files exist and have the same bytes. */
 static bool same_file(const char *a, const char *b)
 {
-    char *x = read_text(a), *y = read_text(b);
+    char *x = cu_read_text(a, NULL), *y = cu_read_text(b, NULL);
     bool same = x && y && strcmp(x, y) == 0;
     if (!same) fprintf(stderr, "%s and %s differ (or one is missing)\n", a, b);
     free(x);
@@ -345,8 +203,8 @@ static const char *const MAIN_SETS[][6] = {
 static char *main_sweep(const char *dir, const char *jobs)
 {
     char *table = wpath("main.csv"), *f = fmu("Oscillator");
-    write_text(table, MAIN_TABLE);
-    rm_tree(dir);
+    cu_write_text(table, MAIN_TABLE);
+    cu_rm_tree(dir);
     char *err = RUN_EXPECT(0, "--sweep", table, "--jobs", jobs, "--output-dir", dir, "--set", "w0=10", "--set",
                            "m=2", "--stop", "3", "--step", "0.01", f);
     free(table);
@@ -374,7 +232,7 @@ static void t_rows_match_single(void)
 {
     char *dir = wpath("sweep"), *f = fmu("Oscillator");
     free(main_sweep(dir, "2"));
-    CHECK(count_entries(dir) == (int)MAIN_ROWS + 1, "%d files in %s, expected %zu runs + summary", count_entries(dir),
+    CHECK(cu_count_entries(dir) == (int)MAIN_ROWS + 1, "%d files in %s, expected %zu runs + summary", cu_count_entries(dir),
           dir, MAIN_ROWS);
     check_closed_forms(dir);
     for (size_t r = 0; r < MAIN_ROWS; r++) {
@@ -406,7 +264,7 @@ static void t_jobs_identical(void)
     }
     /* the summaries agree in everything but the wall time */
     csv s1, s3;
-    char *p1 = cat_path(d1, "summary.csv"), *p3 = cat_path(d3, "summary.csv");
+    char *p1 = cu_path(d1, "summary.csv"), *p3 = cu_path(d3, "summary.csv");
     CHECK(csv_read(p1, &s1) == 0 && csv_read(p3, &s3) == 0, "no summary");
     CHECK(s1.nrows == MAIN_ROWS && s3.nrows == MAIN_ROWS && s1.ncols == s3.ncols, "summary shapes differ");
     for (size_t r = 0; r < s1.nrows && r < s3.nrows; r++)
@@ -433,7 +291,7 @@ static void t_summary(void)
     char *err = main_sweep(dir, "2");
     CHECK(strstr(err, "fmurun: 4 runs: 4 ok, 0 failed; 2 threads,") != NULL, "no closing line");
     free(err);
-    char *path = cat_path(dir, "summary.csv"), *text = read_text(path);
+    char *path = cu_path(dir, "summary.csv"), *text = cu_read_text(path, NULL);
     const char *head = "row,status,exit_code,end_time,wall_time_s,x,v,angle_out,speed_out,F_out,time_out,"
                        "resource_value,temp_out,count_out,steps,damped_out,label_out,message\n";
     CHECK(text && strncmp(text, head, strlen(head)) == 0, "summary header:\n%s", text ? text : "(none)");
@@ -474,12 +332,12 @@ static void t_summary(void)
 static void t_failing_row(void)
 {
     char *table = wpath("fail.csv"), *dir = wpath("sweep"), *f = fmu("Oscillator");
-    write_text(table, "w0,discard_at\n2,-1\n3,0.5\n1.5,-1\n4,1.25\n");
+    cu_write_text(table, "w0,discard_at\n2,-1\n3,0.5\n1.5,-1\n4,1.25\n");
     char *err = RUN_EXPECT(1, "--sweep", table, "--jobs", "2", "--output-dir", dir, "--stop", "2", "--step", "0.01", f);
     CHECK(strstr(err, "fmurun: 4 runs: 2 ok, 2 failed (run_2, run_4); 2 threads,") != NULL, "closing line");
     CHECK(strstr(err, "[run_2] ") != NULL && strstr(err, "[run_4] ") != NULL, "failed rows' lines not prefixed");
     free(err);
-    char *path = cat_path(dir, "summary.csv");
+    char *path = cu_path(dir, "summary.csv");
     csv s;
     CHECK(csv_read(path, &s) == 0 && s.nrows == 4, "summary");
     static const double end[] = {2.0, 0.5, 2.0, 1.25};
@@ -519,20 +377,20 @@ static void t_failing_row(void)
 static void expect_refused(const char *table_text, int code, const char *what, const char *const *extra)
 {
     char *table = wpath("bad.csv"), *dir = wpath("refused"), *f = fmu("Oscillator");
-    if (table_text) write_text(table, table_text);
+    if (table_text) cu_write_text(table, table_text);
     else unlink(table);
-    rm_tree(dir);
+    cu_rm_tree(dir);
     const char *args[32] = {"--sweep", table, "--output-dir", dir};
     size_t n = 4;
     for (size_t i = 0; extra && extra[i] && n < 30; i++) args[n++] = extra[i];
     args[n++] = f;
     args[n] = NULL;
-    run_result r = run_args(args);
+    cu_result r = run_args(args);
     CHECK(r.code == code, "exit status %d, expected %d", r.code, code);
     CHECK(strstr(r.err, what) != NULL, "stderr lacks \"%s\"", what);
     CHECK(!strstr(r.err, " runs: "), "something ran");
-    CHECK(count_entries(dir) <= 0, "%d files written to %s", count_entries(dir), dir);
-    free_result(&r);
+    CHECK(cu_count_entries(dir) <= 0, "%d files written to %s", cu_count_entries(dir), dir);
+    cu_free_result(&r);
     free(table);
     free(dir);
     free(f);
@@ -563,7 +421,7 @@ static void t_bad_table(void)
     expect_refused("w0\n1\n", 2, "--sweep cannot be combined with --output",
                    (const char *const[]){"--output", "x.csv", NULL});
     char *in = wpath("in.csv");
-    write_text(in, "time,F\n0,1\n1,2\n");
+    cu_write_text(in, "time,F\n0,1\n1,2\n");
     expect_refused("F,w0\n1,2\n", 2, "'F' is given both by the sweep table and by the input file",
                    (const char *const[]){"--input", in, NULL});
     free(in);
@@ -576,10 +434,10 @@ static void t_units(void)
 {
     char *table = wpath("units.csv"), *dir = wpath("sweep"), *f = fmu("Oscillator");
     /* column units (display units, an offset unit, the base unit) and units in plain cells */
-    write_text(table, "angle [deg],speed [rpm],temp [degC],w0 [rad/s],F\n"
+    cu_write_text(table, "angle [deg],speed [rpm],temp [degC],w0 [rad/s],F\n"
                       "30,1500,25,3,0 N\n"
                       "-90,60,-273.15,1.5,0\n");
-    rm_tree(dir);
+    cu_rm_tree(dir);
     RUN_OK("--sweep", table, "--jobs", "2", "--output-dir", dir, "--stop", "1", "--step", "0.1", f);
     static const double angle[] = {30.0, -90.0}, rpm[] = {1500.0, 60.0}, degc[] = {25.0, -273.15}, w[] = {3.0, 1.5};
     static const char *const single[][5] = {
@@ -612,8 +470,8 @@ static void t_units(void)
         free(rp);
     }
     /* a unit in a cell of a plain column, as --set takes it */
-    write_text(table, "angle,speed\n10deg,120rpm\n0.5,2\n");
-    rm_tree(dir);
+    cu_write_text(table, "angle,speed\n10deg,120rpm\n0.5,2\n");
+    cu_rm_tree(dir);
     RUN_OK("--sweep", table, "--jobs", "1", "--output-dir", dir, "--stop", "1", "--step", "0.5", f);
     static const double cell_angle[] = {10.0 / DEG_FACTOR, 0.5}, cell_speed[] = {2.0, 2.0};
     for (size_t r = 0; r < 2; r++) {
@@ -641,14 +499,14 @@ static void t_remus(void)
     CHECK(remus && access(remus, R_OK) == 0, "SWEEP_CHECK_REMUS (the REMUS100.fmu) is not readable");
     if (!remus || access(remus, R_OK) != 0) return;
     char *table = wpath("remus.csv"), *d1 = wpath("remus1"), *d2 = wpath("remus2");
-    write_text(table, "delta_r [deg],trim_speed\n5,1.54\n-5,1.54\n10,2.0\n-10,1.3\n");
+    cu_write_text(table, "delta_r [deg],trim_speed\n5,1.54\n-5,1.54\n10,2.0\n-10,1.3\n");
     static const char *const sets[][2] = {{"delta_r=5deg", "trim_speed=1.54"},
                                           {"delta_r=-5deg", "trim_speed=1.54"},
                                           {"delta_r=10deg", "trim_speed=2.0"},
                                           {"delta_r=-10deg", "trim_speed=1.3"}};
     const char *opts[] = {"--stop", "6", "--step", "0.05", "--output-vars", "x,y,z,psi,u,r"};
-    rm_tree(d1);
-    rm_tree(d2);
+    cu_rm_tree(d1);
+    cu_rm_tree(d2);
     RUN_OK("--sweep", table, "--jobs", "2", "--output-dir", d2, opts[0], opts[1], opts[2], opts[3], opts[4], opts[5],
            remus);
     RUN_OK("--sweep", table, "--jobs", "1", "--output-dir", d1, opts[0], opts[1], opts[2], opts[3], opts[4], opts[5],
@@ -677,12 +535,7 @@ static void t_remus(void)
     free(d2);
 }
 
-typedef struct test_case {
-    const char *name;
-    void (*fn)(void);
-} test_case;
-
-static const test_case TESTS[] = {
+static const cu_case TESTS[] = {
     {"rows_match_single", t_rows_match_single},
     {"jobs_identical", t_jobs_identical},
     {"summary", t_summary},
@@ -694,29 +547,6 @@ static const test_case TESTS[] = {
 
 int main(int argc, char **argv)
 {
-    if (argc != 5) {
-        fprintf(stderr, "usage: sweep_check TEST FMURUN FMUDIR WORKDIR\n");
-        return 2;
-    }
-    g_fmurun = argv[2];
-    g_fmudir = argv[3];
-    g_work = argv[4];
-    rm_tree(g_work);
-    char *p = strdup(g_work);
-    for (char *s = p + 1; *s; s++)
-        if (*s == '/') {
-            *s = '\0';
-            mkdir(p, 0755);
-            *s = '/';
-        }
-    mkdir(p, 0755);
-    free(p);
-    for (size_t i = 0; i < sizeof TESTS / sizeof TESTS[0]; i++)
-        if (strcmp(TESTS[i].name, argv[1]) == 0) {
-            TESTS[i].fn();
-            if (g_failures) fprintf(stderr, "%d check(s) failed\n", g_failures);
-            return g_failures ? 1 : 0;
-        }
-    fprintf(stderr, "sweep_check: no test '%s'\n", argv[1]);
-    return 2;
+    return cu_main(argc, argv, "sweep_check", TESTS, sizeof TESTS / sizeof TESTS[0], &g_fmurun, &g_fmudir,
+                   &g_work);
 }

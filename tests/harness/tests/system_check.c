@@ -11,9 +11,6 @@
  *   chain a' = 1 (a(0) = 0.25 m) -> b' = a in km:
  *     Jacobi b_k = h/1000 (0.25 k + h k(k-1)/2), Gauss-Seidel b_k = h/1000 (0.25 k + h k(k+1)/2)
  * never against numbers fmurun printed. Malformed systems must fail with their message. */
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -22,179 +19,23 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "check_util.h"
 #include "zipwrite.h"
 
 static const char *g_fmurun, *g_fmudir, *g_work; /* set once in main, read-only after */
-static int g_failures;                            /* test-local counter (single-threaded runner) */
-
-#define CHECK(cond, ...)                                                   \
-    do {                                                                   \
-        if (!(cond)) {                                                     \
-            fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                  \
-            fputc('\n', stderr);                                           \
-            g_failures++;                                                  \
-        }                                                                  \
-    } while (0)
-
-static char *cat_path(const char *dir, const char *name)
-{
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *p = malloc(n);
-    snprintf(p, n, "%s/%s", dir, name);
-    return p;
-}
-
-static char *wpath(const char *name) { return cat_path(g_work, name); }
-
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0, k;
-    char *buf = malloc(cap);
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n < 2) buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    return buf;
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f) {
-        fprintf(stderr, "cannot write %s: %s\n", path, strerror(errno));
-        exit(1);
-    }
-    fputs(text, f);
-    fclose(f);
-}
-
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d) return -1;
-    int n = 0;
-    for (struct dirent *e; (e = readdir(d));)
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
-    closedir(d);
-    return n;
-}
-
-static void rm_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0) return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        if (d) {
-            for (struct dirent *e; (e = readdir(d));) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                char *sub = cat_path(path, e->d_name);
-                rm_tree(sub);
-                free(sub);
-            }
-            closedir(d);
-        }
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
-
-static void copy_file(const char *from, const char *to)
-{
-    FILE *in = fopen(from, "rb"), *out = fopen(to, "wb");
-    if (!in || !out) {
-        fprintf(stderr, "cannot copy %s to %s\n", from, to);
-        exit(1);
-    }
-    char buf[65536];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, in)) > 0) fwrite(buf, 1, n, out);
-    fclose(in);
-    fclose(out);
-}
+static char *wpath(const char *name) { return cu_path(g_work, name); }
 
 /* ---- running fmurun ---- */
 
-typedef struct run_result {
-    int code;
-    char *out, *err;
-} run_result;
-
-static void free_result(run_result *r)
+static cu_result run_args(const char *const *args)
 {
-    free(r->out);
-    free(r->err);
-}
-
-static run_result run_args(const char *const *args)
-{
-    run_result r = {-1, NULL, NULL};
-    char *tmp = wpath("tmp"), *out = wpath("stdout.txt"), *err = wpath("stderr.txt");
-    rm_tree(tmp);
-    mkdir(tmp, 0700);
-    size_t n = 0;
-    while (args[n]) n++;
-    const char *wrapper = getenv("HARNESS_WRAPPER");
-    char *wcopy = wrapper ? strdup(wrapper) : NULL;
-    char *words[32];
-    size_t nw = 0;
-    for (char *save = NULL, *tok = wcopy ? strtok_r(wcopy, " ", &save) : NULL; tok && nw < 32;
-         tok = strtok_r(NULL, " ", &save))
-        words[nw++] = tok;
-    char **argv = calloc(nw + n + 2, sizeof *argv);
-    for (size_t i = 0; i < nw; i++) argv[i] = words[i];
-    argv[nw] = (char *)g_fmurun;
-    for (size_t i = 0; i < n; i++) argv[nw + 1 + i] = (char *)args[i];
-    fprintf(stderr, "$ fmurun");
-    for (size_t i = 0; i < n; i++) fprintf(stderr, " %s", args[i]);
-    fputc('\n', stderr);
-    pid_t pid = fork();
-    if (pid == 0) {
-        setenv("TMPDIR", tmp, 1);
-        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644), fe = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fo < 0 || fe < 0) _exit(126);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        if (nw) execvp(argv[0], argv);
-        else execv(g_fmurun, argv);
-        _exit(127);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (WIFSIGNALED(status)) fprintf(stderr, "fmurun died from signal %d\n", WTERMSIG(status));
-    r.out = read_text(out);
-    r.err = read_text(err);
-    if (!r.out) r.out = strdup("");
-    if (!r.err) r.err = strdup("");
-    fprintf(stderr, "  exit %d; stderr:\n%s", r.code, r.err);
-    int left = count_entries(tmp);
-    CHECK(left == 0, "fmurun left %d entries in its TMPDIR %s", left, tmp);
-    free(argv);
-    free(wcopy);
-    free(tmp);
-    free(out);
-    free(err);
-    return r;
+    const cu_fmurun how = {g_fmurun, g_work, NULL, 0};
+    return cu_run(&how, args);
 }
 
 #define RUN(...) run_args((const char *const[]){__VA_ARGS__, NULL})
-
-static void expect_fail(run_result r, int code, const char *what)
-{
-    CHECK(r.code == code, "exit status %d, expected %d", r.code, code);
-    CHECK(strstr(r.err, what) != NULL, "stderr lacks \"%s\"", what);
-    free_result(&r);
-}
 
 /* ---- the result CSV ---- */
 
@@ -215,7 +56,7 @@ static void csv_free(csv *c)
 static int csv_read(const char *path, csv *c)
 {
     memset(c, 0, sizeof *c);
-    char *text = read_text(path);
+    char *text = cu_read_text(path, NULL);
     if (!text) return -1;
     int rc = 0;
     char *save = NULL;
@@ -301,16 +142,11 @@ static char *write_ssd(const char *name, const char *fmt, ...)
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
     char *p = wpath(name);
-    write_text(p, buf);
+    cu_write_text(p, buf);
     return p;
 }
 
-static char *fmu(const char *id)
-{
-    char name[128];
-    snprintf(name, sizeof name, "%s.fmu", id);
-    return cat_path(g_fmudir, name);
-}
+static char *fmu(const char *id) { return cu_fmu_path(g_fmudir, id); }
 
 /* The loop a' = b, b' = -a: a.x -> b.u through factor -1, b.x -> a.u. first names the
  * component listed first. */
@@ -394,13 +230,13 @@ static void t_loop_jacobi(void)
 {
     char *f = fmu("Integrator"), *ssd = loop_ssd("loop.ssd", false, f), *o = wpath("out.csv");
     /* defaults: stop and step from the .ssd's DefaultExperiment and OSP annotation; Jacobi */
-    run_result r = RUN("--system", ssd, "--output", o);
+    cu_result r = RUN("--system", ssd, "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     check_loop(o, false, 0.1, 20);
     r = RUN("--system", ssd, "--master", "jacobi", "--step", "0.05", "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     check_loop(o, false, 0.05, 40);
     free(f);
     free(ssd);
@@ -410,10 +246,10 @@ static void t_loop_jacobi(void)
 static void t_loop_gauss_seidel(void)
 {
     char *f = fmu("Integrator"), *ssd = loop_ssd("loop.ssd", false, f), *o = wpath("out.csv");
-    run_result r = RUN("--system", ssd, "--master", "gauss-seidel", "--output", o);
+    cu_result r = RUN("--system", ssd, "--master", "gauss-seidel", "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
     CHECK(strstr(r.err, "Gauss-Seidel order: a, b") != NULL, "no note of the order a, b");
-    free_result(&r);
+    cu_free_result(&r);
     check_loop(o, true, 0.1, 20);
     free(f);
     free(ssd);
@@ -425,10 +261,10 @@ static void t_loop_gauss_seidel(void)
 static void t_loop_order(void)
 {
     char *f = fmu("Integrator"), *ssd = loop_ssd("loop_b_first.ssd", true, f), *o = wpath("out.csv");
-    run_result r = RUN("--system", ssd, "--master", "gs", "--output", o);
+    cu_result r = RUN("--system", ssd, "--master", "gs", "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
     CHECK(strstr(r.err, "Gauss-Seidel order: b, a") != NULL, "no note of the order b, a");
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0, "cannot read %s", o);
     CHECK(d.nrows == 21, "%zu rows", d.nrows);
@@ -517,24 +353,24 @@ static void t_chain(void)
     char *fa = fmu("Integrator"), *fb = fmu("IntegratorKm"), *o = wpath("out.csv");
     char *ssd = write_ssd("chain.ssd", CHAIN, fb, fa, CHAIN_UNITS);
     /* the .ssd binds a.g = 3; --set overrides it */
-    run_result r = RUN("--system", ssd, "--set", "a.g=1", "--output-vars", CHAIN_VARS, "--output", o);
+    cu_result r = RUN("--system", ssd, "--set", "a.g=1", "--output-vars", CHAIN_VARS, "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     check_chain(o, false, 0.1, 10);
     r = RUN("--system", ssd, "--set", "a.g=1", "--master", "gauss-seidel", "--output-vars", CHAIN_VARS, "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
     CHECK(strstr(r.err, "Gauss-Seidel order: a, b") != NULL, "a feeds b, so a goes first");
-    free_result(&r);
+    cu_free_result(&r);
     check_chain(o, true, 0.1, 10);
     r = RUN("--system", ssd, "--set", "a.g=1", "--master", "gauss-seidel", "--step", "0.25", "--output-vars",
             CHAIN_VARS, "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     check_chain(o, true, 0.25, 4);
     /* without --set the binding g = 3 holds: a_k = 0.25 + 3 k h */
     r = RUN("--system", ssd, "--output-vars", "a.x", "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0 && d.nrows == 11 && d.ncols == 2, "a.x only, 11 rows");
     CHECK(near(cv(&d, 10, "a.x"), 0.25 + 3.0, 1e-13), "a.x(1) = %.17g, expected 3.25 (g bound to 3)", cv(&d, 10, "a.x"));
@@ -550,10 +386,10 @@ static void t_default_columns(void)
 {
     char *fa = fmu("Integrator"), *fb = fmu("IntegratorKm"), *o = wpath("out.csv");
     char *ssd = write_ssd("chain.ssd", CHAIN, fb, fa, CHAIN_UNITS);
-    run_result r = RUN("--system", ssd, "--output", o);
+    cu_result r = RUN("--system", ssd, "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
-    char *text = read_text(o);
+    cu_free_result(&r);
+    char *text = cu_read_text(o, NULL);
     CHECK(text && strncmp(text, "time,b.u,b.ticks_in,b.flag_in,a.x,a.steps,a.odd\n", 48) == 0, "header: %.80s",
           text ? text : "(none)");
     free(text);
@@ -563,7 +399,7 @@ static void t_default_columns(void)
     size_t lines = 0;
     for (const char *p = r.out; *p; p++) lines += *p == '\n';
     CHECK(lines == 4, "%zu lines on stdout, expected header + 3 rows", lines);
-    free_result(&r);
+    cu_free_result(&r);
     free(fa);
     free(fb);
     free(o);
@@ -575,17 +411,17 @@ static void t_ssp(void)
 {
     char *f = fmu("Integrator"), *o1 = wpath("ssd.csv"), *o2 = wpath("ssp.csv"), *o3 = wpath("dir.csv");
     char *ssd = loop_ssd("loop.ssd", false, f);
-    run_result r = RUN("--system", ssd, "--master", "gauss-seidel", "--output", o1);
+    cu_result r = RUN("--system", ssd, "--master", "gauss-seidel", "--output", o1);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     char *dir = wpath("loop_ssp");
-    rm_tree(dir);
+    cu_rm_tree(dir);
     mkdir(dir, 0755);
-    char *res = cat_path(dir, "resources");
+    char *res = cu_path(dir, "resources");
     mkdir(res, 0755);
-    char *inner = cat_path(res, "Integrator.fmu");
-    copy_file(f, inner);
-    char *inner_ssd = cat_path(dir, "SystemStructure.ssd");
+    char *inner = cu_path(res, "Integrator.fmu");
+    CHECK(cu_copy_file(f, inner) == 0, "copy %s to %s", f, inner);
+    char *inner_ssd = cu_path(dir, "SystemStructure.ssd");
     free(loop_ssd("loop_ssp/SystemStructure.ssd", false, "resources/Integrator.fmu"));
     char *ssp = wpath("loop.ssp");
     zw *z = zw_open(ssp);
@@ -594,11 +430,11 @@ static void t_ssp(void)
           "cannot write %s", ssp);
     r = RUN("--system", ssp, "--master", "gauss-seidel", "--output", o2);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     r = RUN("--system", dir, "--master", "gauss-seidel", "--output", o3);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
-    char *t1 = read_text(o1), *t2 = read_text(o2), *t3 = read_text(o3);
+    cu_free_result(&r);
+    char *t1 = cu_read_text(o1, NULL), *t2 = cu_read_text(o2, NULL), *t3 = cu_read_text(o3, NULL);
     CHECK(t1 && t2 && strcmp(t1, t2) == 0, ".ssp and .ssd runs differ");
     CHECK(t1 && t3 && strcmp(t1, t3) == 0, "folder and .ssd runs differ");
     check_loop(o2, true, 0.1, 20);
@@ -622,12 +458,12 @@ static void t_discard(void)
 {
     char *f = fmu("Integrator"), *ssd = loop_ssd("loop.ssd", false, f), *o = wpath("out.csv");
     for (int gs = 0; gs < 2; gs++) {
-        run_result r = RUN("--system", ssd, "--master", gs ? "gauss-seidel" : "jacobi", "--set", "b.fail_at=0.35",
+        cu_result r = RUN("--system", ssd, "--master", gs ? "gauss-seidel" : "jacobi", "--set", "b.fail_at=0.35",
                            "--output", o);
         CHECK(r.code == 1, "exit %d, expected 1", r.code);
         CHECK(strstr(r.err, "component 'b': fmi2DoStep from t=0.30000000000000004") && strstr(r.err, "fmi2Discard"),
               "message names the component, the step and the status");
-        free_result(&r);
+        cu_free_result(&r);
         csv d;
         CHECK(csv_read(o, &d) == 0, "cannot read %s", o);
         /* Jacobi writes the row at t before stepping; Gauss-Seidel after all stepped */
@@ -661,7 +497,7 @@ static void expect_bad(const char *connectors_a, const char *connections, int co
                           "</ssd:Elements><ssd:Connections>\n%s</ssd:Connections></ssd:System>\n"
                           "</ssd:SystemStructureDescription>\n",
                           f, connectors_a, f, connections);
-    expect_fail(RUN("--system", ssd), code, what);
+    cu_expect_fail(RUN("--system", ssd), code, what);
     free(ssd);
     free(f);
 }
@@ -672,15 +508,15 @@ static void expect_bad(const char *connectors_a, const char *connections, int co
 static void t_bad_xml(void)
 {
     char *p = wpath("bad.ssd");
-    write_text(p, "<?xml version=\"1.0\"?>\n<ssd:SystemStructureDescription version=\"1.0\" " NS ">\n<ssd:System>\n");
-    expect_fail(RUN("--system", p), 3, "not a valid XML document");
-    write_text(p, "<?xml version=\"1.0\"?>\n<SystemStructureDescription version=\"1.0\" name=\"x\"/>\n");
-    expect_fail(RUN("--system", p), 3, "not an SSP system structure");
-    write_text(p, "<?xml version=\"1.0\"?>\n<!DOCTYPE x [<!ENTITY e \"e\">]>\n"
+    cu_write_text(p, "<?xml version=\"1.0\"?>\n<ssd:SystemStructureDescription version=\"1.0\" " NS ">\n<ssd:System>\n");
+    cu_expect_fail(RUN("--system", p), 3, "not a valid XML document");
+    cu_write_text(p, "<?xml version=\"1.0\"?>\n<SystemStructureDescription version=\"1.0\" name=\"x\"/>\n");
+    cu_expect_fail(RUN("--system", p), 3, "not an SSP system structure");
+    cu_write_text(p, "<?xml version=\"1.0\"?>\n<!DOCTYPE x [<!ENTITY e \"e\">]>\n"
                   "<ssd:SystemStructureDescription version=\"1.0\" name=\"x\" " NS "/>\n");
-    expect_fail(RUN("--system", p), 3, "<!DOCTYPE> is not allowed");
+    cu_expect_fail(RUN("--system", p), 3, "<!DOCTYPE> is not allowed");
     char *missing = wpath("nosuch.ssd");
-    expect_fail(RUN("--system", missing), 3, "cannot open");
+    cu_expect_fail(RUN("--system", missing), 3, "cannot open");
     free(missing);
     free(p);
 }
@@ -694,7 +530,7 @@ static void t_missing_component(void)
                                    "name=\"bad\" " NS ">\n<ssd:System name=\"bad\"><ssd:Elements>\n"
                                    "<ssd:Component name=\"a\" source=\"resources/nosuch.fmu\"/>\n"
                                    "</ssd:Elements></ssd:System></ssd:SystemStructureDescription>\n");
-    expect_fail(RUN("--system", p), 3, "component 'a' (source \"resources/nosuch.fmu\"): cannot open");
+    cu_expect_fail(RUN("--system", p), 3, "component 'a' (source \"resources/nosuch.fmu\"): cannot open");
     free(p);
 }
 
@@ -746,12 +582,12 @@ static void t_structure_errors(void)
     /* units that differ need definitions */
     char *fa = fmu("Integrator"), *fb = fmu("IntegratorKm");
     char *ssd = write_ssd("chain.ssd", CHAIN, fb, fa, "<ssc:Unit name=\"m\"><ssc:BaseUnit m=\"1\"/></ssc:Unit>");
-    expect_fail(RUN("--system", ssd), 3, "does not define 'km'");
+    cu_expect_fail(RUN("--system", ssd), 3, "does not define 'km'");
     free(ssd);
     ssd = write_ssd("chain.ssd", CHAIN, fb, fa,
                     "<ssc:Unit name=\"m\"><ssc:BaseUnit m=\"1\"/></ssc:Unit><ssc:Unit name=\"km\"><ssc:BaseUnit "
                     "s=\"1\"/></ssc:Unit>");
-    expect_fail(RUN("--system", ssd), 3, "not of the same kind");
+    cu_expect_fail(RUN("--system", ssd), 3, "not of the same kind");
     free(ssd);
     free(fa);
     free(fb);
@@ -764,34 +600,34 @@ static void t_binding_errors(void)
                             "<ssd:System name=\"p\"><ssd:Elements>\n<ssd:Component name=\"a\" source=\"%s\">\n%s"
                             "</ssd:Component>\n</ssd:Elements></ssd:System></ssd:SystemStructureDescription>\n";
     char *p = write_ssd("p.ssd", T, f, PARAMS(REAL("nosuch", "1")));
-    expect_fail(RUN("--system", p), 3, "p.ssd:6: parameter binding of component 'a': ");
-    expect_fail(RUN("--system", p), 3, "Integrator.fmu has no variable 'nosuch'");
+    cu_expect_fail(RUN("--system", p), 3, "p.ssd:6: parameter binding of component 'a': ");
+    cu_expect_fail(RUN("--system", p), 3, "Integrator.fmu has no variable 'nosuch'");
     free(p);
     p = write_ssd("p.ssd", T, f, PARAMS("<ssv:Parameter name=\"g\"><ssv:Real value=\"2\" unit=\"deg\"/></ssv:Parameter>\n"));
-    expect_fail(RUN("--system", p), 3, "'deg' is neither that unit nor one of its display units");
+    cu_expect_fail(RUN("--system", p), 3, "'deg' is neither that unit nor one of its display units");
     free(p);
     p = write_ssd("p.ssd", T, f, PARAMS("<ssv:Parameter name=\"g\"><ssv:Integer value=\"2\"/></ssv:Parameter>\n"));
-    expect_fail(RUN("--system", p), 3, "is given as Integer but the FMU's variable is Real");
+    cu_expect_fail(RUN("--system", p), 3, "is given as Integer but the FMU's variable is Real");
     free(p);
     p = write_ssd("p.ssd", T, f, PARAMS("<ssv:Parameter name=\"time_out\"><ssv:Real value=\"2\"/></ssv:Parameter>\n"));
-    expect_fail(RUN("--system", p), 3, "is computed by the FMU and cannot be set");
+    cu_expect_fail(RUN("--system", p), 3, "is computed by the FMU and cannot be set");
     free(p);
     p = write_ssd("p.ssd", T, f,
                   PARAMS("<ssv:Parameter name=\"g\"><ssv:Real value=\"2\"/><ssv:Real value=\"3\"/></ssv:Parameter>\n"));
-    expect_fail(RUN("--system", p), 3, "parameter 'g' has more than one value element");
+    cu_expect_fail(RUN("--system", p), 3, "parameter 'g' has more than one value element");
     free(p);
     /* an external .ssv file, and one that is missing */
     char *ssv = wpath("values.ssv");
-    write_text(ssv, "<?xml version=\"1.0\"?>\n<ssv:ParameterSet version=\"1.0\" name=\"v\" " NS ">\n<ssv:Parameters>\n"
+    cu_write_text(ssv, "<?xml version=\"1.0\"?>\n<ssv:ParameterSet version=\"1.0\" name=\"v\" " NS ">\n<ssv:Parameters>\n"
                     "<ssv:Parameter name=\"x\"><ssv:Real value=\"0.5\"/></ssv:Parameter>\n"
                     "<ssv:Parameter name=\"u\"><ssv:Real value=\"2\"/></ssv:Parameter>\n"
                     "</ssv:Parameters></ssv:ParameterSet>\n");
     p = write_ssd("p.ssd", T, f,
                   "<ssd:ParameterBindings><ssd:ParameterBinding source=\"values.ssv\"/></ssd:ParameterBindings>\n");
     char *o = wpath("out.csv");
-    run_result r = RUN("--system", p, "--output-vars", "a.x", "--output", o);
+    cu_result r = RUN("--system", p, "--output-vars", "a.x", "--output", o);
     CHECK(r.code == 0, "exit %d", r.code);
-    free_result(&r);
+    cu_free_result(&r);
     csv d;
     CHECK(csv_read(o, &d) == 0 && d.nrows == 11, "11 rows (the FMU's own DefaultExperiment: 1 s in 0.1 s)");
     CHECK(near(cv(&d, 10, "a.x"), 0.5 + 2.0, 1e-13), "x(1) = %.17g, expected 0.5 + 1 s * 2", cv(&d, 10, "a.x"));
@@ -799,7 +635,7 @@ static void t_binding_errors(void)
     free(p);
     p = write_ssd("p.ssd", T, f,
                   "<ssd:ParameterBindings><ssd:ParameterBinding source=\"nosuch.ssv\"/></ssd:ParameterBindings>\n");
-    expect_fail(RUN("--system", p), 3, "parameter binding of component 'a': cannot open 'nosuch.ssv'");
+    cu_expect_fail(RUN("--system", p), 3, "parameter binding of component 'a': cannot open 'nosuch.ssv'");
     free(p);
     free(o);
     free(ssv);
@@ -813,23 +649,23 @@ static void t_ssp_hostile(void)
     free(loop_ssd("SystemStructure.ssd", false, "../Integrator.fmu"));
     zw *z = zw_open(ssp);
     CHECK(z && zw_add_file(z, "SystemStructure.ssd", ssd) == 0 && zw_close(z) == 0, "zip");
-    expect_fail(RUN("--system", ssp), 3, "leaves the .ssp archive");
+    cu_expect_fail(RUN("--system", ssp), 3, "leaves the .ssp archive");
     /* an absolute source */
     free(loop_ssd("SystemStructure.ssd", false, f));
     z = zw_open(ssp);
     CHECK(z && zw_add_file(z, "SystemStructure.ssd", ssd) == 0 && zw_close(z) == 0, "zip");
-    expect_fail(RUN("--system", ssp), 3, "is an absolute path; inside an .ssp");
+    cu_expect_fail(RUN("--system", ssp), 3, "is an absolute path; inside an .ssp");
     /* a zip-slip entry: the same reader as for FMUs refuses it */
     z = zw_open(ssp);
     CHECK(z && zw_add_bytes(z, "../evil.txt", "x", 1, ZW_MODE_FILE) == 0 && zw_close(z) == 0, "zip");
-    expect_fail(RUN("--system", ssp), 3, "path traversal refused");
+    cu_expect_fail(RUN("--system", ssp), 3, "path traversal refused");
     z = zw_open(ssp);
     CHECK(z && zw_add_bytes(z, "resources/link", "/etc/passwd", 11, ZW_MODE_LINK) == 0 && zw_close(z) == 0, "zip");
-    expect_fail(RUN("--system", ssp), 3, "symbolic link");
+    cu_expect_fail(RUN("--system", ssp), 3, "symbolic link");
     /* no SystemStructure.ssd */
     z = zw_open(ssp);
     CHECK(z && zw_add_file(z, "resources/Integrator.fmu", f) == 0 && zw_close(z) == 0, "zip");
-    expect_fail(RUN("--system", ssp), 3, "no SystemStructure.ssd at its top level");
+    cu_expect_fail(RUN("--system", ssp), 3, "no SystemStructure.ssd at its top level");
     free(f);
     free(ssp);
     free(ssd);
@@ -838,34 +674,34 @@ static void t_ssp_hostile(void)
 static void t_usage(void)
 {
     char *f = fmu("Integrator"), *ssd = loop_ssd("loop.ssd", false, f);
-    expect_fail(RUN(f, "--master", "jacobi"), 2, "--master needs --system");
-    expect_fail(RUN("--system", ssd, "--master", "newton"), 2, "expected jacobi or gauss-seidel");
-    expect_fail(RUN("--system", ssd, f), 2, "cannot be combined with an FMU argument");
-    expect_fail(RUN("--system", ssd, "--plot", "x.png"), 2, "--plot needs --output");
-    expect_fail(RUN("--system", ssd, "--input", "in.csv"), 2, "--input is not supported with --system");
-    expect_fail(RUN("--system", ssd, "--instance-name", "n"), 2, "--instance-name is not used with --system");
-    expect_fail(RUN("--system", ssd, "--set", "g=2"), 2, "name a variable as COMPONENT.NAME");
-    expect_fail(RUN("--system", ssd, "--set", "a.nosuch=2"), 2, "component 'a' has no variable 'nosuch'");
-    expect_fail(RUN("--system", ssd, "--set", "a.g=fast"), 2, "is not a number");
-    expect_fail(RUN("--system", ssd, "--output-vars", "a.x,c.x"), 2, "'c.x': with --system, name variables");
-    expect_fail(RUN("--system", ssd, "--output-vars", "a.x,a.x"), 2, "'a.x' is listed twice");
-    expect_fail(RUN("--system", ssd, "--output-vars", "a.label"), 2, "is a String");
+    cu_expect_fail(RUN(f, "--master", "jacobi"), 2, "--master needs --system");
+    cu_expect_fail(RUN("--system", ssd, "--master", "newton"), 2, "expected jacobi or gauss-seidel");
+    cu_expect_fail(RUN("--system", ssd, f), 2, "cannot be combined with an FMU argument");
+    cu_expect_fail(RUN("--system", ssd, "--plot", "x.png"), 2, "--plot needs --output");
+    cu_expect_fail(RUN("--system", ssd, "--input", "in.csv"), 2, "--input is not supported with --system");
+    cu_expect_fail(RUN("--system", ssd, "--instance-name", "n"), 2, "--instance-name is not used with --system");
+    cu_expect_fail(RUN("--system", ssd, "--set", "g=2"), 2, "name a variable as COMPONENT.NAME");
+    cu_expect_fail(RUN("--system", ssd, "--set", "a.nosuch=2"), 2, "component 'a' has no variable 'nosuch'");
+    cu_expect_fail(RUN("--system", ssd, "--set", "a.g=fast"), 2, "is not a number");
+    cu_expect_fail(RUN("--system", ssd, "--output-vars", "a.x,c.x"), 2, "'c.x': with --system, name variables");
+    cu_expect_fail(RUN("--system", ssd, "--output-vars", "a.x,a.x"), 2, "'a.x' is listed twice");
+    cu_expect_fail(RUN("--system", ssd, "--output-vars", "a.label"), 2, "is a String");
     /* a step that does not divide the interval: the last one is shorter and ends at stop */
     char *o = wpath("out.csv");
-    run_result s = RUN("--system", ssd, "--step", "0.3", "--output", o);
+    cu_result s = RUN("--system", ssd, "--step", "0.3", "--output", o);
     CHECK(s.code == 0, "exit %d", s.code);
-    free_result(&s);
+    cu_free_result(&s);
     csv d;
     CHECK(csv_read(o, &d) == 0 && d.nrows == 8, "8 rows for 0, 0.3, ..., 1.8, 2");
     CHECK(cv(&d, 6, "time") == 6 * 0.3 && cv(&d, 7, "time") == 2.0, "times %.17g %.17g", cv(&d, 6, "time"),
           cv(&d, 7, "time"));
     csv_free(&d);
     free(o);
-    run_result r = RUN("--help");
+    cu_result r = RUN("--help");
     CHECK(r.code == 0 && strstr(r.out, "--master ALGORITHM") && strstr(r.out, "gauss-seidel") &&
               strstr(r.out, "COMPONENT.NAME"),
           "--help documents --system and --master");
-    free_result(&r);
+    cu_free_result(&r);
     free(f);
     free(ssd);
 }
@@ -884,10 +720,10 @@ static void t_remus_autopilot(void)
     char *o = wpath("out.csv");
     double zend[2] = {NAN, NAN};
     for (int gs = 0; gs < 2; gs++) {
-        run_result r = RUN("--system", ssp, "--master", gs ? "gauss-seidel" : "jacobi", "--output", o);
+        cu_result r = RUN("--system", ssp, "--master", gs ? "gauss-seidel" : "jacobi", "--output", o);
         CHECK(r.code == 0, "exit %d", r.code);
         CHECK(!gs || strstr(r.err, "Gauss-Seidel order: vehicle, autopilot"), "order note");
-        free_result(&r);
+        cu_free_result(&r);
         csv d;
         CHECK(csv_read(o, &d) == 0, "cannot read %s", o);
         CHECK(d.nrows == 2401 && d.ncols == 23, "%zu rows x %zu columns, expected 2401 x 23 (120 s in 0.05 s)",
@@ -919,12 +755,7 @@ static void t_remus_autopilot(void)
     free(o);
 }
 
-typedef struct test_case {
-    const char *name;
-    void (*fn)(void);
-} test_case;
-
-static const test_case TESTS[] = {
+static const cu_case TESTS[] = {
     {"loop_jacobi", t_loop_jacobi},
     {"loop_gauss_seidel", t_loop_gauss_seidel},
     {"loop_order", t_loop_order},
@@ -946,29 +777,6 @@ static const test_case TESTS[] = {
 
 int main(int argc, char **argv)
 {
-    if (argc != 5) {
-        fprintf(stderr, "usage: system_check TEST FMURUN FMUDIR WORKDIR\n");
-        return 2;
-    }
-    g_fmurun = argv[2];
-    g_fmudir = argv[3];
-    g_work = argv[4];
-    rm_tree(g_work);
-    char *p = strdup(g_work);
-    for (char *s = p + 1; *s; s++)
-        if (*s == '/') {
-            *s = '\0';
-            mkdir(p, 0755);
-            *s = '/';
-        }
-    mkdir(p, 0755);
-    free(p);
-    for (size_t i = 0; i < sizeof TESTS / sizeof TESTS[0]; i++)
-        if (strcmp(TESTS[i].name, argv[1]) == 0) {
-            TESTS[i].fn();
-            if (g_failures) fprintf(stderr, "%d check(s) failed\n", g_failures);
-            return g_failures ? 1 : 0;
-        }
-    fprintf(stderr, "system_check: no test '%s'\n", argv[1]);
-    return 2;
+    return cu_main(argc, argv, "system_check", TESTS, sizeof TESTS / sizeof TESTS[0], &g_fmurun,
+                   &g_fmudir, &g_work);
 }
