@@ -29,11 +29,12 @@ find_library(SUNDIALS_NVECSERIAL_A NAMES libsundials_nvecserial.a REQUIRED)
 find_library(SUNDIALS_SUNMATDENSE_A NAMES libsundials_sunmatrixdense.a REQUIRED)
 find_library(SUNDIALS_SUNLINSOLDENSE_A NAMES libsundials_sunlinsoldense.a REQUIRED)
 find_library(SUNDIALS_NLSNEWTON_A NAMES libsundials_sunnonlinsolnewton.a REQUIRED)
+find_library(SUNDIALS_NLSFIXEDPOINT_A NAMES libsundials_sunnonlinsolfixedpoint.a REQUIRED)
 find_library(SUNDIALS_GENERIC_A NAMES libsundials_generic.a)
 add_library(sundials_static INTERFACE)
 target_link_libraries(sundials_static INTERFACE
   ${SUNDIALS_CVODE_A} ${SUNDIALS_SUNLINSOLDENSE_A} ${SUNDIALS_SUNMATDENSE_A}
-  ${SUNDIALS_NLSNEWTON_A} ${SUNDIALS_NVECSERIAL_A})
+  ${SUNDIALS_NLSNEWTON_A} ${SUNDIALS_NLSFIXEDPOINT_A} ${SUNDIALS_NVECSERIAL_A})
 if(SUNDIALS_GENERIC_A)
   target_link_libraries(sundials_static INTERFACE ${SUNDIALS_GENERIC_A})
 endif()

@@ -21,7 +21,8 @@
  * an input change that came less than FMU_STOP_STEPS steps after the previous one. Isolated
  * changes (a manoeuvre schedule) are handled as before: a restart each, stepping past points
  * in between. The counters are reset by every restart_pending restart (whatever the inputs
- * did), so a replay from an FMU state repeats the original's stop points. */
+ * did), and so is the integrator's choice of method (Adams until it finds the problem
+ * stiff), so a replay from an FMU state repeats the original's stop points and steps. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -40,7 +41,13 @@
  * through them is as accurate as restarting; the schedule's fin steps are 1e4..5e4 and
  * continuing through them makes the end point 100 times worse; limits from 10 to 3000 give
  * the same end point. The autopilot's commands (REMUS 100 SSP, 600 s): median 0.06, 90 %
- * below 40, the largest 8e3 (in the first turn), so about 8 % of its steps restart. */
+ * below 40, the largest 8e3 (in the first turn), so about 8 % of its steps restart.
+ * Those measurements were with BDF. Adams (the integrator's method unless the problem is
+ * stiff) weighs the new derivative only at the end of its first step past the jump, so
+ * continuing costs up to about 0.7 times the jump in tolerances locally (tests/fmu:
+ * fmu.integrator), against BDF's fraction of one. Measured again with Adams: the REMUS 100
+ * SSP autopilot run (300 s) ends within 1.3e-5 m of a 1e-11 reference for limits of 10, 100
+ * and 1000 alike (BDF: 2.1e-5 m), so the limit stays at 100. */
 #define FMU_JUMP_RESTART 100.0
 
 /* 1 when CVODE, stopped at the current point, can continue through the change from the
@@ -103,6 +110,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     if (forced) {
         I->steps_since_input = FMU_STOP_STEPS;
         I->stop_steps = 0;
+        integ_reset_method(I->integ); /* Adams again, as in any instance given this state */
     }
     if (I->restart_pending) {
         if (tend - I->t <= tol) {

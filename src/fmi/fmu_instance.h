@@ -39,6 +39,7 @@ typedef struct {
     double thr_n[VEH_MAX_THRUSTERS];  /* per pkg thruster */
     double thr_actual[VEH_MAX_THRUSTERS]; /* output n_<thruster>_actual, per pkg thruster */
     double forces[FMU_FORCE_ROWS][6];
+    int forces_stale;                /* forces[] not yet computed for the current outputs */
     /* experiment */
     double t_start, t_stop;
     int stop_defined;
@@ -84,6 +85,10 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen);
 void fmu_update_inputs(fmu_instance *I);
 /* Recomputes every output from (t, x) and the inputs. */
 void fmu_compute_outputs(fmu_instance *I);
+
+/* Evaluates the force breakdown outputs at the current point (done on demand: it costs a
+ * right-hand side, and most hosts never read it). */
+void fmu_compute_forces(fmu_instance *I);
 /* Applies tolerances etc. to the integrator; 0 or -1. */
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen);
 /* First time derivative of the Real output vr at the current point; 0 or -1. */

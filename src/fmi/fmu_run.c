@@ -324,11 +324,18 @@ void fmu_compute_outputs(fmu_instance *I)
         const long j = I->thr_map[t];
         I->thr_actual[t] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
     }
+    I->forces_stale = 1;
+}
+
+void fmu_compute_forces(fmu_instance *I)
+{
+    const vehicle_inputs in = inputs_at(I, I->t);
     vehicle_forces F;
-    vehicle_forces_eval(&I->params, x, &in, &F);
+    vehicle_forces_eval(&I->params, I->x, &in, &F);
     for (int f = 0; f < VF_COUNT; f++)
         memcpy(I->forces[f], F.tau[f], sizeof F.tau[f]);
     memcpy(I->forces[VF_COUNT], F.total, sizeof F.total);
+    I->forces_stale = 0;
 }
 
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen)

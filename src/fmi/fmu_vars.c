@@ -329,6 +329,15 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         }
         L->by_vr[j] = x;
     }
+    if (L->n < 0xFFFFu) {
+        L->real_direct = calloc(FMU_VR_DIRECT, sizeof *L->real_direct);
+        if (!L->real_direct)
+            goto oom;
+        for (size_t i = 0; i < L->n; i++)
+            if (L->v[i].type == FMIC_REAL && L->v[i].vr < FMU_VR_DIRECT &&
+                !L->real_direct[L->v[i].vr]) /* the first of aliases, as the search finds */
+                L->real_direct[L->v[i].vr] = (unsigned short)(i + 1);
+    }
     return 0;
 oom:
     snprintf(err, errlen, "out of memory building the variable list");
@@ -353,11 +362,14 @@ void fmu_varlist_free(fmu_varlist *L)
         free(b);
     }
     free(L->by_vr);
+    free(L->real_direct);
     memset(L, 0, sizeof *L);
 }
 
 const fmic_var *fmu_varlist_find(const fmu_varlist *L, fmic_type type, fmi2ValueReference vr)
 {
+    if (type == FMIC_REAL && vr < FMU_VR_DIRECT && L->real_direct)
+        return L->real_direct[vr] ? &L->v[L->real_direct[vr] - 1] : NULL;
     size_t lo = 0, hi = L->n;
     while (lo < hi) {
         size_t mid = lo + (hi - lo) / 2;

@@ -89,7 +89,13 @@ typedef struct {
     size_t n;
     struct arena_block *arena; /* owns the generated names, descriptions, dependency lists */
     size_t *by_vr;          /* indices sorted by (type, vr) for lookup */
+    unsigned short *real_direct; /* Real vr < FMU_VR_DIRECT: 1 + index into v, 0 = none; the
+                                    host's Get/SetReal of every step skips the search */
 } fmu_varlist;
+
+/* Real value references below this (every table variable, state, derivative and force
+ * output) are found by direct index. */
+#define FMU_VR_DIRECT 8192u
 
 /* Builds the list from the table, the packaged set and defaults (start values).
  * enable_defaults: the set's family switches. Returns 0 or -1 with err. */

@@ -213,8 +213,8 @@ fmi2Status fmi2Terminate(fmi2Component c)
     integ_get_stats(I->integ, &s);
     fmic_log(&I->base, fmi2OK, FMIC_LOG_SOLVER,
              "terminated at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, %ld error "
-             "test failures, %ld convergence failures, %ld restarts", I->t, s.nsteps, s.nrhs,
-             s.njac, s.nerrfails, s.nconvfails, s.nrestarts);
+             "test failures, %ld convergence failures, %ld restarts, %ld switches to BDF", I->t,
+             s.nsteps, s.nrhs, s.njac, s.nerrfails, s.nconvfails, s.nrestarts, s.nswitches);
     I->base.state = FMIC_TERMINATED;
     return fmi2OK;
 }
@@ -352,6 +352,8 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
                 I->inputs_dirty = 0; /* no solver restart to signal in Model Exchange */
             have_dx = 0;
         }
+        if (I->forces_stale && vr[k] >= FMU_VR_FORCE && vr[k] < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS)
+            fmu_compute_forces(I);
         value[k] = d->derivative ? derivative_value(I, vr[k], dx, &have_dx) : real_value(I, vr[k]);
     }
     return fmi2OK;

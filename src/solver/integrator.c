@@ -10,11 +10,20 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 /* "No horizon": a stop time CVODE never reaches (SUNDIALS 6.4 cannot clear a stop time). */
 #define INTEG_NO_HORIZON 1e300
-/* Internal steps allowed in one advance call before CVODE gives up. */
-#define INTEG_MAX_STEPS 100000L
+/* Internal steps allowed in one advance before CVODE gives up: INTEG_MIN_BUDGET plus one per
+ * INTEG_MEAN_STEP_MIN of the interval (or per maximum step, when that is smaller), at most
+ * INTEG_MAX_BUDGET. The vehicle's fastest mode, its roll, has a period of about 1 s, and
+ * BDF takes a stiff fin actuator in long steps, so a real run uses a few per interval; the
+ * budget still lets short steps through a deliberately absurd roll mode of 0.16 ms period
+ * (tests/reliability: reliability.discard). With a fixed 100 000 a hopeless state (a fuzzed
+ * FMU state) spent 2 s in a 1 ms fmi2DoStep before reporting fmi2Discard; now 1 500 steps. */
+#define INTEG_MIN_BUDGET 500.0
+#define INTEG_MEAN_STEP_MIN 1e-6
+#define INTEG_MAX_BUDGET 100000.0
 /* Most internal steps between Newton matrix factorisations and between Jacobians (CVODE's
  * defaults: 20 and 51). The vehicle's Jacobian changes slowly, and CVODE still refreshes
  * both after a convergence failure or a large change of h*gamma, so reusing them longer
@@ -22,6 +31,25 @@
  * RHS calls and 6.5 % fewer instructions. */
 #define INTEG_LSETUP_FREQ 100L
 #define INTEG_JAC_FREQ 200L
+/* Highest Adams-Moulton order: CVODE's default. The benchmark manoeuvre never goes above 8
+ * (tests/bench: bench_solver); a cap of 5 makes its steps cheaper (the predictor costs
+ * O(q^2) vector operations) and the run 8 % faster at rtol 1e-6, but 1.8 times less
+ * accurate, which is the same cost per unit of accuracy. */
+#define INTEG_ADAMS_MAXORD 12
+/* Stiffness test on the Adams runs: fixed-point iteration converges only while h times the
+ * Jacobian's largest eigenvalue stays below about 1, so on a stiff problem CVODE keeps
+ * cutting the step after convergence failures. At least STIFF_MIN_FAILS such failures in
+ * one run, and more than one per STIFF_STEPS_PER_FAIL steps, switch to BDF. A non-stiff
+ * run fails to converge only at sharp input steps (REMUS 100 manoeuvre: 0 in 10 700 steps). */
+#define INTEG_STIFF_MIN_FAILS 10L
+#define INTEG_STIFF_STEPS_PER_FAIL 20L
+/* Stiffness can be an episode: a vehicle resting in an equilibrium limits Adams' step by
+ * stability alone, until a manoeuvre makes accuracy the limit again. So, as LSODA switches
+ * back, BDF runs for ADAMS_RETRY internal steps and Adams is then tried again; each trial
+ * that finds the problem still stiff doubles the wait (a stiff problem pays a few per cent
+ * for the trials), up to ADAMS_RETRY_MAX. */
+#define INTEG_ADAMS_RETRY 2000L
+#define INTEG_ADAMS_RETRY_MAX (1L << 22)
 
 struct integrator {
     size_t n;
@@ -34,6 +62,13 @@ struct integrator {
     N_Vector y;
     SUNMatrix A;
     SUNLinearSolver LS;
+    SUNNonlinearSolver NLS; /* fixed-point iteration of the Adams runs */
+    int lmm;          /* CV_ADAMS or CV_BDF: the method it->cvode was created for */
+    int stiff;        /* BDF from the next restart on */
+    long stiff_since; /* internal steps (all runs) when the current BDF episode began */
+    long retry_after; /* BDF steps before Adams is tried again */
+    long adams_since; /* internal steps when the current Adams trial began, -1: no trial */
+    double *x_t;      /* the state at t: where a failed Adams advance is retried with BDF */
     int initialised;  /* CVodeInit done */
     double rtol, atol, hmax, horizon;
     double t;         /* last restart / output time */
@@ -69,6 +104,31 @@ static int rhs_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
     return it->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->rhs_user);
 }
 
+static void accumulate(integrator *it);
+
+/* (Re)creates CVODE's memory for the method lmm, which CVODE fixes at creation; the next
+ * restart initialises it. 0 or -1. */
+static int cvode_create(integrator *it, int lmm)
+{
+    if (it->cvode) {
+        accumulate(it);
+        CVodeFree(&it->cvode);
+    }
+    it->initialised = 0;
+    it->cvode = CVodeCreate(lmm, it->sunctx);
+    if (!it->cvode) {
+        snprintf(it->err, sizeof it->err, "CVodeCreate failed");
+        return -1;
+    }
+    it->lmm = lmm;
+    int flag = CVodeSetErrHandlerFn(it->cvode, err_handler, it);
+    if (flag != CV_SUCCESS) {
+        set_err(it, "CVodeSetErrHandlerFn", flag);
+        return -1;
+    }
+    return 0;
+}
+
 integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_fn msg,
                          void *msg_user, char *err, size_t errlen)
 {
@@ -90,6 +150,8 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
     it->atol = 1e-8;
     it->hmax = 0.0;
     it->horizon = INTEG_NO_HORIZON;
+    it->retry_after = INTEG_ADAMS_RETRY;
+    it->adams_since = -1;
     const char *what = "SUNContext_Create";
     if (SUNContext_Create(NULL, &it->sunctx) != 0)
         goto fail;
@@ -106,12 +168,16 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
     it->LS = SUNLinSol_Dense(it->y, it->A, it->sunctx);
     if (!it->LS)
         goto fail;
-    what = "CVodeCreate";
-    it->cvode = CVodeCreate(CV_BDF, it->sunctx);
-    if (!it->cvode)
+    what = "SUNNonlinSol_FixedPoint";
+    it->NLS = SUNNonlinSol_FixedPoint(it->y, 0, it->sunctx);
+    if (!it->NLS)
         goto fail;
-    what = "CVodeSetErrHandlerFn";
-    if (CVodeSetErrHandlerFn(it->cvode, err_handler, it) != CV_SUCCESS)
+    what = "calloc";
+    it->x_t = calloc(n, sizeof *it->x_t);
+    if (!it->x_t)
+        goto fail;
+    what = "CVodeCreate";
+    if (cvode_create(it, CV_ADAMS) != 0)
         goto fail;
     return it;
 fail:
@@ -130,8 +196,11 @@ void integ_free(integrator *it)
         SUNLinSolFree(it->LS);
     if (it->A)
         SUNMatDestroy(it->A);
+    if (it->NLS)
+        SUNNonlinSolFree(it->NLS);
     if (it->y)
         N_VDestroy(it->y);
+    free(it->x_t);
     if (it->sunctx)
         SUNContext_Free(&it->sunctx);
     free(it);
@@ -178,7 +247,8 @@ static void accumulate(integrator *it)
     if (CVodeGetNumNonlinSolvConvFails(it->cvode, &v) == CV_SUCCESS) it->acc.nconvfails += v;
 }
 
-int integ_restart(integrator *it, double t, const double *x)
+/* Starts a CVODE run at (t, x) with the method the stiffness flag asks for. 0 or -1. */
+static int cvode_start(integrator *it, double t, const double *x)
 {
     int flag;
     if (!isfinite(t)) {
@@ -191,21 +261,31 @@ int integ_restart(integrator *it, double t, const double *x)
             return -1;
         }
     }
+    const int lmm = it->stiff ? CV_BDF : CV_ADAMS;
+    if (lmm != it->lmm && cvode_create(it, lmm) != 0)
+        return -1;
     memcpy(N_VGetArrayPointer(it->y), x, it->n * sizeof *x);
+    if (x != it->x_t)
+        memcpy(it->x_t, x, it->n * sizeof *x);
     accumulate(it);
     if (!it->initialised) {
         flag = CVodeInit(it->cvode, rhs_adapter, t, it->y);
         if (flag != CV_SUCCESS) { set_err(it, "CVodeInit", flag); return -1; }
         flag = CVodeSetUserData(it->cvode, it);
         if (flag != CV_SUCCESS) { set_err(it, "CVodeSetUserData", flag); return -1; }
-        flag = CVodeSetLinearSolver(it->cvode, it->LS, it->A);
-        if (flag != CV_SUCCESS) { set_err(it, "CVodeSetLinearSolver", flag); return -1; }
-        flag = CVodeSetMaxNumSteps(it->cvode, INTEG_MAX_STEPS);
-        if (flag != CV_SUCCESS) { set_err(it, "CVodeSetMaxNumSteps", flag); return -1; }
-        flag = CVodeSetLSetupFrequency(it->cvode, INTEG_LSETUP_FREQ);
-        if (flag != CV_SUCCESS) { set_err(it, "CVodeSetLSetupFrequency", flag); return -1; }
-        flag = CVodeSetJacEvalFrequency(it->cvode, INTEG_JAC_FREQ);
-        if (flag != CV_SUCCESS) { set_err(it, "CVodeSetJacEvalFrequency", flag); return -1; }
+        if (lmm == CV_BDF) {
+            flag = CVodeSetLinearSolver(it->cvode, it->LS, it->A);
+            if (flag != CV_SUCCESS) { set_err(it, "CVodeSetLinearSolver", flag); return -1; }
+            flag = CVodeSetLSetupFrequency(it->cvode, INTEG_LSETUP_FREQ);
+            if (flag != CV_SUCCESS) { set_err(it, "CVodeSetLSetupFrequency", flag); return -1; }
+            flag = CVodeSetJacEvalFrequency(it->cvode, INTEG_JAC_FREQ);
+            if (flag != CV_SUCCESS) { set_err(it, "CVodeSetJacEvalFrequency", flag); return -1; }
+        } else {
+            flag = CVodeSetNonlinearSolver(it->cvode, it->NLS);
+            if (flag != CV_SUCCESS) { set_err(it, "CVodeSetNonlinearSolver", flag); return -1; }
+            flag = CVodeSetMaxOrd(it->cvode, INTEG_ADAMS_MAXORD);
+            if (flag != CV_SUCCESS) { set_err(it, "CVodeSetMaxOrd", flag); return -1; }
+        }
         it->initialised = 1;
     } else {
         flag = CVodeReInit(it->cvode, t, it->y);
@@ -224,21 +304,75 @@ int integ_restart(integrator *it, double t, const double *x)
     it->t = t;
     it->stop_at_output = 0;
     it->at_output = 1;
-    it->acc.nrestarts++;
     it->err[0] = '\0';
     return 0;
 }
 
-int integ_advance(integrator *it, double tout, double *x_out)
+int integ_restart(integrator *it, double t, const double *x)
 {
-    if (!it->initialised) {
-        snprintf(it->err, sizeof it->err, "integ_advance before integ_restart");
-        return CV_MEM_NULL;
+    if (cvode_start(it, t, x) != 0)
+        return -1;
+    it->acc.nrestarts++;
+    return 0;
+}
+
+void integ_reset_method(integrator *it)
+{
+    it->stiff = 0;
+    it->retry_after = INTEG_ADAMS_RETRY;
+    it->adams_since = -1;
+}
+
+/* Internal steps of all runs so far. */
+static long total_steps(const integrator *it)
+{
+    long v = 0;
+    if (it->initialised && CVodeGetNumSteps(it->cvode, &v) != CV_SUCCESS)
+        v = 0;
+    return it->acc.nsteps + v;
+}
+
+/* Switches the runs from here on to BDF, restarting at (t, x); the stop-at-output mode
+ * is kept. 0 or -1. */
+static int switch_to_bdf(integrator *it, double t, const double *x, const char *why)
+{
+    const int stop = it->stop_at_output;
+    const long now = total_steps(it);
+    if (it->adams_since >= 0 && now - it->adams_since < INTEG_ADAMS_RETRY) {
+        if (it->retry_after < INTEG_ADAMS_RETRY_MAX)
+            it->retry_after *= 2; /* the trial found it still stiff */
+    } else {
+        it->retry_after = INTEG_ADAMS_RETRY;
     }
-    if (!(tout > it->t) || !isfinite(tout)) {
-        snprintf(it->err, sizeof it->err, "output time %.17g is not after %.17g", tout, it->t);
-        return CV_ILL_INPUT;
+    it->adams_since = -1;
+    it->stiff = 1;
+    it->stiff_since = now;
+    it->acc.nswitches++;
+    if (it->msg) {
+        char m[sizeof it->err + 120];
+        snprintf(m, sizeof m, "%s at t = %.17g: switching from Adams (fixed-point iteration) "
+                 "to BDF (Newton iteration)", why, t);
+        it->msg(it->msg_user, 0, "integrator", "integ_advance", m);
     }
+    if (cvode_start(it, t, x) != 0)
+        return -1;
+    it->stop_at_output = stop;
+    return 0;
+}
+
+/* 1 when an Adams run has had the convergence failures of a stiff problem. */
+static int adams_looks_stiff(integrator *it)
+{
+    long nsteps = 0, ncf = 0;
+    if (it->lmm != CV_ADAMS || CVodeGetNumNonlinSolvConvFails(it->cvode, &ncf) != CV_SUCCESS ||
+        CVodeGetNumSteps(it->cvode, &nsteps) != CV_SUCCESS)
+        return 0;
+    return ncf >= INTEG_STIFF_MIN_FAILS && ncf * INTEG_STIFF_STEPS_PER_FAIL > nsteps;
+}
+
+/* One CVode call to tout with the horizon and stop-at-output rules; returns its flag. */
+static int run_to(integrator *it, double tout)
+{
     /* the horizon, or tout itself when the right-hand side may change there; the stop time
        is only passed to CVODE when it differs from the one CVODE has (a stop time is
        behind CVODE's internal time only when the host went beyond the horizon) */
@@ -246,6 +380,12 @@ int integ_advance(integrator *it, double tout, double *x_out)
     if (it->stop_at_output && tout < tstop)
         tstop = tout;
     int flag;
+    const double hmin_mean = it->hmax > 0.0 && it->hmax < INTEG_MEAN_STEP_MIN ? it->hmax
+                                                                             : INTEG_MEAN_STEP_MIN;
+    const double budget = INTEG_MIN_BUDGET + (tout - it->t) / hmin_mean;
+    const long mxstep = (long)(budget < INTEG_MAX_BUDGET ? budget : INTEG_MAX_BUDGET);
+    flag = CVodeSetMaxNumSteps(it->cvode, mxstep);
+    if (flag != CV_SUCCESS) { set_err(it, "CVodeSetMaxNumSteps", flag); return flag; }
     if (!(tstop == it->tstop)) {
         flag = CVodeSetStopTime(it->cvode, tstop);
         if (flag != CV_SUCCESS) { set_err(it, "CVodeSetStopTime", flag); return flag; }
@@ -265,9 +405,35 @@ int integ_advance(integrator *it, double tout, double *x_out)
         if (flag == CV_TSTOP_RETURN)
             it->tstop = NAN;
     }
+    if (flag < 0)
+        set_err(it, "CVode", flag);
+    return flag;
+}
+
+int integ_advance(integrator *it, double tout, double *x_out)
+{
+    if (!it->initialised) {
+        snprintf(it->err, sizeof it->err, "integ_advance before integ_restart");
+        return CV_MEM_NULL;
+    }
+    if (!(tout > it->t) || !isfinite(tout)) {
+        snprintf(it->err, sizeof it->err, "output time %.17g is not after %.17g", tout, it->t);
+        return CV_ILL_INPUT;
+    }
+    int flag = run_to(it, tout);
+    if (flag < 0 && it->lmm == CV_ADAMS && flag != CV_RHSFUNC_FAIL &&
+        flag != CV_FIRST_RHSFUNC_ERR && flag != CV_REPTD_RHSFUNC_ERR &&
+        flag != CV_UNREC_RHSFUNC_ERR) {
+        /* What defeats fixed-point iteration or Adams' small stability region is stiffness:
+           try the interval again with BDF (a failing right-hand side would fail there too) */
+        char first[sizeof it->err];
+        snprintf(first, sizeof first, "%s", it->err);
+        if (switch_to_bdf(it, it->t, it->x_t, first) != 0)
+            return CV_MEM_FAIL;
+        flag = run_to(it, tout);
+    }
     if (flag < 0) {
         it->at_output = 0;
-        set_err(it, "CVode", flag);
         return flag;
     }
     /* CVODE ends a step at a stop time within its round-off (CV_TSTOP_RETURN); otherwise its
@@ -277,7 +443,27 @@ int integ_advance(integrator *it, double tout, double *x_out)
         tn = INFINITY;
     it->at_output = flag == CV_TSTOP_RETURN || tn <= tout;
     memcpy(x_out, N_VGetArrayPointer(it->y), it->n * sizeof *x_out);
+    memcpy(it->x_t, x_out, it->n * sizeof *x_out);
     it->t = tout;
+    if (adams_looks_stiff(it)) {
+        /* a restart at an output point is what an input change costs: cheap against a stiff
+           problem's many convergence failures */
+        if (switch_to_bdf(it, tout, x_out, "fixed-point iteration keeps failing (stiff problem)") != 0)
+            return CV_MEM_FAIL;
+    } else if (it->lmm == CV_BDF && total_steps(it) - it->stiff_since >= it->retry_after) {
+        const int stop = it->stop_at_output;
+        it->stiff = 0;
+        it->adams_since = total_steps(it);
+        if (it->msg) {
+            char m[160];
+            snprintf(m, sizeof m, "trying Adams again at t = %.17g after %ld BDF steps", tout,
+                     total_steps(it) - it->stiff_since);
+            it->msg(it->msg_user, 0, "integrator", "integ_advance", m);
+        }
+        if (cvode_start(it, tout, x_out) != 0)
+            return CV_MEM_FAIL;
+        it->stop_at_output = stop;
+    }
     return 0;
 }
 

@@ -1,6 +1,14 @@
-/* CVODE wrapper for one model instance: BDF, Newton iteration, dense direct linear solver
- * with CVODE's difference-quotient Jacobian. Each integrator owns its own SUNContext, so
- * any number of them may live in one process and in different threads (one per thread).
+/* CVODE wrapper for one model instance. Each integrator owns its own SUNContext, so any
+ * number of them may live in one process and in different threads (one per thread).
+ *
+ * Method: Adams-Moulton with fixed-point iteration, the method for non-stiff problems, which
+ * the vehicle is (its fastest mode, the roll oscillation of about 1 s, sets the step): no
+ * Jacobian and no linear algebra, and 25 % fewer instructions than BDF + Newton on the
+ * benchmark manoeuvre, with fewer steps and a smaller error. Stiffness comes only from
+ * settings (a fast fin actuator, an extreme coefficient set); as in LSODA, the integrator
+ * then switches to BDF with Newton iteration and a dense difference-quotient Jacobian:
+ * when an Adams run keeps failing to converge, or when an Adams advance fails (it is retried
+ * with BDF from its start). The switch holds until integ_reset_method.
  *
  * Stepping strategy ("step past and interpolate", see shared/FMI-NOTES.md): CVODE runs in
  * CV_NORMAL mode and may step beyond a requested output time; the state at that time is
@@ -39,6 +47,7 @@ typedef struct {
     long nerrfails;   /* local error test failures */
     long nconvfails;  /* nonlinear convergence failures */
     long nrestarts;   /* integ_restart calls */
+    long nswitches;   /* switches from Adams to BDF (stiffness found) */
     double last_h;    /* last internal step size */
 } integ_stats;
 
@@ -62,6 +71,10 @@ int integ_set_horizon(integrator *it, double tstop);
 
 /* (Re)initialises CVODE at (t, x): the method's history is discarded. 0 or -1. */
 int integ_restart(integrator *it, double t, const double *x);
+
+/* Makes the next restart begin with Adams again, forgetting a stiffness found earlier (a
+ * run from a restored state then takes the same steps in any instance). */
+void integ_reset_method(integrator *it);
 
 /* on != 0: from the next integ_advance on, CVODE must not step beyond the output time (the
  * caller may change the right-hand side there); 0: it may step past and interpolate. Cleared

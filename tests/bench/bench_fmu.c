@@ -42,7 +42,10 @@ typedef struct {
     double t_end;               /* manoeuvre length */
     fmi2ValueReference vr_out[MAN_NOUT];
     fmi2ValueReference vr_trim_speed, vr_z0, vr_atol, vr_dr, vr_ds, vr_trim_dr, vr_trim_ds;
+    fmi2ValueReference vr_W, vr_B;  /* weight and buoyancy coefficients */
     man_model model;            /* the RK4 twin */
+    double ref[MAN_NOUT];       /* the twin's RK4 reference end point */
+    int have_ref;
     int failed;
 } bench;
 
@@ -189,7 +192,7 @@ static int bench_speed(bench *b, fmu_run *med)
            "%ld restarts\n", s->steps, s->rhs, s->jac, VEH_NSTATE, rhs_all, s->errfails,
            s->convfails, s->restarts);
     printf("    per communication step: %.3f CVODE steps, %.3f RHS (solver), %.3f RHS "
-           "(solver + Jacobian), +1 force evaluation for the outputs\n", (double)s->steps / nc,
+           "(solver + Jacobian); the force breakdown outputs cost one more when read\n", (double)s->steps / nc,
            (double)s->rhs / nc, (double)rhs_all / nc);
     printf("    mean internal step %.4g s; RHS per internal step %.2f (with Jacobian %.2f)\n",
            b->t_end / (double)s->steps, (double)s->rhs / (double)s->steps,
@@ -220,15 +223,43 @@ static int bench_closed_loop(bench *b, double *xrt, double *steps_per_cs)
                *steps_per_cs, (double)(r.st.rhs + (long)VEH_NSTATE * r.st.jac) / (double)r.dosteps,
                r.st.restarts);
     printf("\n");
+    if (b->have_ref)
+        printf("    end point |dpos| %.3e m vs the reference without the 1e-6 rad alternation "
+               "(which moves it by far less)\n", man_position_error(r.out, b->ref, NULL, NULL));
     return 0;
 }
 
 /* ---- 3. idle DoStep ---------------------------------------------------------------------- */
+/* Instantiates the vehicle at rest in an exact equilibrium: buoyancy set to the weight (the
+ * set's CB is above its CG on one vertical), propeller and fins at zero, so every
+ * derivative is 0 and CVODE has nothing to integrate: what a DoStep costs is then the
+ * FMU's own work. (A trimmed straight run is no such case: the REMUS 100 set is unstable
+ * there, eigenvalue +0.95 1/s, and leaves it within a minute.) NULL on failure. */
+static fmi2Component start_at_rest(bench *b, const fmi2CallbackFunctions *cb)
+{
+    bh_fmu *f = &b->f;
+    fmi2Component c = f->Instantiate("idle", fmi2CoSimulation, f->guid, f->resource_uri, cb,
+                                     fmi2False, fmi2False);
+    fmi2Real w = 0.0;
+    const fmi2Real z0 = MAN_Z0;
+    if (!c || f->SetupExperiment(c, fmi2True, RTOL, 0.0, fmi2False, 0.0) != fmi2OK ||
+        f->SetReal(c, &b->vr_z0, 1, &z0) != fmi2OK || f->EnterInitializationMode(c) != fmi2OK ||
+        f->GetReal(c, &b->vr_W, 1, &w) != fmi2OK || f->SetReal(c, &b->vr_B, 1, &w) != fmi2OK ||
+        f->ExitInitializationMode(c) != fmi2OK) {
+        fprintf(stderr, "bench_fmu: initialisation at rest failed\n");
+        if (c)
+            f->FreeInstance(c);
+        b->failed = 1;
+        return NULL;
+    }
+    return c;
+}
+
 static int bench_idle(bench *b, double *us_per_step)
 {
     bh_log log = {0};
     const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
-    fmi2Component c = start(b, &cb, "idle", RTOL, 0.0, 0.0);
+    fmi2Component c = start_at_rest(b, &cb);
     if (!c)
         return -1;
     const long warm = b->quick ? 20 : 200, block = b->quick ? 100 : 4000;
@@ -250,10 +281,11 @@ static int bench_idle(bench *b, double *us_per_step)
     bh_solver_stats st;
     finish(b, c, &log, &st);
     *us_per_step = 1e6 * bench_median(per, (size_t)reps);
-    printf("\n[3] idle fmi2DoStep (steady trim, inputs never set), %ld steps of %.3g s after "
+    printf("\n[3] idle fmi2DoStep (at rest in exact equilibrium: B = W, propeller and fins at 0, "
+           "inputs never set), %ld steps of %.3g s after "
            "%ld warm-up steps, median of %d blocks\n", (long)reps * block, MAN_DT, warm, reps);
-    printf("    %.3f us per DoStep (outputs only, no GetReal); u = %.4f m/s at t = %.0f s\n",
-           *us_per_step, out[6], (double)i * MAN_DT);
+    printf("    %.3f us per DoStep (outputs only, no GetReal); u = %.3g m/s, z = %.6g m at t = %.0f s\n",
+           *us_per_step, out[6], out[2], (double)i * MAN_DT);
     if (st.steps >= 0)
         printf("    CVODE over the whole idle run: %ld steps, %ld RHS, %ld Jacobians for %ld "
                "DoSteps (%.4f steps per DoStep)\n", st.steps, st.rhs, st.jac, i,
@@ -433,7 +465,6 @@ done:
 /* ---- 2. RK4 at equal end-point accuracy ---------------------------------------------------- */
 typedef struct {
     double rhs_ratio;             /* FMU solver + Jacobian RHS / RK4 RHS at equal accuracy */
-    double rhs_ratio_outputs;     /* the same with the FMU's per-DoStep output evaluation */
     double time_ratio;            /* FMU time / RK4 time at equal accuracy */
     int valid;
 } rk4_result;
@@ -445,6 +476,8 @@ static int bench_rk4(bench *b, const fmu_run *fmu, rk4_result *res)
     long nrhs;
     man_rk4(&b->model, b->t_end, REF_H, x, &nrhs);
     man_outputs(x, ref);
+    memcpy(b->ref, ref, sizeof ref);
+    b->have_ref = 1;
     /* the FMU's own tight run must land on the RK4 reference: same physics, same start */
     fmu_run tight;
     if (fly_fresh(b, REF_RTOL, REF_ATOL, &tight, 0) != 0)
@@ -518,9 +551,8 @@ static int bench_rk4(bench *b, const fmu_run *fmu, rk4_result *res)
     if (fmu->st.steps >= 0) {
         const double fmu_rhs = (double)(fmu->st.rhs + (long)VEH_NSTATE * fmu->st.jac);
         res->rhs_ratio = fmu_rhs / rhs_eq;
-        res->rhs_ratio_outputs = (fmu_rhs + (double)fmu->dosteps) / rhs_eq;
-        printf("    FMU: %.0f RHS (solver + Jacobian; +%ld output force evaluations), %.4f s "
-               "-> RHS ratio FMU/RK4 %.3f, time ratio %.3f\n", fmu_rhs, fmu->dosteps, fmu->secs,
+        printf("    FMU: %.0f RHS (solver + Jacobian; the host reads no force outputs), %.4f s "
+               "-> RHS ratio FMU/RK4 %.3f, time ratio %.3f\n", fmu_rhs, fmu->secs,
                res->rhs_ratio, fmu->secs / t_eq);
     }
     res->time_ratio = fmu->secs / t_eq;
@@ -547,7 +579,8 @@ static int setup(bench *b, const char *dir, int with_twin)
     if (lookup(b, "trim_speed", &b->vr_trim_speed) || lookup(b, "z0", &b->vr_z0) ||
         lookup(b, "atol", &b->vr_atol) || lookup(b, "delta_r", &b->vr_dr) ||
         lookup(b, "delta_s", &b->vr_ds) || lookup(b, "trim_delta_r", &b->vr_trim_dr) ||
-        lookup(b, "trim_delta_s", &b->vr_trim_ds))
+        lookup(b, "trim_delta_s", &b->vr_trim_ds) || lookup(b, "W", &b->vr_W) ||
+        lookup(b, "B", &b->vr_B))
         return -1;
     if (!with_twin)
         return 0;
@@ -630,14 +663,13 @@ int main(int argc, char **argv)
                            "no target");
             bench_row_info("  RHS per communication step (solver+Jac)",
                            (double)(run.st.rhs + (long)VEH_NSTATE * run.st.jac) / ncs, "",
-                           "+1 force evaluation for the outputs");
+                           "force outputs: +1 when read");
         }
     }
     bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE stops at each point");
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);
-        bench_row("  same, counting the FMU's output evaluations", rk.rhs_ratio_outputs, "", 1.0, 1);
         bench_row_info("CPU time FMU / RK4 at equal accuracy", rk.time_ratio, "", "no target");
     }
     bench_row("instantiate + initialise", init_ms, "ms", TARGET_INIT_MS, 1);

@@ -3,9 +3,10 @@
  * layer), the way the FMU's integrator does it: CV_NORMAL to every communication point,
  * step past and interpolate, re-initialise at every input change, stop time at the end.
  *
- * Configurations: BDF + Newton + dense difference-quotient Jacobian (what the FMU uses, and
- * the same with CVODE's default Newton matrix / Jacobian reuse), Adams + Newton, Adams +
- * fixed-point iteration (no Jacobian, no linear algebra); each with Debian's SUNDIALS
+ * Configurations: Adams + fixed-point iteration (no Jacobian, no linear algebra: what the
+ * FMU uses, and the same at lower highest orders), BDF + Newton + dense difference-quotient
+ * Jacobian (what the FMU switches to when the problem is stiff, and the same with CVODE's
+ * default Newton matrix / Jacobian reuse), Adams + Newton; each with Debian's SUNDIALS
  * kernels and with our own compiled kernels (fastops.c, which stand in for an optimised
  * SUNDIALS build: Debian 12's is compiled without optimisation). Each is run at a few
  * tolerances and reports end-point error against the RK4 reference, internal steps, RHS
@@ -39,12 +40,20 @@
  * keeps CVODE's defaults (20 and 51 steps) for comparison. */
 #define FMU_LSETUP_FREQ 100
 #define FMU_JAC_FREQ 200
-#define NCFG 4
-enum { CFG_BDF_NEWTON, CFG_BDF_DEFAULTS, CFG_ADAMS_NEWTON, CFG_ADAMS_FIXEDPOINT };
-static const char *const cfg_name[] = {"BDF + Newton + DQ Jac (the FMU's)",
+/* The FMU's highest Adams order (src/solver/integrator.c). */
+#define FMU_ADAMS_MAXORD 12
+#define NCFG 6
+enum { CFG_ADAMS_FIXEDPOINT, CFG_ADAMS_FP_Q8, CFG_ADAMS_FP_Q5, CFG_BDF_NEWTON, CFG_BDF_DEFAULTS,
+       CFG_ADAMS_NEWTON };
+static const char *const cfg_name[] = {"Adams + fixed-point (the FMU's)",
+                                       "  same, highest order 8",
+                                       "  same, highest order 5",
+                                       "BDF + Newton + DQ Jac (FMU if stiff)",
                                        "  same, CVODE's setup/Jac frequency",
-                                       "Adams + Newton + dense DQ Jacobian",
-                                       "Adams + fixed-point (no Jacobian)"};
+                                       "Adams + Newton + dense DQ Jacobian"};
+static const int cfg_maxord[] = {FMU_ADAMS_MAXORD, 8, 5, 5, 5, FMU_ADAMS_MAXORD};
+/* 1 for the configurations that iterate without a Jacobian */
+static int cfg_fixedpoint(int cfg) { return cfg <= CFG_ADAMS_FP_Q5; }
 
 /* How communication points and input changes are handled. */
 enum { MODE_STEP_PAST, MODE_RESTART_EACH, MODE_STOP_EACH };
@@ -109,7 +118,7 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
     const double t0 = bench_now();
     CHECK_FLAG(CVodeInit(cv, rhs, 0.0, y));
     CHECK_FLAG(CVodeSetUserData(cv, &u));
-    if (cfg == CFG_ADAMS_FIXEDPOINT) {
+    if (cfg_fixedpoint(cfg)) {
         NLS = SUNNonlinSol_FixedPoint(y, 0, ctx);
         if (!NLS)
             goto done;
@@ -129,6 +138,7 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
             CHECK_FLAG(CVodeSetJacEvalFrequency(cv, FMU_JAC_FREQ));
         }
     }
+    CHECK_FLAG(CVodeSetMaxOrd(cv, cfg_maxord[cfg]));
     CHECK_FLAG(CVodeSetMaxNumSteps(cv, 100000));
     CHECK_FLAG(CVodeSStolerances(cv, rtol, ATOL));
     CHECK_FLAG(CVodeSetStopTime(cv, t_end));
@@ -152,7 +162,7 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
             /* restart from the last communication point, as the FMU does */
             CHECK_FLAG(CVodeGetNumSteps(cv, &v));
             steps += v;
-            if (cfg != CFG_ADAMS_FIXEDPOINT) {
+            if (!cfg_fixedpoint(cfg)) {
                 CHECK_FLAG(CVodeGetNumJacEvals(cv, &v));
                 njac += v;
             }
@@ -168,7 +178,7 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
     r->secs = bench_now() - t0;
     CHECK_FLAG(CVodeGetNumSteps(cv, &v));
     r->steps = steps + v;
-    if (cfg != CFG_ADAMS_FIXEDPOINT) {
+    if (!cfg_fixedpoint(cfg)) {
         CHECK_FLAG(CVodeGetNumJacEvals(cv, &v));
         r->njac = njac + v;
     }
@@ -252,27 +262,32 @@ int main(int argc, char **argv)
             }
     printf("  RHS counts include the Jacobian's difference quotients; RHS/cs = per "
            "communication step; us/step = CPU time per internal step (median of the repetitions)\n");
-    printf("\n  communication points and input changes (the FMU's solver settings, Debian's "
-           "kernels, rtol 1e-6):\n");
-    printf("  %-90s %10s %7s %8s %8s %9s\n", "strategy", "|dpos| m", "steps", "RHS", "RHS/cs",
+    printf("\n  communication points and input changes (Debian's kernels, rtol 1e-6):\n");
+    printf("  %-96s %10s %7s %8s %8s %9s\n", "strategy", "|dpos| m", "steps", "RHS", "RHS/cs",
            "x real");
+    static const int strategy_cfg[] = {CFG_ADAMS_FIXEDPOINT, CFG_BDF_NEWTON};
+    for (int sc = 0; sc < 2; sc++)
     for (int mode = 0; mode < 3; mode++) {
+        const int cfg = strategy_cfg[sc];
         solver_run r, best;
         double secs_rep[MAX_REPS];
+        char label[160];
+        snprintf(label, sizeof label, "%s: %s", cfg == CFG_BDF_NEWTON ? "BDF" : "Adams",
+                 mode_name[mode]);
         for (int k = 0; k < reps; k++) {
-            run(&m, t_end, CFG_BDF_NEWTON, 0, 1e-6, mode, ref, &r);
+            run(&m, t_end, cfg, 0, 1e-6, mode, ref, &r);
             if (!r.ok)
                 break;
             secs_rep[k] = r.secs;
             best = r;
         }
         if (!r.ok) {
-            printf("  %-90s failed\n", mode_name[mode]);
+            printf("  %-96s failed\n", label);
             rc = 1;
             continue;
         }
         best.secs = bench_median(secs_rep, (size_t)reps);
-        printf("  %-90s %10.3e %7ld %8ld %8.3f %9.0f\n", mode_name[mode], best.err, best.steps,
+        printf("  %-96s %10.3e %7ld %8ld %8.3f %9.0f\n", label, best.err, best.steps,
                best.nrhs, (double)best.nrhs / (t_end / MAN_DT), t_end / best.secs);
     }
     man_model_free(&m);

@@ -32,6 +32,17 @@ static void exact(const sys *s, double t, double y[3])
     y[2] = -s->w * sin(s->w * t);
 }
 
+/* y' = -K (y - cos t): stiff for large K, with the smooth solution
+ * y = (K^2 cos t + K sin t) / (K^2 + 1) from y(0) = K^2 / (K^2 + 1). */
+static int stiff_rhs(double t, const double *x, double *dx, void *user)
+{
+    const double K = *(const double *)user;
+    dx[0] = -K * (x[0] - cos(t));
+    return 0;
+}
+
+static double stiff_exact(double K, double t) { return (K * K * cos(t) + K * sin(t)) / (K * K + 1); }
+
 static int nmsg;
 static void msg(void *user, int code, const char *m, const char *f, const char *txt)
 {
@@ -130,9 +141,16 @@ int main(void)
         integ_free(b);
     }
 
-    /* a jump of the right-hand side (u: 0 -> 1 at t = 1) without a restart: exact when CVODE
-       stopped at t = 1, wrong by about its step beyond t = 1 when it stepped past */
+    /* a jump of the right-hand side (u: 0 -> JUMP at t = 1) without a restart, of the size
+       the FMU still continues through: h |df| = 0.05 JUMP is just below 100 in the error
+       norm (FMU_JUMP_RESTART, src/fmi/cosim.c). Continuing costs accuracy in proportion to
+       the jump: Adams' corrector weighs the new f only at the step's end, and its error
+       estimate, small at high order, accepts the step, so the error stays below the jump
+       measured in tolerances; which is why the FMU restarts at larger jumps. Stepping past
+       t = 1 misses more of it. */
     {
+        const double JUMP = 1e-3;
+        double jump_norm = 0.0;
         double emax[2] = {0, 0};
         long restarts[2] = {0, 0};
         for (int stop = 0; stop < 2; stop++) {
@@ -151,27 +169,69 @@ int main(void)
                     CHECK(integ_at_output(a), "stopped at t = %g", t);
                 else if (k == 1)
                     CHECK(!integ_at_output(a), "stepped past t = %g", t);
-                if (k == 20)
-                    s.u = 1.0;
+                if (k == 20) {
+                    s.u = JUMP;
+                    double dfx[3] = {0.05 * JUMP, 0, 0};
+                    /* the norm of a vector with one nonzero component, not their RMS */
+                    jump_norm = integ_error_norm(a, x, dfx) * sqrt(3.0);
+                    CHECK(jump_norm > 50 && jump_norm < 100, "the jump is just below the FMU's "
+                          "restart limit (%g)", jump_norm);
+                }
                 /* y0 = e^{-kt} up to 1, then u/k + (e^{-k} - u/k) e^{-k(t-1)} */
                 const double y0 = t <= 1.0 ? exp(-s.k * t)
-                                 : 1 / s.k + (exp(-s.k) - 1 / s.k) * exp(-s.k * (t - 1));
+                                 : JUMP / s.k + (exp(-s.k) - JUMP / s.k) * exp(-s.k * (t - 1));
                 double y[3];
                 exact(&s, t, y);
-                emax[stop] = fmax(emax[stop], fmax(fabs(x[0] - y0), fabs(x[1] - y[1])));
+                emax[stop] = fmax(emax[stop], fmax(fabs(x[0] - y0) / fabs(y0), fabs(x[1] - y[1])));
             }
             integ_stats st;
             integ_get_stats(a, &st);
             restarts[stop] = st.nrestarts;
             integ_free(a);
         }
-        printf("jump without restart: error %.3g stopped at t = 1, %.3g stepped past it\n",
-               emax[1], emax[0]);
+        printf("jump of %.3g tolerances without restart: relative error %.3g stopped at t = 1, "
+               "%.3g stepped past it\n", jump_norm, emax[1], emax[0]);
         CHECK(restarts[0] == 1 && restarts[1] == 1, "no restart at the jump");
-        CHECK(emax[1] < 1e-4, "stopped: continuing through the jump is exact to tolerance (%g)",
-              emax[1]);
-        CHECK(emax[0] > 100 * emax[1], "stepped past: the jump is missed (%g), which is why the "
-              "FMU restarts then", emax[0]);
+        CHECK(emax[1] > 0 && emax[1] < jump_norm * 1e-6, "stopped: the error of continuing "
+              "(%g) is below the jump's size in tolerances", emax[1]);
+        CHECK(emax[0] > 1.5 * emax[1], "stepped past: more of the jump is missed (%g), which "
+              "is why the FMU restarts then", emax[0]);
+    }
+
+    /* stiffness: Adams with fixed-point iteration would need h < ~1/K; the integrator finds
+       that out from its convergence failures and goes on with BDF, accurately; after
+       integ_reset_method a non-stiff problem runs with Adams again (no Jacobian) */
+    {
+        double K = 1e4;
+        char err[256];
+        integrator *a = integ_create(1, stiff_rhs, &K, msg, NULL, err, sizeof err);
+        CHECK(a != NULL, "%s", err);
+        double x[1] = {stiff_exact(K, 0)}, e = 0;
+        integ_set_tolerances(a, 1e-6, 1e-10);
+        CHECK(integ_restart(a, 0, x) == 0, "restart");
+        for (int k = 1; k <= 200; k++) {
+            CHECK(integ_advance(a, 0.05 * k, x) == 0, "advance: %s", integ_error(a));
+            e = fmax(e, fabs(x[0] - stiff_exact(K, 0.05 * k)));
+        }
+        integ_stats st;
+        integ_get_stats(a, &st);
+        printf("stiff (K = 1e4, 10 s): %ld steps, %ld Jacobians, %ld switches to BDF, max error %.3g\n",
+               st.nsteps, st.njac, st.nswitches, e);
+        CHECK(st.nswitches == 1 && st.njac > 0, "switched to BDF once (%ld)", st.nswitches);
+        CHECK(st.nsteps < 3000, "BDF's steps follow the solution, not 1/K (%ld steps)", st.nsteps);
+        CHECK(e < 1e-5, "accurate (%g)", e);
+        K = 0.5;
+        integ_reset_method(a);
+        x[0] = stiff_exact(K, 10.0);
+        CHECK(integ_restart(a, 10.0, x) == 0, "restart");
+        for (int k = 1; k <= 100; k++)
+            CHECK(integ_advance(a, 10.0 + 0.05 * k, x) == 0, "advance: %s", integ_error(a));
+        integ_stats st2;
+        integ_get_stats(a, &st2);
+        CHECK(st2.njac == st.njac && st2.nswitches == st.nswitches,
+              "after integ_reset_method: Adams, no Jacobian (%ld -> %ld)", st.njac, st2.njac);
+        CHECK(fabs(x[0] - stiff_exact(K, 15.0)) < 1e-5, "non-stiff run accurate");
+        integ_free(a);
     }
 
     /* failure: a right-hand side that refuses beyond t = 1 makes advance fail, with a message */

@@ -160,8 +160,9 @@ void rel_encode_uri(const char *prefix, const char *path, const char *suffix, ch
         snprintf(out + j, outlen - j, "%s", suffix);
 }
 
-int rel_importer_tree(const char *id, const char *setfile, const char *name, const char *coef,
-                      const char *value, char *out, size_t outlen)
+int rel_importer_tree(const char *id, const char *setfile, const char *name,
+                      const char *const coef[], const char *const value[], size_t ncoef,
+                      char *out, size_t outlen)
 {
     const char *tmp = getenv("TMPDIR");
     if (!tmp || !tmp[0])
@@ -189,28 +190,33 @@ int rel_importer_tree(const char *id, const char *setfile, const char *name, con
         if (symlink(a, b) != 0)
             return -1;
     }
-    /* the coefficient set, with <coef>'s value attribute replaced */
+    /* the coefficient set, with the value attribute of each coef[i] replaced */
     snprintf(a, sizeof a, "%s/resources/%s", src, setfile);
     FILE *in = fopen(a, "rb");
     if (!in)
         return -1;
-    static char text[1 << 20];
+    static char text[1 << 20], edited[1 << 20];
     const size_t n = fread(text, 1, sizeof text - 1, in);
     fclose(in);
     text[n] = '\0';
-    char key[256];
-    snprintf(key, sizeof key, "name=\"%s\" value=\"", coef);
-    char *k = strstr(text, key);
-    char *vend = k ? strchr(k + strlen(key), '"') : NULL;
-    if (!vend)
-        return -1;
+    for (size_t i = 0; i < ncoef; i++) {
+        char key[256];
+        snprintf(key, sizeof key, "name=\"%s\" value=\"", coef[i]);
+        char *k = strstr(text, key);
+        char *vend = k ? strchr(k + strlen(key), '"') : NULL;
+        if (!vend)
+            return -1;
+        const int head = (int)((size_t)(k - text) + strlen(key));
+        if ((size_t)snprintf(edited, sizeof edited, "%.*s%s%s", head, text, value[i], vend) >=
+            sizeof edited)
+            return -1;
+        memcpy(text, edited, strlen(edited) + 1);
+    }
     snprintf(b, sizeof b, "%s/resources/%s", out, setfile);
     FILE *o = fopen(b, "wb");
     if (!o)
         return -1;
-    const size_t head = (size_t)(k - text) + strlen(key);
-    int ok = fwrite(text, 1, head, o) == head && fputs(value, o) >= 0 &&
-             fwrite(vend, 1, strlen(vend), o) == strlen(vend);
+    int ok = fputs(text, o) >= 0;
     ok &= fclose(o) == 0;
     return ok ? 0 : -1;
 }
@@ -239,8 +245,10 @@ int rel_replay_open(fmud_fmu *f, const char *name, char *tree, size_t treelen)
 {
     if (rel_open(f, "REMUS100") != 0)
         return -1;
-    if (rel_importer_tree("REMUS100", "remus100.xml", name, "Xuu", REL_REPLAY_XUU_TEXT, tree,
-                          treelen) != 0) {
+    /* the marked Xuu, and the symmetric vehicle (rel_util.h) */
+    static const char *const coef[] = {"Xuu", "B", "zg", "Kprop"};
+    static const char *const value[] = {REL_REPLAY_XUU_TEXT, "299.0", "0.0", "0.0"};
+    if (rel_importer_tree("REMUS100", "remus100.xml", name, coef, value, 4, tree, treelen) != 0) {
         CHECK(0, "cannot make the unpacked tree");
         fmud_close(f);
         return -1;

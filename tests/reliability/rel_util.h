@@ -57,12 +57,13 @@ void rel_encode_uri(const char *prefix, const char *path, const char *suffix, ch
 /* An unpacked FMU laid out the way an importer leaves it: <TMPDIR>/<name> (name may hold
  * spaces) with modelDescription.xml and binaries/linux64/<id>.so linked to the build tree
  * AUV_FMU_ROOT/<id>, and a real resources/ folder: the schema linked, and a copy of the
- * packaged coefficient set <setfile> in which coefficient <coef> has the value <value>.
- * The shared object's own fallback (its realpath) leads to the unmodified set, so a run
- * that reads <coef> back as <value> got its coefficients through the resource URI.
- * Returns 0 or -1; out receives the tree's absolute path. */
-int rel_importer_tree(const char *id, const char *setfile, const char *name, const char *coef,
-                      const char *value, char *out, size_t outlen);
+ * packaged coefficient set <setfile> in which each coefficient coef[i] has the value
+ * value[i]. The shared object's own fallback (its realpath) leads to the unmodified set,
+ * so a run that reads coef[i] back as value[i] got its coefficients through the resource
+ * URI. Returns 0 or -1; out receives the tree's absolute path. */
+int rel_importer_tree(const char *id, const char *setfile, const char *name,
+                      const char *const coef[], const char *const value[], size_t ncoef,
+                      char *out, size_t outlen);
 /* Removes what rel_importer_tree made. */
 void rel_importer_tree_remove(const char *tree, const char *id, const char *setfile);
 
@@ -72,8 +73,15 @@ void rel_importer_tree_remove(const char *tree, const char *id, const char *setf
 #define REL_REPLAY_XUU_TEXT "-2.025"
 #define REL_REPLAY_XUU (-2.025)
 
+/* Symmetric vehicle: the replays' trees also make the vehicle symmetric: neutral (B = W = 299 N), CG on the
+ * centre line (zg = 0), no propeller torque. Its trimmed straight run is then an exact
+ * invariant motion. The real set's is not: Prestero's REMUS 100 is directionally unstable
+ * there (eigenvalue +0.95 1/s, sway-yaw), so an accurate integration leaves it, from its
+ * own round-off, within a minute or two; its heel makes every force asymmetric. */
+
 /* Opens REMUS100 into f and makes its importer tree <TMPDIR>/<name> with the marked Xuu
- * (rel_importer_tree); 0, or -1 with a CHECK failure recorded. tree receives its path. */
+ * and the symmetric vehicle (rel_importer_tree); 0, or -1 with a CHECK failure recorded.
+ * tree receives its path. */
 int rel_replay_open(fmud_fmu *f, const char *name, char *tree, size_t treelen);
 /* Removes the tree of rel_replay_open and closes f. */
 void rel_replay_close(fmud_fmu *f, const char *tree);

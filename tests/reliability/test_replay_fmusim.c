@@ -94,10 +94,12 @@ static int sample_all(fmi2Component c)
         if (strcmp(v->type, "Real") == 0) {
             double x = NAN;
             ok &= F.GetReal(c, &vr, 1, &x) == fmi2OK;
-            /* fixed parameters with a start value must read back as that start value */
+            /* fixed parameters with a start value must read back as that start value (but
+               those the tree's set changes: rel_replay_open) */
             if (strcmp(v->causality, "parameter") == 0 && v->has_start &&
                 strcmp(v->name, "trim_speed") != 0 && strcmp(v->name, "z0") != 0 &&
-                strcmp(v->name, "Xuu") != 0 && !(x == v->start))
+                strcmp(v->name, "Xuu") != 0 && strcmp(v->name, "B") != 0 &&
+                strcmp(v->name, "zg") != 0 && strcmp(v->name, "Kprop") != 0 && !(x == v->start))
                 CHECK(0, "initial recording: parameter %s = %.17g, start %.17g", v->name, x,
                       v->start);
         } else if (strcmp(v->type, "Integer") == 0) {

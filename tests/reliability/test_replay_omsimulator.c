@@ -166,8 +166,10 @@ int main(void)
                   run_system(f, 10.0, 0.1, &fa, &fb, &fclock), "fresh instance");
             CHECK(memcmp(&fa, &a2, sizeof fa) == 0 && memcmp(&fb, &b2, sizeof fb) == 0,
                   "the run after oms_reset is bit-identical to a fresh instance's");
-            CHECK(b2.m[2] < a2.m[2] - 0.01, "the untrimmed vehicle (7 N positively buoyant) rises: "
-                  "z %g -> %g", a2.m[2], b2.m[2]);
+            CHECK(a2.m[6] == 0.0 && b2.m[6] == 0.0 && b2.m[2] == a2.m[2],
+                  "the untrimmed vehicle (neutral in the replays' set) stays at rest, as it "
+                  "would not had the reset kept trim_speed: u %g -> %g, z %g -> %g", a2.m[6],
+                  b2.m[6], a2.m[2], b2.m[2]);
             if (f)
                 F.FreeInstance(f);
         }

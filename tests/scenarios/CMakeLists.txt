@@ -35,8 +35,10 @@ set(SYM --set B=299 --set zg=0 --set Kprop=0)
 add_scenario(remus_trim_steady ARGS --stop 60 --step 0.5 --set trim_speed=1.54
              CHECK steady @CSV@ 1.54)
 # 1500 rpm from rest: u tends to the root of T = -Xuu u|u| with Prestero's T = 3.86 N at
-# 1500 rpm and Xuu = -1.62 kg/m: u = sqrt(3.86/1.62) = 1.5436048 m/s.
-add_scenario(remus_straight_speed ARGS --stop 200 --step 1 ${SYM} --set n=1500rpm
+# 1500 rpm and Xuu = -1.62 kg/m: u = sqrt(3.86/1.62) = 1.5436048 m/s. The check is to 1e-6 m/s,
+# so the solver runs at 1e-8: at the default 1e-6 its error in u is a few tolerances
+# (Adams' long steps near the steady state: +-5e-6 m/s), the size of the check itself.
+add_scenario(remus_straight_speed ARGS --stop 200 --step 1 --tolerance 1e-8 ${SYM} --set n=1500rpm
              CHECK speed @CSV@ u 1.5436048 1e-6)
 # Positive rudder turns to port (r < 0), the track closes into a circle.
 add_scenario(remus_turning_circle ARGS --stop 200 --step 0.1 ${SYM} --set trim_speed=1.54
