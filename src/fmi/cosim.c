@@ -120,7 +120,15 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
             I->outputs_stale = 0;
             return fmi2OK;
         }
-        if (integ_restart(I->integ, I->t, I->x) != 0) {
+        /* ideal fins: their states never change, and CVODE need not carry them */
+        const int nint = vehicle_active_states(&I->params);
+        int rc = 0;
+        if (nint != I->nint) {
+            rc = integ_set_dimension(I->integ, (size_t)nint);
+            if (rc == 0)
+                I->nint = nint;
+        }
+        if (rc != 0 || integ_restart(I->integ, I->t, I->x) != 0) {
             I->base.state = FMIC_STEP_FAILED;
             fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING, "fmi2DoStep: restart at t = %g failed: %s",
                      I->t, integ_error(I->integ));
@@ -131,6 +139,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
         changed = 0;
     }
     double xn[VEH_NSTATE];
+    memcpy(xn, I->x, sizeof xn); /* the states CVODE does not integrate stay */
     I->err[0] = '\0';
     integ_set_stop_at_output(I->integ, I->stop_steps > 0);
     int rc = integ_advance(I->integ, tend, xn);

@@ -423,8 +423,18 @@ int fmu_rhs(double t, const double *x, double *dx, void *user)
 {
     const fmu_instance *I = user;
     const vehicle_inputs in = inputs_at(I, t);
-    vehicle_derivatives(&I->params, x, &in, dx);
-    for (int i = 0; i < VEH_NSTATE; i++)
+    const int n = I->nint;
+    if (n < VEH_NSTATE) {
+        /* the constant trailing states (ideal fins) are those of the last point */
+        double xf[VEH_NSTATE], df[VEH_NSTATE];
+        memcpy(xf, x, (size_t)n * sizeof *xf);
+        memcpy(xf + n, I->x + n, (size_t)(VEH_NSTATE - n) * sizeof *xf);
+        vehicle_derivatives(&I->params, xf, &in, df);
+        memcpy(dx, df, (size_t)n * sizeof *dx);
+    } else {
+        vehicle_derivatives(&I->params, x, &in, dx);
+    }
+    for (int i = 0; i < n; i++)
         if (!isfinite(dx[i]))
             return 1; /* recoverable: CVODE retries with a smaller step */
     return 0;

@@ -81,6 +81,14 @@ static int actuator_ideal(const veh_actuator *act)
     return !(act->time_constant > 0.0) && !(act->rate_limit > 0.0);
 }
 
+int vehicle_active_states(const vehicle_params *p)
+{
+    for (int ch = 0; ch < FIN_NCHAN; ch++)
+        if (!actuator_ideal(&p->act[ch]))
+            return VEH_NSTATE;
+    return S_DR;
+}
+
 /* Fin-state rates of the three channels. The command is clamped to +-act.max (max <= 0:
  * no limit). time_constant > 0: first-order lag (cmd - delta)/tau, then clamped to
  * +-rate_limit if that is > 0. Rate limit only: a fast internal lag of 10 ms

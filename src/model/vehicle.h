@@ -241,6 +241,10 @@ int vehicle_prepare(vehicle_params *p, char *err, size_t errlen);
 void vehicle_derivatives(const vehicle_params *p, const double x[VEH_NSTATE],
                          const vehicle_inputs *in, double dx[VEH_NSTATE]);
 
+/* How many leading state components can change: VEH_NSTATE, or S_DR when every fin
+ * actuator is ideal (the fin states then have derivative 0 for ever). */
+int vehicle_active_states(const vehicle_params *p);
+
 /* Same physics as vehicle_derivatives, returning the breakdown per family. */
 void vehicle_forces_eval(const vehicle_params *p, const double x[VEH_NSTATE],
                          const vehicle_inputs *in, vehicle_forces *out);

@@ -52,7 +52,8 @@
 #define INTEG_ADAMS_RETRY_MAX (1L << 22)
 
 struct integrator {
-    size_t n;
+    size_t n;         /* states integrated: the leading n of the caller's n_max */
+    size_t n_max;
     integ_rhs_fn rhs;
     void *rhs_user;
     integ_msg_fn msg;
@@ -129,6 +130,49 @@ static int cvode_create(integrator *it, int lmm)
     return 0;
 }
 
+/* Frees CVODE's memory and the vectors, matrix and solvers sized for it->n. */
+static void solver_free(integrator *it)
+{
+    if (it->cvode) {
+        accumulate(it);
+        CVodeFree(&it->cvode);
+    }
+    it->initialised = 0;
+    if (it->LS)
+        SUNLinSolFree(it->LS);
+    if (it->A)
+        SUNMatDestroy(it->A);
+    if (it->NLS)
+        SUNNonlinSolFree(it->NLS);
+    if (it->y)
+        N_VDestroy(it->y);
+    it->LS = NULL;
+    it->A = NULL;
+    it->NLS = NULL;
+    it->y = NULL;
+}
+
+/* Allocates the state vector, the dense matrix and both nonlinear solvers' parts for n
+ * states; NULL, or the name of what failed. */
+static const char *solver_alloc(integrator *it, size_t n)
+{
+    it->n = n;
+    it->y = N_VNew_Serial((sunindextype)n, it->sunctx);
+    if (!it->y)
+        return "N_VNew_Serial";
+    N_VConst(0.0, it->y);
+    it->A = SUNDenseMatrix((sunindextype)n, (sunindextype)n, it->sunctx);
+    if (!it->A)
+        return "SUNDenseMatrix";
+    it->LS = SUNLinSol_Dense(it->y, it->A, it->sunctx);
+    if (!it->LS)
+        return "SUNLinSol_Dense";
+    it->NLS = SUNNonlinSol_FixedPoint(it->y, 0, it->sunctx);
+    if (!it->NLS)
+        return "SUNNonlinSol_FixedPoint";
+    return NULL;
+}
+
 integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_fn msg,
                          void *msg_user, char *err, size_t errlen)
 {
@@ -152,29 +196,16 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
     it->horizon = INTEG_NO_HORIZON;
     it->retry_after = INTEG_ADAMS_RETRY;
     it->adams_since = -1;
+    it->n_max = n;
     const char *what = "SUNContext_Create";
     if (SUNContext_Create(NULL, &it->sunctx) != 0)
-        goto fail;
-    what = "N_VNew_Serial";
-    it->y = N_VNew_Serial((sunindextype)n, it->sunctx);
-    if (!it->y)
-        goto fail;
-    N_VConst(0.0, it->y);
-    what = "SUNDenseMatrix";
-    it->A = SUNDenseMatrix((sunindextype)n, (sunindextype)n, it->sunctx);
-    if (!it->A)
-        goto fail;
-    what = "SUNLinSol_Dense";
-    it->LS = SUNLinSol_Dense(it->y, it->A, it->sunctx);
-    if (!it->LS)
-        goto fail;
-    what = "SUNNonlinSol_FixedPoint";
-    it->NLS = SUNNonlinSol_FixedPoint(it->y, 0, it->sunctx);
-    if (!it->NLS)
         goto fail;
     what = "calloc";
     it->x_t = calloc(n, sizeof *it->x_t);
     if (!it->x_t)
+        goto fail;
+    what = solver_alloc(it, n);
+    if (what)
         goto fail;
     what = "CVodeCreate";
     if (cvode_create(it, CV_ADAMS) != 0)
@@ -190,20 +221,31 @@ void integ_free(integrator *it)
 {
     if (!it)
         return;
-    if (it->cvode)
-        CVodeFree(&it->cvode);
-    if (it->LS)
-        SUNLinSolFree(it->LS);
-    if (it->A)
-        SUNMatDestroy(it->A);
-    if (it->NLS)
-        SUNNonlinSolFree(it->NLS);
-    if (it->y)
-        N_VDestroy(it->y);
+    solver_free(it);
     free(it->x_t);
     if (it->sunctx)
         SUNContext_Free(&it->sunctx);
     free(it);
+}
+
+int integ_set_dimension(integrator *it, size_t n)
+{
+    if (n == it->n)
+        return 0;
+    if (n == 0 || n > it->n_max) {
+        snprintf(it->err, sizeof it->err, "dimension %zu outside 1..%zu", n, it->n_max);
+        return -1;
+    }
+    const int lmm = it->lmm;
+    solver_free(it);
+    const char *what = solver_alloc(it, n);
+    if (what) {
+        snprintf(it->err, sizeof it->err, "%s failed", what);
+        solver_free(it);
+        it->n = 0;
+        return -1;
+    }
+    return cvode_create(it, lmm);
 }
 
 int integ_set_tolerances(integrator *it, double rtol, double atol)
@@ -261,8 +303,12 @@ static int cvode_start(integrator *it, double t, const double *x)
             return -1;
         }
     }
+    if (!it->y) {
+        snprintf(it->err, sizeof it->err, "integrator unusable: its vectors could not be allocated");
+        return -1;
+    }
     const int lmm = it->stiff ? CV_BDF : CV_ADAMS;
-    if (lmm != it->lmm && cvode_create(it, lmm) != 0)
+    if ((lmm != it->lmm || !it->cvode) && cvode_create(it, lmm) != 0)
         return -1;
     memcpy(N_VGetArrayPointer(it->y), x, it->n * sizeof *x);
     if (x != it->x_t)
@@ -469,6 +515,8 @@ int integ_advance(integrator *it, double tout, double *x_out)
 
 double integ_error_norm(const integrator *it, const double *x, const double *v)
 {
+    if (it->n == 0)
+        return INFINITY;
     double s = 0.0;
     for (size_t i = 0; i < it->n; i++) {
         const double e = v[i] / (it->rtol * fabs(x[i]) + it->atol);

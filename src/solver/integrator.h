@@ -59,6 +59,13 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
 /* Releases everything the integrator owns (NULL is a no-op). */
 void integ_free(integrator *it);
 
+/* Integrates only the leading n (1..n of integ_create) components of the caller's state
+ * vectors from the next restart on: states whose derivative is identically 0 need no
+ * place in CVODE's vectors, whose operations are most of a step's cost. The right-hand
+ * side then gets and fills n components. 0 or -1 (the integrator is then unusable until
+ * a successful call). */
+int integ_set_dimension(integrator *it, size_t n);
+
 /* Scalar relative and absolute tolerance (> 0); applied at the next restart. */
 int integ_set_tolerances(integrator *it, double rtol, double atol);
 
@@ -86,10 +93,11 @@ void integ_set_stop_at_output(integrator *it, int on);
 int integ_at_output(const integrator *it);
 
 /* v in the weighted RMS norm of CVODE's error test at the state x (1 = the tolerance,
- * rtol |x| + atol per component). */
+ * rtol |x| + atol per component), over the integrated components. */
 double integ_error_norm(const integrator *it, const double *x, const double *v);
 
-/* Advances to tout (> the last output time) and writes x(tout) into x_out.
+/* Advances to tout (> the last output time) and writes x(tout) into x_out (its leading
+ * n components; the others are left as they are).
  * Returns 0 on success, else the (negative) CVODE flag; the message is in integ_error(). */
 int integ_advance(integrator *it, double tout, double *x_out);
 

@@ -234,6 +234,24 @@ int main(void)
         integ_free(a);
     }
 
+    /* dimension: only the leading components are integrated; the others stay as they are */
+    {
+        double K = 0.5;
+        char err[256];
+        integrator *a = integ_create(3, stiff_rhs, &K, msg, NULL, err, sizeof err);
+        CHECK(a != NULL, "%s", err);
+        CHECK(integ_set_dimension(a, 0) != 0 && integ_set_dimension(a, 4) != 0,
+              "dimensions outside 1..3 refused");
+        CHECK(integ_set_dimension(a, 1) == 0, "dimension 1: %s", integ_error(a));
+        double x[3] = {stiff_exact(K, 0), 7.0, -3.0};
+        CHECK(integ_restart(a, 0, x) == 0, "restart");
+        for (int k = 1; k <= 40; k++)
+            CHECK(integ_advance(a, 0.05 * k, x) == 0, "advance: %s", integ_error(a));
+        CHECK(fabs(x[0] - stiff_exact(K, 2.0)) < 1e-5 && x[1] == 7.0 && x[2] == -3.0,
+              "x0 integrated (%g vs %g), x1 and x2 untouched", x[0], stiff_exact(K, 2.0));
+        integ_free(a);
+    }
+
     /* failure: a right-hand side that refuses beyond t = 1 makes advance fail, with a message */
     {
         sys s = {0.7, 2.0, 1, 0, 0.0};
