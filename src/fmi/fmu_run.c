@@ -126,7 +126,8 @@ static int build_sea(fmu_instance *I, double g, char *err, size_t errlen)
             return -1;                                                                     \
         }                                                                                  \
     } while (0)
-    WAVE_CHECK(v->wave_Hs >= 0.0, "wave_Hs", "%g m: must be >= 0", v->wave_Hs);
+    WAVE_CHECK(v->wave_Hs >= 0.0 && v->wave_Hs <= SEA_HS_MAX, "wave_Hs", "%g m: must be in "
+               "[0, %g]", v->wave_Hs, SEA_HS_MAX);
     WAVE_CHECK(v->wave_Tp > 0.0, "wave_Tp", "%g s: must be > 0", v->wave_Tp);
     WAVE_CHECK(v->wave_gamma >= 1.0 && v->wave_gamma <= 20.0, "wave_gamma",
                "%g: must be in [1, 20]", v->wave_gamma);

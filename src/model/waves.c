@@ -207,6 +207,22 @@ static void finish_component(veh_sea *s, int i)
     }
 }
 
+/* A built sea whose numbers overflowed (a period of 1e-158 s gives k = inf) would give
+ * NaN elevations while the decayed kinematics stay finite: refuse it. 0, or -1 through
+ * fail(). */
+static int check_finite(veh_sea *s, char *err, size_t errlen)
+{
+    for (int i = 0; i < s->n; i++) {
+        const double v[] = {s->A[i], s->omega[i], s->k[i], s->eps[i], s->kx[i], s->ky[i],
+                            s->awx[i], s->awy[i], s->aw[i], s->aw2[i], s->e2h[i], s->fd[i]};
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++)
+            if (!isfinite(v[j]))
+                return fail(s, err, errlen, "Tp and water_depth give a wave component with a "
+                            "non-finite wave number (is Tp far too short?)");
+    }
+    return 0;
+}
+
 int sea_build(veh_sea *s, const sea_spec *sp, char *err, size_t errlen)
 {
     memset(s, 0, sizeof *s);
@@ -217,7 +233,9 @@ int sea_build(veh_sea *s, const sea_spec *sp, char *err, size_t errlen)
     if (!(sp->g > 0.0) || !isfinite(sp->g)) return fail(s, err, errlen, "g must be > 0");
     if (sp->kind != SEA_REGULAR && sp->kind != SEA_JONSWAP && sp->kind != SEA_PM)
         return fail(s, err, errlen, "unknown sea kind");
-    if (!(sp->Hs >= 0.0) || !isfinite(sp->Hs)) return fail(s, err, errlen, "Hs must be >= 0");
+    /* 100 m: four times the highest Hs ever measured, and far below any overflow */
+    if (!(sp->Hs >= 0.0 && sp->Hs <= SEA_HS_MAX))
+        return fail(s, err, errlen, "Hs must be in [0, 100] m");
     if (isnan(sp->water_depth)) return fail(s, err, errlen, "water_depth is NaN");
     if (!isfinite(sp->direction)) return fail(s, err, errlen, "direction must be finite");
     if (sp->water_depth > 0.0 && isfinite(sp->water_depth)) {
@@ -239,7 +257,7 @@ int sea_build(veh_sea *s, const sea_spec *sp, char *err, size_t errlen)
         s->eps[0] = 0.0;
         finish_component(s, 0);
         s->hs_realised = sp->Hs;  /* the wave height H of the regular wave */
-        return 0;
+        return check_finite(s, err, errlen);
     }
 
     if (sp->kind == SEA_JONSWAP && !(sp->gamma >= 1.0 && sp->gamma <= 20.0))
@@ -307,7 +325,7 @@ int sea_build(veh_sea *s, const sea_spec *sp, char *err, size_t errlen)
             s->beta[i] = sp->direction + table_inverse(&tab, ((double)perm[i] + ud[i]) / n);
     }
     for (int i = 0; i < n; i++) finish_component(s, i);
-    return 0;
+    return check_finite(s, err, errlen);
 }
 
 int sea_active(const veh_sea *s) { return s != NULL && s->n > 0; }

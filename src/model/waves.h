@@ -49,6 +49,8 @@
 #include "vehicle.h"
 
 #define SEA_MAX_COMPONENTS 256
+/* Largest significant wave height accepted, m (four times the highest ever measured). */
+#define SEA_HS_MAX 100.0
 
 enum sea_kind { SEA_REGULAR, SEA_JONSWAP, SEA_PM };
 

@@ -297,6 +297,20 @@ static void test_validation(void)
     CHECK(sea_build(&S, &sp, err, sizeof err) != 0, "NaN depth refused");
     sp.water_depth = 0.0;
     CHECK(sea_build(&S, &sp, err, sizeof err) == 0, "valid spec accepted: %s", err);
+    /* finite but absurd: k = omega^2/g overflows (a fuzzed FMU state had Tp = 1.4e-158 s,
+       and its elevation output came out NaN); Hs beyond any sea */
+    for (int kind = SEA_REGULAR; kind <= SEA_PM; kind++) {
+        sp.kind = kind;
+        sp.Tp = 1.4e-158;
+        CHECK(sea_build(&S, &sp, err, sizeof err) != 0 && S.n == 0,
+              "kind %d: Tp = 1.4e-158 s refused", kind);
+        sp.Tp = 6.0;
+        sp.Hs = 100.5;
+        CHECK(sea_build(&S, &sp, err, sizeof err) != 0 && S.n == 0,
+              "kind %d: Hs = 100.5 m refused (the limit is %g m)", kind, SEA_HS_MAX);
+        sp.Hs = 1.0;
+        CHECK(sea_build(&S, &sp, err, sizeof err) == 0, "kind %d: valid again: %s", kind, err);
+    }
 }
 
 static double now_s(void)
