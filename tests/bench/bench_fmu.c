@@ -286,6 +286,8 @@ static int bench_idle(bench *b, double *us_per_step)
            "%ld warm-up steps, median of %d blocks\n", (long)reps * block, MAN_DT, warm, reps);
     printf("    %.3f us per DoStep (outputs only, no GetReal); u = %.3g m/s, z = %.6g m at t = %.0f s\n",
            *us_per_step, out[6], out[2], (double)i * MAN_DT);
+    if (!(out[6] == 0.0 && fabs(out[2] - MAN_Z0) <= 1e-9))
+        printf("    WARNING: the vehicle moved, so this was not an idle run\n");
     if (st.steps >= 0)
         printf("    CVODE over the whole idle run: %ld steps, %ld RHS, %ld Jacobians for %ld "
                "DoSteps (%.4f steps per DoStep)\n", st.steps, st.rhs, st.jac, i,
