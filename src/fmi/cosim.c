@@ -116,7 +116,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
         if (tend - I->t <= tol) {
             /* below the solver's time resolution: the state cannot change measurably */
             I->t = I->last_successful_time = tend;
-            fmu_compute_outputs(I);
+            (void)fmu_compute_outputs(I);
             I->outputs_stale = 0;
             return fmi2OK;
         }
@@ -162,14 +162,32 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                  I->err, I->t);
         return fmi2Discard;
     }
+    double x_prev[VEH_NSTATE];
+    const double t_prev = I->t;
+    memcpy(x_prev, I->x, sizeof x_prev);
     memcpy(I->x, xn, sizeof xn);
-    I->t = I->last_successful_time = tend;
+    I->t = tend;
+    if (fmu_compute_outputs(I) != 0) {
+        /* CVODE followed a solution that left every physical range (a restored state or
+           coefficients far out: velocities of 1e170 within a millisecond); its outputs
+           overflow, so the step has failed like any other */
+        memcpy(I->x, x_prev, sizeof x_prev);
+        I->t = t_prev;
+        (void)fmu_compute_outputs(I);
+        I->outputs_stale = 0;
+        I->restart_pending = 1;
+        I->base.state = FMIC_STEP_FAILED;
+        fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,
+                 "fmi2DoStep: the outputs at t = %.17g are not finite (the state there is "
+                 "outside any physical range); the state stays at t = %.17g", tend, I->t);
+        return fmi2Discard;
+    }
+    I->last_successful_time = tend;
     I->in_step = I->in;
     if (I->steps_since_input < FMU_STOP_STEPS)
         I->steps_since_input++;
     if (I->stop_steps > 0)
         I->stop_steps--;
-    fmu_compute_outputs(I);
     I->outputs_stale = 0;
     return fmi2OK;
 }

@@ -39,7 +39,6 @@ typedef struct {
     double thr_n[VEH_MAX_THRUSTERS];  /* per pkg thruster */
     double thr_actual[VEH_MAX_THRUSTERS]; /* output n_<thruster>_actual, per pkg thruster */
     double forces[FMU_FORCE_ROWS][6];
-    int forces_stale;                /* forces[] not yet computed for the current outputs */
     /* experiment */
     double t_start, t_stop;
     int stop_defined;
@@ -84,12 +83,9 @@ int fmu_build_params(fmu_instance *I, char *err, size_t errlen);
 int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen);
 /* Converts the input values into the model's inputs, clamping with one log line. */
 void fmu_update_inputs(fmu_instance *I);
-/* Recomputes every output from (t, x) and the inputs. */
-void fmu_compute_outputs(fmu_instance *I);
-
-/* Evaluates the force breakdown outputs at the current point (done on demand: it costs a
- * right-hand side, and most hosts never read it). */
-void fmu_compute_forces(fmu_instance *I);
+/* Recomputes every output from (t, x) and the inputs; 0, or -1 when one of them is not
+ * finite (a state far outside any physical range: a step that ends there has failed). */
+int fmu_compute_outputs(fmu_instance *I);
 /* Applies tolerances etc. to the integrator; 0 or -1. */
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen);
 /* First time derivative of the Real output vr at the current point; 0 or -1. */

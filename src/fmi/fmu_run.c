@@ -298,7 +298,7 @@ static int waves_on(const fmu_instance *I)
     return I->params.enable[VF_WAVES] && sea_active(&I->sea);
 }
 
-void fmu_compute_outputs(fmu_instance *I)
+int fmu_compute_outputs(fmu_instance *I)
 {
     const vehicle_inputs in = inputs_at(I, I->t);
     fmu_values *v = &I->vals;
@@ -325,18 +325,25 @@ void fmu_compute_outputs(fmu_instance *I)
         const long j = I->thr_map[t];
         I->thr_actual[t] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
     }
-    I->forces_stale = 1;
-}
-
-void fmu_compute_forces(fmu_instance *I)
-{
-    const vehicle_inputs in = inputs_at(I, I->t);
     vehicle_forces F;
-    vehicle_forces_eval(&I->params, I->x, &in, &F);
+    vehicle_forces_eval(&I->params, x, &in, &F);
     for (int f = 0; f < VF_COUNT; f++)
         memcpy(I->forces[f], F.tau[f], sizeof F.tau[f]);
     memcpy(I->forces[VF_COUNT], F.total, sizeof F.total);
-    I->forces_stale = 0;
+    /* every Real output: the table's (those set above), the force breakdown, the
+       thrusters' */
+    const double table_out[] = {v->x, v->y, v->z, v->phi, v->theta, v->psi, v->u, v->v, v->w,
+                                v->p, v->q, v->r, v->U, v->delta_r_actual, v->delta_s_actual,
+                                v->delta_b_actual, v->n_actual, v->wave_elevation};
+    int finite = 1;
+    for (size_t k = 0; k < sizeof table_out / sizeof table_out[0]; k++)
+        finite &= isfinite(table_out[k]) != 0;
+    for (int f = 0; f < FMU_FORCE_ROWS; f++)
+        for (int d = 0; d < 6; d++)
+            finite &= isfinite(I->forces[f][d]) != 0;
+    for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++)
+        finite &= isfinite(I->thr_actual[t]) != 0;
+    return finite ? 0 : -1;
 }
 
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen)
@@ -406,7 +413,7 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
             return -1;
         }
     I->t = I->last_successful_time = I->t_start;
-    fmu_compute_outputs(I);
+    (void)fmu_compute_outputs(I);
     I->init_dirty = 0;
     I->restart_pending = 1;
     I->inputs_dirty = 0;

@@ -237,7 +237,7 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
         if (fmu_build_params(I, err, errlen) != 0 || fmu_configure_solver(I, err, errlen) != 0)
             return -1;
         fmu_update_inputs(I);
-        fmu_compute_outputs(I);
+        (void)fmu_compute_outputs(I);
     } else {
         I->init_dirty = 1;
     }

@@ -347,14 +347,12 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
             /* direct feedthrough: outputs at this point follow the inputs just set (and in
                Model Exchange the time and states just set) */
             fmu_update_inputs(I);
-            fmu_compute_outputs(I);
+            (void)fmu_compute_outputs(I); /* a value that is not finite is reported as it is */
             I->outputs_stale = 0;
             if (I->is_me)
                 I->inputs_dirty = 0; /* no solver restart to signal in Model Exchange */
             have_dx = 0;
         }
-        if (I->forces_stale && vr[k] >= FMU_VR_FORCE && vr[k] < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS)
-            fmu_compute_forces(I);
         value[k] = d->derivative ? derivative_value(I, vr[k], dx, &have_dx) : real_value(I, vr[k]);
     }
     return fmi2OK;

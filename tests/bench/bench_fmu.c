@@ -192,7 +192,7 @@ static int bench_speed(bench *b, fmu_run *med)
            "%ld restarts\n", s->steps, s->rhs, s->jac, VEH_NSTATE, rhs_all, s->errfails,
            s->convfails, s->restarts);
     printf("    per communication step: %.3f CVODE steps, %.3f RHS (solver), %.3f RHS "
-           "(solver + Jacobian); the force breakdown outputs cost one more when read\n", (double)s->steps / nc,
+           "(solver + Jacobian), +1 force evaluation for the outputs (and their finiteness check)\n", (double)s->steps / nc,
            (double)s->rhs / nc, (double)rhs_all / nc);
     printf("    mean internal step %.4g s; RHS per internal step %.2f (with Jacobian %.2f)\n",
            b->t_end / (double)s->steps, (double)s->rhs / (double)s->steps,
@@ -467,6 +467,7 @@ done:
 /* ---- 2. RK4 at equal end-point accuracy ---------------------------------------------------- */
 typedef struct {
     double rhs_ratio;             /* FMU solver + Jacobian RHS / RK4 RHS at equal accuracy */
+    double rhs_ratio_outputs;     /* the same with the FMU's per-DoStep output evaluation */
     double time_ratio;            /* FMU time / RK4 time at equal accuracy */
     int valid;
 } rk4_result;
@@ -553,7 +554,8 @@ static int bench_rk4(bench *b, const fmu_run *fmu, rk4_result *res)
     if (fmu->st.steps >= 0) {
         const double fmu_rhs = (double)(fmu->st.rhs + (long)VEH_NSTATE * fmu->st.jac);
         res->rhs_ratio = fmu_rhs / rhs_eq;
-        printf("    FMU: %.0f RHS (solver + Jacobian; the host reads no force outputs), %.4f s "
+        res->rhs_ratio_outputs = (fmu_rhs + (double)fmu->dosteps) / rhs_eq;
+        printf("    FMU: %.0f RHS (solver + Jacobian; +1 per DoStep for the outputs), %.4f s "
                "-> RHS ratio FMU/RK4 %.3f, time ratio %.3f\n", fmu_rhs, fmu->secs,
                res->rhs_ratio, fmu->secs / t_eq);
     }
@@ -665,13 +667,14 @@ int main(int argc, char **argv)
                            "no target");
             bench_row_info("  RHS per communication step (solver+Jac)",
                            (double)(run.st.rhs + (long)VEH_NSTATE * run.st.jac) / ncs, "",
-                           "force outputs: +1 when read");
+                           "+1 force evaluation for the outputs");
         }
     }
     bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE stops at each point");
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);
+        bench_row("  same, counting the FMU's output evaluations", rk.rhs_ratio_outputs, "", 1.0, 1);
         bench_row_info("CPU time FMU / RK4 at equal accuracy", rk.time_ratio, "", "no target");
     }
     bench_row("instantiate + initialise", init_ms, "ms", TARGET_INIT_MS, 1);
