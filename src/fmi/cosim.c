@@ -121,14 +121,8 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
             return fmi2OK;
         }
         /* ideal fins: their states never change, and CVODE need not carry them */
-        const int nint = vehicle_active_states(&I->params);
-        int rc = 0;
-        if (nint != I->nint) {
-            rc = integ_set_dimension(I->integ, (size_t)nint);
-            if (rc == 0)
-                I->nint = nint;
-        }
-        if (rc != 0 || integ_restart(I->integ, I->t, I->x) != 0) {
+        if (integ_set_dimension(I->integ, (size_t)vehicle_active_states(&I->params)) != 0 ||
+            integ_restart(I->integ, I->t, I->x) != 0) {
             I->base.state = FMIC_STEP_FAILED;
             fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING, "fmi2DoStep: restart at t = %g failed: %s",
                      I->t, integ_error(I->integ));

@@ -51,7 +51,6 @@ typedef struct {
                                         unused: every evaluation passes a copy with its time */
     vehicle_inputs in_step;          /* the inputs of the last integration step */
     integrator *integ;
-    int nint;                        /* leading states CVODE integrates (vehicle_active_states) */
     double t;                        /* time of the last communication point */
     double x[VEH_NSTATE];            /* state at t */
     double last_successful_time;

@@ -330,14 +330,22 @@ int fmu_compute_outputs(fmu_instance *I)
     for (int f = 0; f < VF_COUNT; f++)
         memcpy(I->forces[f], F.tau[f], sizeof F.tau[f]);
     memcpy(I->forces[VF_COUNT], F.total, sizeof F.total);
-    /* every Real output: the table's (those set above), the force breakdown, the
-       thrusters' */
-    const double table_out[] = {v->x, v->y, v->z, v->phi, v->theta, v->psi, v->u, v->v, v->w,
-                                v->p, v->q, v->r, v->U, v->delta_r_actual, v->delta_s_actual,
-                                v->delta_b_actual, v->n_actual, v->wave_elevation};
+    /* every Real output: the table's (from variables.def, so a new output is checked too),
+       the force breakdown, the thrusters' */
+    enum { OUT_OUTPUT = 1, OUT_INPUT = 0, OUT_PARAMETER = 0, OUT_CALCULATED_PARAMETER = 0 };
     int finite = 1;
-    for (size_t k = 0; k < sizeof table_out / sizeof table_out[0]; k++)
-        finite &= isfinite(table_out[k]) != 0;
+#define FMU_OUT_REAL(field, caus) if (OUT_##caus) finite &= isfinite(v->field) != 0;
+#define FMU_OUT_INTEGER(field, caus)
+#define FMU_OUT_BOOLEAN(field, caus)
+#define FMU_OUT_STRING(field, caus)
+#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_OUT_##type(field, caus)
+#include "variables.def"
+#undef FMU_VAR
+#undef FMU_OUT_REAL
+#undef FMU_OUT_INTEGER
+#undef FMU_OUT_BOOLEAN
+#undef FMU_OUT_STRING
     for (int f = 0; f < FMU_FORCE_ROWS; f++)
         for (int d = 0; d < 6; d++)
             finite &= isfinite(I->forces[f][d]) != 0;
@@ -431,7 +439,7 @@ int fmu_rhs(double t, const double *x, double *dx, void *user)
 {
     const fmu_instance *I = user;
     const vehicle_inputs in = inputs_at(I, t);
-    const int n = I->nint;
+    const int n = (int)integ_dimension(I->integ);
     if (n < VEH_NSTATE) {
         /* the constant trailing states (ideal fins) are those of the last point */
         double xf[VEH_NSTATE], df[VEH_NSTATE];

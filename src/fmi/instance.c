@@ -120,7 +120,6 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     I->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *I->coef_val);
     if (!I->coef_set || !I->coef_val)
         goto fail;
-    I->nint = VEH_NSTATE;
     I->integ = integ_create(VEH_NSTATE, fmu_rhs, I, solver_message, I, err, sizeof err);
     if (!I->integ) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);

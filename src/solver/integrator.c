@@ -107,15 +107,21 @@ static int rhs_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
 
 static void accumulate(integrator *it);
 
-/* (Re)creates CVODE's memory for the method lmm, which CVODE fixes at creation; the next
- * restart initialises it. 0 or -1. */
-static int cvode_create(integrator *it, int lmm)
+/* Frees CVODE's memory, keeping its counters in it->acc. */
+static void cvode_free(integrator *it)
 {
     if (it->cvode) {
         accumulate(it);
         CVodeFree(&it->cvode);
     }
     it->initialised = 0;
+}
+
+/* (Re)creates CVODE's memory for the method lmm, which CVODE fixes at creation; the next
+ * restart initialises it. 0 or -1. */
+static int cvode_create(integrator *it, int lmm)
+{
+    cvode_free(it);
     it->cvode = CVodeCreate(lmm, it->sunctx);
     if (!it->cvode) {
         snprintf(it->err, sizeof it->err, "CVodeCreate failed");
@@ -133,11 +139,7 @@ static int cvode_create(integrator *it, int lmm)
 /* Frees CVODE's memory and the vectors, matrix and solvers sized for it->n. */
 static void solver_free(integrator *it)
 {
-    if (it->cvode) {
-        accumulate(it);
-        CVodeFree(&it->cvode);
-    }
-    it->initialised = 0;
+    cvode_free(it);
     if (it->LS)
         SUNLinSolFree(it->LS);
     if (it->A)
@@ -236,7 +238,6 @@ int integ_set_dimension(integrator *it, size_t n)
         snprintf(it->err, sizeof it->err, "dimension %zu outside 1..%zu", n, it->n_max);
         return -1;
     }
-    const int lmm = it->lmm;
     solver_free(it);
     const char *what = solver_alloc(it, n);
     if (what) {
@@ -245,8 +246,10 @@ int integ_set_dimension(integrator *it, size_t n)
         it->n = 0;
         return -1;
     }
-    return cvode_create(it, lmm);
+    return cvode_create(it, it->lmm);
 }
+
+size_t integ_dimension(const integrator *it) { return it->n; }
 
 int integ_set_tolerances(integrator *it, double rtol, double atol)
 {
@@ -378,11 +381,20 @@ static long total_steps(const integrator *it)
     return it->acc.nsteps + v;
 }
 
-/* Switches the runs from here on to BDF, restarting at (t, x); the stop-at-output mode
- * is kept. 0 or -1. */
-static int switch_to_bdf(integrator *it, double t, const double *x, const char *why)
+/* A restart at (t, x) for a change of method: unlike a caller's restart it keeps the
+ * stop-at-output mode and is not counted. 0 or -1. */
+static int method_restart(integrator *it, double t, const double *x)
 {
     const int stop = it->stop_at_output;
+    if (cvode_start(it, t, x) != 0)
+        return -1;
+    it->stop_at_output = stop;
+    return 0;
+}
+
+/* Switches the runs from here on to BDF, restarting at (t, x). 0 or -1. */
+static int switch_to_bdf(integrator *it, double t, const double *x, const char *why)
+{
     const long now = total_steps(it);
     if (it->adams_since >= 0 && now - it->adams_since < INTEG_ADAMS_RETRY) {
         if (it->retry_after < INTEG_ADAMS_RETRY_MAX)
@@ -400,10 +412,22 @@ static int switch_to_bdf(integrator *it, double t, const double *x, const char *
                  "to BDF (Newton iteration)", why, t);
         it->msg(it->msg_user, 0, "integrator", "integ_advance", m);
     }
-    if (cvode_start(it, t, x) != 0)
-        return -1;
-    it->stop_at_output = stop;
-    return 0;
+    return method_restart(it, t, x);
+}
+
+/* Tries Adams again after a BDF episode, restarting at (t, x). 0 or -1. */
+static int switch_to_adams(integrator *it, double t, const double *x)
+{
+    const long now = total_steps(it);
+    if (it->msg) {
+        char m[160];
+        snprintf(m, sizeof m, "trying Adams again at t = %.17g after %ld BDF steps", t,
+                 now - it->stiff_since);
+        it->msg(it->msg_user, 0, "integrator", "integ_advance", m);
+    }
+    it->stiff = 0;
+    it->adams_since = now;
+    return method_restart(it, t, x);
 }
 
 /* 1 when an Adams run has had the convergence failures of a stiff problem. */
@@ -497,18 +521,8 @@ int integ_advance(integrator *it, double tout, double *x_out)
         if (switch_to_bdf(it, tout, x_out, "fixed-point iteration keeps failing (stiff problem)") != 0)
             return CV_MEM_FAIL;
     } else if (it->lmm == CV_BDF && total_steps(it) - it->stiff_since >= it->retry_after) {
-        const int stop = it->stop_at_output;
-        it->stiff = 0;
-        it->adams_since = total_steps(it);
-        if (it->msg) {
-            char m[160];
-            snprintf(m, sizeof m, "trying Adams again at t = %.17g after %ld BDF steps", tout,
-                     total_steps(it) - it->stiff_since);
-            it->msg(it->msg_user, 0, "integrator", "integ_advance", m);
-        }
-        if (cvode_start(it, tout, x_out) != 0)
+        if (switch_to_adams(it, tout, x_out) != 0)
             return CV_MEM_FAIL;
-        it->stop_at_output = stop;
     }
     return 0;
 }

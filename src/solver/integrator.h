@@ -66,6 +66,9 @@ void integ_free(integrator *it);
  * a successful call). */
 int integ_set_dimension(integrator *it, size_t n);
 
+/* The number of leading components integrated (0 after a failed integ_set_dimension). */
+size_t integ_dimension(const integrator *it);
+
 /* Scalar relative and absolute tolerance (> 0); applied at the next restart. */
 int integ_set_tolerances(integrator *it, double rtol, double atol);
 

@@ -352,19 +352,19 @@ static void t_input_events(void)
         CHECK(ck == count[k], "t=%s: count %g, expected %d", csv_str(&d, k, "time"), ck, count[k]);
     }
     csv_free(&d);
-    /* malformed input files */
-    cu_write_text(in, "time,F\n0,1\n-1,2\n");
-    cu_expect_fail(RUN(f, "--input", in), 3, "times must not decrease");
-    cu_write_text(in, "time,x\n0,1\n");
-    cu_expect_fail(RUN(f, "--input", in), 3, "column 'x' is not an input");
-    cu_write_text(in, "time,nosuch\n0,1\n");
-    cu_expect_fail(RUN(f, "--input", in), 3, "not a variable of the model");
-    cu_write_text(in, "time,F\n0,abc\n");
-    cu_expect_fail(RUN(f, "--input", in), 3, "is not a finite number");
-    cu_write_text(in, "time,F,count\n0,1\n");
-    cu_expect_fail(RUN(f, "--input", in), 3, "2 fields, the header has 3");
-    cu_write_text(in, "time,F\n");
-    cu_expect_fail(RUN(f, "--input", in), 3, "no data rows");
+    /* malformed input files: the file, and what the error must say */
+    static const char *const bad_inputs[][2] = {
+        {"time,F\n0,1\n-1,2\n", "times must not decrease"},
+        {"time,x\n0,1\n", "column 'x' is not an input"},
+        {"time,nosuch\n0,1\n", "not a variable of the model"},
+        {"time,F\n0,abc\n", "is not a finite number"},
+        {"time,F,count\n0,1\n", "2 fields, the header has 3"},
+        {"time,F\n", "no data rows"},
+    };
+    for (size_t k = 0; k < sizeof bad_inputs / sizeof bad_inputs[0]; k++) {
+        cu_write_text(in, bad_inputs[k][0]);
+        cu_expect_fail(RUN(f, "--input", in), 3, bad_inputs[k][1]);
+    }
     free(f);
     free(o);
     free(in);
