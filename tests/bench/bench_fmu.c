@@ -65,10 +65,12 @@ static int lookup(bench *b, const char *name, fmi2ValueReference *vr)
     return -1;
 }
 
-/* Instantiates and initialises one instance at trim; atol <= 0 keeps the FMU default,
- * stop <= 0 leaves the stop time undefined. NULL (and b->failed) on failure. */
+/* Instantiates and initialises one instance at depth MAN_Z0, at trim, or (at_rest) at rest
+ * in an exact equilibrium: buoyancy set to the weight (the set's CB is above its CG on one
+ * vertical), propeller and fins at zero, so every derivative is 0. atol <= 0 keeps the FMU
+ * default, stop <= 0 leaves the stop time undefined. NULL (and b->failed) on failure. */
 static fmi2Component start(bench *b, const fmi2CallbackFunctions *cb, const char *name,
-                           double rtol, double atol, double stop)
+                           double rtol, double atol, double stop, int at_rest)
 {
     bh_fmu *f = &b->f;
     fmi2Component c = f->Instantiate(name, fmi2CoSimulation, f->guid, f->resource_uri, cb,
@@ -79,10 +81,14 @@ static fmi2Component start(bench *b, const fmi2CallbackFunctions *cb, const char
         return NULL;
     }
     const fmi2ValueReference vr[3] = {b->vr_trim_speed, b->vr_z0, b->vr_atol};
-    const double val[3] = {MAN_SPEED, MAN_Z0, atol};
+    const double val[3] = {at_rest ? 0.0 : MAN_SPEED, MAN_Z0, atol};
+    fmi2Real w = 0.0;
     if (f->SetupExperiment(c, fmi2True, rtol, 0.0, stop > 0.0, stop) != fmi2OK ||
         f->SetReal(c, vr, atol > 0.0 ? 3 : 2, val) != fmi2OK ||
-        f->EnterInitializationMode(c) != fmi2OK || f->ExitInitializationMode(c) != fmi2OK) {
+        f->EnterInitializationMode(c) != fmi2OK ||
+        (at_rest && (f->GetReal(c, &b->vr_W, 1, &w) != fmi2OK ||
+                     f->SetReal(c, &b->vr_B, 1, &w) != fmi2OK)) ||
+        f->ExitInitializationMode(c) != fmi2OK) {
         fprintf(stderr, "bench_fmu: initialisation of %s failed\n", name);
         f->FreeInstance(c);
         b->failed = 1;
@@ -155,7 +161,7 @@ static int fly_fresh(bench *b, double rtol, double atol, fmu_run *r, int every_s
 {
     bh_log log = {0};
     const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
-    fmi2Component c = start(b, &cb, "manoeuvre", rtol, atol, b->t_end);
+    fmi2Component c = start(b, &cb, "manoeuvre", rtol, atol, b->t_end, 0);
     if (!c)
         return -1;
     const int rc = fly(b, c, r, every_step);
@@ -230,36 +236,14 @@ static int bench_closed_loop(bench *b, double *xrt, double *steps_per_cs)
 }
 
 /* ---- 3. idle DoStep ---------------------------------------------------------------------- */
-/* Instantiates the vehicle at rest in an exact equilibrium: buoyancy set to the weight (the
- * set's CB is above its CG on one vertical), propeller and fins at zero, so every
- * derivative is 0 and CVODE has nothing to integrate: what a DoStep costs is then the
- * FMU's own work. (A trimmed straight run is no such case: the REMUS 100 set is unstable
- * there, eigenvalue +0.95 1/s, and leaves it within a minute.) NULL on failure. */
-static fmi2Component start_at_rest(bench *b, const fmi2CallbackFunctions *cb)
-{
-    bh_fmu *f = &b->f;
-    fmi2Component c = f->Instantiate("idle", fmi2CoSimulation, f->guid, f->resource_uri, cb,
-                                     fmi2False, fmi2False);
-    fmi2Real w = 0.0;
-    const fmi2Real z0 = MAN_Z0;
-    if (!c || f->SetupExperiment(c, fmi2True, RTOL, 0.0, fmi2False, 0.0) != fmi2OK ||
-        f->SetReal(c, &b->vr_z0, 1, &z0) != fmi2OK || f->EnterInitializationMode(c) != fmi2OK ||
-        f->GetReal(c, &b->vr_W, 1, &w) != fmi2OK || f->SetReal(c, &b->vr_B, 1, &w) != fmi2OK ||
-        f->ExitInitializationMode(c) != fmi2OK) {
-        fprintf(stderr, "bench_fmu: initialisation at rest failed\n");
-        if (c)
-            f->FreeInstance(c);
-        b->failed = 1;
-        return NULL;
-    }
-    return c;
-}
-
+/* At rest in an exact equilibrium (start's at_rest), CVODE has nothing to integrate: what a
+ * DoStep costs is then the FMU's own work. A trimmed straight run is no such case: the
+ * REMUS 100 set is unstable there (eigenvalue +0.95 1/s) and leaves it within a minute. */
 static int bench_idle(bench *b, double *us_per_step)
 {
     bh_log log = {0};
     const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
-    fmi2Component c = start_at_rest(b, &cb);
+    fmi2Component c = start(b, &cb, "idle", RTOL, 0.0, 0.0, 1);
     if (!c)
         return -1;
     const long warm = b->quick ? 20 : 200, block = b->quick ? 100 : 4000;
@@ -393,7 +377,7 @@ static int bench_instances(bench *b, long n, inst_result *ir)
     char name[32];
     for (long i = 0; i < n; i++) {
         snprintf(name, sizeof name, "auv%ld", i);
-        c[i] = start(b, &cbs[i], name, RTOL, 0.0, 0.0);
+        c[i] = start(b, &cbs[i], name, RTOL, 0.0, 0.0, 0);
         if (!c[i])
             goto done;
         if (b->f.DoStep(c[i], 0.0, MAN_DT, fmi2True) != fmi2OK) /* CVODE allocates here */
