@@ -24,18 +24,6 @@
 #define INTEG_MIN_BUDGET 500.0
 #define INTEG_MEAN_STEP_MIN 1e-6
 #define INTEG_MAX_BUDGET 100000.0
-/* Most internal steps between Newton matrix factorisations and between Jacobians (CVODE's
- * defaults: 20 and 51). The vehicle's Jacobian changes slowly, and CVODE still refreshes
- * both after a convergence failure or a large change of h*gamma, so reusing them longer
- * keeps the end-point accuracy of the benchmark manoeuvre (tests/bench) with 18 % fewer
- * RHS calls and 6.5 % fewer instructions. */
-#define INTEG_LSETUP_FREQ 100L
-#define INTEG_JAC_FREQ 200L
-/* Highest Adams-Moulton order: CVODE's default. The benchmark manoeuvre never goes above 8
- * (tests/bench: bench_solver); a cap of 5 makes its steps cheaper (the predictor costs
- * O(q^2) vector operations) and the run 8 % faster at rtol 1e-6, but 1.8 times less
- * accurate, which is the same cost per unit of accuracy. */
-#define INTEG_ADAMS_MAXORD 12
 /* Stiffness test on the Adams runs: fixed-point iteration converges only while h times the
  * Jacobian's largest eigenvalue stays below about 1, so on a stiff problem CVODE keeps
  * cutting the step after convergence failures. At least STIFF_MIN_FAILS such failures in

@@ -30,6 +30,20 @@
 
 #include <stddef.h>
 
+/* CVODE settings of the integrator (public so that tests/bench replays the same ones). */
+/* Most internal steps between Newton matrix factorisations and between Jacobians (CVODE's
+ * defaults: 20 and 51). The vehicle's Jacobian changes slowly, and CVODE still refreshes
+ * both after a convergence failure or a large change of h*gamma, so reusing them longer
+ * keeps the end-point accuracy of the benchmark manoeuvre (tests/bench) with 18 % fewer
+ * RHS calls and 6.5 % fewer instructions. */
+#define INTEG_LSETUP_FREQ 100L
+#define INTEG_JAC_FREQ 200L
+/* Highest Adams-Moulton order: CVODE's default. The benchmark manoeuvre never goes above 8
+ * (tests/bench: bench_solver); a cap of 5 makes its steps cheaper (the predictor costs
+ * O(q^2) vector operations) and the run 8 % faster at rtol 1e-6, but 1.8 times less
+ * accurate, which is the same cost per unit of accuracy. */
+#define INTEG_ADAMS_MAXORD 12
+
 /* Right-hand side dx = f(t, x). Return 0 on success, > 0 for a recoverable failure (CVODE
  * retries with a smaller step), < 0 to abort the step. Must not allocate. */
 typedef int (*integ_rhs_fn)(double t, const double *x, double *dx, void *user);

@@ -31,17 +31,15 @@
 #include "bench_common.h"
 #include "fastops.h"
 #include "manoeuvre.h"
+#include "solver/integrator.h"
 
 #define REF_H 0.0025
 #define ATOL 1e-8
 #define MAX_REPS 9
 
-/* The FMU's Newton matrix and Jacobian reuse (src/solver/integrator.c); CFG_BDF_DEFAULTS
- * keeps CVODE's defaults (20 and 51 steps) for comparison. */
-#define FMU_LSETUP_FREQ 100
-#define FMU_JAC_FREQ 200
-/* The FMU's highest Adams order (src/solver/integrator.c). */
-#define FMU_ADAMS_MAXORD 12
+/* The FMU's Newton matrix and Jacobian reuse and highest Adams order are the integrator's
+ * own INTEG_* (solver/integrator.h); CFG_BDF_DEFAULTS keeps CVODE's defaults (20 and 51
+ * steps) for comparison. */
 #define NCFG 6
 enum { CFG_ADAMS_FIXEDPOINT, CFG_ADAMS_FP_Q8, CFG_ADAMS_FP_Q5, CFG_BDF_NEWTON, CFG_BDF_DEFAULTS,
        CFG_ADAMS_NEWTON };
@@ -51,7 +49,7 @@ static const char *const cfg_name[] = {"Adams + fixed-point (the FMU's)",
                                        "BDF + Newton + DQ Jac (FMU if stiff)",
                                        "  same, CVODE's setup/Jac frequency",
                                        "Adams + Newton + dense DQ Jacobian"};
-static const int cfg_maxord[] = {FMU_ADAMS_MAXORD, 8, 5, 5, 5, FMU_ADAMS_MAXORD};
+static const int cfg_maxord[] = {INTEG_ADAMS_MAXORD, 8, 5, 5, 5, INTEG_ADAMS_MAXORD};
 /* 1 for the configurations that iterate without a Jacobian */
 static int cfg_fixedpoint(int cfg) { return cfg <= CFG_ADAMS_FP_Q5; }
 
@@ -134,8 +132,8 @@ static void run(const man_model *m, double t_end, int cfg, int fast, double rtol
         }
         CHECK_FLAG(CVodeSetLinearSolver(cv, LS, A));
         if (cfg != CFG_BDF_DEFAULTS) {
-            CHECK_FLAG(CVodeSetLSetupFrequency(cv, FMU_LSETUP_FREQ));
-            CHECK_FLAG(CVodeSetJacEvalFrequency(cv, FMU_JAC_FREQ));
+            CHECK_FLAG(CVodeSetLSetupFrequency(cv, INTEG_LSETUP_FREQ));
+            CHECK_FLAG(CVodeSetJacEvalFrequency(cv, INTEG_JAC_FREQ));
         }
     }
     CHECK_FLAG(CVodeSetMaxOrd(cv, cfg_maxord[cfg]));
