@@ -314,7 +314,8 @@ int fmu_compute_outputs(fmu_instance *I)
     v->q = x[S_Q];
     v->r = x[S_R];
     vehicle_output_values o;
-    vehicle_outputs(&I->params, x, &in, &o);
+    vehicle_forces F;
+    vehicle_evaluate(&I->params, x, &in, &F, &o);
     v->U = o.U;
     v->delta_r_actual = o.delta[FIN_RUDDER];
     v->delta_s_actual = o.delta[FIN_STERN];
@@ -325,8 +326,6 @@ int fmu_compute_outputs(fmu_instance *I)
         const long j = I->thr_map[t];
         I->thr_actual[t] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
     }
-    vehicle_forces F;
-    vehicle_forces_eval(&I->params, x, &in, &F);
     for (int f = 0; f < VF_COUNT; f++)
         memcpy(I->forces[f], F.tau[f], sizeof F.tau[f]);
     memcpy(I->forces[VF_COUNT], F.total, sizeof F.total);

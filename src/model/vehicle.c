@@ -235,13 +235,9 @@ static void forces_core(const vehicle_params *p, const double x[VEH_NSTATE],
     if (on[VF_HYDROSTATICS]) hydrostatics_forces(p, c, out->tau[VF_HYDROSTATICS]);
     if (on[VF_ADDED_MASS]) added_mass_forces(p, c, out->tau[VF_ADDED_MASS]);
 
-    if (p->nterms > 0) { /* damping, coefficient-form fins and race terms, each in its row */
-        double tt[VF_COUNT][6] = {{0.0}};
-        term_table_forces(p, c, tt);
-        for (int f = 0; f < VF_COUNT; f++)
-            if (on[f])
-                for (int k = 0; k < 6; k++) out->tau[f][k] += tt[f][k];
-    }
+    /* damping, coefficient-form fins and race terms, each in its row (disabled rows skipped;
+       the rows are still 0 here, and the later families add to them) */
+    if (p->nterms > 0) term_table_forces(p, c, out->tau);
     if (on[VF_CROSSFLOW] && p->crossflow.kind != CF_NONE)
         crossflow_forces(p, c, out->tau[VF_CROSSFLOW]);
     if (on[VF_PROPULSION]) propulsion_forces(p, c, out->tau[VF_PROPULSION]); /* + hull drag */
@@ -300,33 +296,61 @@ double vehicle_wave_elevation(const vehicle_params *p, const double x[VEH_NSTATE
     return sea_elevation(p->sea, pc[0], pc[1], t);
 }
 
+/* The output quantities of a context (the unprepared case is the callers'). */
+static void outputs_from_context(const vehicle_params *p, const veh_ctx *c,
+                                 vehicle_output_values *out)
+{
+    memset(out, 0, sizeof *out);
+    for (int i = 0; i < 3; i++) {
+        out->v_rel[i] = c->nu_r[i];
+        out->v_water[i] = c->vc_b[i];
+    }
+    /* hypot: a finite velocity beyond 1e154 m/s (a restored absurd state) must not give U = inf */
+    out->U = hypot(hypot(c->nu_r[0], c->nu_r[1]), c->nu_r[2]);
+    for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = c->delta[ch];
+    out->n = c->n;
+    for (int j = 0; j < p->nthrusters && j < VEH_MAX_THRUSTERS; j++) {
+        const double lim = p->thr[j].n_max, n = c->in->thr_n[j]; /* as thrusters.c limits it */
+        out->thr_n[j] = lim > 0.0 ? fmax(-lim, fmin(lim, n)) : n;
+    }
+    out->zeta = c->zeta;
+}
+
+static void outputs_unprepared(vehicle_output_values *out)
+{
+    memset(out, 0, sizeof *out);
+    out->U = out->n = out->zeta = NAN;
+    for (int i = 0; i < 3; i++) out->v_rel[i] = out->v_water[i] = NAN;
+    for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = NAN;
+    for (int j = 0; j < VEH_MAX_THRUSTERS; j++) out->thr_n[j] = NAN;
+}
+
 /* Output quantities from the RHS's own context, so plots show what the model uses. */
 void vehicle_outputs(const vehicle_params *p, const double x[VEH_NSTATE],
                      const vehicle_inputs *in, vehicle_output_values *out)
 {
-    memset(out, 0, sizeof *out);
     if (!p->prepared) {
-        out->U = out->n = out->zeta = NAN;
-        for (int i = 0; i < 3; i++) out->v_rel[i] = out->v_water[i] = NAN;
-        for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = NAN;
-        for (int j = 0; j < VEH_MAX_THRUSTERS; j++) out->thr_n[j] = NAN;
+        outputs_unprepared(out);
         return;
     }
     veh_ctx c;
     kin_context(p, x, in, &c);
-    for (int i = 0; i < 3; i++) {
-        out->v_rel[i] = c.nu_r[i];
-        out->v_water[i] = c.vc_b[i];
+    outputs_from_context(p, &c, out);
+}
+
+/* vehicle_forces_eval and vehicle_outputs of one state from one context (the FMU's outputs
+ * at every communication point: the context is a fifth of an evaluation). */
+void vehicle_evaluate(const vehicle_params *p, const double x[VEH_NSTATE],
+                      const vehicle_inputs *in, vehicle_forces *F, vehicle_output_values *out)
+{
+    if (!p->prepared) {
+        vehicle_forces_eval(p, x, in, F);
+        outputs_unprepared(out);
+        return;
     }
-    /* hypot: a finite velocity beyond 1e154 m/s (a restored absurd state) must not give U = inf */
-    out->U = hypot(hypot(c.nu_r[0], c.nu_r[1]), c.nu_r[2]);
-    for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = c.delta[ch];
-    out->n = c.n;
-    for (int j = 0; j < p->nthrusters && j < VEH_MAX_THRUSTERS; j++) {
-        const double lim = p->thr[j].n_max, n = c.in->thr_n[j]; /* as thrusters.c limits it */
-        out->thr_n[j] = lim > 0.0 ? fmax(-lim, fmin(lim, n)) : n;
-    }
-    out->zeta = c.zeta;
+    veh_ctx c;
+    forces_core(p, x, in, &c, F);
+    outputs_from_context(p, &c, out);
 }
 
 /* Fills a state from position, zyx Euler angles and body velocities; fins at zero. */

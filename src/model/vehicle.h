@@ -281,6 +281,9 @@ typedef struct {
  * every value is NaN). Never allocates. */
 void vehicle_outputs(const vehicle_params *p, const double x[VEH_NSTATE],
                      const vehicle_inputs *in, vehicle_output_values *out);
+/* vehicle_forces_eval and vehicle_outputs of one state at the cost of one evaluation. */
+void vehicle_evaluate(const vehicle_params *p, const double x[VEH_NSTATE],
+                      const vehicle_inputs *in, vehicle_forces *F, vehicle_output_values *out);
 
 /* Family names as used in FMI variable names (enable_<name>, F<dof>_<name>). */
 const char *vehicle_family_name(int family);

@@ -93,6 +93,22 @@ static int rhs_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
     return it->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->rhs_user);
 }
 
+/* CVODE's scalar-tolerance weights 1 / (rtol |y_i| + atol), in the same operations and
+ * order as its own, so results are bit-identical; given as a weight function because
+ * Debian's CVODE builds them from five unoptimised vector operations (3 % of a run). */
+static int ewt_adapter(N_Vector y, N_Vector ewt, void *user)
+{
+    const integrator *it = user;
+    const sunrealtype *yd = N_VGetArrayPointer(y);
+    sunrealtype *wd = N_VGetArrayPointer(ewt);
+    for (size_t i = 0; i < it->n; i++) {
+        const sunrealtype d = it->rtol * fabs(yd[i]) + it->atol;
+        if (!(d > 0.0)) return -1;
+        wd[i] = 1.0 / d;
+    }
+    return 0;
+}
+
 static void accumulate(integrator *it);
 
 /* Frees CVODE's memory, keeping its counters in it->acc. */
@@ -330,8 +346,8 @@ static int cvode_start(integrator *it, double t, const double *x)
     }
     /* Options are re-applied at every restart so a run depends only on the restart point
      * and the current settings, never on what happened before it. */
-    flag = CVodeSStolerances(it->cvode, it->rtol, it->atol);
-    if (flag != CV_SUCCESS) { set_err(it, "CVodeSStolerances", flag); return -1; }
+    flag = CVodeWFtolerances(it->cvode, ewt_adapter);
+    if (flag != CV_SUCCESS) { set_err(it, "CVodeWFtolerances", flag); return -1; }
     flag = CVodeSetMaxStep(it->cvode, it->hmax);
     if (flag != CV_SUCCESS) { set_err(it, "CVodeSetMaxStep", flag); return -1; }
     double tstop = it->horizon > t ? it->horizon : INTEG_NO_HORIZON;
