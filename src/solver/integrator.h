@@ -38,7 +38,7 @@
  * RHS calls and 6.5 % fewer instructions. */
 #define INTEG_LSETUP_FREQ 100L
 #define INTEG_JAC_FREQ 200L
-/* Highest Adams-Moulton order: CVODE's default. The benchmark manoeuvre never goes above 8
+/* Highest Adams-Moulton order: CVODE's default. The benchmark manoeuvre never goes above 6
  * (tests/bench: bench_solver); a cap of 5 makes its steps cheaper (the predictor costs
  * O(q^2) vector operations) and the run 8 % faster at rtol 1e-6, but 1.8 times less
  * accurate, which is the same cost per unit of accuracy. */

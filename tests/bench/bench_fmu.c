@@ -13,8 +13,10 @@
  * Exit status: 0, or 1 when an FMI call fails, the reference runs disagree (the FMU and
  * its model twin would not be solving the same problem), or instances that got identical
  * inputs end in different states. Missing a target is reported, not an error. */
+#define _GNU_SOURCE /* sched_getcpu: the CPU a run was measured on */
 #include <malloc.h>
 #include <math.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -588,6 +590,7 @@ int main(int argc, char **argv)
     memset(&b, 0, sizeof b);
     const char *dir = AUV_FMU_ROOT "/REMUS100", *profile = NULL;
     long ninst = -1;
+    const int cpu_start = sched_getcpu();
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0)
             b.quick = 1;
@@ -641,6 +644,10 @@ int main(int argc, char **argv)
 
     const double ncs = ok ? (double)run.dosteps : NAN;
     char label[96];
+    /* The vCPUs of a virtual machine need not be equally fast (on the development VM one
+       runs 25 % slower than the other), so a comparison of runs must pin them to one. */
+    printf("\nran on CPU %d at the start and CPU %d at the end (compare runs pinned to one CPU: "
+           "taskset -c N)\n", cpu_start, sched_getcpu());
     printf("\nsummary (issue 7 targets)                             measured unit          "
            "target     ratio\n");
     if (ok) {
