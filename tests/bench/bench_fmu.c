@@ -208,6 +208,46 @@ static int bench_speed(bench *b, fmu_run *med)
     return 0;
 }
 
+/* ---- 1c. the manoeuvre pinned to each CPU ------------------------------------------------ */
+#define MAX_PINNED 8
+typedef struct {
+    int n, cpu[MAX_PINNED];
+    double xrt[MAX_PINNED];
+} pinned_result;
+
+/* x real time of the manoeuvre on each CPU this process may use (at most MAX_PINNED): the
+ * CPUs of a virtual machine need not be equally fast, and an unpinned run lands on any. */
+static void bench_pinned(bench *b, pinned_result *pr)
+{
+    pr->n = 0;
+    cpu_set_t all;
+    if (sched_getaffinity(0, sizeof all, &all) != 0 || CPU_COUNT(&all) < 2)
+        return;
+    const int reps = b->quick ? 1 : 3;
+    printf("\n[1c] the manoeuvre pinned to each CPU (sched_setaffinity), median of %d\n", reps);
+    for (int cpu = 0; cpu < CPU_SETSIZE && pr->n < MAX_PINNED; cpu++) {
+        if (!CPU_ISSET(cpu, &all))
+            continue;
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(cpu, &one);
+        if (sched_setaffinity(0, sizeof one, &one) != 0)
+            continue;
+        double secs[MAX_REPS];
+        fmu_run r;
+        int k = 0;
+        while (k < reps && fly_fresh(b, RTOL, 0.0, &r, 0) == 0)
+            secs[k++] = r.secs;
+        if (k == reps) {
+            pr->cpu[pr->n] = cpu;
+            pr->xrt[pr->n] = b->t_end / bench_median(secs, (size_t)reps);
+            printf("    CPU %d: %.0f x real time\n", cpu, pr->xrt[pr->n]);
+            pr->n++;
+        }
+    }
+    (void)sched_setaffinity(0, sizeof all, &all);
+}
+
 /* ---- 1b. the same with a controller in the loop ------------------------------------------ */
 static int bench_closed_loop(bench *b, double *xrt, double *steps_per_cs)
 {
@@ -637,6 +677,9 @@ int main(int argc, char **argv)
     const int ok = bench_speed(&b, &run) == 0;
     if (ok)
         bench_rk4(&b, &run, &rk);
+    pinned_result pinned = {0};
+    if (ok)
+        bench_pinned(&b, &pinned);
     bench_closed_loop(&b, &cl_xrt, &cl_steps);
     bench_idle(&b, &idle_us);
     bench_instantiate(&b, &init_ms);
@@ -645,14 +688,18 @@ int main(int argc, char **argv)
     const double ncs = ok ? (double)run.dosteps : NAN;
     char label[96];
     /* The vCPUs of a virtual machine need not be equally fast (on the development VM one
-       runs 25 % slower than the other), so a comparison of runs must pin them to one. */
-    printf("\nran on CPU %d at the start and CPU %d at the end (compare runs pinned to one CPU: "
-           "taskset -c N)\n", cpu_start, sched_getcpu());
+       runs 25 % slower than the other): [1c] measures each, and this says where the rest ran. */
+    printf("\nran on CPU %d at the start and CPU %d at the end (the unpinned rows; [1c] pins the "
+           "manoeuvre to each CPU)\n", cpu_start, sched_getcpu());
     printf("\nsummary (issue 7 targets)                             measured unit          "
            "target     ratio\n");
     if (ok) {
         snprintf(label, sizeof label, "x real time, %.0f s manoeuvre, rtol %g", b.t_end, RTOL);
         bench_row(label, b.t_end / run.secs, "x", TARGET_XRT, 0);
+        for (int k = 0; k < pinned.n; k++) {
+            snprintf(label, sizeof label, "  same, pinned to CPU %d", pinned.cpu[k]);
+            bench_row(label, pinned.xrt[k], "x", TARGET_XRT, 0);
+        }
         if (run.st.steps >= 0) {
             bench_row_info("  CVODE steps per communication step", (double)run.st.steps / ncs, "",
                            "no target");
