@@ -60,6 +60,7 @@ struct integrator {
     double *x_t;      /* the state at t: where a failed Adams advance is retried with BDF */
     int initialised;  /* CVodeInit done */
     double rtol, atol, hmax, horizon;
+    double ewt_rtol, ewt_atol; /* the tolerances of the current CVODE run (ewt_adapter) */
     double t;         /* last restart / output time */
     int stop_at_output; /* the next advances stop at their output time */
     int at_output;    /* CVODE's internal time is at t (not beyond it) */
@@ -102,7 +103,7 @@ static int ewt_adapter(N_Vector y, N_Vector ewt, void *user)
     const sunrealtype *yd = N_VGetArrayPointer(y);
     sunrealtype *wd = N_VGetArrayPointer(ewt);
     for (size_t i = 0; i < it->n; i++) {
-        const sunrealtype d = it->rtol * fabs(yd[i]) + it->atol;
+        const sunrealtype d = it->ewt_rtol * fabs(yd[i]) + it->ewt_atol;
         if (!(d > 0.0)) return -1;
         wd[i] = 1.0 / d;
     }
@@ -346,6 +347,8 @@ static int cvode_start(integrator *it, double t, const double *x)
     }
     /* Options are re-applied at every restart so a run depends only on the restart point
      * and the current settings, never on what happened before it. */
+    it->ewt_rtol = it->rtol; /* as CVodeSStolerances would: fixed until the next restart */
+    it->ewt_atol = it->atol;
     flag = CVodeWFtolerances(it->cvode, ewt_adapter);
     if (flag != CV_SUCCESS) { set_err(it, "CVodeWFtolerances", flag); return -1; }
     flag = CVodeSetMaxStep(it->cvode, it->hmax);
