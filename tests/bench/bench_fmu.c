@@ -173,17 +173,25 @@ static int fly_fresh(bench *b, double rtol, double atol, fmu_run *r, int every_s
     return rc != 0 || log.errors ? -1 : 0;
 }
 
+/* reps manoeuvres on fresh instances; r holds the last run with secs = the median time. */
+static int fly_median(bench *b, int reps, int every_step, fmu_run *r)
+{
+    double secs[MAX_REPS];
+    for (int k = 0; k < reps; k++) {
+        if (fly_fresh(b, RTOL, 0.0, r, every_step) != 0)
+            return -1;
+        secs[k] = r->secs;
+    }
+    r->secs = bench_median(secs, (size_t)reps);
+    return 0;
+}
+
 /* ---- 1. x real time, solver counters -------------------------------------------------- */
 static int bench_speed(bench *b, fmu_run *med)
 {
     const int reps = b->quick ? 1 : 5;
-    double secs[MAX_REPS];
-    for (int r = 0; r < reps; r++) {
-        if (fly_fresh(b, RTOL, 0.0, med, 0) != 0)
-            return -1;
-        secs[r] = med->secs;
-    }
-    med->secs = bench_median(secs, (size_t)reps);
+    if (fly_median(b, reps, 0, med) != 0)
+        return -1;
     const bh_solver_stats *s = &med->st;
     const double nc = (double)med->dosteps;
     printf("\n[1] manoeuvre %.0f s, communication step %.3g s (%ld DoSteps), rtol %g, "
@@ -233,14 +241,10 @@ static void bench_pinned(bench *b, pinned_result *pr)
         CPU_SET(cpu, &one);
         if (sched_setaffinity(0, sizeof one, &one) != 0)
             continue;
-        double secs[MAX_REPS];
         fmu_run r;
-        int k = 0;
-        while (k < reps && fly_fresh(b, RTOL, 0.0, &r, 0) == 0)
-            secs[k++] = r.secs;
-        if (k == reps) {
+        if (fly_median(b, reps, 0, &r) == 0) {
             pr->cpu[pr->n] = cpu;
-            pr->xrt[pr->n] = b->t_end / bench_median(secs, (size_t)reps);
+            pr->xrt[pr->n] = b->t_end / r.secs;
             printf("    CPU %d: %.0f x real time\n", cpu, pr->xrt[pr->n]);
             pr->n++;
         }
@@ -252,14 +256,10 @@ static void bench_pinned(bench *b, pinned_result *pr)
 static int bench_closed_loop(bench *b, double *xrt, double *steps_per_cs)
 {
     const int reps = b->quick ? 1 : 3;
-    double secs[MAX_REPS];
     fmu_run r;
-    for (int k = 0; k < reps; k++) {
-        if (fly_fresh(b, RTOL, 0.0, &r, 1) != 0)
-            return -1;
-        secs[k] = r.secs;
-    }
-    const double t = bench_median(secs, (size_t)reps);
+    if (fly_median(b, reps, 1, &r) != 0)
+        return -1;
+    const double t = r.secs;
     *xrt = b->t_end / t;
     *steps_per_cs = r.st.steps >= 0 ? (double)r.st.steps / (double)r.dosteps : NAN;
     printf("\n[1b] the same manoeuvre with the fin commands set before every DoStep (a controller "
@@ -687,8 +687,8 @@ int main(int argc, char **argv)
 
     const double ncs = ok ? (double)run.dosteps : NAN;
     char label[96];
-    /* The vCPUs of a virtual machine need not be equally fast (on the development VM one
-       runs 25 % slower than the other): [1c] measures each, and this says where the rest ran. */
+    /* The vCPUs of a virtual machine need not be equally fast (on the development VM one ran
+       25 % slower than the other for a while): [1c] measures each, this says where the rest ran. */
     printf("\nran on CPU %d at the start and CPU %d at the end (the unpinned rows; [1c] pins the "
            "manoeuvre to each CPU)\n", cpu_start, sched_getcpu());
     printf("\nsummary (issue 7 targets)                             measured unit          "
