@@ -19,31 +19,21 @@ if(AUV_SANITIZE)
 endif()
 
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
 find_package(ZLIB REQUIRED)
 
-# SUNDIALS CVODE, linked statically so the FMU carries it (Debian's .a files are PIC).
-find_library(SUNDIALS_CVODE_A NAMES libsundials_cvode.a REQUIRED)
-find_library(SUNDIALS_NVECSERIAL_A NAMES libsundials_nvecserial.a REQUIRED)
-find_library(SUNDIALS_SUNMATDENSE_A NAMES libsundials_sunmatrixdense.a REQUIRED)
-find_library(SUNDIALS_SUNLINSOLDENSE_A NAMES libsundials_sunlinsoldense.a REQUIRED)
-find_library(SUNDIALS_NLSNEWTON_A NAMES libsundials_sunnonlinsolnewton.a REQUIRED)
-find_library(SUNDIALS_NLSFIXEDPOINT_A NAMES libsundials_sunnonlinsolfixedpoint.a REQUIRED)
-find_library(SUNDIALS_GENERIC_A NAMES libsundials_generic.a)
-add_library(sundials_static INTERFACE)
-target_link_libraries(sundials_static INTERFACE
-  ${SUNDIALS_CVODE_A} ${SUNDIALS_SUNLINSOLDENSE_A} ${SUNDIALS_SUNMATDENSE_A}
-  ${SUNDIALS_NLSNEWTON_A} ${SUNDIALS_NLSFIXEDPOINT_A} ${SUNDIALS_NVECSERIAL_A})
-if(SUNDIALS_GENERIC_A)
-  target_link_libraries(sundials_static INTERFACE ${SUNDIALS_GENERIC_A})
-endif()
-target_link_libraries(sundials_static INTERFACE m)
+# glibc symbol pinning for binaries that must load on every glibc since 2.28 (see
+# fmu/deps/glibc_2_28.h); it applies to our code and to the dependency builds alike.
+include(fmu/deps/Portability.cmake)
+# SUNDIALS (target sundials_static) and libxml2 (target auv_libxml2) for everything that
+# goes into an FMU, built from Debian's source packages. The host and the tests link the
+# same libraries, so no binary mixes two copies of libxml2.
+include(fmu/deps/Dependencies.cmake)
 
 enable_testing()
 
 # Each area owns its own CMakeLists.txt.
-foreach(dir src/model src/coeffs src/solver src/fmi src/autopilot fmu tests/unit tests/fmu tests/harness tests/scenarios tests/manoeuvres tests/reliability tests/bench tests/fuzz)
+foreach(dir src/model src/coeffs src/solver src/fmi src/autopilot fmu tests/unit tests/fmu tests/harness tests/scenarios tests/manoeuvres tests/reliability tests/portable tests/bench tests/fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

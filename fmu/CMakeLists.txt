@@ -20,9 +20,18 @@ file(GLOB_RECURSE AUV_FMU_HASHED CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/model/*.h
   ${CMAKE_SOURCE_DIR}/src/coeffs/*.c ${CMAKE_SOURCE_DIR}/src/coeffs/*.h
   ${CMAKE_SOURCE_DIR}/src/solver/*.c ${CMAKE_SOURCE_DIR}/src/solver/*.h
-  ${CMAKE_SOURCE_DIR}/src/fmi/*.c ${CMAKE_SOURCE_DIR}/src/fmi/*.h ${CMAKE_SOURCE_DIR}/src/fmi/*.def)
+  ${CMAKE_SOURCE_DIR}/src/fmi/*.c ${CMAKE_SOURCE_DIR}/src/fmi/*.h ${CMAKE_SOURCE_DIR}/src/fmi/*.def
+  ${CMAKE_SOURCE_DIR}/fmu/deps/*.c ${CMAKE_SOURCE_DIR}/fmu/deps/*.h ${CMAKE_SOURCE_DIR}/fmu/deps/*.cmake)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
-set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE}")
+# ... and the machine code that goes in with them: compiler, flags and the dependency builds.
+set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC} deps: ${AUV_DEPS_IDENTITY}")
+# documentation/dependencies.txt of every FMU: what is built into its binaries.
+set(AUV_FMU_DEPS_DOC ${CMAKE_CURRENT_BINARY_DIR}/dependencies.txt)
+file(CONFIGURE OUTPUT ${AUV_FMU_DEPS_DOC} CONTENT "Built into the binaries of this FMU (auv_fmu ${PROJECT_VERSION}):
+@AUV_DEPS_IDENTITY@
+Compiler: ${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}; linux64 glibc symbols pinned to GLIBC_2.28: ${AUV_PORTABLE_GLIBC}.
+Their licences are in licenses/.
+" @ONLY)
 
 add_custom_target(fmus ALL)
 
@@ -52,24 +61,37 @@ function(add_vehicle_fmu)
     COMMENT "mdgen: ${F_NAME} modelDescription.xml and GUID"
     VERBATIM)
 
-  add_library(${F_NAME} SHARED $<TARGET_OBJECTS:auv_fmi_obj> ${gen}/${F_NAME}_identity.c)
+  add_library(${F_NAME} SHARED $<TARGET_OBJECTS:auv_fmi_obj> ${gen}/${F_NAME}_identity.c
+              ${AUV_DEPS_FMU_SOURCES})
   target_include_directories(${F_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
   target_link_libraries(${F_NAME} PRIVATE auv_fmi_common auv_solver auv_coeffs auv_model
-                        sundials_static PkgConfig::LIBXML2 m)
+                        sundials_static auv_libxml2 m)
   set_target_properties(${F_NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${F_NAME}
     C_VISIBILITY_PRESET hidden LINK_DEPENDS ${AUV_FMU_MAP}
     LIBRARY_OUTPUT_DIRECTORY ${tree}/binaries/linux64)
   target_link_options(${F_NAME} PRIVATE -Wl,--version-script=${AUV_FMU_MAP} -Wl,-z,defs
                       -Wl,--exclude-libs,ALL)
+  auv_portable_fmu(${F_NAME})
 
+  set(_lic_cmds COMMAND ${CMAKE_COMMAND} -E make_directory ${tree}/documentation/licenses)
+  foreach(lic ${AUV_DEPS_LICENSES})
+    # .../src/<package>/<file> -> licenses/<package>-<file>.txt
+    get_filename_component(_ld ${lic} DIRECTORY)
+    get_filename_component(_pkg ${_ld} NAME)
+    get_filename_component(_ln ${lic} NAME)
+    list(APPEND _lic_cmds COMMAND ${CMAKE_COMMAND} -E copy_if_different ${lic}
+         ${tree}/documentation/licenses/${_pkg}-${_ln}.txt)
+  endforeach()
   add_custom_command(
     OUTPUT ${AUV_FMU_ROOT}/${F_NAME}.fmu
     COMMAND ${CMAKE_COMMAND} -E make_directory ${tree}/resources ${tree}/documentation
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${set_file} ${xsd} ${tree}/resources/
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${AUV_FMU_DOC} ${tree}/documentation/index.html
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${AUV_FMU_DEPS_DOC} ${tree}/documentation/
+    ${_lic_cmds}
     COMMAND fmuzip ${AUV_FMU_ROOT}/${F_NAME}.fmu ${tree}
     DEPENDS fmuzip ${F_NAME} $<TARGET_FILE:${F_NAME}> ${tree}/modelDescription.xml ${set_file}
-            ${xsd} ${AUV_FMU_DOC}
+            ${xsd} ${AUV_FMU_DOC} ${AUV_FMU_DEPS_DOC}
     COMMENT "fmuzip: ${F_NAME}.fmu"
     VERBATIM)
   add_custom_target(${F_NAME}_fmu ALL DEPENDS ${AUV_FMU_ROOT}/${F_NAME}.fmu)

@@ -27,7 +27,7 @@ function(auv_autopilot_link_unit_tests)
   endforeach()
   if(TARGET test_autopilot_fmu AND TARGET auv_ap_fmu_obj)
     target_link_libraries(test_autopilot_fmu PRIVATE auv_ap_fmu_obj Autopilot_identity
-                          auv_fmi_common PkgConfig::LIBXML2)
+                          auv_fmi_common auv_libxml2)
     add_dependencies(test_autopilot_fmu Autopilot_fmu)
   endif()
   if(TARGET test_autopilot_host AND TARGET fmurun_lib)
@@ -35,7 +35,7 @@ function(auv_autopilot_link_unit_tests)
     add_dependencies(test_autopilot_host Autopilot_fmu)
   endif()
   if(TARGET test_autopilot_ssp)
-    target_link_libraries(test_autopilot_ssp PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP)
+    target_link_libraries(test_autopilot_ssp PRIVATE auv_libxml2 PkgConfig::MINIZIP)
     if(TARGET ssp)
       add_dependencies(test_autopilot_ssp ssp)
     endif()
@@ -75,7 +75,7 @@ list(APPEND AP_HASHED ${AP_TEMPLATE} ${AP_MAP})
 string(REPLACE ";" "\n" _ap_hash_content "${AP_HASHED}")
 file(CONFIGURE OUTPUT ${AP_GEN}/hash_inputs.txt CONTENT "${_ap_hash_content}\n")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _ap_bt)
-set(AP_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_ap_bt}} sanitize=${AUV_SANITIZE}")
+set(AP_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_ap_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC}")
 
 add_custom_command(
   OUTPUT ${AP_TREE}/modelDescription.xml ${AP_GEN}/Autopilot_identity.c
@@ -99,6 +99,7 @@ set_target_properties(Autopilot PROPERTIES PREFIX "" OUTPUT_NAME Autopilot
   LIBRARY_OUTPUT_DIRECTORY ${AP_TREE}/binaries/linux64)
 target_link_options(Autopilot PRIVATE -Wl,--version-script=${AP_MAP} -Wl,-z,defs
                     -Wl,--exclude-libs,ALL)
+auv_portable_fmu(Autopilot)
 
 set(AP_FMU ${CMAKE_BINARY_DIR}/fmu/Autopilot.fmu)
 set(AP_RES_COPIES "")

@@ -19,11 +19,10 @@ set(_bench_cmds COMMAND bench_rhs)
 set(_smoke_solver "")
 
 # bench_solver: CVODE configurations on the model directly (solver tuning evidence).
-find_library(SUNDIALS_NLSFIXEDPOINT_A NAMES libsundials_sunnonlinsolfixedpoint.a)
-if(TARGET sundials_static AND SUNDIALS_NLSFIXEDPOINT_A)
+if(TARGET sundials_static)
   add_executable(bench_solver bench_solver.c fastops.c manoeuvre.c)
   target_link_libraries(bench_solver PRIVATE bench_common auv_coeffs auv_model
-                        ${SUNDIALS_NLSFIXEDPOINT_A} sundials_static m)
+                        sundials_static m)
   target_compile_definitions(bench_solver PRIVATE AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")
   list(APPEND _bench_cmds COMMAND bench_solver)
   set(_smoke_solver $<TARGET_FILE:bench_solver>)
@@ -32,7 +31,7 @@ set(_smoke_fmu "")
 if(TARGET fmus AND DEFINED AUV_FMU_ROOT AND TARGET REMUS100)
   add_executable(bench_fmu bench_fmu.c fmu_host.c manoeuvre.c)
   target_link_libraries(bench_fmu PRIVATE bench_common auv_coeffs auv_model
-                        PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m)
+                        auv_libxml2 ${CMAKE_DL_LIBS} m)
   target_compile_definitions(bench_fmu PRIVATE AUV_FMU_ROOT="${AUV_FMU_ROOT}")
   add_dependencies(bench_fmu fmus)
   list(APPEND _bench_cmds COMMAND bench_fmu --fmu ${AUV_FMU_ROOT}/REMUS100)

@@ -8,7 +8,7 @@ endif()
 add_library(fmu_driver STATIC fmu_driver.c)
 target_include_directories(fmu_driver PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/tests/unit)
-target_link_libraries(fmu_driver PUBLIC PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m)
+target_link_libraries(fmu_driver PUBLIC auv_libxml2 ${CMAKE_DL_LIBS} m)
 
 find_package(Threads REQUIRED)
 file(GLOB AUV_FMU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
@@ -33,7 +33,13 @@ if(TARGET fmutest_varlist)
   target_link_libraries(fmutest_varlist PRIVATE auv_fmi_mdgen)
 endif()
 
+if(AUV_PORTABLE_GLIBC AND NOT AUV_SYSTEM_DEPS)
+  set(_portable ON)
+else()
+  set(_portable OFF)
+endif()
 add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE=${AUV_SANITIZE}
+         -DPORTABLE=${_portable}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_elf.cmake)
 
 # GUID: deterministic for the same inputs, different when the build flags or the set differ.

@@ -182,8 +182,8 @@ static void check_fmu(const char *id, char *guid_out)
     snprintf(so, sizeof so, "binaries/linux64/%s.so", id);
     snprintf(set, sizeof set, "resources/%s", is(id, "REMUS100") ? "remus100.xml" : "npsauv2.xml");
     const char *need[] = {"modelDescription.xml", so, set, "resources/coeffset.xsd",
-                          "documentation/index.html"};
-    for (int i = 0; i < 5; i++)
+                          "documentation/index.html", "documentation/dependencies.txt"};
+    for (int i = 0; i < 6; i++)
         CHECK(unzLocateFile(z, need[i], 1) == UNZ_OK, "%s contains %s", path, need[i]);
     int n = 0, rc;
     for (rc = unzGoToFirstFile(z); rc == UNZ_OK; rc = unzGoToNextFile(z)) {
@@ -191,9 +191,11 @@ static void check_fmu(const char *id, char *guid_out)
         unz_file_info info;
         CHECK(unzGetCurrentFileInfo(z, &info, name, sizeof name, NULL, 0, NULL, 0) == UNZ_OK, "entry");
         CHECK(!strchr(name, '\\') && name[0] != '/', "entry path %s", name);
-        n++;
+        /* besides: the licences of the libraries built in, whatever their number */
+        if (strncmp(name, "documentation/licenses/", 23) != 0)
+            n++;
     }
-    CHECK(n == 5, "%s holds exactly the 5 files (%d)", path, n);
+    CHECK(n == 6, "%s holds exactly the 6 files and the licences (%d)", path, n);
     unzClose(z);
 }
 

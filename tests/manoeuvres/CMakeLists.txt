@@ -11,7 +11,7 @@ add_executable(manoeuvre_figures manoeuvre_figures.c mf_csv.c mf_figures.c mf_co
 target_link_libraries(manoeuvre_figures PRIVATE m)
 # one cross-check directory against the FMI cross-check rules (reads the FMU's description)
 add_executable(crosscheck_check crosscheck_check.c)
-target_link_libraries(crosscheck_check PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP m)
+target_link_libraries(crosscheck_check PRIVATE auv_libxml2 PkgConfig::MINIZIP m)
 
 # the figures on synthetic runs whose figures are known in closed form
 add_executable(test_mf_figures test_mf_figures.c mf_csv.c mf_figures.c)

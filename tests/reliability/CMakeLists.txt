@@ -19,6 +19,16 @@ add_library(rel_util STATIC rel_util.c)
 target_link_libraries(rel_util PUBLIC fmu_driver)
 target_compile_definitions(rel_util PUBLIC AUV_FMU_ROOT="${AUV_FMU_ROOT}")
 
+# reliability.alloc's FMU (see the end of this file).
+set(REL_ALLOC_TREE "")
+if(NOT AUV_SYSTEM_DEPS AND TARGET REMUS100)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(REL_SYS_LIBXML2 IMPORTED_TARGET libxml-2.0)
+  if(REL_SYS_LIBXML2_FOUND)
+    set(REL_ALLOC_TREE ${CMAKE_BINARY_DIR}/fmu-shared-libxml2/REMUS100)
+  endif()
+endif()
+
 file(GLOB AUV_REL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${AUV_REL_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -31,7 +41,11 @@ foreach(src ${AUV_REL_TESTS})
   if(TARGET Autopilot_fmu)
     add_dependencies(reltest_${short} Autopilot_fmu)
   endif()
-  add_test(NAME reliability.${short} COMMAND reltest_${short})
+  if(short STREQUAL "alloc" AND REL_ALLOC_TREE)
+    add_test(NAME reliability.${short} COMMAND reltest_${short} ${REL_ALLOC_TREE})
+  else()
+    add_test(NAME reliability.${short} COMMAND reltest_${short})
+  endif()
   set_tests_properties(reliability.${short} PROPERTIES TIMEOUT 300 LABELS reliability)
 endforeach()
 
@@ -57,4 +71,31 @@ if(AUV_VALGRIND AND TARGET reltest_cycles AND NOT AUV_SANITIZE)
                    $<TARGET_FILE:reltest_cycles> 1000 600)
   set_tests_properties(reliability.valgrind_cycles PROPERTIES TIMEOUT 1800 COST 1000
                        LABELS "reliability;valgrind")
+endif()
+
+# The shipped FMU carries libxml2 inside it, where a failed allocation cannot be told apart
+# from one of our own code. reliability.alloc therefore runs a REMUS100 linked from the same
+# objects with the system's shared libxml2 (same version, 2.9.14), whose frames the test
+# recognises. Built only where the FMUs carry their own libxml2 and libxml2-dev is present.
+if(REL_ALLOC_TREE)
+  if(TRUE)
+    set(_tree ${REL_ALLOC_TREE})
+    add_library(rel_REMUS100_shared_libxml2 SHARED $<TARGET_OBJECTS:auv_fmi_obj>
+                ${CMAKE_BINARY_DIR}/fmu/gen/REMUS100/REMUS100_identity.c)
+    target_include_directories(rel_REMUS100_shared_libxml2 PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+    # Our static libraries as files, so that auv_coeffs' own libxml2 is not linked in.
+    target_link_libraries(rel_REMUS100_shared_libxml2 PRIVATE
+      $<TARGET_FILE:auv_fmi_common> $<TARGET_FILE:auv_solver> $<TARGET_FILE:auv_coeffs>
+      $<TARGET_FILE:auv_model> sundials_static PkgConfig::REL_SYS_LIBXML2 Threads::Threads m)
+    add_dependencies(rel_REMUS100_shared_libxml2 auv_fmi_common auv_solver auv_coeffs auv_model REMUS100_fmu)
+    set_target_properties(rel_REMUS100_shared_libxml2 PROPERTIES PREFIX "" OUTPUT_NAME REMUS100
+      C_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${_tree}/binaries/linux64)
+    target_link_options(rel_REMUS100_shared_libxml2 PRIVATE
+      -Wl,--version-script=${CMAKE_SOURCE_DIR}/fmu/fmi2.map -Wl,-z,defs)
+    add_custom_command(TARGET rel_REMUS100_shared_libxml2 POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${AUV_FMU_ROOT}/REMUS100/modelDescription.xml ${_tree}/
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${AUV_FMU_ROOT}/REMUS100/resources ${_tree}/resources
+      VERBATIM)
+    add_dependencies(reltest_alloc rel_REMUS100_shared_libxml2)
+  endif()
 endif()

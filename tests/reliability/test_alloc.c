@@ -341,6 +341,21 @@ typedef struct {
 static report REPORT;
 static int REPORT_FD = -1;
 
+/* libxml2 keeps a copy of its last error message: reset it in the copy this executable
+ * links and in the shared libxml2 the FMU under test links (see main). */
+static void reset_libxml2_errors(void)
+{
+    xmlResetLastError();
+    void *so = dlopen("libxml2.so.2", RTLD_LAZY | RTLD_NOLOAD);
+    if (so) {
+        void (*reset)(void);
+        *(void **)(&reset) = dlsym(so, "xmlResetLastError");
+        if (reset)
+            reset();
+        dlclose(so);
+    }
+}
+
 static int from_libxml2(const void *site)
 {
     Dl_info d;
@@ -373,7 +388,7 @@ static void iteration(op_id op, long k)
 {
     fixture x;
     /* every block allocated from here to the end of the iteration must be freed again */
-    xmlResetLastError();
+    reset_libxml2_errors();
     memset(live, 0, sizeof live);
     outstanding = 0;
     calls = 0;
@@ -403,7 +418,7 @@ static void iteration(op_id op, long k)
         CHECK(F.Reset(x.c) == fmi2OK, "Reset after %s failed at allocation %ld: %s", op_name[op],
               k, LOG.text);
     release(&x);
-    xmlResetLastError(); /* libxml2 keeps a copy of its last error message */
+    reset_libxml2_errors();
     counting = 0;
     for (size_t i = 0; i < LIVE_SLOTS; i++) {
         if (!live[i].p || live[i].p == (void *)1)
@@ -585,9 +600,22 @@ static void libc_allocator(int exhaustive)
 }
 #endif
 
+/* The FMU under test: argv[1] if it is a folder (an unpacked FMU), else the shipped
+ * REMUS100. The shipped FMU carries libxml2 inside; to tell our code's handling of a failed
+ * allocation from libxml2's own, the ctest runs a REMUS100 linked from the same objects with
+ * the system's shared libxml2 (fmu-shared-libxml2/). */
 int main(int argc, char **argv)
 {
-    if (rel_open(&F, "REMUS100") != 0)
+    char err[512];
+    if (argc > 1 && argv[1][0] != '-') {
+        if (fmud_open(&F, argv[1], err, sizeof err) != 0) {
+            CHECK(0, "open %s: %s", argv[1], err);
+            return tu_finish("reliability.alloc");
+        }
+        printf("FMU under test: %s\n", argv[1]);
+        argc--;
+        argv++;
+    } else if (rel_open(&F, "REMUS100") != 0)
         return tu_finish("reliability.alloc");
     host_allocator();
 #ifdef REL_INTERPOSE_MALLOC

@@ -1,0 +1,206 @@
+# The libraries that go inside the FMU binaries: SUNDIALS (CVODE) and libxml2, built from
+# Debian 12's source packages as optimised, position-independent static libraries.
+# Defines the targets sundials_static and auv_libxml2, and AUV_DEPS_IDENTITY (what went in,
+# for the GUID and the documentation).
+#
+#   -DAUV_DEPS_SOURCES=DIR  take the source packages (.dsc + tarballs) from DIR, no download
+#   -DAUV_SYSTEM_DEPS=ON    link the system's libsundials-dev and libxml2-dev instead
+#
+# Sources are downloaded with fmu/deps/apt-source.sh (a private apt state) and unpacked
+# with dpkg-source, which applies Debian's patches. The libraries are built at configure
+# time, once per build folder; a stamp holding the versions and flags decides a rebuild.
+
+option(AUV_SYSTEM_DEPS
+  "Link the system's SUNDIALS and libxml2 instead of building them from source. Costs speed \
+(Debian 12's SUNDIALS is built without optimisation: the FMU runs about 2x slower) and \
+portability (the FMU then needs the host's libxml2.so.2, ICU, lzma and zlib, and the build \
+machine's glibc)" OFF)
+set(AUV_DEPS_SOURCES "" CACHE PATH
+  "Folder with the Debian source packages of sundials and libxml2 (.dsc, .orig.tar.*, .debian.tar.*), for offline builds")
+set(AUV_DEPS_PACKAGES "sundials;libxml2" CACHE STRING "Debian source packages built into the FMUs")
+
+find_package(Threads REQUIRED)
+set(_deps_dir ${CMAKE_BINARY_DIR}/_deps)
+
+if(AUV_SYSTEM_DEPS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(AUV_SYS_LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+  add_library(auv_libxml2 INTERFACE)
+  target_link_libraries(auv_libxml2 INTERFACE PkgConfig::AUV_SYS_LIBXML2)
+  set(_libs "")
+  foreach(l cvode sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint nvecserial)
+    find_library(AUV_SYS_SUNDIALS_${l} NAMES libsundials_${l}.a REQUIRED)
+    list(APPEND _libs ${AUV_SYS_SUNDIALS_${l}})
+  endforeach()
+  find_library(AUV_SYS_SUNDIALS_generic NAMES libsundials_generic.a)
+  if(AUV_SYS_SUNDIALS_generic)
+    list(APPEND _libs ${AUV_SYS_SUNDIALS_generic})
+  endif()
+  add_library(sundials_static INTERFACE)
+  target_link_libraries(sundials_static INTERFACE ${_libs} m)
+  set(AUV_DEPS_FMU_SOURCES "")
+  set(AUV_DEPS_LICENSES "")
+  set(AUV_DEPS_IDENTITY "system libraries: libxml2 ${AUV_SYS_LIBXML2_VERSION}, SUNDIALS (libsundials-dev)")
+  return()
+endif()
+
+# --- 1. the source packages ------------------------------------------------------------
+set(_dl ${_deps_dir}/download)
+if(AUV_DEPS_SOURCES)
+  set(_dl ${AUV_DEPS_SOURCES})
+endif()
+function(_auv_find_dsc pkg out)
+  file(GLOB _dsc ${_dl}/${pkg}_*.dsc)
+  list(SORT _dsc)
+  list(LENGTH _dsc _n)
+  if(_n GREATER 0)
+    list(GET _dsc -1 _d)
+    set(${out} ${_d} PARENT_SCOPE)
+  else()
+    set(${out} "" PARENT_SCOPE)
+  endif()
+endfunction()
+
+set(_missing "")
+foreach(pkg ${AUV_DEPS_PACKAGES})
+  _auv_find_dsc(${pkg} _dsc)
+  if(NOT _dsc)
+    list(APPEND _missing ${pkg})
+  endif()
+endforeach()
+if(_missing AND NOT AUV_DEPS_SOURCES)
+  message(STATUS "deps: downloading the Debian source packages ${_missing}")
+  execute_process(
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/apt-source.sh ${_dl} ${_missing}
+    RESULT_VARIABLE _rc ERROR_VARIABLE _err)
+  if(NOT _rc EQUAL 0)
+    set(_why "${_err}")
+  endif()
+  set(_missing "")
+  foreach(pkg ${AUV_DEPS_PACKAGES})
+    _auv_find_dsc(${pkg} _dsc)
+    if(NOT _dsc)
+      list(APPEND _missing ${pkg})
+    endif()
+  endforeach()
+endif()
+if(_missing)
+  string(REPLACE ";" " " _m "${_missing}")
+  message(FATAL_ERROR
+    "deps: the Debian source packages '${_m}' are not available${_why}\n"
+    "The FMUs carry SUNDIALS (CVODE) and libxml2 built from Debian 12's source packages. "
+    "Either:\n"
+    "  - build on a Debian 12 machine whose apt reaches a Debian mirror (the build then "
+    "downloads them itself, without changing the apt setup), or\n"
+    "  - on such a machine run 'bash fmu/deps/apt-source.sh DIR ${_m}' (or 'apt-get source "
+    "--download-only ${_m}' with deb-src enabled), copy DIR here and configure with "
+    "-DAUV_DEPS_SOURCES=DIR, or\n"
+    "  - configure with -DAUV_SYSTEM_DEPS=ON to link the system's libsundials-dev and "
+    "libxml2-dev (slower and not portable).")
+endif()
+
+# --- 2. unpack, configure, build, install (once per build folder) ----------------------
+find_program(AUV_DPKG_SOURCE dpkg-source)
+if(NOT AUV_DPKG_SOURCE)
+  message(FATAL_ERROR "deps: dpkg-source not found (Debian package dpkg-dev, part of build-essential)")
+endif()
+
+# Flags of the dependency builds: CMake's Release optimisation (-O3), PIC, no -ffast-math and
+# no -march; the same glibc symbol pinning as our own code.
+set(AUV_DEPS_C_FLAGS "${AUV_PORTABLE_C_FLAGS}")
+set(_prefix ${_deps_dir}/install)
+set(AUV_DEPS_IDENTITY "")
+
+function(_auv_run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "deps: ${what} failed (${rc}):\n${out}")
+  endif()
+endfunction()
+
+# auv_build_dep(PKG DSC CMAKE_ARGS...): unpack DSC and build it with CMake into _prefix.
+function(_auv_build_dep pkg dsc)
+  file(STRINGS ${dsc} _verline REGEX "^Version: ")
+  string(REPLACE "Version: " "" _ver "${_verline}")
+  file(SHA256 ${dsc} _dsc_sha)
+  set(_key "${pkg} ${_ver} ${_dsc_sha} ${CMAKE_C_COMPILER} ${CMAKE_C_COMPILER_VERSION} ${AUV_DEPS_C_FLAGS} ${ARGN}")
+  set(_stamp ${_deps_dir}/${pkg}.stamp)
+  set(AUV_DEPS_IDENTITY "${AUV_DEPS_IDENTITY}${pkg} ${_ver} (Debian source package, -O3 -fPIC, static); " PARENT_SCOPE)
+  set(AUV_DEP_${pkg}_VERSION ${_ver} PARENT_SCOPE)
+  if(EXISTS ${_stamp})
+    file(READ ${_stamp} _old)
+    if(_old STREQUAL _key)
+      return()
+    endif()
+  endif()
+  message(STATUS "deps: building ${pkg} ${_ver} from its Debian source package")
+  set(_src ${_deps_dir}/src/${pkg})
+  set(_bld ${_deps_dir}/build/${pkg})
+  file(REMOVE_RECURSE ${_src} ${_bld})
+  file(MAKE_DIRECTORY ${_deps_dir}/src)
+  _auv_run("dpkg-source -x ${dsc}" ${AUV_DPKG_SOURCE} --no-check -x ${dsc} ${_src})
+  include(ProcessorCount)
+  ProcessorCount(_ncpu)
+  if(_ncpu LESS 1)
+    set(_ncpu 1)
+  endif()
+  _auv_run("configure ${pkg}" ${CMAKE_COMMAND} -S ${_src} -B ${_bld} -G ${CMAKE_GENERATOR}
+    -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER} -DCMAKE_BUILD_TYPE=Release
+    "-DCMAKE_C_FLAGS=${AUV_DEPS_C_FLAGS}" "-DCMAKE_C_FLAGS_RELEASE=-O3 -DNDEBUG"
+    -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DCMAKE_INSTALL_PREFIX=${_prefix}
+    -DCMAKE_INSTALL_LIBDIR=lib -DBUILD_SHARED_LIBS=OFF ${ARGN})
+  _auv_run("build ${pkg}" ${CMAKE_COMMAND} --build ${_bld} --parallel ${_ncpu})
+  _auv_run("install ${pkg}" ${CMAKE_COMMAND} --install ${_bld})
+  file(REMOVE_RECURSE ${_bld})
+  file(WRITE ${_stamp} "${_key}")
+endfunction()
+
+_auv_find_dsc(sundials _sundials_dsc)
+_auv_build_dep(sundials ${_sundials_dsc}
+  -DBUILD_STATIC_LIBS=ON -DBUILD_ARKODE=OFF -DBUILD_CVODES=OFF -DBUILD_IDA=OFF
+  -DBUILD_IDAS=OFF -DBUILD_KINSOL=OFF -DBUILD_CVODE=ON -DEXAMPLES_ENABLE_C=OFF
+  -DEXAMPLES_ENABLE_CXX=OFF -DEXAMPLES_INSTALL=OFF -DBUILD_FORTRAN_MODULE_INTERFACE=OFF
+  -DENABLE_MPI=OFF -DENABLE_OPENMP=OFF -DENABLE_PTHREAD=OFF -DENABLE_KLU=OFF
+  -DENABLE_LAPACK=OFF -DSUNDIALS_INDEX_SIZE=64 -DSUNDIALS_PRECISION=double)
+_auv_find_dsc(libxml2 _libxml2_dsc)
+# Parser and XSD validation only: no ICU, iconv, lzma, zlib, HTTP, FTP, modules or programs.
+_auv_build_dep(libxml2 ${_libxml2_dsc}
+  -DLIBXML2_WITH_ICU=OFF -DLIBXML2_WITH_ICONV=OFF -DLIBXML2_WITH_LZMA=OFF
+  -DLIBXML2_WITH_ZLIB=OFF -DLIBXML2_WITH_HTTP=OFF -DLIBXML2_WITH_FTP=OFF
+  -DLIBXML2_WITH_MODULES=OFF -DLIBXML2_WITH_PROGRAMS=OFF -DLIBXML2_WITH_PYTHON=OFF
+  -DLIBXML2_WITH_TESTS=OFF -DLIBXML2_WITH_CATALOG=OFF -DLIBXML2_WITH_DEBUG=OFF
+  -DLIBXML2_WITH_DOCB=OFF -DLIBXML2_WITH_HTML=OFF -DLIBXML2_WITH_C14N=OFF
+  -DLIBXML2_WITH_LEGACY=OFF -DLIBXML2_WITH_SCHEMATRON=OFF -DLIBXML2_WITH_XINCLUDE=OFF
+  -DLIBXML2_WITH_XPTR=OFF -DLIBXML2_WITH_WRITER=OFF -DLIBXML2_WITH_READER=OFF
+  -DLIBXML2_WITH_THREADS=ON -DLIBXML2_WITH_SCHEMAS=ON -DLIBXML2_WITH_REGEXPS=ON
+  -DLIBXML2_WITH_PATTERN=ON -DLIBXML2_WITH_TREE=ON -DLIBXML2_WITH_XPATH=ON)
+
+# --- 3. the targets ----------------------------------------------------------------------
+set(_libs "")
+foreach(l cvode sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint nvecserial generic)
+  if(EXISTS ${_prefix}/lib/libsundials_${l}.a)
+    list(APPEND _libs ${_prefix}/lib/libsundials_${l}.a)
+  elseif(NOT l STREQUAL "generic")
+    message(FATAL_ERROR "deps: ${_prefix}/lib/libsundials_${l}.a was not built")
+  endif()
+endforeach()
+add_library(sundials_static INTERFACE)
+target_include_directories(sundials_static SYSTEM BEFORE INTERFACE ${_prefix}/include)
+target_link_libraries(sundials_static INTERFACE ${_libs} m)
+
+add_library(auv_libxml2 INTERFACE)
+target_include_directories(auv_libxml2 SYSTEM BEFORE INTERFACE ${_prefix}/include/libxml2)
+target_link_libraries(auv_libxml2 INTERFACE ${_prefix}/lib/libxml2.a Threads::Threads m)
+target_compile_definitions(auv_libxml2 INTERFACE LIBXML_STATIC)
+
+# Linked into every FMU that carries libxml2: releases it when the FMU is unloaded.
+set(AUV_DEPS_FMU_SOURCES ${CMAKE_CURRENT_LIST_DIR}/private_libxml2.c)
+
+# Their licences travel with every FMU that carries them (documentation/licenses/).
+set(AUV_DEPS_LICENSES ${_deps_dir}/src/sundials/LICENSE ${_deps_dir}/src/libxml2/Copyright)
+
+# The source folders stay for code that needs CVODE's internal headers.
+set(AUV_SUNDIALS_SOURCE_DIR ${_deps_dir}/src/sundials CACHE INTERNAL "")
+string(STRIP "${AUV_DEPS_IDENTITY}" AUV_DEPS_IDENTITY)
+string(REGEX REPLACE ";$" "" AUV_DEPS_IDENTITY "${AUV_DEPS_IDENTITY}")
+message(STATUS "deps: ${AUV_DEPS_IDENTITY}")
