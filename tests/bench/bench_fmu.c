@@ -1,4 +1,4 @@
-/* bench_fmu: the built REMUS100 FMU against issue 7's targets, loaded with dlopen as a host
+/* bench_fmu: the built REMUS100 FMU against its speed and memory targets, loaded with dlopen as a host
  * loads it. Measures, in one run: x real time of a 600 s manoeuvre at 0.05 s communication
  * step and rtol 1e-6; CVODE steps and RHS evaluations per communication step (from the
  * FMU's logSolver statistics line at fmi2Terminate); one idle fmi2DoStep; instantiate +
@@ -26,8 +26,9 @@
 #include "fmu_host.h"
 #include "manoeuvre.h"
 
-/* issue 7's targets */
-#define TARGET_XRT 20000.0      /* x real time */
+/* the targets */
+#define TARGET_XRT 50000.0      /* x real time, the open-loop manoeuvre */
+#define TARGET_CL_XRT 25000.0   /* x real time, inputs changed at every step (closed loop) */
 #define TARGET_IDLE_US 2.0      /* per idle fmi2DoStep */
 #define TARGET_INIT_MS 5.0      /* instantiate + initialise */
 #define TARGET_MEM_MIB 1.0      /* per instance */
@@ -691,7 +692,7 @@ int main(int argc, char **argv)
        25 % slower than the other for a while): [1c] measures each, this says where the rest ran. */
     printf("\nran on CPU %d at the start and CPU %d at the end (the unpinned rows; [1c] pins the "
            "manoeuvre to each CPU)\n", cpu_start, sched_getcpu());
-    printf("\nsummary (issue 7 targets)                             measured unit          "
+    printf("\nsummary (targets)                                     measured unit          "
            "target     ratio\n");
     if (ok) {
         snprintf(label, sizeof label, "x real time, %.0f s manoeuvre, rtol %g", b.t_end, RTOL);
@@ -708,7 +709,7 @@ int main(int argc, char **argv)
                            "+1 force evaluation for the outputs");
         }
     }
-    bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE stops at each point");
+    bench_row("x real time, inputs set every step", cl_xrt, "x", TARGET_CL_XRT, 0);
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);
