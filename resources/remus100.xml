@@ -1,15 +1,15 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   REMUS 100 (Prestero 2001), coefficient-form fins.
-  Every number is a row of shared/data/remus100_prestero.csv with the same name and value
-  (the traceability test tests/unit/test_coeffset_remus.c checks this against a copy of the
-  CSV). Values that the model needs but the thesis does not print are DERIVED by the loader
-  (src/coeffs/cs_params.c), never typed here:
+  Every number is a row of tests/unit/data/remus100_prestero.csv (the transcription of
+  Prestero's tables) with the same name and value (the traceability test
+  tests/unit/test_coeffset_remus.c checks this). Values that the model needs but the thesis
+  does not print are DERIVED by the loader (src/coeffs/cs_params.c), never typed here:
     m     = W / g                         (299 N / 9.81 = 30.479 kg; the CSV's m = 30.48 is the same rounded)
     Vol   = B / (rho g)                   (306 N -> 0.030283 m^3)
     T_nn  = Xprop / n_nominal^2           (3.86 N at 25 rev/s), Q_nn = |Kprop| / n_nominal^2,
     hand  = sign(Kprop)                   (-1: the hull rolls to port, as Prestero's -5.3 deg)
-  Adjusted values: Appendix B/C (Table 8.2 corrections included) as the data README chooses:
+  Adjusted values: Appendix B/C (Table 8.2 corrections included) as docs/model.md records:
   Yvv -1310, Kpp -0.13, Kpdot -0.0704, Nrr -94, Mqq -188 (as printed), Zww -131 (as printed).
 -->
 <coefficientSet vehicle="REMUS100" version="1">
@@ -35,7 +35,7 @@
     <Iyz name="Iyz" value="0.0" unit="kg*m^2" source="Prestero 2001 Sec.2.6"/>
   </rigidBody>
   <hydrostatics>
-    <!-- Vol = B/(rho g) is derived; B = 306 N is the data README's choice (B_tableA1 = 308 N not used) -->
+    <!-- Vol = B/(rho g) is derived; B = 306 N is the transcription's choice (docs/model.md; B_tableA1 = 308 N not used) -->
     <buoyancy name="B" value="306.0" unit="N" source="Prestero 2001 Table 2.3 'Vehicle Weight and Buoyancy' +3.06e+002" note="DISAGREEMENT: Table A.1 (p.101) prints 'Measured Vehicle Buoyancy' +3.08e+002 N. 306 chosen (chapter-2 table; ~1.5 lbf positive buoyancy per Sec.2.4/7.4.2; used by scrimmage). See B_tableA1."/>
     <xB name="xb" value="0.0" unit="m" source="Prestero 2001 Sec.3.1 (origin at CB)"/>
     <yB name="yb" value="0.0" unit="m" source="Prestero 2001 Sec.3.1"/>
@@ -95,7 +95,7 @@
     <term name="Muuds" value="-6.15" unit="kg/rad" dof="M" family="fins" factors="u u delta_s" source="Prestero 2001 Table C.10 / B.2"/>
     <term name="Nuudr" value="-6.15" unit="kg/rad" dof="N" family="fins" factors="u u delta_r" source="Prestero 2001 Table C.10 / B.2" note="A public MATLAB port flips signs of Yuudr/Nuudr (-9.64/+6.15) for a 'right rudder positive' convention."/>
   </terms>
-  <!-- Cross-flow drag integral (MODEL.md eq. 16) over the Myring hull, DISABLED by default:
+  <!-- Cross-flow drag integral (seed eq. 16, docs/model.md) over the Myring hull, DISABLED by default:
        Prestero's Yvv, Zww, Mww, Nvv, Yrr, Zqq, Mqq, Nrr above already are this integral
        (his eqs. 4.9-4.12 with cdc = 1.1, then adjusted), so enabling both would count the
        cross-flow drag twice. Enable it only together with removing those terms.

@@ -2,7 +2,7 @@
  * output saturation and anti-windup by conditional integration, and the three loops built
  * from it (depth through pitch, heading, speed). Pure C, SI units, no FMI.
  *
- * Sign conventions (Prestero's REMUS 100 and Healey's NPS AUV II, /work/shared/data):
+ * Sign conventions (Prestero's REMUS 100 and Healey's NPS AUV II; docs/model.md):
  * positive rudder delta_r turns the vehicle to PORT (heading psi decreases); positive
  * stern plane delta_s pitches the nose DOWN (theta decreases) and so dives (z increases).
  * The loops therefore apply the gains with a minus sign:

@@ -1,4 +1,4 @@
-# Generic FMI plumbing, reusable by every FMU of the project (notes/fmi-for-autopilot.md):
+# Generic FMI plumbing, reusable by every FMU of the project:
 # logging, state machine, status functions, URI parsing, serialization envelope, FMU-state
 # blobs (fmi_states.c); and the generator core with the generators' shared driver steps.
 add_library(auv_fmi_common STATIC fmi_common.c fmi_states.c)

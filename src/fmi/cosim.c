@@ -7,7 +7,7 @@
  *
  * An input change makes the right-hand side jump at t. CVODE must be re-initialised at
  * (t, x) when
- *  - it has stepped past t ("step past and interpolate", FMI-NOTES): its history beyond t
+ *  - it has stepped past t ("step past and interpolate", docs/fmi.md): its history beyond t
  *    was computed with the old inputs; or
  *  - the jump is large: h |df| > FMU_JUMP_RESTART in CVODE's error norm (h the
  *    communication step). CVODE's error estimate assumes a smooth solution, so it would

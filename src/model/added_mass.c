@@ -1,5 +1,5 @@
 /* Added-mass velocity forces F_I2 in Kirchhoff form, seed eqs. (14)/(33)-(34), for any
- * symmetric M_A, plus the current term of MODEL.md 'Ambient current'.
+ * symmetric M_A, plus the current term (docs/model.md, 'Current').
  * (-M_A dnu/dt, seed eq. (13), is on the left side through the total mass matrix.) */
 #include "forces.h"
 

@@ -1,11 +1,11 @@
-/* Cross-flow drag of the main hull, MODEL.md eq. (16) and the NPS two-coefficient form
- * (36a), by Gauss-Legendre quadrature over the hull length.
+/* Cross-flow drag of the main hull, seed eq. (16) and the NPS two-coefficient form
+ * (36a) (docs/model.md, "Cross-flow drag"), by Gauss-Legendre quadrature over the hull length.
  *
  * Station x (body axes) moves through the water with (u, v + x r, w - x q). The strip drag
  * dF = (0, dY, dZ) acts at (x, 0, 0), so its moment is r x dF = (0, -x dZ, x dY):
  *   M = -int x dZ,  N = +int x dY.
  * With dY = -rho/2 Cd h (v+xr) U_cf dx this gives N = -rho/2 Cd int x h (v+xr) U_cf dx and
- * M = +rho/2 Cd int x b (w-xq) U_cf dx, which are MODEL.md's signs of (16).
+ * M = +rho/2 Cd int x b (w-xq) U_cf dx, which are the signs of (16).
  *
  * The quadrature is prepared once (nodes x_k, w_k h(x_k), w_k b(x_k)); the RHS is one loop.
  * With along-hull waves (WAVES_ALONG_HULL) the strip's water-relative velocity also holds the

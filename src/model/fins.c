@@ -1,4 +1,4 @@
-/* Control fins in lift/drag form (MODEL.md "Control surfaces", seed (25)-(32), as vectors)
+/* Control fins in lift/drag form (seed (25)-(32) as vectors; docs/model.md "Fins")
  * and the first-order / rate-limited actuators of the three fin channels.
  *
  * Geometry and signs of fin j (axis a = fin->axis, unit; r = centre of pressure):

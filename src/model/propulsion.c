@@ -1,4 +1,4 @@
-/* Main propeller and hull resistance, MODEL.md eqs. (17)-(23), plus Healey's
+/* Main propeller and hull resistance, seed eqs. (17)-(23) (docs/model.md), plus Healey's
  * propeller-race correction epsilon used by the NPS AUV II coefficient set.
  *
  * Mappings of the two shipped sets onto T = T_nn n|n| + T_nU |n| U_A (n in rev/s):

@@ -3,7 +3,7 @@
  * M_RB = [ m I        -m S(rG) ]      I_o = [  Ixx  -Ixy  -Ixz ]
  *        [ m S(rG)     I_o     ]            [ -Ixy   Iyy  -Iyz ]
  *                                           [ -Ixz  -Iyz   Izz ]
- * with S(a) b = a x b. Checked row by row against MODEL.md eqs. (1)-(6):
+ * with S(a) b = a x b. Checked row by row against seed eqs. (1)-(6) (docs/model.md):
  *  X: m du + m zG dq - m yG dr            Y: m dv - m zG dp + m xG dr
  *  Z: m dw - m xG dq + m yG dp
  *  K: Ixx dp - Ixy dq - Ixz dr + m (yG dw - zG dv)

@@ -1,7 +1,7 @@
 /* Assembly of the vehicle model: defaults, validation, the (constant) mass matrix and its
  * factors, the per-family force sum and the state derivative.
  *
- * Equation of motion (MODEL.md):  M dnu/dt = sum over enabled families of tau_family,
+ * Equation of motion (docs/model.md):  M dnu/dt = sum over enabled families of tau_family,
  * M = M_RB + M_A (M_A only when the added-mass family is on). Adding a family (e.g. waves):
  * give it a VF_ entry and a name below, compute any shared environment quantity once in
  * kin_context(), and add one guarded call in forces_core(). */

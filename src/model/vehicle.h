@@ -1,6 +1,6 @@
 /* Vehicle model: parameter, state and input structs and the single RHS entry point.
  * Pure C, SI units (m, s, kg, N, rad; propeller speeds in rev/s), no FMI, no CVODE, no XML.
- * Conventions: NED inertial frame, SNAME body axes (x fwd, y stbd, z down), see MODEL.md. */
+ * Conventions: NED inertial frame, SNAME body axes (x fwd, y stbd, z down), see docs/model.md. */
 #ifndef AUV_VEHICLE_H
 #define AUV_VEHICLE_H
 
@@ -217,9 +217,9 @@ typedef struct {
     /* surface waves (all +0.0 when the family is off or the sea is calm), body axes at the
        CB. vc_b above already includes vw_b, so nu_r is relative to current + waves.
        MODEL-deviation: aw_b is the MATERIAL fluid acceleration Dv/Dt = dv/dt + (v.grad)v,
-       not MODEL.md's fixed-point dv/dt: with dv/dt a free neutrally buoyant body lacks the
+       not the fixed-point dv/dt: with dv/dt a free neutrally buoyant body lacks the
        second-order Bernoulli (wave suction) force and sinks relative to the water particles
-       (waves.h, 'Which a_f'); with Dv/Dt it follows them. */
+       (waves.h, 'Which a_f'; docs/model.md); with Dv/Dt it follows them. */
     double t;                         /* simulation time, s (in->t) */
     double zeta;                      /* elevation above the CB's (x, y), up positive */
     double vw_b[3];                   /* wave orbital velocity at the CB */

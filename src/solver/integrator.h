@@ -10,7 +10,7 @@
  * when an Adams run keeps failing to converge, or when an Adams advance fails (it is retried
  * with BDF from its start). The switch holds until integ_reset_method.
  *
- * Stepping strategy ("step past and interpolate", see shared/FMI-NOTES.md): CVODE runs in
+ * Stepping strategy ("step past and interpolate", see docs/fmi.md): CVODE runs in
  * CV_NORMAL mode and may step beyond a requested output time; the state at that time is
  * interpolated from its Nordsieck history. That history is only valid while the
  * right-hand side stays the same, so a caller whose right-hand side may change at the next

@@ -168,7 +168,7 @@ static const entry table[] = {
 };
 #define NTABLE (sizeof table / sizeof table[0])
 
-/* Entries the FMU still gets wrong (see /work/notes/reliability-bugs.md); their wrong-state
+/* Entries the FMU still gets wrong; their wrong-state
    cells are reported but not counted unless REL_KNOWN_BUGS is defined. */
 static int known_bug(const entry *e, int s)
 {

@@ -1,5 +1,5 @@
 /* The autopilot (ap_step, default gains) closing the loop around reduced REMUS 100 models
- * built here from Prestero's appendix coefficients (/work/shared/data/remus100_prestero.csv):
+ * built here from Prestero's appendix coefficients (tests/unit/data/remus100_prestero.csv):
  * surge, vertical plane (w, q, theta, z) and horizontal plane (v, r, psi), each with its
  * quadratic damping, the 7 N positive buoyancy and the zg W righting moment. The fins act
  * with Prestero's signs (+delta_r turns to port, +delta_s dives), so a sign error in the

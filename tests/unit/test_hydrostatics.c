@@ -1,4 +1,4 @@
-/* Hydrostatics against seed eq. (8) as printed in MODEL.md (Euler-angle form), and the
+/* Hydrostatics against seed eq. (8) in Euler-angle form (docs/model.md), and the
  * depth-profile interpolation of density and volume. */
 #include <math.h>
 #include <string.h>

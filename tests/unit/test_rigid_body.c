@@ -1,4 +1,4 @@
-/* Rigid body against MODEL.md / seed eqs. (1)-(6) written out term by term, the mass-matrix
+/* Rigid body against seed eqs. (1)-(6) (docs/model.md) written out term by term, the mass-matrix
  * solve, and vehicle_prepare's validation. */
 #include <math.h>
 #include <string.h>

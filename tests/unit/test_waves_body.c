@@ -221,7 +221,7 @@ static void test_moves_with_water(void)
     for (int m = 0; m < 4; m++)
         CHECK(rel[1][m] < 1e-6, "material: body follows the water, max |v - v_f| / rms = %g",
               rel[1][m]);
-    /* fixed-point acceleration (MODEL.md): it leaves the water only through the neglected
+    /* fixed-point acceleration (docs/model.md): it leaves the water only through the neglected
        convective term, exactly w(t) = -int (v.grad) v_f dt (second order) */
     for (int i = 0; i < 3; i++)
         CHECK_NEAR(wend[0][0][i], ym[0][0][6 + i], 1e-6 * rms, "fixed point: w = -int J v dt");

@@ -53,7 +53,7 @@ static void test_deep_decay(void)
         /* circular orbits: |v| = A w e^-kz, |a| = A w^2 e^-kz at every phase */
         CHECK_REL(norm3(v1), A * w * exp(-k * z1), 1e-12, "|v| = A w e^-kz");
         CHECK_REL(norm3(a1), A * w * w * exp(-k * z1), 1e-12, "|a| = A w^2 e^-kz");
-        /* closed form of MODEL.md */
+        /* closed form (docs/model.md) */
         const double th = k * (x * cos(beta) + y * sin(beta)) - w * t;
         const double uh = A * w * exp(-k * z2) * cos(th);
         const double ref[3] = {uh * cos(beta), uh * sin(beta), -A * w * exp(-k * z2) * sin(th)};

@@ -18,7 +18,7 @@
 #define PI 3.14159265358979323846
 static const double G = 9.81;
 
-/* ---- closed-form regular deep-water wave (MODEL.md 'Surface waves') ------------------- */
+/* ---- closed-form regular deep-water wave (docs/model.md 'Surface waves') -------------- */
 typedef struct { double A, w, k, beta; } airy;
 
 static airy airy_make(double H, double T, double beta)

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   NPS AUV II (Healey & Lienard 1993, as transcribed in Fossen's MSS npsauv.m), from
-  shared/data/npsauv2_healey.csv: same names and values (checked by
-  tests/unit/test_coeffset_nps.c against a copy of the CSV).
+  tests/unit/data/npsauv2_healey.csv: same names and values (checked by
+  tests/unit/test_coeffset_nps.c).
 
   Non-dimensional coefficients: unit="nondim" scale="k" means the model uses
   value * rho/2 * L^k (Fossen's prime system, r_k), L = 5.3 m from <scaling>, rho = 1025.
@@ -17,10 +17,19 @@
   - Added-mass Coriolis: Healey's coefficients (Xwq, Xvr, Yr, Zq, Muq, Zvp, Mvp, ...) are
     whole hydrodynamic coefficients that already contain their added-mass (Munk) parts,
     and MSS uses M_A only in the mass matrix; it computes no separate C_A(nu) nu. This set
-    mirrors MSS: <addedMass coriolis="inTerms"> tells the model to skip the Kirchhoff F_I2
-    (vehicle_params.added_mass_coriolis_in_terms = 1) while M_A stays in the mass matrix
+    follows MSS there: <addedMass coriolis="inTerms"> tells the model to skip the Kirchhoff
+    F_I2 (vehicle_params.added_mass_coriolis_in_terms = 1) while M_A stays in the mass matrix
     and the current term -M_A [w x v_c; 0] stays. Computing F_I2 as well would count the
     Munk moment and the added-mass cross terms twice.
+  - Where the model does NOT mirror MSS npsauv.m (rev. 2025-06-05), because MSS is wrong
+    there (docs/model.md, "Formulas the code corrects"); with these three removed, a
+    comparison made outside this repository found both models equal to 2e-7 m:
+    1. heave rigid-body Coriolis: MSS adds +m(v p - u q + xG p r + yG q r - zG(p^2+q^2)) to
+       Z (since its 2024 rewrite); the rigid-body equation gives the opposite sign, which the
+       model's -C_RB(nu) nu has (MSS's Y row has the right sign);
+    2. pitch: MSS writes -(Iz-Ix) p r in M; the rigid-body equation Iy dq + (Ix-Iz) r p = M
+       gives +(Iz-Ix) p r;
+    3. cross-flow strips: see the next item.
   - Bow planes: MSS has a port and a starboard bow plane (delta_bp, delta_bs) with
     per-plane coefficients (*db2). The model has one bow channel delta_b driving both, so
     the per-plane coefficients carry multiplicity="2" (two identical planes at delta_b).
@@ -32,10 +41,12 @@
     T_nn = r2 Cd0 eta_gain^2 (2 pi)^2 (n in rev/s) and X_uu = -r2 Cd0, derived by the
     loader; the race correction eps multiplies the *n terms (family propulsion or fins).
   - Cross-flow (seed eq. 36a, law "two"): MSS sums 11 strips of width 0.53 m centred at
-    x = -2.65 ... 2.65 m (5.83 m in all, more than L); the model integrates the same
-    station table from -2.65 to 2.65 m by Gauss-Legendre, i.e. over 5.3 m: 9 % less
-    cross-flow drag than MSS for a uniform cross-flow. MSS's Cm uses (w + x q), which
-    looks like a typo; the model uses (w - x q) throughout.
+    x = -2.65 ... 2.65 m, which cover 5.83 m of a 5.3 m hull; the model integrates the same
+    station table from -2.65 to 2.65 m by Gauss-Legendre, i.e. over the hull's 5.3 m. MSS
+    therefore has 10 % more cross-flow drag for a uniform cross-flow, and in the steady turn
+    of the turning circle 13-16 % more cross-flow Y and Z and 32 % more cross-flow yaw
+    moment (the strips' sum of x^2 dx is 16.4 m^3 against 12.4 m^3). MSS's Cm uses
+    (w + x q), which looks like a typo; the model uses (w - x q) throughout.
 -->
 <coefficientSet vehicle="NPSAUV2" version="1">
   <source>A. J. Healey and D. Lienard, Multivariable sliding mode control for autonomous diving and steering of unmanned underwater vehicles, IEEE J. Oceanic Eng. 18(3):327-339, 1993, as transcribed by T. I. Fossen in cybergalactic/MSS CRAFT/AUV/models/npsauv.m @6bca794 (rev. 2025-06-05), identical in the older MSS VESSEL library/npsauv.m @24e9ade; collected in npsauv2_healey.csv.</source>
@@ -72,7 +83,7 @@
     <density name="rho" value="1025.0" unit="kg/m^3" source="Healey &amp; Lienard 1993 via MSS npsauv.m @6bca794" note="DISAGREEMENT: old MSS version used rho=1000 (changes every dimensional force by 2.5%)."/>
   </hydrostatics>
   <!-- M_A = r3 Tinv [-coefficients] Tinv, Tinv = diag(1,1,1,L,L,L): k = 3 for the
-       translational block, 4 for the mixed, 5 for the rotational (data README). The pairs
+       translational block, 4 for the mixed, 5 for the rotational (Fossen's prime system). The pairs
        (Ypdot, Kvdot), (Yrdot, Nvdot), (Krdot, Npdot), (Zqdot, Mwdot) are equal, as M_A must
        be symmetric. -->
   <addedMass coriolis="inTerms">

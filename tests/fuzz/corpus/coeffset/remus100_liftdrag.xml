@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   REMUS 100 (Prestero 2001), the same vehicle as remus100.xml with the four fins in
-  LIFT/DRAG form (MODEL.md eqs. 25-32 in vector form) instead of Prestero's coefficient
-  form. Every number is a row of shared/data/remus100_prestero.csv with the same name.
+  LIFT/DRAG form (seed eqs. 25-32 in vector form, docs/model.md) instead of Prestero's
+  coefficient form. Every number is a row of tests/unit/data/remus100_prestero.csv with the
+  same name.
 
   Differences from remus100.xml and why:
   - no Yuudr/Zuuds/Muuds/Nuudr terms: the fin elements below produce the control force;
@@ -13,7 +14,7 @@
     Prestero prints for the combined Yuv/Zuw), Muwl, Nuvl.
   Magnitude: each fin gives rho/2 CL_alpha S_fin u^2 delta = 10.7 u^2 delta N, so a pair
   gives 21.4 u^2 delta, 2.2 times Prestero's printed Yuudr = 9.64 (the scale
-  inconsistency the data README records). The signs agree with the coefficient form.
+  inconsistency docs/model.md records). The signs agree with the coefficient form.
   Fin drag: the CSV gives no profile or induced drag of the fins, so dragZero/dragInduced
   are omitted (= 0), like Prestero's coefficient form, which has no fin drag term.
   Stall: the CSV gives no stall angle (NACA 0012 stalls near 15 deg, but no row of the
@@ -50,7 +51,7 @@
     <Iyz name="Iyz" value="0.0" unit="kg*m^2" source="Prestero 2001 Sec.2.6"/>
   </rigidBody>
   <hydrostatics>
-    <!-- Vol = B/(rho g) is derived; B = 306 N is the data README's choice (B_tableA1 = 308 N not used) -->
+    <!-- Vol = B/(rho g) is derived; B = 306 N is the transcription's choice (docs/model.md; B_tableA1 = 308 N not used) -->
     <buoyancy name="B" value="306.0" unit="N" source="Prestero 2001 Table 2.3 'Vehicle Weight and Buoyancy' +3.06e+002" note="DISAGREEMENT: Table A.1 (p.101) prints 'Measured Vehicle Buoyancy' +3.08e+002 N. 306 chosen (chapter-2 table; ~1.5 lbf positive buoyancy per Sec.2.4/7.4.2; used by scrimmage). See B_tableA1."/>
     <xB name="xb" value="0.0" unit="m" source="Prestero 2001 Sec.3.1 (origin at CB)"/>
     <yB name="yb" value="0.0" unit="m" source="Prestero 2001 Sec.3.1"/>
@@ -94,7 +95,7 @@
     <term name="Muwl" value="-4.47" unit="kg" dof="M" family="damping" factors="u w" source="Prestero 2001 Table C.4 (Muwb)"/>
     <term name="Nuvl" value="4.47" unit="kg" dof="N" family="damping" factors="u v" source="Prestero 2001 Table C.4 (Nuvb)"/>
   </terms>
-  <!-- Cross-flow drag integral (MODEL.md eq. 16) over the Myring hull, DISABLED by default:
+  <!-- Cross-flow drag integral (seed eq. 16, docs/model.md) over the Myring hull, DISABLED by default:
        Prestero's Yvv, Zww, Mww, Nvv, Yrr, Zqq, Mqq, Nrr above already are this integral
        (his eqs. 4.9-4.12 with cdc = 1.1, then adjusted), so enabling both would count the
        cross-flow drag twice. Enable it only together with removing those terms.
