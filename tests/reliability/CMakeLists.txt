@@ -5,7 +5,8 @@
 #   nonfinite     NaN/Inf on every Real input and parameter (coefficients included)
 #   clamp         out-of-range fin and propeller commands: clamped, one log line
 #   discard       CVODE failure from an absurd coefficient: fmi2Discard and recovery
-#   alloc         allocation failure (host allocateMemory, and malloc itself)
+#   alloc         allocation failure (host allocateMemory, and malloc itself); alloc_libxml2:
+#                 libxml2's own out-of-memory defects (expected to fail)
 #   callbacks     NULL logger / environment / instance name
 #   quiet         nothing on the host's stdout/stderr, whatever fails (libxml2 included)
 #   replay_*      call sequences of fmusim, FMPy, OMSimulator, libcosim, Simulink
@@ -45,6 +46,15 @@ endif()
 # AddressSanitizer's own allocator, nor with valgrind's; only in plain builds.
 if(TARGET reltest_alloc AND NOT AUV_SANITIZE)
   target_compile_definitions(reltest_alloc PRIVATE REL_INTERPOSE_MALLOC=1)
+endif()
+# libxml2's own out-of-memory defects, with nothing of ours in between: libxml2 2.9.14 leaks
+# in xmlParserInputBufferCreateMem and xmlRegexpCompile and crashes in xmlSchemaParse when an
+# allocation fails (test_alloc.c, part 3), so this test is expected to fail; it reports
+# "skipped" where malloc cannot be interposed (sanitizer builds).
+if(TARGET reltest_alloc)
+  add_test(NAME reliability.alloc_libxml2 COMMAND reltest_alloc --libxml2)
+  set_tests_properties(reliability.alloc_libxml2 PROPERTIES WILL_FAIL TRUE SKIP_RETURN_CODE 77
+                       TIMEOUT 300 LABELS reliability)
 endif()
 
 # valgrind memcheck over the full cycle test: 1000 cycles and the 600 s manoeuvre (measured

@@ -11,7 +11,19 @@
  *    fmi2DeSerializeFMUstate, for k = 0..N-1 (N = the allocations the call makes; sampled
  *    above 400): Instantiate returns NULL, the others fmi2Error (or fmi2OK if they cope),
  *    never a crash, and after fmi2FreeInstance every block allocated since is freed again.
- *    fmi2DoStep must not allocate at all (the integration hot path). */
+ *    fmi2DoStep must not allocate at all (the integration hot path). A block allocated inside
+ *    libxml2 and never freed, and a crash inside libxml2, are libxml2's own defects (the
+ *    loader frees every document, context and schema on every path): they are counted and
+ *    printed here, and checked by part 3.
+ * 3. libxml2 alone (argument --libxml2, ctest reliability.alloc_libxml2): the loader's
+ *    libxml2 calls (parse the coefficient file, parse the schema, validate, free everything)
+ *    with nothing of ours in between, under the same failure injection. libxml2 2.9.14 fails
+ *    this: xmlParserInputBufferCreateMem frees its buffer struct but not the xmlBuf inside
+ *    when xmlBufAdd fails (2 blocks lost in every xmlCtxtReadMemory that hits it),
+ *    xmlRegexpCompile loses its parser state when an allocation fails while xmlSchemaParse
+ *    compiles a pattern facet, and xmlSchemaParse dereferences NULL after some failed
+ *    allocations (SIGSEGV). The ctest is therefore WILL_FAIL; it starts to fail (and the
+ *    README's Guarantees must change) when libxml2 no longer has these defects. */
 #define _GNU_SOURCE /* dladdr, backtrace (test-only diagnostics) */
 #include <execinfo.h>
 #include <math.h>
@@ -23,7 +35,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <libxml/parser.h>
 #include <libxml/xmlerror.h>
+#include <libxml/xmlschemas.h>
 
 #include "rel_util.h"
 #include "testutil.h"
@@ -228,11 +242,12 @@ void free(void *p)
 /* The operations; each gets a fresh instance in the state it needs (set up unarmed). */
 typedef enum {
     OP_INSTANTIATE, OP_RESET, OP_SET_FILE, OP_SET_COEFF, OP_EXIT_INIT, OP_GET_STATE,
-    OP_SET_STATE, OP_DESERIALIZE, OP_COUNT
+    OP_SET_STATE, OP_DESERIALIZE, OP_LIBXML2, OP_COUNT
 } op_id;
 static const char *const op_name[OP_COUNT] = {
     "fmi2Instantiate", "fmi2Reset", "fmi2SetString(coefficient_file)", "fmi2SetReal(coefficient)",
-    "fmi2ExitInitializationMode", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2DeSerializeFMUstate"};
+    "fmi2ExitInitializationMode", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2DeSerializeFMUstate",
+    "libxml2 alone: parse, schema, validate"};
 
 typedef struct {
     fmi2Component c;
@@ -240,16 +255,91 @@ typedef struct {
     char *ser;           /* for OP_DESERIALIZE */
     size_t ser_len;
     fmi2FMUstate out;    /* what OP_GET_STATE / OP_DESERIALIZE produced */
+    char *doc, *xsd;     /* for OP_LIBXML2: the coefficient file and the schema */
+    size_t doc_len, xsd_len;
 } fixture;
 
 static fmud_log LOG;
 static fmi2CallbackFunctions CB = FMUD_CALLBACKS(&LOG);
+
+/* The whole file as a malloc'd buffer (NULL if unreadable). */
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL;
+    long n = -1;
+    if (f && fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) > 0 && fseek(f, 0, SEEK_SET) == 0 &&
+        (buf = malloc((size_t)n)) != NULL && fread(buf, 1, (size_t)n, f) != (size_t)n) {
+        free(buf);
+        buf = NULL;
+    }
+    if (f)
+        fclose(f);
+    *len = buf ? (size_t)n : 0;
+    return buf;
+}
+
+static void xml_error_ignored(void *data, xmlErrorPtr e)
+{
+    (void)data;
+    (void)e;
+}
+
+/* The loader's libxml2 calls (src/coeffs/cs_load.c: same options, same order, everything
+   freed on every path) and nothing else; fmi2OK when the document is valid. */
+static fmi2Status libxml2_alone(const fixture *x)
+{
+    fmi2Status rc = fmi2Error;
+    xmlSchemaParserCtxtPtr pctxt = NULL;
+    xmlSchemaPtr schema = NULL;
+    xmlSchemaValidCtxtPtr vctxt = NULL;
+    xmlDocPtr doc = NULL;
+    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+    if (!ctxt)
+        goto out;
+    ctxt->sax->serror = xml_error_ignored;
+    doc = xmlCtxtReadMemory(ctxt, x->doc, (int)x->doc_len, "remus100.xml", NULL,
+                            XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING |
+                            XML_PARSE_BIG_LINES);
+    if (!doc || !ctxt->wellFormed)
+        goto out;
+    pctxt = xmlSchemaNewMemParserCtxt(x->xsd, (int)x->xsd_len);
+    if (!pctxt)
+        goto out;
+    xmlSchemaSetParserStructuredErrors(pctxt, xml_error_ignored, NULL);
+    schema = xmlSchemaParse(pctxt);
+    if (!schema)
+        goto out;
+    vctxt = xmlSchemaNewValidCtxt(schema);
+    if (!vctxt)
+        goto out;
+    xmlSchemaSetValidStructuredErrors(vctxt, xml_error_ignored, NULL);
+    if (xmlSchemaValidateDoc(vctxt, doc) == 0)
+        rc = fmi2OK;
+out:
+    if (vctxt)
+        xmlSchemaFreeValidCtxt(vctxt);
+    if (schema)
+        xmlSchemaFree(schema);
+    if (pctxt)
+        xmlSchemaFreeParserCtxt(pctxt);
+    if (doc)
+        xmlFreeDoc(doc);
+    if (ctxt)
+        xmlFreeParserCtxt(ctxt);
+    return rc;
+}
 
 static void prepare(op_id op, fixture *x)
 {
     memset(x, 0, sizeof *x);
     if (op == OP_INSTANTIATE)
         return;
+    if (op == OP_LIBXML2) {
+        x->doc = slurp(AUV_RESOURCES_DIR "/remus100.xml", &x->doc_len);
+        x->xsd = slurp(AUV_RESOURCES_DIR "/coeffset.xsd", &x->xsd_len);
+        return;
+    }
     x->c = fmud_instantiate(&F, "oom", &CB, 1);
     if (!x->c)
         return;
@@ -293,6 +383,7 @@ static fmi2Status perform(op_id op, fixture *x)
     case OP_GET_STATE: return F.GetFMUstate(x->c, &x->out);
     case OP_SET_STATE: return F.SetFMUstate(x->c, x->state);
     case OP_DESERIALIZE: return F.DeSerializeFMUstate(x->c, x->ser, x->ser_len, &x->out);
+    case OP_LIBXML2: return libxml2_alone(x);
     default: return fmi2Fatal;
     }
 }
@@ -307,6 +398,8 @@ static void release(fixture *x)
         F.FreeInstance(x->c);
     }
     free(x->ser);
+    free(x->doc);
+    free(x->xsd);
     memset(x, 0, sizeof *x);
 }
 
@@ -379,7 +472,8 @@ static void iteration(op_id op, long k)
     calls = 0;
     counting = 1;
     prepare(op, &x);
-    CHECK(op == OP_INSTANTIATE || x.c, "fixture for %s", op_name[op]);
+    CHECK(op == OP_INSTANTIATE || x.c || (op == OP_LIBXML2 && x.doc && x.xsd), "fixture for %s",
+          op_name[op]);
     fmud_log_clear(&LOG);
     armed = 1;
     calls = 0;
@@ -394,7 +488,7 @@ static void iteration(op_id op, long k)
         else
             CHECK(s == fmi2Error, "%s with allocation %ld failing: status %d", op_name[op], k,
                   (int)s);
-        CHECK(LOG.errors >= 1 || op == OP_INSTANTIATE,
+        CHECK(LOG.errors >= 1 || op == OP_INSTANTIATE || op == OP_LIBXML2,
               "%s failing at allocation %ld: an error is logged: %s", op_name[op], k, LOG.text);
     }
     CHECK(LOG.bad_args == 0, "logger arguments");
@@ -408,7 +502,7 @@ static void iteration(op_id op, long k)
     for (size_t i = 0; i < LIVE_SLOTS; i++) {
         if (!live[i].p || live[i].p == (void *)1)
             continue;
-        if (from_libxml2(live[i].site)) {
+        if (op == OP_LIBXML2 || from_libxml2(live[i].site)) {
             REPORT.leaks_xml++;
         } else {
             if (!REPORT.leaks_fmu++)
@@ -540,11 +634,33 @@ static void quiet(void *ctx, const char *msg, ...)
     (void)msg;
 }
 
-static void libc_allocator(int exhaustive)
+/* Loads libgcc_s and silences libxml2's generic channel before anything is counted. */
+static void quiet_start(void)
 {
     void *preload[1];
     backtrace(preload, 1); /* loads libgcc_s now, not inside a counted allocation */
     xmlSetGenericErrorFunc(NULL, quiet);
+}
+
+/* Part 3: libxml2 alone. Passes only with a libxml2 free of out-of-memory defects. */
+static void libxml2_only(int exhaustive)
+{
+    quiet_start();
+    fixture w; /* warm up: libxml2's one-time initialisation */
+    prepare(OP_LIBXML2, &w);
+    CHECK(libxml2_alone(&w) == fmi2OK, "libxml2 alone: remus100.xml is valid against coeffset.xsd");
+    release(&w);
+    tally all = {0};
+    oom(OP_LIBXML2, exhaustive, &all);
+    CHECK(all.crashes_xml == 0 && all.leaks_xml == 0,
+          "libxml2 %s survives every failing allocation without a crash or a leak: %d of %d "
+          "failure points leak, %d crash", LIBXML_DOTTED_VERSION, all.leaks_xml, all.points,
+          all.crashes_xml);
+}
+
+static void libc_allocator(int exhaustive)
+{
+    quiet_start();
     /* warm up: libxml2's one-time initialisation and the loader's pthread_once */
     fixture w;
     prepare(OP_SET_STATE, &w);
@@ -570,31 +686,46 @@ static void libc_allocator(int exhaustive)
     memset(live, 0, sizeof live);
     CHECK(ok, "hot-path steps");
     /* CVODE's difference-quotient Jacobian allocates and frees two N_Vector shells per
-       Jacobian evaluation (reliability-bugs.md); nothing may survive a step */
+       Jacobian evaluation; nothing may survive a step */
     CHECK(outstanding == 0, "blocks allocated during 200 steps still live: %ld", outstanding);
     printf("200 steps with 10 input changes: %ld allocations (all freed within the step)\n", calls);
     F.FreeInstance(c);
     tally all = {0};
-    for (int op = 0; op < OP_COUNT; op++)
+    for (int op = 0; op < OP_LIBXML2; op++)
         oom((op_id)op, exhaustive, &all);
-    printf("%d failure points in all; inside libxml2 2.9 (upstream, not counted): %d leaking, "
-           "%d crashing\n", all.points, all.leaks_xml, all.crashes_xml);
-#ifdef REL_KNOWN_BUGS
-    CHECK(all.crashes_xml == 0 && all.leaks_xml == 0, "libxml2 out-of-memory bugs reachable");
-#endif
+    printf("%d failure points in all; inside libxml2 %s (its own defects, checked by "
+           "reliability.alloc_libxml2): %d leaking, %d crashing\n", all.points,
+           LIBXML_DOTTED_VERSION, all.leaks_xml, all.crashes_xml);
 }
 #endif
 
+/* Exit code ctest reads as "skipped" (SKIP_RETURN_CODE of reliability.alloc_libxml2). */
+#define SKIPPED 77
+
+/* reltest_alloc [--libxml2] [--exhaustive] */
 int main(int argc, char **argv)
 {
+    int exhaustive = 0, xml_only = 0;
+    for (int i = 1; i < argc; i++) {
+        exhaustive |= strcmp(argv[i], "--exhaustive") == 0;
+        xml_only |= strcmp(argv[i], "--libxml2") == 0;
+    }
+    if (xml_only) {
+#ifdef REL_INTERPOSE_MALLOC
+        libxml2_only(exhaustive);
+        return tu_finish("reliability.alloc_libxml2");
+#else
+        printf("reliability.alloc_libxml2 skipped: malloc interposition is not built here "
+               "(sanitizer builds replace the allocator)\n");
+        return SKIPPED;
+#endif
+    }
     if (rel_open(&F, "REMUS100") != 0)
         return tu_finish("reliability.alloc");
     host_allocator();
 #ifdef REL_INTERPOSE_MALLOC
-    libc_allocator(argc > 1 && strcmp(argv[1], "--exhaustive") == 0);
+    libc_allocator(exhaustive);
 #else
-    (void)argc;
-    (void)argv;
     printf("malloc interposition not built (sanitizer build): only the host allocator tested\n");
 #endif
     fmud_close(&F);
