@@ -180,3 +180,12 @@ if(FR_VALGRIND AND NOT AUV_SANITIZE)
 else()
   message(WARNING "valgrind not found: the harness.valgrind.* tests are not defined")
 endif()
+
+# Label slow whatever takes seconds (everything under valgrind, REMUS 100 through Model
+# Exchange with two step sizes), so that `ctest -LE slow` is the quick developer loop.
+get_property(_fr_tests DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS _fr_tests)
+  if(t MATCHES "^harness\\.valgrind\\." OR t STREQUAL "harness.me_remus")
+    set_property(TEST ${t} APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()

@@ -156,3 +156,8 @@ add_custom_target(manoeuvre_waves
   COMMENT "manoeuvre_waves: REMUS 100 at 2 m in sea state 3 vs calm -> build/manoeuvres/remus_waves.png"
   VERBATIM)
 add_dependencies(manoeuvres manoeuvre_waves)
+
+# Label slow the long runs (the cross-check production: four 420 s runs; the 600 s seas and
+# the test that compares them), so that `ctest -LE slow` is the quick developer loop.
+set_property(TEST manoeuvre.crosscheck_remus_survey manoeuvre.remus_waves_calm
+             manoeuvre.remus_waves_ss3 manoeuvre.waves_sea APPEND PROPERTY LABELS slow)

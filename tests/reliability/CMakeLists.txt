@@ -66,5 +66,13 @@ if(AUV_VALGRIND AND TARGET reltest_cycles AND NOT AUV_SANITIZE)
                    --errors-for-leak-kinds=definite,indirect --track-origins=yes
                    $<TARGET_FILE:reltest_cycles> 1000 600)
   set_tests_properties(reliability.valgrind_cycles PROPERTIES TIMEOUT 1800 COST 1000
-                       LABELS "reliability;valgrind")
+                       LABELS "reliability;valgrind;slow")
 endif()
+
+# Label slow whatever takes seconds (failure injection at ~400 points, 1000 cycles and a 600 s
+# manoeuvre), so that `ctest -LE slow` is the quick developer loop.
+foreach(t reliability.alloc reliability.alloc_libxml2 reliability.cycles)
+  if(TEST ${t})
+    set_property(TEST ${t} APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()
