@@ -11,18 +11,7 @@
 #include "fr_md.h"
 #include "fuzz_common.h"
 #include "fuzz_csv_model.h"
-
-static int failures;
-
-#define EXPECT(cond, ...)                                  \
-    do {                                                   \
-        if (!(cond)) {                                     \
-            failures++;                                    \
-            fprintf(stderr, "FAIL %s:%d: ", __FILE__, __LINE__); \
-            fprintf(stderr, __VA_ARGS__);                  \
-            fputc('\n', stderr);                           \
-        }                                                  \
-    } while (0)
+#include "testcheck.h"
 
 static fr_input *load(const fr_model_description *md, const char *text, fr_error *err)
 {
@@ -49,28 +38,26 @@ int main(void)
     }
     /* huge: factor 1e300, offset 1e300 -> K = (x - 1e300) / 1e300: 2e300 -> 1, 3e300 -> 2 */
     fr_input *in = load(&md, "time,temp [huge]\n0,2e300\n1,3e300\n", &err);
-    EXPECT(in != NULL, "huge display unit refused: %s", err.msg);
+    CHECK(in != NULL, "huge display unit refused: %s", err.msg);
     if (in) {
-        EXPECT(at(in, 0, 0.0) == 1.0, "2e300 huge = %.17g K, expected 1", at(in, 0, 0.0));
-        EXPECT(at(in, 0, 1.0) == 2.0, "3e300 huge = %.17g K, expected 2", at(in, 0, 1.0));
+        CHECK(at(in, 0, 0.0) == 1.0, "2e300 huge = %.17g K, expected 1", at(in, 0, 0.0));
+        CHECK(at(in, 0, 1.0) == 2.0, "3e300 huge = %.17g K, expected 2", at(in, 0, 1.0));
         fr_input_free(in);
     }
     /* degC: offset -273.15 -> K = x + 273.15; deg: factor 180/pi */
     in = load(&md, "time,temp [degC],delta [deg],len [mm]\n0,20,90,2500\n", &err);
-    EXPECT(in != NULL, "degC/deg/mm refused: %s", err.msg);
+    CHECK(in != NULL, "degC/deg/mm refused: %s", err.msg);
     if (in) {
-        EXPECT(fabs(at(in, 0, 0.0) - 293.15) < 1e-12, "20 degC = %.17g K", at(in, 0, 0.0));
-        EXPECT(fabs(at(in, 1, 0.0) - 1.5707963267948966) < 1e-15, "90 deg = %.17g rad", at(in, 1, 0.0));
-        EXPECT(fabs(at(in, 2, 0.0) - 2.5) < 1e-15, "2500 mm = %.17g m", at(in, 2, 0.0));
+        CHECK(fabs(at(in, 0, 0.0) - 293.15) < 1e-12, "20 degC = %.17g K", at(in, 0, 0.0));
+        CHECK(fabs(at(in, 1, 0.0) - 1.5707963267948966) < 1e-15, "90 deg = %.17g rad", at(in, 1, 0.0));
+        CHECK(fabs(at(in, 2, 0.0) - 2.5) < 1e-15, "2500 mm = %.17g m", at(in, 2, 0.0));
         fr_input_free(in);
     }
     /* tiny: factor 1e-300 -> 1e10 tiny = 1e310 K: beyond a double, refused on line 3 */
     in = load(&md, "time,temp [tiny]\n0,1\n1,1e10\n", &err);
-    EXPECT(in == NULL, "an overflowing conversion was accepted");
+    CHECK(in == NULL, "an overflowing conversion was accepted");
     if (in) fr_input_free(in);
-    else EXPECT(strstr(err.msg, ":3:") && strstr(err.msg, "out of range"), "message: %s", err.msg);
+    else CHECK(strstr(err.msg, ":3:") && strstr(err.msg, "out of range"), "message: %s", err.msg);
     fr_md_free(&md);
-    if (failures) fprintf(stderr, "fuzz.csv_units: %d failure(s)\n", failures);
-    else printf("fuzz.csv_units: all checks passed\n");
-    return failures ? 1 : 0;
+    return tu_finish("fuzz.csv_units");
 }

@@ -14,14 +14,18 @@ add_executable(crosscheck_check crosscheck_check.c)
 target_link_libraries(crosscheck_check PRIVATE PkgConfig::LIBXML2 PkgConfig::MINIZIP m)
 
 # the figures on synthetic runs whose figures are known in closed form
-add_executable(test_mf_figures test_mf_figures.c mf_csv.c mf_figures.c)
+add_executable(test_mf_figures test_mf_figures.c mf_csv.c mf_figures.c
+               ${CMAKE_SOURCE_DIR}/tests/unit/testcheck.c)
+target_include_directories(test_mf_figures PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 target_link_libraries(test_mf_figures PRIVATE m)
 add_test(NAME manoeuvre.figures_synthetic
   COMMAND test_mf_figures ${CMAKE_CURRENT_BINARY_DIR})
 
 # the manoeuvre logic of the autopilot on its own (pure C, no FMI)
 if(TARGET auv_autopilot)
-  add_executable(test_manoeuvre_modes test_manoeuvre_modes.c)
+  add_executable(test_manoeuvre_modes test_manoeuvre_modes.c
+                 ${CMAKE_SOURCE_DIR}/tests/unit/testcheck.c)
+  target_include_directories(test_manoeuvre_modes PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
   target_link_libraries(test_manoeuvre_modes PRIVATE auv_autopilot m)
   add_test(NAME manoeuvre.autopilot_modes COMMAND test_manoeuvre_modes)
 endif()
@@ -126,7 +130,8 @@ add_custom_target(crosscheck
 # a small regular wave between 2 m and 6 m, checked by waves_compare against linear wave
 # theory; `--target manoeuvre_waves` (also run by `manoeuvres`) plots depth and pitch of
 # both runs on the same axes into build/manoeuvres/remus_waves.png.
-add_executable(waves_compare waves_compare.c mf_csv.c)
+add_executable(waves_compare waves_compare.c mf_csv.c ${CMAKE_SOURCE_DIR}/tests/unit/testcheck.c)
+target_include_directories(waves_compare PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 target_link_libraries(waves_compare PRIVATE m)
 set(MNV_WAVES remus_waves_calm remus_waves_ss3 remus_waves_regular_2m remus_waves_regular_6m)
 foreach(name ${MNV_WAVES})

@@ -10,11 +10,7 @@
 #include <string.h>
 
 #include "autopilot.h"
-
-static int failures;
-#define CHECK(cond, ...) do { if (!(cond)) { failures++; \
-    fprintf(stderr, "%s:%d: CHECK failed: %s: ", __FILE__, __LINE__, #cond); \
-    fprintf(stderr, __VA_ARGS__); fputc('\n', stderr); } } while (0)
+#include "testcheck.h"
 
 #define DEG (AP_PI / 180.0)
 #define DT 0.05
@@ -218,6 +214,5 @@ int main(void)
     test_zigzag(AP_MODE_ZIGZAG_H, "horizontal");
     test_zigzag(AP_MODE_ZIGZAG_V, "vertical");
     test_turn();
-    printf("test_manoeuvre_modes: %d failure(s)\n", failures);
-    return failures ? 1 : 0;
+    return tu_finish("manoeuvre.autopilot_modes");
 }

@@ -12,18 +12,19 @@
 
 #include "mf_csv.h"
 #include "mf_figures.h"
+#include "testcheck.h"
 
 #define PI 3.14159265358979323846
 #define DEG (180.0 / PI)
 
-static int failures, checks;
+static int checks;
 
 static void check_near(const mf_figs *F, const char *name, double want, double tol, const char *what)
 {
     checks++;
     const mf_fig *f = mf_find(F, name);
     if (!f || !(fabs(f->value - want) <= tol)) {
-        failures++;
+        tu_failures++;
         printf("FAIL %s: %s = %.9g, expected %.9g +- %g\n", what, name, f ? f->value : NAN, want, tol);
     } else {
         printf("ok   %s: %s = %.9g (expected %.9g +- %g)\n", what, name, f->value, want, tol);
@@ -34,7 +35,7 @@ static void check(int cond, const char *what)
 {
     checks++;
     if (!cond) {
-        failures++;
+        tu_failures++;
         printf("FAIL %s\n", what);
     } else {
         printf("ok   %s\n", what);
@@ -87,7 +88,7 @@ static void turning(double dir, double psi0)
     const double U = 1.5, R = 6.0, w = U / R, te = 10.0, dt = 0.01, tend = te + 3.2 * 2 * PI / w;
     const size_t n = (size_t)(tend / dt) + 1;
     mf_csv *c = run_new(n, "time x y z phi psi u v U r delta_r");
-    if (!c) { failures++; return; }
+    if (!c) { tu_failures++; return; }
     const double ex = cos(psi0), ey = sin(psi0);
     /* towards the turn side: starboard of the course (-sin, cos) for dir +1, port for -1 */
     const double sx = -dir * sin(psi0), sy = dir * cos(psi0);
@@ -151,7 +152,7 @@ static void zigzag(int vertical)
     const double d = 10 / DEG, neutral = vertical ? -0.15 : 0.02, ref = vertical ? -0.04 : 0.3;
     const size_t n = (size_t)((te + 30.0) / dt) + 1;
     mf_csv *c = run_new(n, "time z theta psi U delta_r delta_s");
-    if (!c) { failures++; return; }
+    if (!c) { tu_failures++; return; }
     double side = 1.0; /* fin neutral + side*d; positive fins drive the angle down */
     int reversals = 0;
     for (size_t i = 0; i < n; i++) {
@@ -197,7 +198,7 @@ static void depth(int second_order)
     const double z0 = 5.0, step = 5.0, te = 2.0, dt = 0.005, T = 4.0, zeta = 0.5, wn = 0.5;
     const size_t n = (size_t)((te + 80.0) / dt) + 1;
     mf_csv *c = run_new(n, "time z theta psi");
-    if (!c) { failures++; return; }
+    if (!c) { tu_failures++; return; }
     for (size_t i = 0; i < n; i++) {
         const double t = (double)i * dt, tau = fmax(0.0, t - te);
         double s;
@@ -242,13 +243,13 @@ static void survey(const char *dir)
     snprintf(wp, sizeof wp, "%s/synthetic_waypoints.csv", dir);
     FILE *f = fopen(wp, "w");
     if (!f) {
-        failures++;
+        tu_failures++;
         printf("FAIL cannot write %s\n", wp);
         return;
     }
     fputs("x,y,z\n100,0,4\n100,50,4\n0,50,4\n", f);
     if (fclose(f) != 0) {
-        failures++;
+        tu_failures++;
         return;
     }
     const double dt = 0.1, U = 1.0;
@@ -261,7 +262,7 @@ static void survey(const char *dir)
     }
     const size_t n = (size_t)(total / U / dt) + 1;
     mf_csv *c = run_new(n, "time x y z");
-    if (!c) { failures++; return; }
+    if (!c) { tu_failures++; return; }
     for (size_t i = 0; i < n; i++) {
         double s = (double)i * dt * U;
         int k = 0;
@@ -295,7 +296,7 @@ static void hold(void)
     const double dt = 0.05, from = 20.0;
     const size_t n = (size_t)(60.0 / dt) + 1;
     mf_csv *c = run_new(n, "time x y z psi");
-    if (!c) { failures++; return; }
+    if (!c) { tu_failures++; return; }
     for (size_t i = 0; i < n; i++) {
         const double t = (double)i * dt;
         put(c, i, "time", t);
@@ -330,6 +331,6 @@ int main(int argc, char **argv)
     depth(1);
     survey(argv[1]);
     hold();
-    printf("test_mf_figures: %d of %d checks failed\n", failures, checks);
-    return failures ? 1 : 0;
+    printf("test_mf_figures: %d checks\n", checks);
+    return tu_finish("manoeuvre.figures_synthetic");
 }

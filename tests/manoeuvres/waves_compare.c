@@ -22,6 +22,7 @@
 #include <string.h>
 
 #include "mf_csv.h"
+#include "testcheck.h"
 
 #define PI 3.14159265358979323846
 #define DEG (180.0 / PI)
@@ -246,7 +247,7 @@ static void ground_velocity(const run *r, double v[2])
 
 typedef struct {
     FILE *tsv;
-    int failed, checks;
+    int checks;
 } report;
 
 static void fig(report *R, const char *name, double v, const char *unit, const char *desc)
@@ -260,7 +261,7 @@ static void check(report *R, int ok, const char *what, double v, double lo, doub
 {
     R->checks++;
     if (!ok)
-        R->failed++;
+        tu_failures++;
     printf("check %-48s %12.6g in [%g, %g]: %s\n", what, v, lo, hi, ok ? "ok" : "FAILED");
 }
 
@@ -474,7 +475,7 @@ int main(int argc, char **argv)
         else if (!strcmp(o, "--radius")) radius = d;
         else return usage();
     }
-    report R = {NULL, 0, 0};
+    report R = {NULL, 0};
     if (tsv && !(R.tsv = fopen(tsv, "w"))) {
         fprintf(stderr, "waves_compare: cannot write %s: %s\n", tsv, strerror(errno));
         return 2;
@@ -492,6 +493,6 @@ int main(int argc, char **argv)
     }
     if (rc)
         return rc;
-    printf("%d of %d checks failed\n", R.failed, R.checks);
-    return R.failed ? 1 : 0;
+    printf("%d checks\n", R.checks);
+    return tu_finish("waves_compare");
 }

@@ -3,7 +3,8 @@
 if(NOT TARGET REMUS100_fmu OR NOT TARGET fmurun)
   return()
 endif()
-add_executable(scenario_check scenario_check.c)
+add_executable(scenario_check scenario_check.c ${CMAKE_SOURCE_DIR}/tests/unit/testcheck.c)
+target_include_directories(scenario_check PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 target_link_libraries(scenario_check PRIVATE m)
 
 set(SC_FMU ${AUV_FMU_ROOT}/REMUS100.fmu)

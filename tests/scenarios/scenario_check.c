@@ -15,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "testcheck.h"
+
 #define MAX_COLS 256
 #define MAX_NAME 64
 
@@ -25,8 +27,10 @@ typedef struct {
     double *data; /* nrows x ncols */
 } run_csv;
 
+/* Records a failed check (testcheck.h's counter) and returns 1 for the caller's flags. */
 static int fail(const char *msg, double a, double b)
 {
+    tu_failures++;
     fprintf(stderr, "scenario_check: %s (%.12g vs %.12g)\n", msg, a, b);
     return 1;
 }
@@ -197,25 +201,25 @@ int main(int argc, char **argv)
     }
     run_csv a, b;
     if (csv_read(argv[2], &a)) return 2;
-    int bad;
+    /* every failed check goes through fail(), which counts it */
     if (strcmp(argv[1], "steady") == 0 && argc == 4) {
-        bad = check_steady(&a, atof(argv[3]));
+        check_steady(&a, atof(argv[3]));
     } else if (strcmp(argv[1], "speed") == 0 && argc == 6) {
         double v = at(&a, a.nrows - 1, col(&a, argv[3]));
-        bad = fabs(v - atof(argv[4])) > atof(argv[5]) ? fail(argv[3], v, atof(argv[4])) : 0;
+        if (fabs(v - atof(argv[4])) > atof(argv[5])) fail(argv[3], v, atof(argv[4]));
     } else if (strcmp(argv[1], "mirror") == 0 && argc == 5) {
         if (csv_read(argv[3], &b)) return 2;
-        bad = check_mirror(&a, &b, atof(argv[4]));
+        check_mirror(&a, &b, atof(argv[4]));
         free(b.data);
     } else if (strcmp(argv[1], "circle") == 0 && argc == 5) {
-        bad = check_circle(&a, atof(argv[3]), atof(argv[4]));
+        check_circle(&a, atof(argv[3]), atof(argv[4]));
     } else if (strcmp(argv[1], "settle") == 0 && argc == 7) {
-        bad = check_settle(&a, argv[3], atof(argv[4]), atof(argv[5]), atof(argv[6]));
+        check_settle(&a, argv[3], atof(argv[4]), atof(argv[5]), atof(argv[6]));
     } else {
         fprintf(stderr, "scenario_check: bad arguments for %s\n", argv[1]);
         return 2;
     }
     free(a.data);
-    if (!bad) printf("scenario_check %s %s: ok\n", argv[1], argv[2]);
-    return bad;
+    printf("scenario_check %s %s\n", argv[1], argv[2]);
+    return tu_finish("scenario_check");
 }

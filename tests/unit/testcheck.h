@@ -1,6 +1,8 @@
-/* The failure-counting checks of every test program. Kept apart from testutil.h (which
- * brings the vehicle model with its RK4) so that the harness tests, which know FMI from
- * the host side only, report a failed check exactly as the model tests do. */
+/* The failure-counting checks of every test program and test checker (unit, fmu,
+ * reliability, harness, scenario, manoeuvre and fuzz tests): one counter, one message
+ * format, one summary line. Kept apart from testutil.h (which brings the vehicle model with
+ * its RK4) so that the programs that know FMI from the host side only, or only CSV files,
+ * report a failed check exactly as the model tests do. */
 #ifndef AUV_TESTCHECK_H
 #define AUV_TESTCHECK_H
 
