@@ -267,7 +267,7 @@ int main(void)
                            fmud_log_has(&X.log, e->name);
             if (!ok && known_bug(e, s)) {
                 known++;
-                printf("known bug: %s in %s returned %d (reliability-bugs.md)\n", e->name,
+                printf("known bug: %s in %s returned %d\n", e->name,
                        state_name[s], (int)st);
                 continue;
             }
