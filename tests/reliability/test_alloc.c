@@ -726,6 +726,7 @@ int main(int argc, char **argv)
 #ifdef REL_INTERPOSE_MALLOC
     libc_allocator(exhaustive);
 #else
+    (void)exhaustive;
     printf("malloc interposition not built (sanitizer build): only the host allocator tested\n");
 #endif
     fmud_close(&F);
