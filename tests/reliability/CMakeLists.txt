@@ -5,7 +5,8 @@
 #   nonfinite     NaN/Inf on every Real input and parameter (coefficients included)
 #   clamp         out-of-range fin and propeller commands: clamped, one log line
 #   discard       CVODE failure from an absurd coefficient: fmi2Discard and recovery
-#   alloc         allocation failure (host allocateMemory, and malloc itself)
+#   alloc         allocation failure (host allocateMemory, and malloc itself); alloc_libxml2:
+#                 libxml2's own out-of-memory defects (expected to fail)
 #   callbacks     NULL logger / environment / instance name
 #   quiet         nothing on the host's stdout/stderr, whatever fails (libxml2 included)
 #   replay_*      call sequences of fmusim, FMPy, OMSimulator, libcosim, Simulink
@@ -26,6 +27,9 @@ if(NOT AUV_SYSTEM_DEPS AND TARGET REMUS100)
   pkg_check_modules(REL_SYS_LIBXML2 IMPORTED_TARGET libxml-2.0)
   if(REL_SYS_LIBXML2_FOUND)
     set(REL_ALLOC_TREE ${CMAKE_BINARY_DIR}/fmu-shared-libxml2/REMUS100)
+  else()
+    message(STATUS "reliability.alloc: no libxml2-dev; it runs the shipped FMU, whose built-in "
+                   "libxml2 it cannot tell from our code (install libxml2-dev)")
   endif()
 endif()
 
@@ -60,6 +64,16 @@ endif()
 if(TARGET reltest_alloc AND NOT AUV_SANITIZE)
   target_compile_definitions(reltest_alloc PRIVATE REL_INTERPOSE_MALLOC=1)
 endif()
+# libxml2's own out-of-memory defects, with nothing of ours in between: libxml2 2.9.14 leaks
+# in xmlParserInputBufferCreateMem and xmlRegexpCompile and crashes in xmlSchemaParse when an
+# allocation fails (test_alloc.c, part 3). While it does, the test reports itself skipped
+# with those counts (an upstream defect this project cannot fix); it also reports skipped
+# where malloc cannot be interposed (sanitizer builds).
+if(TARGET reltest_alloc)
+  add_test(NAME reliability.alloc_libxml2 COMMAND reltest_alloc --libxml2)
+  set_tests_properties(reliability.alloc_libxml2 PROPERTIES SKIP_RETURN_CODE 77
+                       TIMEOUT 300 LABELS reliability)
+endif()
 
 # valgrind memcheck over the full cycle test: 1000 cycles and the 600 s manoeuvre (measured
 # 306 s on 2 busy cores; the longest test of the suite, so it is started first).
@@ -70,7 +84,7 @@ if(AUV_VALGRIND AND TARGET reltest_cycles AND NOT AUV_SANITIZE)
                    --errors-for-leak-kinds=definite,indirect --track-origins=yes
                    $<TARGET_FILE:reltest_cycles> 1000 600)
   set_tests_properties(reliability.valgrind_cycles PROPERTIES TIMEOUT 1800 COST 1000
-                       LABELS "reliability;valgrind")
+                       LABELS "reliability;valgrind;slow")
 endif()
 
 # The shipped FMU carries libxml2 inside it, where a failed allocation cannot be told apart
@@ -78,7 +92,7 @@ endif()
 # objects with the system's shared libxml2 (same version, 2.9.14), whose frames the test
 # recognises. Built only where the FMUs carry their own libxml2 and libxml2-dev is present.
 if(REL_ALLOC_TREE)
-  if(TRUE)
+  block()
     set(_tree ${REL_ALLOC_TREE})
     add_library(rel_REMUS100_shared_libxml2 SHARED $<TARGET_OBJECTS:auv_fmi_obj>
                 ${CMAKE_BINARY_DIR}/fmu/gen/REMUS100/REMUS100_identity.c)
@@ -97,5 +111,16 @@ if(REL_ALLOC_TREE)
       COMMAND ${CMAKE_COMMAND} -E copy_directory ${AUV_FMU_ROOT}/REMUS100/resources ${_tree}/resources
       VERBATIM)
     add_dependencies(reltest_alloc rel_REMUS100_shared_libxml2)
-  endif()
+    # The test tells libxml2's frames by their shared object: it links the same one, before
+    # the static libxml2 that fmu_driver would bring.
+    target_link_libraries(reltest_alloc PRIVATE PkgConfig::REL_SYS_LIBXML2)
+  endblock()
 endif()
+
+# Label slow whatever takes seconds (failure injection at ~400 points, 1000 cycles and a 600 s
+# manoeuvre), so that `ctest -LE slow` is the quick developer loop.
+foreach(t reliability.alloc reliability.alloc_libxml2 reliability.cycles)
+  if(TEST ${t})
+    set_property(TEST ${t} APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()

@@ -168,7 +168,7 @@ static const entry table[] = {
 };
 #define NTABLE (sizeof table / sizeof table[0])
 
-/* Entries the FMU still gets wrong (see /work/notes/reliability-bugs.md); their wrong-state
+/* Entries the FMU still gets wrong; their wrong-state
    cells are reported but not counted unless REL_KNOWN_BUGS is defined. */
 static int known_bug(const entry *e, int s)
 {
@@ -267,7 +267,7 @@ int main(void)
                            fmud_log_has(&X.log, e->name);
             if (!ok && known_bug(e, s)) {
                 known++;
-                printf("known bug: %s in %s returned %d (reliability-bugs.md)\n", e->name,
+                printf("known bug: %s in %s returned %d\n", e->name,
                        state_name[s], (int)st);
                 continue;
             }
