@@ -58,7 +58,7 @@ file(GLOB AP_RESOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/resources/*
 # the FMU's objects without the generated identity (shared by the .so and the FMU test)
 add_library(auv_ap_fmu_obj OBJECT ap_fmu_vars.c ap_fmu.c ap_cosim.c ap_fmu_state.c)
 target_include_directories(auv_ap_fmu_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(auv_ap_fmu_obj PUBLIC auv_autopilot auv_fmi_common)
+target_link_libraries(auv_ap_fmu_obj PUBLIC auv_autopilot auv_fmi_common PRIVATE auv_fmi2_functions)
 set_target_properties(auv_ap_fmu_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 
 add_executable(ap_mdgen ap_mdgen.c ap_fmu_vars.c)
@@ -70,7 +70,8 @@ file(GLOB AP_HASHED CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_common.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_common.h
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.h
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.h
-  ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_api.h)
+  ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_api.h ${CMAKE_SOURCE_DIR}/src/fmi/fmi_model.h
+  ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_functions.c)
 list(APPEND AP_HASHED ${AP_TEMPLATE} ${AP_MAP})
 string(REPLACE ";" "\n" _ap_hash_content "${AP_HASHED}")
 file(CONFIGURE OUTPUT ${AP_GEN}/hash_inputs.txt CONTENT "${_ap_hash_content}\n")

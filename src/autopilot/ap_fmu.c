@@ -1,16 +1,14 @@
-/* Autopilot FMU: instance lifecycle, state machine and Get/Set dispatch by value reference
- * from the variable table (ap_variables.def). */
+/* Autopilot FMU: instance lifecycle and Get/Set by value reference from the variable table
+ * (ap_variables.def), as callbacks of the framework (fmi_model.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ap_fmu.h"
+#include "fmi_model.h"
 
 ap_instance *ap_of(fmi2Component c) { return (ap_instance *)fmic_base_of(c); }
-
-const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
-const char *fmi2GetVersion(void) { return fmi2Version; }
 
 /* Resets every variable to its default (Instantiate and Reset). */
 static void reset_values(ap_instance *I)
@@ -58,118 +56,71 @@ int ap_load_waypoint_file(const ap_instance *I, const char *file, ap_waypoints *
     return ap_waypoints_read_csv(path, w, err, errlen);
 }
 
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                              fmi2String fmuResourceLocation,
-                              const fmi2CallbackFunctions *functions, fmi2Boolean visible,
-                              fmi2Boolean loggingOn)
+/* The autopilot's part of fmi2Instantiate. */
+static int ap_instantiate(fmic_base *b, const char *uri)
 {
-    (void)visible;
-    ap_instance *I = fmic_instance_new(sizeof *I, instanceName, "Autopilot", functions, loggingOn);
-    if (!I)
-        return NULL;
-    if (fmuType != fmi2CoSimulation) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
-                 "fmi2Instantiate: Autopilot supports co-simulation only (fmuType %d)",
-                 (int)fmuType);
-        fmic_instance_delete(&I->base);
-        return NULL;
-    }
-    if (fmic_check_guid(&I->base, fmuGUID, ap_fmu_guid) != 0) {
-        fmic_instance_delete(&I->base);
-        return NULL;
-    }
-    find_resources(I, fmuResourceLocation);
+    ap_instance *I = (ap_instance *)b;
+    find_resources(I, uri);
     reset_values(I);
     ap_fmu_describe(I->vars, &I->d);
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "instantiated Autopilot, resources %s",
              I->resource_dir[0] ? I->resource_dir : "(none)");
-    return I;
+    return 0;
 }
 
-void fmi2FreeInstance(fmi2Component c)
+/* Everything the instance holds is inside it. */
+static void ap_free_instance(fmic_base *b) { (void)b; }
+
+static void ap_setup_experiment(fmic_base *b, int tolerance_defined, double tolerance,
+                                double start, int stop_defined, double stop)
 {
-    fmic_instance_delete(fmic_base_of(c));
+    /* a discrete controller has nothing to integrate */
+    (void)tolerance_defined; (void)tolerance; (void)stop_defined; (void)stop;
+    ap_instance *I = (ap_instance *)b;
+    I->t_start = I->t = start;
 }
 
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
-                               const fmi2String categories[])
-{
-    return fmic_set_debug_logging(c, loggingOn, nCategories, categories);
-}
+static void ap_enter_initialization(fmic_base *b) { ((ap_instance *)b)->init_dirty = 1; }
 
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+static int ap_exit_initialization(fmic_base *b, char *err, size_t errlen)
 {
-    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_SetupExperiment, "fmi2SetupExperiment");
-    if (!I)
-        return fmi2Error;
-    (void)toleranceDefined;
-    (void)tolerance; /* a discrete controller has nothing to integrate */
-    if (fmic_check_experiment(&I->base, startTime, stopTimeDefined, stopTime) != 0)
-        return fmi2Error;
-    I->t_start = I->t = startTime;
-    return fmi2OK;
-}
-
-fmi2Status fmi2EnterInitializationMode(fmi2Component c)
-{
-    ap_instance *I = (ap_instance *)fmic_enter_initialization_mode(c);
-    if (!I)
-        return fmi2Error;
-    I->init_dirty = 1;
-    return fmi2OK;
-}
-
-fmi2Status fmi2ExitInitializationMode(fmi2Component c)
-{
-    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_ExitInitializationMode,
-                                               "fmi2ExitInitializationMode");
-    if (!I)
-        return fmi2Error;
-    char err[1024 + AP_FILE_MAX];
+    ap_instance *I = (ap_instance *)b;
     if (I->d.waypoint_file[0]) {
         ap_waypoints w;
-        if (ap_load_waypoint_file(I, I->d.waypoint_file, &w, err, sizeof err) != 0)
-            return fmic_error(&I->base, "fmi2ExitInitializationMode: %s", err);
+        if (ap_load_waypoint_file(I, I->d.waypoint_file, &w, err, errlen) != 0)
+            return -1;
         I->d.par.wp = w;
         fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "%d waypoints from %s replace wp_*",
                  w.count, I->d.waypoint_file);
     }
-    if (ap_params_check(&I->d.par, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2ExitInitializationMode: %s", err);
+    if (ap_params_check(&I->d.par, err, errlen) != 0)
+        return -1;
     ap_reset(&I->d.par, &I->d.st);
     I->t = I->t_start;
     I->init_dirty = 0;
     I->par_dirty = 0;
-    I->base.state = FMIC_STEP_COMPLETE;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
              "initialized at t = %g: mode %d, depth %g m, heading %g rad, speed %g m/s, %d waypoints",
              I->t, I->d.par.mode, I->d.par.depth_cmd, I->d.par.heading_cmd, I->d.par.speed_cmd,
              I->d.par.wp.count);
-    return fmi2OK;
+    return 0;
 }
 
-fmi2Status fmi2Terminate(fmi2Component c)
+static void ap_terminate(fmic_base *b)
 {
-    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_Terminate, "fmi2Terminate");
-    if (!I)
-        return fmi2Error;
+    ap_instance *I = (ap_instance *)b;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "terminated at t = %g after %lld samples",
              I->t, I->d.st.samples);
-    I->base.state = FMIC_TERMINATED;
-    return fmi2OK;
 }
 
-fmi2Status fmi2Reset(fmi2Component c)
+static int ap_reset_instance(fmic_base *b, char *err, size_t errlen)
 {
-    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_Reset, "fmi2Reset");
-    if (!I)
-        return fmi2Error;
-    reset_values(I);
-    I->base.state = FMIC_INSTANTIATED;
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "reset");
-    return fmi2OK;
+    (void)err; (void)errlen;
+    reset_values((ap_instance *)b);
+    return 0;
 }
+
+static double ap_time(const fmic_base *b) { return ((const ap_instance *)b)->t; }
 
 /* ---- value access ----------------------------------------------------------------------
  * One Get and one Set for all four types: the table (ap_variables.def) says where each
@@ -192,12 +143,10 @@ static const fmic_var *gettable(ap_instance *I, const char *fn, fmic_type t,
     return d;
 }
 
-static fmi2Status get_values(fmi2Component c, const char *fn, fmic_type t,
-                             const fmi2ValueReference vr[], size_t nvr, void *value)
+static fmi2Status ap_get(fmic_base *b, const char *fn, fmic_type t,
+                         const fmi2ValueReference vr[], size_t nvr, void *value)
 {
-    ap_instance *I = (ap_instance *)fmic_enter_vr(c, FMIC_MASK_Get, fn, nvr, vr, value);
-    if (!I)
-        return fmi2Error;
+    ap_instance *I = (ap_instance *)b;
     for (size_t k = 0; k < nvr; k++) {
         if (!gettable(I, fn, t, vr[k]))
             return fmi2Error;
@@ -211,29 +160,6 @@ static fmi2Status get_values(fmi2Component c, const char *fn, fmic_type t,
         }
     }
     return fmi2OK;
-}
-
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
-{
-    return get_values(c, "fmi2GetReal", FMIC_REAL, vr, nvr, value);
-}
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Integer value[])
-{
-    return get_values(c, "fmi2GetInteger", FMIC_INTEGER, vr, nvr, value);
-}
-
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Boolean value[])
-{
-    return get_values(c, "fmi2GetBoolean", FMIC_BOOLEAN, vr, nvr, value);
-}
-
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                         fmi2String value[])
-{
-    return get_values(c, "fmi2GetString", FMIC_STRING, vr, nvr, value);
 }
 
 /* The value checks of a Set beyond the state machine: Reals must be finite, a waypoint
@@ -284,12 +210,10 @@ static void store_value(ap_instance *I, fmic_type t, fmi2ValueReference vr, cons
     }
 }
 
-static fmi2Status set_values(fmi2Component c, const char *fn, fmic_type t,
-                             const fmi2ValueReference vr[], size_t nvr, const void *value)
+static fmi2Status ap_set(fmic_base *b, const char *fn, fmic_type t,
+                         const fmi2ValueReference vr[], size_t nvr, const void *value)
 {
-    ap_instance *I = (ap_instance *)fmic_enter_vr(c, FMIC_MASK_Set, fn, nvr, vr, value);
-    if (!I)
-        return fmi2Error;
+    ap_instance *I = (ap_instance *)b;
     /* validate everything first: a rejected call changes nothing */
     for (size_t k = 0; k < nvr; k++) {
         const fmic_var *d = fmic_settable(&I->base, ap_fmu_find(I->vars, t, vr[k]), fn, vr[k]);
@@ -308,26 +232,24 @@ static fmi2Status set_values(fmi2Component c, const char *fn, fmic_type t,
     return fmi2OK;
 }
 
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       const fmi2Real value[])
-{
-    return set_values(c, "fmi2SetReal", FMIC_REAL, vr, nvr, value);
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Integer value[])
-{
-    return set_values(c, "fmi2SetInteger", FMIC_INTEGER, vr, nvr, value);
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Boolean value[])
-{
-    return set_values(c, "fmi2SetBoolean", FMIC_BOOLEAN, vr, nvr, value);
-}
-
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                         const fmi2String value[])
-{
-    return set_values(c, "fmi2SetString", FMIC_STRING, vr, nvr, value);
-}
+/* The Autopilot FMU's table for the framework (fmi2_functions.c). */
+const fmic_model fmic_this_model = {
+    .name = "Autopilot",
+    .guid = ap_fmu_guid,
+    .interfaces = FMIC_IF_COSIM,
+    .instance_size = sizeof(ap_instance),
+    .instantiate = ap_instantiate,
+    .free_instance = ap_free_instance,
+    .setup_experiment = ap_setup_experiment,
+    .enter_initialization = ap_enter_initialization,
+    .exit_initialization = ap_exit_initialization,
+    .terminate = ap_terminate,
+    .reset = ap_reset_instance,
+    .time = ap_time,
+    .get = ap_get,
+    .set = ap_set,
+    .do_step = ap_do_step,
+    .last_successful_time = ap_time,
+    .codec = &ap_state_codec,
+    .set_state = ap_set_state,
+};

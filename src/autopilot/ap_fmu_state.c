@@ -91,7 +91,7 @@ static int is_mode(uint32_t m)
 
 static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
 
-static const fmic_state_codec codec = {STATE_MAGIC, STATE_VERSION, ap_fmu_guid, BLOB_TAG,
+const fmic_state_codec ap_state_codec = {STATE_MAGIC, STATE_VERSION, ap_fmu_guid, BLOB_TAG,
                                        write_state, check_state};
 
 /* Parses and checks a serialized state into s; 0, or -1 with err. */
@@ -99,7 +99,7 @@ static int parse_state(const void *buf, size_t len, saved *s, char *err, size_t 
 {
     memset(s, 0, sizeof *s);
     fmic_reader r;
-    if (fmic_state_open(&codec, buf, len, &r, err, errlen) != 0)
+    if (fmic_state_open(&ap_state_codec, buf, len, &r, err, errlen) != 0)
         return -1;
     uint32_t mode = fmic_r_u32(&r), nvars = fmic_r_u32(&r);
     if (r.bad || !is_mode(mode) || nvars != AP_NVARS) {
@@ -209,49 +209,12 @@ static int check_state(fmic_base *b, const void *buf, size_t len, char *err, siz
     return 0;
 }
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
+int ap_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen)
 {
-    return fmic_get_fmu_state(c, &codec, FMUstate);
-}
-
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
-{
-    ap_instance *I = (ap_instance *)fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SetFMUstate");
-    if (!I)
-        return fmi2Error;
-    size_t len;
-    const void *buf = fmic_state_image(&I->base, &codec, FMUstate, "fmi2SetFMUstate", &len);
-    if (!buf)
-        return fmi2Error;
     saved *s;
-    char err[1024];
-    if (parse_alloc(buf, len, &s, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
-    apply_state(I, s);
+    if (parse_alloc(buf, len, &s, err, errlen) != 0)
+        return -1;
+    apply_state((ap_instance *)b, s);
     free(s);
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "FMU state restored at t = %.17g (%s)", I->t,
-             fmic_state_name(I->base.state));
-    return fmi2OK;
-}
-
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
-{
-    return fmic_free_fmu_state(c, &codec, FMUstate);
-}
-
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
-{
-    return fmic_serialized_fmu_state_size(c, &codec, FMUstate, size);
-}
-
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
-                                 size_t size)
-{
-    return fmic_serialize_fmu_state(c, &codec, FMUstate, serializedState, size);
-}
-
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
-                                   fmi2FMUstate *FMUstate)
-{
-    return fmic_deserialize_fmu_state(c, &codec, serializedState, size, FMUstate);
+    return 0;
 }

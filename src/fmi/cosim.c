@@ -1,4 +1,4 @@
-/* Vehicle FMU: co-simulation stepping and status functions.
+/* Vehicle FMU: the co-simulation step (the framework, fmi2_functions.c, owns the entry points).
  *
  * A step integrates from the last communication point (t, x) to t + h with the inputs held.
  * CVODE is re-initialised at (t, x) after a restored or captured FMU state, after a failed
@@ -66,17 +66,9 @@ static int can_continue(fmu_instance *I, double h)
     return integ_error_norm(I->integ, I->x, fb) <= FMU_JUMP_RESTART;
 }
 
-fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
-                      fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
+fmi2Status fmu_do_step(fmic_base *b, double tc, double h, double tol)
 {
-    (void)noSetFMUStatePriorToCurrentPoint;
-    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_DoStep, "fmi2DoStep");
-    if (!I)
-        return fmi2Error;
-    const double tc = currentCommunicationPoint, h = communicationStepSize;
-    double tol;
-    if (fmic_do_step_begin(&I->base, tc, h, I->t, &tol) != 0)
-        return fmi2Error;
+    fmu_instance *I = (fmu_instance *)b;
     if (fabs(tc - I->t) > tol) {
         /* a host that restored a state and kept its own clock: step by h from the FMU's
            time; log once per distinct offset */
@@ -186,58 +178,15 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     return fmi2OK;
 }
 
-/* steps are synchronous: there is never a step in progress to cancel */
-fmi2Status fmi2CancelStep(fmi2Component c) { return fmic_cancel_step(c); }
-
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
+double fmu_last_successful_time(const fmic_base *b)
 {
-    fmic_base *b = fmic_base_of(c);
-    return fmic_get_status(b, s, value, b && b->state == FMIC_STEP_FAILED ? fmi2Discard : fmi2OK);
+    return ((const fmu_instance *)b)->last_successful_time;
 }
 
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
+fmi2Status fmu_output_derivatives(fmic_base *b, const fmi2ValueReference vr[], size_t nvr,
+                                  const fmi2Integer order[], fmi2Real value[])
 {
-    const fmu_instance *I = fmu_of(c);
-    return fmic_get_real_status(fmic_base_of(c), s, value, I ? I->last_successful_time : 0.0);
-}
-
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
-{
-    return fmic_get_integer_status(fmic_base_of(c), s, value);
-}
-
-fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value)
-{
-    /* the vehicle never asks to end the simulation */
-    return fmic_get_boolean_status(fmic_base_of(c), s, value);
-}
-
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
-{
-    return fmic_get_string_status(fmic_base_of(c), s, value);
-}
-
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
-                                       size_t nvr, const fmi2Integer order[],
-                                       const fmi2Real value[])
-{
-    (void)vr; (void)order; (void)value;
-    return fmic_not_provided(c, nvr, "fmi2SetRealInputDerivatives: not supported "
-                             "(canInterpolateInputs=\"false\"): inputs are held over a step");
-}
-
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
-                                        size_t nvr, const fmi2Integer order[], fmi2Real value[])
-{
-    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_GetRealOutputDerivatives,
-                                                 "fmi2GetRealOutputDerivatives");
-    if (!I)
-        return fmi2Error;
-    if (I->is_me)
-        return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: co-simulation only (this "
-                          "instance is Model Exchange)");
-    if (nvr > 0 && (!vr || !order || !value))
-        return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: NULL array");
+    fmu_instance *I = (fmu_instance *)b;
     if (I->inputs_dirty)
         fmu_update_inputs(I); /* derivatives at the current point see the inputs just set */
     for (size_t k = 0; k < nvr; k++) {

@@ -333,16 +333,6 @@ fmi2Status fmic_cancel_step(fmi2Component c)
                       fmic_state_name(b->state));
 }
 
-fmi2Status fmic_not_provided(fmi2Component c, size_t n, const char *what)
-{
-    fmic_base *b = fmic_base_of(c);
-    if (!b)
-        return fmi2Error;
-    if (n == 0)
-        return fmi2OK;
-    return fmic_error(b, "%s", what);
-}
-
 /* ---- resource location ------------------------------------------------------------- */
 
 static int hexval(int c)

@@ -84,6 +84,7 @@ typedef struct {
     int logging_on;
     unsigned cat_mask;                    /* enabled categories, bit per fmic_log_category */
     int state;                            /* enum fmic_state */
+    int is_me;                            /* instantiated for Model Exchange (else co-simulation) */
     unsigned long magic;                  /* guards against foreign pointers */
     void *states;                         /* live FMU states (fmi_states.c), freed with it */
 } fmic_base;
@@ -161,9 +162,6 @@ fmi2Status fmic_get_boolean_status(fmic_base *b, fmi2StatusKind s, fmi2Boolean *
 fmi2Status fmic_get_string_status(fmic_base *b, fmi2StatusKind s, fmi2String *value);
 /* fmi2CancelStep: steps are synchronous, so there is never one to cancel. */
 fmi2Status fmic_cancel_step(fmi2Component c);
-/* A capability the FMU declares absent: OK for an empty call (n == 0), else an error
- * "<what>". */
-fmi2Status fmic_not_provided(fmi2Component c, size_t n, const char *what);
 
 /* ---- resource location ------------------------------------------------------------- */
 

@@ -5,6 +5,7 @@
 #include <limits.h>
 #include "coeffs/coeffset.h"
 #include "fmi_common.h"
+#include "fmi_states.h"
 #include "fmu_vars.h"
 #include "integrator.h"
 #include "model/trim.h"
@@ -16,7 +17,6 @@ enum { CL_RUDDER, CL_STERN, CL_BOW, CL_PROP, CL_THR0, CL_COUNT = CL_THR0 + VEH_M
 
 typedef struct {
     fmic_base base;                  /* must stay first */
-    int is_me;                       /* instantiated for Model Exchange (else co-simulation) */
     int renorm_pending;              /* ME: |quat| drifted; renormalise at the next event */
     char resource_dir[PATH_MAX];     /* ends with '/' */
     /* coefficient sets: pkg defines the coefficient value references; base is the loaded
@@ -100,9 +100,25 @@ int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown
                                const fmi2ValueReference known[], size_t nk, const double dv_known[],
                                double dv_unknown[], char *err, size_t errlen);
 
+/* the vehicle's callbacks for the framework (fmi_model.h): cosim.c, modex.c, fmu_state.c */
+fmi2Status fmu_do_step(fmic_base *b, double tc, double h, double tol);
+double fmu_last_successful_time(const fmic_base *b);
+fmi2Status fmu_output_derivatives(fmic_base *b, const fmi2ValueReference vr[], size_t nvr,
+                                  const fmi2Integer order[], fmi2Real value[]);
+void fmu_new_discrete_states(fmic_base *b, fmi2EventInfo *info);
+int fmu_completed_integrator_step(fmic_base *b);
+void fmu_set_time(fmic_base *b, double t);
+void fmu_set_states(fmic_base *b, const double x[]);
+int fmu_get_states(fmic_base *b, double x[]);
+void fmu_get_derivatives(fmic_base *b, double dx[]);
+int fmu_dirder(fmic_base *b, const fmi2ValueReference unknown[], size_t nu,
+               const fmi2ValueReference known[], size_t nk, const double dv_known[],
+               double dv_unknown[], char *err, size_t errlen);
+extern const fmic_state_codec fmu_state_codec;
+int fmu_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
+void fmu_state_captured(fmic_base *b);
+
 /* instance.c ------------------------------------------------------------------------ */
-/* Instance of an fmi2Component, or NULL (logged nowhere: no valid instance). */
-fmu_instance *fmu_of(fmi2Component c);
 /* In initialization mode, recomputes the calculated values from the values set so far;
  * 0, or -1 (logged, error state). */
 int fmu_refresh_initial(fmu_instance *I, const char *fn);

@@ -44,7 +44,7 @@ static void write_state(const fmic_base *b, fmic_writer *w)
     fmic_w_u32(w, (uint32_t)I->ncoef);
     fmic_w_u32(w, (uint32_t)I->nthr);
     fmic_w_u32(w, (uint32_t)I->base.state);
-    fmic_w_u32(w, (uint32_t)I->is_me);
+    fmic_w_u32(w, (uint32_t)I->base.is_me);
 #define FMU_W_REAL(field) fmic_w_f64(w, I->vals.field);
 #define FMU_W_INTEGER(field) fmic_w_u32(w, (uint32_t)I->vals.field);
 #define FMU_W_BOOLEAN(field) fmic_w_u32(w, (uint32_t)I->vals.field);
@@ -78,7 +78,7 @@ static void write_state(const fmic_base *b, fmic_writer *w)
 
 static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
 
-static const fmic_state_codec codec = {STATE_MAGIC, STATE_VERSION, fmu_guid, BLOB_TAG,
+const fmic_state_codec fmu_state_codec = {STATE_MAGIC, STATE_VERSION, fmu_guid, BLOB_TAG,
                                        write_state, check_state};
 
 /* A state an instance of this kind can be in (Model Exchange or co-simulation). */
@@ -108,17 +108,17 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
 {
     memset(s, 0, sizeof *s);
     fmic_reader r;
-    if (fmic_state_open(&codec, buf, len, &r, err, errlen) != 0)
+    if (fmic_state_open(&fmu_state_codec, buf, len, &r, err, errlen) != 0)
         return -1;
     uint32_t ncoef = fmic_r_u32(&r), nthr = fmic_r_u32(&r), mode = fmic_r_u32(&r);
     uint32_t is_me = fmic_r_u32(&r);
-    if (!r.bad && is_me != (uint32_t)I->is_me) {
+    if (!r.bad && is_me != (uint32_t)I->base.is_me) {
         snprintf(err, errlen, "state of a %s instance, this instance is %s",
                  is_me == 1 ? "Model Exchange" : is_me == 0 ? "co-simulation" : "unknown kind of",
-                 I->is_me ? "Model Exchange" : "co-simulation");
+                 I->base.is_me ? "Model Exchange" : "co-simulation");
         return -1;
     }
-    if (r.bad || ncoef != I->ncoef || nthr != I->nthr || !is_mode(mode, I->is_me)) {
+    if (r.bad || ncoef != I->ncoef || nthr != I->nthr || !is_mode(mode, I->base.is_me)) {
         snprintf(err, errlen, "state does not fit this FMU (coefficients %u, thrusters %u, mode %u)",
                  (unsigned)ncoef, (unsigned)nthr, (unsigned)mode);
         return -1;
@@ -254,55 +254,19 @@ static int check_state(fmic_base *b, const void *buf, size_t len, char *err, siz
     return 0;
 }
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
+void fmu_state_captured(fmic_base *b)
 {
-    fmi2Status st = fmic_get_fmu_state(c, &codec, FMUstate);
     /* the original continues from this point exactly as a replay from the state will */
-    if (st == fmi2OK)
-        fmu_of(c)->restart_pending = 1;
-    return st;
+    ((fmu_instance *)b)->restart_pending = 1;
 }
 
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
+int fmu_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen)
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SetFMUstate");
-    if (!I)
-        return fmi2Error;
-    size_t len;
-    const void *buf = fmic_state_image(&I->base, &codec, FMUstate, "fmi2SetFMUstate", &len);
-    if (!buf)
-        return fmi2Error;
+    fmu_instance *I = (fmu_instance *)b;
     saved s;
-    char err[1024];
-    if (parse_state(I, buf, len, &s, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
-    int rc = apply_state(I, &s, err, sizeof err);
+    if (parse_state(I, buf, len, &s, err, errlen) != 0)
+        return -1;
+    int rc = apply_state(I, &s, err, errlen);
     saved_free(&s);
-    if (rc != 0)
-        return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "FMU state restored at t = %.17g (%s)", I->t,
-             fmic_state_name(I->base.state));
-    return fmi2OK;
-}
-
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
-{
-    return fmic_free_fmu_state(c, &codec, FMUstate);
-}
-
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
-{
-    return fmic_serialized_fmu_state_size(c, &codec, FMUstate, size);
-}
-
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
-                                 size_t size)
-{
-    return fmic_serialize_fmu_state(c, &codec, FMUstate, serializedState, size);
-}
-
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
-                                   fmi2FMUstate *FMUstate)
-{
-    return fmic_deserialize_fmu_state(c, &codec, serializedState, size, FMUstate);
+    return rc;
 }

@@ -1,17 +1,14 @@
-/* Vehicle FMU: instance lifecycle, state machine, and Get/Set dispatch by value reference
- * from the variable table (variables.def) and the generated variables (fmu_vars.h). */
+/* Vehicle FMU: the instance lifecycle and Get/Set by value reference from the variable table
+ * (variables.def) and the generated variables (fmu_vars.h), as callbacks of the framework
+ * (fmi_model.h), which owns the entry points and the state machine. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fmu_identity.h"
+#include "fmi_model.h"
 #include "fmu_instance.h"
-
-fmu_instance *fmu_of(fmi2Component c) { return (fmu_instance *)fmic_base_of(c); }
-
-const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
-const char *fmi2GetVersion(void) { return fmi2Version; }
 
 /* CVODE's messages go to logSolver; the last one is kept for the Discard warning. */
 static void solver_message(void *user, int code, const char *module, const char *function,
@@ -22,10 +19,9 @@ static void solver_message(void *user, int code, const char *module, const char 
     snprintf(I->err, sizeof I->err, "%s: %s", function, msg);
 }
 
-static void free_instance(fmu_instance *I)
+static void vf_free_instance(fmic_base *b)
 {
-    if (!I)
-        return;
+    fmu_instance *I = (fmu_instance *)b;
     integ_free(I->integ);
     coeffset_free(I->cs_work);
     coeffset_free(I->cs_base);
@@ -35,7 +31,6 @@ static void free_instance(fmu_instance *I)
     free(I->coef_set);
     free(I->coef_val);
     fmu_varlist_free(&I->vars);
-    fmic_instance_delete(&I->base); /* with the FMU states the host did not free */
 }
 
 /* Finds the resources directory from the host's URI, falling back to the shared object's
@@ -68,39 +63,25 @@ static int find_resources(fmu_instance *I, const char *uri)
     return 0;
 }
 
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                              fmi2String fmuResourceLocation,
-                              const fmi2CallbackFunctions *functions, fmi2Boolean visible,
-                              fmi2Boolean loggingOn)
+/* The vehicle's part of fmi2Instantiate: resources, the packaged set, the variable list
+ * and the integrator. */
+static int vf_instantiate(fmic_base *b, const char *uri)
 {
-    (void)visible;
-    fmu_instance *I = fmic_instance_new(sizeof *I, instanceName, fmu_model_identifier, functions,
-                                        loggingOn);
-    if (!I)
-        return NULL;
+    fmu_instance *I = (fmu_instance *)b;
     char err[1024];
-    if (fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR,
-                 "fmi2Instantiate: unknown fmuType %d (%s supports fmi2ModelExchange and "
-                 "fmi2CoSimulation)", (int)fmuType, fmu_model_identifier);
-        goto fail;
-    }
-    I->is_me = fmuType == fmi2ModelExchange;
-    if (fmic_check_guid(&I->base, fmuGUID, fmu_guid) != 0)
-        goto fail;
-    if (find_resources(I, fmuResourceLocation) != 0)
-        goto fail;
+    if (find_resources(I, uri) != 0)
+        return -1;
     char path[PATH_MAX + 64], xsd[PATH_MAX + 32];
     snprintf(path, sizeof path, "%s%s", I->resource_dir, fmu_default_coeffset);
     snprintf(xsd, sizeof xsd, "%scoeffset.xsd", I->resource_dir);
     I->cs_pkg = coeffset_load(path, xsd, err, sizeof err);
     if (!I->cs_pkg) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: packaged set: %s", err);
-        goto fail;
+        return -1;
     }
     if (coeffset_to_params(I->cs_pkg, &I->pkg_params, err, sizeof err) != 0) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: packaged set: %s", err);
-        goto fail;
+        return -1;
     }
     fmu_enable_defaults(&I->pkg_params, I->enable_default);
     I->ncoef = coeffset_count(I->cs_pkg);
@@ -108,129 +89,81 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (I->nthr > VEH_MAX_THRUSTERS) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %zu thrusters, at most %d",
                  I->nthr, VEH_MAX_THRUSTERS);
-        goto fail;
+        return -1;
     }
     fmu_values defaults;
     fmu_values_defaults(&defaults, &I->pkg_params);
     if (fmu_varlist_build(&I->vars, I->cs_pkg, &defaults, I->enable_default, err, sizeof err) != 0) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
-        goto fail;
+        return -1;
     }
     I->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
     I->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *I->coef_val);
     if (!I->coef_set || !I->coef_val)
-        goto fail;
+        return -1;
     I->integ = integ_create(VEH_NSTATE, fmu_rhs, I, solver_message, I, err, sizeof err);
     if (!I->integ) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
-        goto fail;
+        return -1;
     }
     if (fmu_reset_values(I, err, sizeof err) != 0) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
-        goto fail;
+        return -1;
     }
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
              "instantiated %s (%s) for %s, resources %s, %zu coefficients", fmu_model_identifier,
-             coeffset_vehicle(I->cs_pkg), I->is_me ? "Model Exchange" : "co-simulation",
+             coeffset_vehicle(I->cs_pkg), I->base.is_me ? "Model Exchange" : "co-simulation",
              I->resource_dir, I->ncoef);
-    return I;
-fail:
-    free_instance(I);
-    return NULL;
+    return 0;
 }
 
-void fmi2FreeInstance(fmi2Component c)
+static void vf_setup_experiment(fmic_base *b, int tolerance_defined, double tolerance,
+                                double start, int stop_defined, double stop)
 {
-    free_instance(fmu_of(c));
-}
-
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
-                               const fmi2String categories[])
-{
-    return fmic_set_debug_logging(c, loggingOn, nCategories, categories);
-}
-
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
-{
-    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_SetupExperiment,
-                                                 "fmi2SetupExperiment");
-    if (!I)
-        return fmi2Error;
-    if (toleranceDefined && !(tolerance > 0.0 && isfinite(tolerance)))
-        return fmic_error(&I->base, "fmi2SetupExperiment: tolerance %g must be finite and > 0",
-                          tolerance);
-    if (stopTimeDefined && stopTime == INFINITY)
-        stopTimeDefined = fmi2False; /* a host without an end (Simulink's stop time "inf") */
-    if (fmic_check_experiment(&I->base, startTime, stopTimeDefined, stopTime) != 0)
-        return fmi2Error;
-    I->tolerance_defined = toleranceDefined != 0;
-    I->tolerance = toleranceDefined ? tolerance : 0.0;
-    I->t_start = startTime;
-    I->stop_defined = stopTimeDefined != 0;
-    I->t_stop = stopTimeDefined ? stopTime : 0.0;
+    fmu_instance *I = (fmu_instance *)b;
+    I->tolerance_defined = tolerance_defined;
+    I->tolerance = tolerance_defined ? tolerance : 0.0;
+    I->t_start = start;
+    I->stop_defined = stop_defined;
+    I->t_stop = stop_defined ? stop : 0.0;
     I->init_dirty = 1;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_ALL, "fmi2SetupExperiment: tolerance %s%g, start %g, stop %s%g",
-             toleranceDefined ? "" : "(undefined) ", tolerance, startTime,
-             stopTimeDefined ? "" : "(undefined) ", stopTime);
-    return fmi2OK;
+             tolerance_defined ? "" : "(undefined) ", tolerance, start,
+             stop_defined ? "" : "(undefined) ", stop);
 }
 
-fmi2Status fmi2EnterInitializationMode(fmi2Component c)
-{
-    fmu_instance *I = (fmu_instance *)fmic_enter_initialization_mode(c);
-    if (!I)
-        return fmi2Error;
-    I->init_dirty = 1;
-    return fmi2OK;
-}
+static void vf_enter_initialization(fmic_base *b) { ((fmu_instance *)b)->init_dirty = 1; }
 
-fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+static int vf_exit_initialization(fmic_base *b, char *err, size_t errlen)
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_ExitInitializationMode,
-                                                 "fmi2ExitInitializationMode");
-    if (!I)
-        return fmi2Error;
-    char err[1024];
-    if (I->init_dirty && fmu_prepare_initial(I, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2ExitInitializationMode: %s", err);
+    fmu_instance *I = (fmu_instance *)b;
+    if (I->init_dirty && fmu_prepare_initial(I, err, errlen) != 0)
+        return -1;
     I->restart_pending = 1;
     I->renorm_pending = 0;
-    /* Model Exchange starts in event mode: the host integrates */
-    I->base.state = I->is_me ? FMIC_EVENT_MODE : FMIC_STEP_COMPLETE;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
              "initialized at t = %g: rtol %g, atol %g, max_step %g, depth %g m, u %g m/s", I->t,
              I->vals.rtol, I->vals.atol, I->vals.max_step, I->vals.z, I->vals.u);
-    return fmi2OK;
+    return 0;
 }
 
-fmi2Status fmi2Terminate(fmi2Component c)
+static void vf_terminate(fmic_base *b)
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_Terminate, "fmi2Terminate");
-    if (!I)
-        return fmi2Error;
+    fmu_instance *I = (fmu_instance *)b;
     integ_stats s;
     integ_get_stats(I->integ, &s);
     fmic_log(&I->base, fmi2OK, FMIC_LOG_SOLVER,
              "terminated at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, %ld error "
              "test failures, %ld convergence failures, %ld restarts, %ld switches to BDF", I->t,
              s.nsteps, s.nrhs, s.njac, s.nerrfails, s.nconvfails, s.nrestarts, s.nswitches);
-    I->base.state = FMIC_TERMINATED;
-    return fmi2OK;
 }
 
-fmi2Status fmi2Reset(fmi2Component c)
+static int vf_reset(fmic_base *b, char *err, size_t errlen)
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter(c, FMIC_MASK_Reset, "fmi2Reset");
-    if (!I)
-        return fmi2Error;
-    char err[1024];
-    if (fmu_reset_values(I, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2Reset: %s", err);
-    I->base.state = FMIC_INSTANTIATED;
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "reset");
-    return fmi2OK;
+    return fmu_reset_values((fmu_instance *)b, err, errlen);
 }
+
+static double vf_time(const fmic_base *b) { return ((const fmu_instance *)b)->t; }
 
 /* ---- value access ---------------------------------------------------------------------- */
 
@@ -326,11 +259,9 @@ int fmu_refresh_initial(fmu_instance *I, const char *fn)
     return 0;
 }
 
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
+static fmi2Status get_real(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                           fmi2Real value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetReal", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     double dx[VEH_NSTATE];
     int have_dx = 0;
     for (size_t k = 0; k < nvr; k++) {
@@ -348,7 +279,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
             fmu_update_inputs(I);
             (void)fmu_compute_outputs(I); /* a value that is not finite is reported as it is */
             I->outputs_stale = 0;
-            if (I->is_me)
+            if (I->base.is_me)
                 I->inputs_dirty = 0; /* no solver restart to signal in Model Exchange */
             have_dx = 0;
         }
@@ -357,12 +288,9 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     return fmi2OK;
 }
 
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Integer value[])
+static fmi2Status get_integer(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                              fmi2Integer value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetInteger", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         const int *p = fmu_varlist_find(&I->vars, FMIC_INTEGER, vr[k]) ? table_integer(I, vr[k])
                                                                         : NULL;
@@ -373,12 +301,9 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     return fmi2OK;
 }
 
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Boolean value[])
+static fmi2Status get_boolean(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                              fmi2Boolean value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetBoolean", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         if (!fmu_varlist_find(&I->vars, FMIC_BOOLEAN, vr[k]))
             return fmic_unknown_vr(&I->base, "fmi2GetBoolean", vr[k]);
@@ -387,12 +312,9 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     return fmi2OK;
 }
 
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                         fmi2String value[])
+static fmi2Status get_string(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                             fmi2String value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Get, "fmi2GetString", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         if (vr[k] != VR_coefficient_file)
             return fmic_unknown_vr(&I->base, "fmi2GetString", vr[k]);
@@ -418,12 +340,9 @@ static void note_set(fmu_instance *I, int changed)
     }
 }
 
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       const fmi2Real value[])
+static fmi2Status set_real(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                           const fmi2Real value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetReal", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     /* validate everything first: a rejected call changes nothing */
     size_t ncoef_set = 0;
     for (size_t k = 0; k < nvr; k++) {
@@ -485,12 +404,9 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     return fmi2OK;
 }
 
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Integer value[])
+static fmi2Status set_integer(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                              const fmi2Integer value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetInteger", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     for (size_t k = 0; k < nvr; k++)
         if (!settable(I, "fmi2SetInteger", FMIC_INTEGER, vr[k]) || !table_integer(I, vr[k]))
             return fmi2Error;
@@ -506,12 +422,9 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     return fmi2OK;
 }
 
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Boolean value[])
+static fmi2Status set_boolean(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                              const fmi2Boolean value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetBoolean", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     for (size_t k = 0; k < nvr; k++)
         if (!settable(I, "fmi2SetBoolean", FMIC_BOOLEAN, vr[k]))
             return fmi2Error;
@@ -522,12 +435,9 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     return fmi2OK;
 }
 
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                         const fmi2String value[])
+static fmi2Status set_string(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
+                             const fmi2String value[])
 {
-    fmu_instance *I = (fmu_instance *)fmic_enter_vr(c, FMIC_MASK_Set, "fmi2SetString", nvr, vr, value);
-    if (!I)
-        return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         if (!settable(I, "fmi2SetString", FMIC_STRING, vr[k]))
             return fmi2Error;
@@ -548,3 +458,64 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
     }
     return fmi2OK;
 }
+
+static fmi2Status vf_get(fmic_base *b, const char *fn, fmic_type t, const fmi2ValueReference vr[],
+                         size_t nvr, void *value)
+{
+    (void)fn;
+    fmu_instance *I = (fmu_instance *)b;
+    switch (t) {
+    case FMIC_REAL: return get_real(I, vr, nvr, value);
+    case FMIC_INTEGER: return get_integer(I, vr, nvr, value);
+    case FMIC_BOOLEAN: return get_boolean(I, vr, nvr, value);
+    case FMIC_STRING: return get_string(I, vr, nvr, value);
+    }
+    return fmi2Error;
+}
+
+static fmi2Status vf_set(fmic_base *b, const char *fn, fmic_type t, const fmi2ValueReference vr[],
+                         size_t nvr, const void *value)
+{
+    (void)fn;
+    fmu_instance *I = (fmu_instance *)b;
+    switch (t) {
+    case FMIC_REAL: return set_real(I, vr, nvr, value);
+    case FMIC_INTEGER: return set_integer(I, vr, nvr, value);
+    case FMIC_BOOLEAN: return set_boolean(I, vr, nvr, value);
+    case FMIC_STRING: return set_string(I, vr, nvr, value);
+    }
+    return fmi2Error;
+}
+
+/* The vehicle FMU's table for the framework (fmi2_functions.c). */
+const fmic_model fmic_this_model = {
+    .name = fmu_model_identifier,
+    .guid = fmu_guid,
+    .interfaces = FMIC_IF_COSIM | FMIC_IF_ME,
+    .instance_size = sizeof(fmu_instance),
+    .checks_tolerance = 1,
+    .instantiate = vf_instantiate,
+    .free_instance = vf_free_instance,
+    .setup_experiment = vf_setup_experiment,
+    .enter_initialization = vf_enter_initialization,
+    .exit_initialization = vf_exit_initialization,
+    .terminate = vf_terminate,
+    .reset = vf_reset,
+    .time = vf_time,
+    .get = vf_get,
+    .set = vf_set,
+    .do_step = fmu_do_step,
+    .last_successful_time = fmu_last_successful_time,
+    .output_derivatives = fmu_output_derivatives,
+    .n_states = VEH_NSTATE,
+    .new_discrete_states = fmu_new_discrete_states,
+    .completed_integrator_step = fmu_completed_integrator_step,
+    .set_time = fmu_set_time,
+    .set_states = fmu_set_states,
+    .get_states = fmu_get_states,
+    .get_derivatives = fmu_get_derivatives,
+    .directional_derivative = fmu_dirder,
+    .codec = &fmu_state_codec,
+    .set_state = fmu_set_state,
+    .state_captured = fmu_state_captured,
+};

@@ -168,19 +168,6 @@ static const entry table[] = {
 };
 #define NTABLE (sizeof table / sizeof table[0])
 
-/* Entries the FMU still gets wrong (see /work/notes/reliability-bugs.md); their wrong-state
-   cells are reported but not counted unless REL_KNOWN_BUGS is defined. */
-static int known_bug(const entry *e, int s)
-{
-#ifdef REL_KNOWN_BUGS
-    (void)e;
-    (void)s;
-    return 0;
-#else
-    return e->call == c_SetRealInputDerivatives && (s == SF || s == ST || s == SE);
-#endif
-}
-
 /* Drives c (any live state) into state s; returns 0 or -1. */
 static int drive(ctx *x, fmi2Component c, int s)
 {
@@ -238,7 +225,7 @@ int main(void)
     CHECK(c != NULL, "instantiate");
     if (!c)
         return tu_finish("reliability.wrong_state");
-    int illegal = 0, legal = 0, known = 0;
+    int illegal = 0, legal = 0;
     for (size_t i = 0; i < NTABLE; i++) {
         const entry *e = &table[i];
         for (int s = 0; s < NSTATES; s++) {
@@ -262,15 +249,6 @@ int main(void)
                 continue;
             }
             illegal++;
-            const int ok = st == fmi2Error && X.log.count == 1 && X.log.errors == 1 &&
-                           rel_count(&X.log, "[logStatusError]") == 1 &&
-                           fmud_log_has(&X.log, e->name);
-            if (!ok && known_bug(e, s)) {
-                known++;
-                printf("known bug: %s in %s returned %d (reliability-bugs.md)\n", e->name,
-                       state_name[s], (int)st);
-                continue;
-            }
             CHECK(st == fmi2Error, "%s in %s (forbidden): status %d, expected fmi2Error", e->name,
                   state_name[s], (int)st);
             CHECK(X.log.count == 1 && X.log.errors == 1 &&
@@ -279,8 +257,7 @@ int main(void)
                   e->name, state_name[s], X.log.count, X.log.text);
         }
     }
-    printf("%d forbidden and %d allowed (function, state) pairs checked, %d known bugs\n", illegal,
-           legal, known);
+    printf("%d forbidden and %d allowed (function, state) pairs checked\n", illegal, legal);
     CHECK(illegal + legal == (int)(NTABLE * NSTATES), "every (function, state) cell was reached");
 
     /* NULL and foreign instance pointers: fmi2Error, nothing logged (there is no instance to
