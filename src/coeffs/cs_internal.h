@@ -76,7 +76,6 @@ typedef struct {
 /* Role table and section ranges (cs_roles.c). */
 const cs_role *cs_role_get(int role);
 int cs_section_first(int section);
-int cs_section_count(int section);
 /* Role of child `tag` in `section`, or -1. */
 int cs_role_lookup(int section, const char *tag);
 /* NULL if v satisfies `range`, else a phrase such as "must be > 0". */

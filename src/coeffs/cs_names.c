@@ -1,7 +1,7 @@
 /* Entry names become FMU parameter names (and may end up in generated C), so they must be
  * C identifiers that cannot collide with the FMU's own variables.
  *
- * Reserved: the FMU's inputs, outputs and parameters listed below; every name starting
+ * Reserved: the vehicle FMU's fixed variables (its table, variables.def); every name starting
  * with "enable_" (family switches) or "F" (force-breakdown outputs F<dof>_<family>); and a
  * reserved name followed by "0" (initial values x0 ... r0, and the same pattern for the
  * others). A plain trailing 0 is allowed: source names such as Healey's Cd0 must stay
@@ -10,10 +10,11 @@
 #include "cs_internal.h"
 
 static const char *const reserved[] = {
-    "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "U", "n",
-    "delta_r", "delta_s", "delta_b", "current_north", "current_east", "current_down",
-    "trim_speed", "rtol", "atol", "max_step", "fin_time_constant", "fin_rate_limit",
-    "fin_max", "coefficient_file",
+#define FMU_VAR(nm, ...) #nm,
+#define FMU_STATE(nm, ...) #nm,
+#include "fmi/variables.def"
+#undef FMU_VAR
+#undef FMU_STATE
 };
 
 static const char *const c_keywords[] = {
@@ -42,12 +43,14 @@ const char *cs_name_problem(const char *name)
             return "is not a C identifier (letters, digits and _ only)";
     for (size_t i = 0; i < sizeof c_keywords / sizeof c_keywords[0]; i++)
         if (strcmp(name, c_keywords[i]) == 0) return "is a C keyword";
+    /* the initial-value pattern first: x0 is a variable too, but this says why */
     for (size_t i = 0; i < sizeof reserved / sizeof reserved[0]; i++) {
         size_t rl = strlen(reserved[i]);
-        if (strcmp(name, reserved[i]) == 0) return "is reserved for an FMU variable";
         if (len == rl + 1 && strncmp(name, reserved[i], rl) == 0 && name[rl] == '0')
             return "is reserved for an FMU initial value (<variable>0)";
     }
+    for (size_t i = 0; i < sizeof reserved / sizeof reserved[0]; i++)
+        if (strcmp(name, reserved[i]) == 0) return "is reserved for an FMU variable";
     if (strncmp(name, "enable_", 7) == 0) return "is reserved (enable_* are FMU family switches)";
     if (name[0] == 'F') return "is reserved (F* are FMU force outputs)";
     return NULL;

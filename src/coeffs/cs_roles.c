@@ -138,7 +138,6 @@ const cs_role *cs_role_get(int role) { return &roles[role]; }
 int cs_section_first(int section) { return sections[section].first; }
 
 /* Number of roles of a section. */
-int cs_section_count(int section) { return sections[section].last - sections[section].first + 1; }
 
 /* Role of a child tag in a section, or -1. */
 int cs_role_lookup(int section, const char *tag)

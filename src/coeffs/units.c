@@ -162,14 +162,6 @@ int unit_same_dim(const int a[UD_COUNT], const int b[UD_COUNT])
     return 1;
 }
 
-/* Compares exponents except rad. */
-int unit_same_dim_norad(const int a[UD_COUNT], const int b[UD_COUNT])
-{
-    for (int i = 0; i < UD_COUNT; i++)
-        if (i != UD_RAD && a[i] != b[i]) return 0;
-    return 1;
-}
-
 /* Appends "sym" or "sym^k" (k = |e|) with a '*' separator. */
 static void append_factor(char *buf, size_t buflen, size_t *len, int *count, const char *sym,
                           int k)

@@ -22,9 +22,6 @@ int unit_parse(const char *s, unit_dim *out, char *err, size_t errlen);
 /* 1 if the exponents are equal (scale ignored). */
 int unit_same_dim(const int a[UD_COUNT], const int b[UD_COUNT]);
 
-/* 1 if the exponents are equal ignoring rad (non-dimensional coefficients carry no rad). */
-int unit_same_dim_norad(const int a[UD_COUNT], const int b[UD_COUNT]);
-
 /* Canonical SI spelling of the exponents, e.g. "kg*m/s^2", "kg/(m*rad)", "1/s"; "" when
  * dimensionless. The result parses back to the same exponents with scale 1. */
 void unit_format(const int e[UD_COUNT], char *buf, size_t buflen);

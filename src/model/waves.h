@@ -1,6 +1,6 @@
 /* Surface waves (MODEL.md 'Surface waves'): a linear (Airy) sea state as a sum of N
  * components, its elevation and orbital kinematics, and the wave loads on the vehicle.
- * Self-contained: vehicle.c calls it through wave_forces.c and kin_context (VF_WAVES); the wiring recipe is at the end.
+ * Self-contained: vehicle.c calls it through wave_forces.c and kin_context (VF_WAVES).
  *
  * Conventions
  *  - NED frame, z positive DOWN from the mean free surface; elevation zeta positive UP.
@@ -180,94 +180,11 @@ void waves_stations(const veh_sea *s, const double R[3][3], const double pos[3],
 void waves_strip_fk(int n, const double xs[], const double r0[3], const double wS[],
                     const double a_b[][3], double rho, double vol, double tau[6]);
 
-/* ---- wiring into vehicle.c (for the lead; not done here) ----------------------------
- * Derivation. The fluid velocity at the body, in body axes, is v_f,b = R^T v_f. Along the
- * motion, d(v_f,b)/dt = R^T a_f + (dR^T/dt) v_f = R^T a_f - w x v_f,b (w = body rates), where
- * a_f is the fluid acceleration the added mass reacts to: the fluid's own (material)
- * acceleration at the body, not the change of v_f along the body's path (Auton, Hunt &
- * Prud'homme 1988). With nu_r = nu - [v_c,b + v_f,b ; 0]:
- *     F_I1 = -M_A dnu_r/dt = -M_A dnu/dt + M_A [R^T a_f - w x (v_c,b + v_f,b) ; 0]
- * -M_A dnu/dt stays on the left side (mass matrix). The term -M_A [w x (v_c,b + v_f,b); 0]
- * is exactly what added_mass.c already adds for vc_b once v_f,b is added into c->vc_b.
- * What remains for the wave family is  tau_ma = M_A [R^T a_f ; 0]  plus the Froude-Krylov
- * force tau_fk = [rho Vol R^T a_f ; rB x rho Vol R^T a_f]. Hydrostatics keep using eta
- * (the dynamic pressure of the wave IS the Froude-Krylov term; don't add zeta to depth).
- *
- * Which a_f. MODEL.md takes the fixed-point dv/dt (wp.a_b). Then a neutrally buoyant body's
- * acceleration equals dv/dt at its position for any M_A, but the water particle's is
- * dv/dt + (v.grad)v: the body leaves the water at second order, with a mean downward
- * k<|v|^2> (the missing wave-suction force); in test_waves_body (Hs 0.5 m, Tp 6 s, 2 m
- * deep) that is 0.15 m/s of sinking relative to the water after 60 s. The material
- * acceleration (wp.am_b, about +20 % cost) includes it and the body then follows the water
- * exactly. Recommended: am_b; a_b reproduces MODEL.md literally. Both are in waves_point.
- *
- * 1. vehicle.h (additive):
- *        struct veh_sea_s;                                  // waves.h
- *        enum veh_family { ..., VF_WAVES, VF_COUNT };       // name "waves"
- *        enum veh_wave_mode { WAVES_AT_CB, WAVES_ALONG_HULL };
- *        vehicle_params: const struct veh_sea_s *sea;  int wave_mode;   (NULL = calm)
- *        vehicle_inputs: double t;    // simulation time, s: set by the integrator's RHS
- *                        (or a time argument to vehicle_derivatives / vehicle_forces_eval)
- *        veh_ctx:        double t, zeta, vw_b[3], aw_b[3];
- *    vehicle_params_init: sea = NULL, wave_mode = WAVES_AT_CB, enable[VF_WAVES] = 1.
- *    The FMU instance owns the veh_sea (sea_build at exitInitializationMode, parameters
- *    wave_Hs, wave_Tp, wave_gamma, wave_direction, wave_spreading, wave_components,
- *    wave_seed, water_depth; enable_waves -> enable[VF_WAVES]) and sets p->sea = &inst->sea.
- * 2. kinematics.c, kin_context(), right after vc_b = R^T v_c and BEFORE nu_r is formed:
- *        c->t = in->t;  c->zeta = 0.0;
- *        for (int i = 0; i < 3; i++) c->vw_b[i] = c->aw_b[i] = 0.0;
- *        if (p->enable[VF_WAVES] && sea_active(p->sea)) {
- *            waves_point wp;
- *            waves_point_eval(p->sea, (const double (*)[3])c->R, x + S_X, p->rB, in->t,
- *                             &wp);        // at the CB; the cast avoids a C11 -Wpedantic note
- *            c->zeta = wp.zeta;
- *            for (int i = 0; i < 3; i++) {
- *                c->vw_b[i] = wp.v_b[i];  c->aw_b[i] = wp.am_b[i];   // or wp.a_b, see above
- *                c->vc_b[i] += wp.v_b[i];          // nu_r and added_mass.c see current+wave
- *            }
- *        }
- *    (kin_context's static `still` initialiser then needs the new t member, or
- *    -Wmissing-field-initializers warns.)
- * 3. a new force function (waves.c or vehicle.c), called in forces_core():
- *        if (on[VF_WAVES] && sea_active(p->sea)) {
- *            double *t6 = out->tau[VF_WAVES];
- *            const double rv = c->rho * vehicle_volume_at(p, c->z);
- *            double F[3] = { rv * c->aw_b[0], rv * c->aw_b[1], rv * c->aw_b[2] };
- *            if (p->wave_mode == WAVES_AT_CB) {
- *                t6[0] += F[0]; t6[1] += F[1]; t6[2] += F[2];
- *                t6[3] += p->rB[1]*F[2] - p->rB[2]*F[1];
- *                t6[4] += p->rB[2]*F[0] - p->rB[0]*F[2];
- *                t6[5] += p->rB[0]*F[1] - p->rB[1]*F[0];
- *            } else {   // along the hull: see 4.
- *                const veh_crossflow *cf = &p->crossflow;
- *                const double r0[3] = {0.0, 0.0, 0.0};
- *                waves_strip_fk(cf->ngauss, cf->gx, r0, cf->gws,
- *                               (const double (*)[3])c->aw_st, c->rho,
- *                               vehicle_volume_at(p, c->z), t6);
- *            }
- *            if (on[VF_ADDED_MASS])        // M_A is in the mass matrix only then
- *                for (int i = 0; i < 6; i++)
- *                    t6[i] += p->MA[i][0]*c->aw_b[0] + p->MA[i][1]*c->aw_b[1]
- *                           + p->MA[i][2]*c->aw_b[2];
- *        }
- *    (Equivalently call waves_loads() there and add wp.tau_fk + wp.tau_ma; the snippet
- *    above reuses the context instead of evaluating the sea twice.)
- * 4. WAVES_ALONG_HULL (long hulls, gives the pitch/yaw moments of the wave-length-scale
- *    variation): keep 2.-3. for nu_r, added mass and the other families (CB values), and
- *    (a) Froude-Krylov from waves_strip_fk() over the cross-flow nodes, with area weights
- *        gws[k] = Gauss weight * section area (pi h b / 4 for an elliptic section) stored by
- *        crossflow_prepare, r0 = {0, 0, 0} (hull axis through the origin) and
- *        c->aw_st[k] from waves_stations() (veh_ctx: double vw_st[VEH_MAX_GAUSS][3],
- *        aw_st[VEH_MAX_GAUSS][3]; waves_stations gives the fixed-point a only);
- *    (b) cross-flow drag with the station fluid velocity: in crossflow_forces() use
- *        vy = v_r + x r - (vw_st[k][1] - c->vw_b[1]),  vz = w_r - x q - (vw_st[k][2] - c->vw_b[2])
- *        (nu_r already holds the CB value; only the variation along the hull is added).
- *    Both arrays are evaluated once per RHS call in kin_context (cost: ngauss sea
- *    evaluations, ~3 us each for 100 components: ~60 us per RHS call at 20 nodes).
- * 5. Outputs: wave_elevation = c->zeta; the wave force breakdown = out->tau[VF_WAVES]
- *    (split into tau_fk / tau_ma through waves_loads() if separate outputs are wanted).
- * 6. Calm-water identity: with enable_waves off, p->sea == NULL or Hs = 0 (n = 0) nothing
- *    above executes, so results are bit-identical to the calm-water ones.
- */
+/* How the sea acts (kinematics.c, wave_forces.c): the orbital velocity at the CB is added to
+ * the current, so nu_r and the added-mass Coriolis term see it; the wave family adds the
+ * Froude-Krylov force rho Vol R^T a_f (at the CB, or along the hull with waves_strip_fk)
+ * and M_A [R^T a_f; 0]. a_f is the material acceleration (waves_point.am_b), not the
+ * fixed-point dv/dt (a_b): with a_b a neutrally buoyant body leaves the water at second
+ * order, sinking 0.15 m/s relative to it after 60 s in test_waves_body (Hs 0.5 m, Tp 6 s). */
 
 #endif

@@ -550,10 +550,6 @@ void integ_set_stop_at_output(integrator *it, int on) { it->stop_at_output = on 
 
 int integ_at_output(const integrator *it) { return it->initialised && it->at_output; }
 
-double integ_time(const integrator *it) { return it->t; }
-
-int integ_started(const integrator *it) { return it->initialised; }
-
 const char *integ_error(const integrator *it) { return it->err; }
 
 void integ_get_stats(const integrator *it, integ_stats *s)

@@ -118,12 +118,6 @@ double integ_error_norm(const integrator *it, const double *x, const double *v);
  * Returns 0 on success, else the (negative) CVODE flag; the message is in integ_error(). */
 int integ_advance(integrator *it, double tout, double *x_out);
 
-/* Time of the last restart or successful output. */
-double integ_time(const integrator *it);
-
-/* 1 once integ_restart has succeeded at least once. */
-int integ_started(const integrator *it);
-
 /* Last error message ("" if none). */
 const char *integ_error(const integrator *it);
 

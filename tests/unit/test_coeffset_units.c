@@ -102,6 +102,9 @@ int main(void)
     const char *const badn[] = {"x", "theta", "U", "n", "delta_b", "rtol", "coefficient_file",
                                 "x0", "r0", "U0", "n0", "delta_r0", "enable_fins", "Fx_damping",
                                 "F", "1abc", "a-b", "", "double", "while",
+                                /* fixed FMU variables a hand list once missed */
+                                "wave_Hs", "water_depth", "wave_seed", "trim_residual",
+                                "n_actual", "wave_elevation", "quat0", "delta_b_state",
                                 "a234567890123456789012345678901234567890123456789012345678901234x",
                                 NULL};
     for (const char *const *b = badn; *b; b++) CHECK(cs_name_problem(*b) != NULL, "%s accepted", *b);
