@@ -20,6 +20,7 @@ file(GLOB_RECURSE AUV_FMU_HASHED CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/model/*.h
   ${CMAKE_SOURCE_DIR}/src/coeffs/*.c ${CMAKE_SOURCE_DIR}/src/coeffs/*.h
   ${CMAKE_SOURCE_DIR}/src/solver/*.c ${CMAKE_SOURCE_DIR}/src/solver/*.h
+  ${CMAKE_SOURCE_DIR}/src/sim/*.c ${CMAKE_SOURCE_DIR}/src/sim/*.h
   ${CMAKE_SOURCE_DIR}/src/fmi/*.c ${CMAKE_SOURCE_DIR}/src/fmi/*.h ${CMAKE_SOURCE_DIR}/src/fmi/*.def)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE}")
@@ -54,7 +55,7 @@ function(add_vehicle_fmu)
 
   add_library(${F_NAME} SHARED $<TARGET_OBJECTS:auv_fmi_obj> ${gen}/${F_NAME}_identity.c)
   target_include_directories(${F_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
-  target_link_libraries(${F_NAME} PRIVATE auv_fmi_common auv_solver auv_coeffs auv_model
+  target_link_libraries(${F_NAME} PRIVATE auv_fmi_common auv_sim auv_solver auv_coeffs auv_model
                         sundials_static PkgConfig::LIBXML2 m)
   set_target_properties(${F_NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${F_NAME}
     C_VISIBILITY_PRESET hidden LINK_DEPENDS ${AUV_FMU_MAP}

@@ -20,11 +20,11 @@ endif()
 # The vehicle FMU's objects, shared by every vehicle's shared object (fmu/).
 add_library(auv_fmi_obj OBJECT instance.c cosim.c modex.c fmu_state.c fmu_run.c fmu_vars.c)
 target_include_directories(auv_fmi_obj PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(auv_fmi_obj PUBLIC auv_fmi_common auv_solver auv_coeffs auv_model
+target_link_libraries(auv_fmi_obj PUBLIC auv_fmi_common auv_sim auv_solver auv_coeffs auv_model
                       PRIVATE auv_fmi2_functions)
 set_target_properties(auv_fmi_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 
 # mdgen: writes modelDescription.xml + <ID>_identity.c at build time.
 add_executable(mdgen mdgen.c fmu_vars.c)
 target_include_directories(mdgen PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mdgen PRIVATE auv_fmi_mdgen auv_coeffs auv_model)
+target_link_libraries(mdgen PRIVATE auv_fmi_mdgen auv_sim auv_coeffs auv_model)

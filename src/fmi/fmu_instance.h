@@ -7,13 +7,13 @@
 #include "fmi_common.h"
 #include "fmi_states.h"
 #include "fmu_vars.h"
-#include "integrator.h"
+#include "sim/vehicle_sim.h"
 #include "model/trim.h"
 #include "model/vehicle.h"
 #include "model/waves.h"
 
-/* Input channels that are clamped (log once per excursion beyond the limit). */
-enum { CL_RUDDER, CL_STERN, CL_BOW, CL_PROP, CL_THR0, CL_COUNT = CL_THR0 + VEH_MAX_THRUSTERS };
+/* Input channels that are clamped (the sim's, saved in FMU states). */
+enum { CL_COUNT = VSIM_CL_COUNT };
 
 typedef struct {
     fmic_base base;                  /* must stay first */
@@ -38,32 +38,18 @@ typedef struct {
     int enable_default[VF_COUNT];
     double thr_n[VEH_MAX_THRUSTERS];  /* per pkg thruster */
     double thr_actual[VEH_MAX_THRUSTERS]; /* output n_<thruster>_actual, per pkg thruster */
-    double forces[FMU_FORCE_ROWS][6];
     /* experiment */
     double t_start, t_stop;
     int stop_defined;
     double tolerance;
     int tolerance_defined;
     /* run */
-    vehicle_params params;           /* prepared parameters in use; params.sea = &sea */
-    veh_sea sea;                     /* built from the wave_* parameters with the params */
-    vehicle_inputs in;               /* inputs as the model sees them (clamped); in.t is
-                                        unused: every evaluation passes a copy with its time */
-    vehicle_inputs in_step;          /* the inputs of the last integration step */
-    integrator *integ;
-    double t;                        /* time of the last communication point */
-    double x[VEH_NSTATE];            /* state at t */
-    double last_successful_time;
+    vehicle_sim sim;                 /* the vehicle in time: parameters, sea, inputs, state,
+                                        integrator, outputs */
     double clock_offset;             /* host time - FMU time last seen in fmi2DoStep */
-    int restart_pending;             /* CVODE must be re-initialised at (t, x) */
     int inputs_dirty;                /* an input changed since the last step */
-    int steps_since_input;           /* steps since an input changed (saturates, cosim.c) */
-    int stop_steps;                  /* > 0: steps left in which CVODE stops at every point
-                                        (inputs change often, cosim.c) */
     int init_dirty;                  /* values changed since the last prepare */
     int outputs_stale;               /* step mode: inputs changed since outputs were computed */
-    unsigned char clamped[CL_COUNT]; /* currently clamped: logged once per excursion */
-    char err[1024];
 } fmu_instance;
 
 /* fmu_run.c ------------------------------------------------------------------------- */
@@ -85,12 +71,12 @@ void fmu_update_inputs(fmu_instance *I);
 /* Recomputes every output from (t, x) and the inputs; 0, or -1 when one of them is not
  * finite (a state far outside any physical range: a step that ends there has failed). */
 int fmu_compute_outputs(fmu_instance *I);
+/* The output values from the sim's outputs as they are; 0 or -1 as fmu_compute_outputs. */
+int fmu_copy_outputs(fmu_instance *I);
 /* Applies tolerances etc. to the integrator; 0 or -1. */
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen);
 /* First time derivative of the Real output vr at the current point; 0 or -1. */
 int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value);
-/* The integrator's right-hand side. */
-int fmu_rhs(double t, const double *x, double *dx, void *user);
 /* State derivative at the instance's (t, x) with its current model inputs. */
 void fmu_derivatives(const fmu_instance *I, double dx[VEH_NSTATE]);
 /* fmi2GetDirectionalDerivative's work: dvUnknown = J dvKnown at the current point, J the

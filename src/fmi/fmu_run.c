@@ -1,7 +1,7 @@
-/* Model behaviour of the vehicle FMU: coefficient sets, parameters, trim, initial state,
- * inputs with limits, outputs and their derivatives, and the integrator's right-hand side.
- * Everything here is plain C on the instance; the FMI entry points live in instance.c,
- * cosim.c and fmu_state.c. */
+/* The vehicle FMU between its variable values and the sim (src/sim): coefficient sets,
+ * parameters, trim and initial state, the inputs by value reference, the output values and
+ * their derivatives, the directional derivatives. The framework's callbacks are in
+ * instance.c, cosim.c, modex.c and fmu_state.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -87,17 +87,17 @@ int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
     memset(I->host_set, 0, sizeof I->host_set);
     memcpy(I->enable, I->enable_default, sizeof I->enable);
     memset(I->thr_n, 0, sizeof I->thr_n);
-    memset(I->forces, 0, sizeof I->forces);
+    memset(&I->sim.forces, 0, sizeof I->sim.forces);
     memset(I->coef_set, 0, I->ncoef ? I->ncoef : 1);
-    memset(I->clamped, 0, sizeof I->clamped);
-    memset(I->x, 0, sizeof I->x);
-    I->t_start = I->t = I->last_successful_time = 0.0;
+    memset(I->sim.clamped, 0, sizeof I->sim.clamped);
+    memset(I->sim.x, 0, sizeof I->sim.x);
+    I->t_start = I->sim.t = I->sim.last_successful_time = 0.0;
     I->t_stop = 0.0;
     I->clock_offset = 0.0;
     I->stop_defined = 0;
     I->tolerance = 0.0;
     I->tolerance_defined = 0;
-    I->restart_pending = 1;
+    I->sim.restart_pending = 1;
     I->inputs_dirty = 0;
     I->outputs_stale = 0;
     I->init_dirty = 1;
@@ -105,67 +105,6 @@ int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
     if (!cs)
         return -1;
     return fmu_adopt_coeffset(I, cs, err, errlen);
-}
-
-/* The sea kinds by their wave_spectrum numbers (the documented public values). */
-_Static_assert(SEA_REGULAR == 0 && SEA_JONSWAP == 1 && SEA_PM == 2, "wave_spectrum values");
-_Static_assert(WAVES_AT_CB == 0 && WAVES_ALONG_HULL == 1, "wave_mode values");
-
-/* Checks the wave parameters under their FMU names (sea_build knows only its own field
- * names) and builds I->sea with gravity g when enable_waves is set. The names are checked
- * whether or not it is set, so a bad value never waits silently for the switch. */
-static int build_sea(fmu_instance *I, double g, char *err, size_t errlen)
-{
-    const fmu_values *v = &I->vals;
-#define WAVE_CHECK(ok, name, ...)                                                          \
-    do {                                                                                   \
-        if (!(ok)) {                                                                       \
-            int n_ = snprintf(err, errlen, "wave parameter %s = ", name);                  \
-            if (n_ >= 0 && (size_t)n_ < errlen)                                            \
-                snprintf(err + n_, errlen - (size_t)n_, __VA_ARGS__);                      \
-            return -1;                                                                     \
-        }                                                                                  \
-    } while (0)
-    WAVE_CHECK(v->wave_Hs >= 0.0 && v->wave_Hs <= SEA_HS_MAX, "wave_Hs", "%g m: must be in "
-               "[0, %g]", v->wave_Hs, SEA_HS_MAX);
-    WAVE_CHECK(v->wave_Tp > 0.0, "wave_Tp", "%g s: must be > 0", v->wave_Tp);
-    WAVE_CHECK(v->wave_gamma >= 1.0 && v->wave_gamma <= 20.0, "wave_gamma",
-               "%g: must be in [1, 20]", v->wave_gamma);
-    WAVE_CHECK(v->wave_spreading >= 0.0, "wave_spreading", "%g: must be >= 0",
-               v->wave_spreading);
-    WAVE_CHECK(v->water_depth >= 0.0, "water_depth", "%g m: must be >= 0 (0 = deep water)",
-               v->water_depth);
-    WAVE_CHECK(v->wave_components >= 1 && v->wave_components <= SEA_MAX_COMPONENTS,
-               "wave_components", "%d: must be in [1, %d]", v->wave_components,
-               SEA_MAX_COMPONENTS);
-    WAVE_CHECK(v->wave_spectrum >= SEA_REGULAR && v->wave_spectrum <= SEA_PM, "wave_spectrum",
-               "%d: must be 0 (regular), 1 (JONSWAP) or 2 (Pierson-Moskowitz)",
-               v->wave_spectrum);
-    WAVE_CHECK(v->wave_mode == WAVES_AT_CB || v->wave_mode == WAVES_ALONG_HULL, "wave_mode",
-               "%d: must be 0 (at the centre of buoyancy) or 1 (along the hull)", v->wave_mode);
-#undef WAVE_CHECK
-    if (!I->enable[VF_WAVES]) {
-        memset(&I->sea, 0, sizeof I->sea); /* calm: n = 0, never evaluated */
-        return 0;
-    }
-    sea_spec sp;
-    sea_spec_init(&sp);
-    sp.kind = v->wave_spectrum;
-    sp.Hs = v->wave_Hs;
-    sp.Tp = v->wave_Tp;
-    sp.gamma = v->wave_gamma;
-    sp.direction = v->wave_direction;
-    sp.spreading = v->wave_spreading;
-    sp.ncomponents = v->wave_components;
-    sp.seed = (uint64_t)(uint32_t)v->wave_seed; /* the Integer's 32 bits, sign included */
-    sp.water_depth = v->water_depth;
-    sp.g = g;
-    char e[512];
-    if (sea_build(&I->sea, &sp, e, sizeof e) != 0) {
-        snprintf(err, errlen, "wave parameters (wave_*, water_depth): %s", e);
-        return -1;
-    }
-    return 0;
 }
 
 int fmu_build_params(fmu_instance *I, char *err, size_t errlen)
@@ -176,52 +115,24 @@ int fmu_build_params(fmu_instance *I, char *err, size_t errlen)
         snprintf(err, errlen, "coefficient set: %s", e);
         return -1;
     }
-    for (int f = 0; f < VF_COUNT; f++)
-        p.enable[f] = I->enable[f] ? 1 : 0;
     const fmu_values *v = &I->vals;
-    if (build_sea(I, p.g, err, errlen) != 0)
-        return -1;
-    p.sea = &I->sea;
-    p.wave_mode = v->wave_mode;
-    if (!(v->fin_time_constant >= 0.0) || !(v->fin_rate_limit >= 0.0) || !(v->fin_max > 0.0)) {
-        snprintf(err, errlen,
-                 "fin actuator parameters need fin_time_constant >= 0, fin_rate_limit >= 0, "
-                 "fin_max > 0 (got %g, %g, %g)", v->fin_time_constant, v->fin_rate_limit,
-                 v->fin_max);
-        return -1;
-    }
-    for (int ch = 0; ch < FIN_NCHAN; ch++) {
-        p.act[ch].time_constant = v->fin_time_constant;
-        p.act[ch].rate_limit = v->fin_rate_limit;
-        p.act[ch].max = v->fin_max;
-    }
-    if (vehicle_prepare(&p, e, sizeof e) != 0) {
-        snprintf(err, errlen, "vehicle parameters: %s", e);
-        return -1;
-    }
-    I->params = p;
-    return 0;
-}
-
-/* limit() without the log: the same value for the same arguments. */
-static double clamp_silent(double value, double lim)
-{
-    return (lim > 0.0 && fabs(value) > lim) ? copysign(lim, value) : value;
-}
-
-/* Clamps value to +-lim (lim <= 0: no limit) and logs once when a channel starts clamping. */
-static double limit(fmu_instance *I, int chan, const char *name, double value, double lim,
-                    const char *unit)
-{
-    if (lim > 0.0 && fabs(value) > lim) {
-        if (!I->clamped[chan])
-            fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
-                     "%s = %g %s exceeds its limit %g %s: clamped", name, value, unit, lim, unit);
-        I->clamped[chan] = 1;
-        return copysign(lim, value);
-    }
-    I->clamped[chan] = 0;
-    return value;
+    vsim_settings st;
+    for (int f = 0; f < VF_COUNT; f++)
+        st.enable[f] = I->enable[f];
+    st.fin_time_constant = v->fin_time_constant;
+    st.fin_rate_limit = v->fin_rate_limit;
+    st.fin_max = v->fin_max;
+    st.wave_spectrum = v->wave_spectrum;
+    st.wave_Hs = v->wave_Hs;
+    st.wave_Tp = v->wave_Tp;
+    st.wave_gamma = v->wave_gamma;
+    st.wave_direction = v->wave_direction;
+    st.wave_spreading = v->wave_spreading;
+    st.water_depth = v->water_depth;
+    st.wave_components = v->wave_components;
+    st.wave_seed = v->wave_seed;
+    st.wave_mode = v->wave_mode;
+    return vsim_build(&I->sim, &p, &st, err, errlen);
 }
 
 /* The model's Real input values in a fixed order: the table's inputs, then one per
@@ -243,51 +154,41 @@ static void input_values(const fmu_instance *I, double u[KI_COUNT])
         u[KI_THR0 + t] = I->thr_n[t];
 }
 
-/* The model's inputs from input values u: the limits applied, logged through I when log is
- * set (once per excursion), silently otherwise (perturbed evaluations). */
+/* The model's inputs from input values u: the limits applied, logged (once per excursion)
+ * when log is set, silently otherwise (perturbed evaluations). */
 static void inputs_from(fmu_instance *I, const double u[KI_COUNT], int log, vehicle_inputs *in)
 {
-    memset(in, 0, sizeof *in);
-    const veh_actuator *act = I->params.act;
-    static const char *const fin_name[FIN_NCHAN] = {"delta_r", "delta_s", "delta_b"};
+    vehicle_inputs cmd;
+    const char *thr_name[VEH_MAX_THRUSTERS];
+    memset(&cmd, 0, sizeof cmd);
     for (int ch = 0; ch < FIN_NCHAN; ch++)
-        in->delta_cmd[ch] = log ? limit(I, CL_RUDDER + ch, fin_name[ch], u[KI_DELTA_R + ch],
-                                        act[ch].max, "rad")
-                                : clamp_silent(u[KI_DELTA_R + ch], act[ch].max);
-    const double nmax = I->params.has_propeller ? I->params.prop.n_max : 0.0;
-    in->n = log ? limit(I, CL_PROP, "n", u[KI_N], nmax, "1/s") : clamp_silent(u[KI_N], nmax);
+        cmd.delta_cmd[ch] = u[KI_DELTA_R + ch];
+    cmd.n = u[KI_N];
+    /* the packaged set's thrusters are the FMU's inputs; the model's are the working set's */
     for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++) {
-        long j = I->thr_map[t];
-        if (j < 0 || j >= I->params.nthrusters)
+        const long j = I->thr_map[t];
+        if (j < 0 || j >= I->sim.params.nthrusters)
             continue;
-        const double lim = I->params.thr[j].n_max;
-        if (log) {
-            char name[96];
-            snprintf(name, sizeof name, "n_%s", coeffset_thruster_name(I->cs_pkg, t));
-            in->thr_n[j] = limit(I, CL_THR0 + (int)t, name, u[KI_THR0 + t], lim, "1/s");
-        } else {
-            in->thr_n[j] = clamp_silent(u[KI_THR0 + t], lim);
-        }
+        cmd.thr_n[j] = u[KI_THR0 + t];
+        thr_name[j] = coeffset_thruster_name(I->cs_pkg, t);
     }
-    in->current_ned[0] = u[KI_CUR_N];
-    in->current_ned[1] = u[KI_CUR_E];
-    in->current_ned[2] = u[KI_CUR_D];
+    cmd.current_ned[0] = u[KI_CUR_N];
+    cmd.current_ned[1] = u[KI_CUR_E];
+    cmd.current_ned[2] = u[KI_CUR_D];
+    vsim_limit_inputs(&I->sim, &cmd, thr_name, log, in);
 }
-
-_Static_assert(CL_STERN == CL_RUDDER + FIN_STERN && CL_BOW == CL_RUDDER + FIN_BOW,
-               "clamp channels follow the fin channels");
 
 void fmu_update_inputs(fmu_instance *I)
 {
     double u[KI_COUNT];
     input_values(I, u);
-    inputs_from(I, u, 1, &I->in);
+    inputs_from(I, u, 1, &I->sim.in);
 }
 
 /* The model's inputs at time t (the sea is time-dependent; everything else is held). */
 static vehicle_inputs inputs_at(const fmu_instance *I, double t)
 {
-    vehicle_inputs in = I->in;
+    vehicle_inputs in = I->sim.in;
     in.t = t;
     return in;
 }
@@ -295,27 +196,32 @@ static vehicle_inputs inputs_at(const fmu_instance *I, double t)
 /* 1 when the waves act on the vehicle (the RHS then depends on time). */
 static int waves_on(const fmu_instance *I)
 {
-    return I->params.enable[VF_WAVES] && sea_active(&I->sea);
+    return I->sim.params.enable[VF_WAVES] && sea_active(&I->sim.sea);
 }
 
 int fmu_compute_outputs(fmu_instance *I)
 {
-    const vehicle_inputs in = inputs_at(I, I->t);
+    (void)vsim_update_outputs(&I->sim); /* the table's check below says what is not finite */
+    return fmu_copy_outputs(I);
+}
+
+int fmu_copy_outputs(fmu_instance *I)
+{
     fmu_values *v = &I->vals;
-    const double *x = I->x;
+    const double *x = I->sim.x;
+    const vehicle_output_values o = I->sim.out;
     v->x = x[S_X];
     v->y = x[S_Y];
     v->z = x[S_Z];
-    vehicle_state_euler(x, &v->phi, &v->theta, &v->psi);
+    v->phi = I->sim.euler[0];
+    v->theta = I->sim.euler[1];
+    v->psi = I->sim.euler[2];
     v->u = x[S_U];
     v->v = x[S_V];
     v->w = x[S_W];
     v->p = x[S_P];
     v->q = x[S_Q];
     v->r = x[S_R];
-    vehicle_output_values o;
-    vehicle_forces F;
-    vehicle_evaluate(&I->params, x, &in, &F, &o);
     v->U = o.U;
     v->delta_r_actual = o.delta[FIN_RUDDER];
     v->delta_s_actual = o.delta[FIN_STERN];
@@ -324,11 +230,8 @@ int fmu_compute_outputs(fmu_instance *I)
     v->wave_elevation = o.zeta;
     for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++) {
         const long j = I->thr_map[t];
-        I->thr_actual[t] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
+        I->thr_actual[t] = (j >= 0 && j < I->sim.params.nthrusters) ? o.thr_n[j] : 0.0;
     }
-    for (int f = 0; f < VF_COUNT; f++)
-        memcpy(I->forces[f], F.tau[f], sizeof F.tau[f]);
-    memcpy(I->forces[VF_COUNT], F.total, sizeof F.total);
     /* every Real output: the table's (from variables.def, so a new output is checked too),
        the force breakdown, the thrusters' */
     enum { OUT_OUTPUT = 1, OUT_INPUT = 0, OUT_PARAMETER = 0, OUT_CALCULATED_PARAMETER = 0 };
@@ -345,9 +248,11 @@ int fmu_compute_outputs(fmu_instance *I)
 #undef FMU_OUT_INTEGER
 #undef FMU_OUT_BOOLEAN
 #undef FMU_OUT_STRING
-    for (int f = 0; f < FMU_FORCE_ROWS; f++)
+    for (int f = 0; f < VF_COUNT; f++)
         for (int d = 0; d < 6; d++)
-            finite &= isfinite(I->forces[f][d]) != 0;
+            finite &= isfinite(I->sim.forces.tau[f][d]) != 0;
+    for (int d = 0; d < 6; d++)
+        finite &= isfinite(I->sim.forces.total[d]) != 0;
     for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++)
         finite &= isfinite(I->thr_actual[t]) != 0;
     return finite ? 0 : -1;
@@ -355,13 +260,8 @@ int fmu_compute_outputs(fmu_instance *I)
 
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen)
 {
-    if (integ_set_tolerances(I->integ, I->vals.rtol, I->vals.atol) != 0 ||
-        integ_set_max_step(I->integ, I->vals.max_step) != 0 ||
-        integ_set_horizon(I->integ, I->stop_defined ? I->t_stop : INFINITY) != 0) {
-        snprintf(err, errlen, "solver settings: %s", integ_error(I->integ));
-        return -1;
-    }
-    return 0;
+    return vsim_configure(&I->sim, I->vals.rtol, I->vals.atol, I->vals.max_step,
+                          I->stop_defined ? I->t_stop : INFINITY, err, errlen);
 }
 
 int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
@@ -381,9 +281,9 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
         veh_trim tr;
         char e[512];
         /* the steady run of calm water: the mean state the waves then perturb */
-        vehicle_params calm = I->params;
+        vehicle_params calm = I->sim.params;
         calm.sea = NULL;
-        if (vehicle_trim(&calm, v->trim_speed, &I->in, &tr, e, sizeof e) != 0) {
+        if (vehicle_trim(&calm, v->trim_speed, &I->sim.in, &tr, e, sizeof e) != 0) {
             snprintf(err, errlen, "trim at trim_speed = %g m/s failed: %s", v->trim_speed, e);
             return -1;
         }
@@ -395,9 +295,9 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
         fmu_update_inputs(I);
         double phi, theta, psi;
         vehicle_state_euler(tr.x, &phi, &theta, &psi);
-        vehicle_state_from_euler(I->x, pos, phi, theta, psi + v->psi0, tr.x + S_U);
+        vehicle_state_from_euler(I->sim.x, pos, phi, theta, psi + v->psi0, tr.x + S_U);
         for (int ch = 0; ch < FIN_NCHAN; ch++)
-            I->x[S_DR + ch] = tr.x[S_DR + ch];
+            I->sim.x[S_DR + ch] = tr.x[S_DR + ch];
         v->trim_n = tr.n;
         v->trim_phi = tr.phi;
         v->trim_theta = tr.theta;
@@ -410,19 +310,19 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
                  v->trim_speed, tr.n, tr.theta, tr.phi, tr.residual, tr.iterations);
     } else {
         const double nu[6] = {v->u0, v->v0, v->w0, v->p0, v->q0, v->r0};
-        vehicle_state_from_euler(I->x, pos, v->phi0, v->theta0, v->psi0, nu);
+        vehicle_state_from_euler(I->sim.x, pos, v->phi0, v->theta0, v->psi0, nu);
         for (int ch = 0; ch < FIN_NCHAN; ch++)  /* actuators start at rest at the command */
-            I->x[S_DR + ch] = I->in.delta_cmd[ch];
+            I->sim.x[S_DR + ch] = I->sim.in.delta_cmd[ch];
     }
     for (int i = 0; i < VEH_NSTATE; i++)
-        if (!isfinite(I->x[i])) {
+        if (!isfinite(I->sim.x[i])) {
             snprintf(err, errlen, "initial state component %d is not finite", i);
             return -1;
         }
-    I->t = I->last_successful_time = I->t_start;
+    I->sim.t = I->sim.last_successful_time = I->t_start;
     (void)fmu_compute_outputs(I);
     I->init_dirty = 0;
-    I->restart_pending = 1;
+    I->sim.restart_pending = 1;
     I->inputs_dirty = 0;
     I->outputs_stale = 0;
     return 0;
@@ -430,29 +330,7 @@ int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
 
 void fmu_derivatives(const fmu_instance *I, double dx[VEH_NSTATE])
 {
-    const vehicle_inputs in = inputs_at(I, I->t);
-    vehicle_derivatives(&I->params, I->x, &in, dx);
-}
-
-int fmu_rhs(double t, const double *x, double *dx, void *user)
-{
-    const fmu_instance *I = user;
-    const vehicle_inputs in = inputs_at(I, t);
-    const int n = (int)integ_dimension(I->integ);
-    if (n < VEH_NSTATE) {
-        /* the constant trailing states (ideal fins) are those of the last point */
-        double xf[VEH_NSTATE], df[VEH_NSTATE];
-        memcpy(xf, x, (size_t)n * sizeof *xf);
-        memcpy(xf + n, I->x + n, (size_t)(VEH_NSTATE - n) * sizeof *xf);
-        vehicle_derivatives(&I->params, xf, &in, df);
-        memcpy(dx, df, (size_t)n * sizeof *dx);
-    } else {
-        vehicle_derivatives(&I->params, x, &in, dx);
-    }
-    for (int i = 0; i < n; i++)
-        if (!isfinite(dx[i]))
-            return 1; /* recoverable: CVODE retries with a smaller step */
-    return 0;
+    vsim_derivatives(&I->sim, I->sim.t, I->sim.x, dx);
 }
 
 /* 1 for the value references of the F<dof>_<family|total> outputs. */
@@ -469,12 +347,12 @@ static double output_at(const fmu_instance *I, const double x[VEH_NSTATE], doubl
     const vehicle_inputs in = inputs_at(I, t);
     if (is_force_vr(vr)) {
         vehicle_forces F;
-        vehicle_forces_eval(&I->params, x, &in, &F);
+        vehicle_forces_eval(&I->sim.params, x, &in, &F);
         const unsigned row = (vr - FMU_VR_FORCE) / 6, dof = (vr - FMU_VR_FORCE) % 6;
         return row < VF_COUNT ? F.tau[row][dof] : F.total[dof];
     }
     vehicle_output_values o;
-    vehicle_outputs(&I->params, x, &in, &o);
+    vehicle_outputs(&I->sim.params, x, &in, &o);
     return vr == VR_U ? o.U : o.zeta;
 }
 
@@ -486,10 +364,10 @@ static double along_trajectory(const fmu_instance *I, const double dx[VEH_NSTATE
     const double h = 1e-6;
     double xp[VEH_NSTATE], xm[VEH_NSTATE];
     for (int i = 0; i < VEH_NSTATE; i++) {
-        xp[i] = I->x[i] + h * dx[i];
-        xm[i] = I->x[i] - h * dx[i];
+        xp[i] = I->sim.x[i] + h * dx[i];
+        xm[i] = I->sim.x[i] - h * dx[i];
     }
-    return (output_at(I, xp, I->t + h, vr) - output_at(I, xm, I->t - h, vr)) / (2 * h);
+    return (output_at(I, xp, I->sim.t + h, vr) - output_at(I, xm, I->sim.t - h, vr)) / (2 * h);
 }
 
 /* fmu_output_derivative maps value references to state indices by offset */
@@ -501,8 +379,8 @@ _Static_assert(VR_delta_b_actual - VR_delta_r_actual == FIN_BOW - FIN_RUDDER &&
 int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
 {
     double dx[VEH_NSTATE];
-    const vehicle_inputs in = inputs_at(I, I->t);
-    vehicle_derivatives(&I->params, I->x, &in, dx);
+    const vehicle_inputs in = inputs_at(I, I->sim.t);
+    vehicle_derivatives(&I->sim.params, I->sim.x, &in, dx);
     const fmu_values *v = &I->vals;
     const double cph = cos(v->phi), sph = sin(v->phi), cth = cos(v->theta);
     if (is_force_vr(vr) || vr == VR_wave_elevation || (vr == VR_U && waves_on(I))) {
@@ -528,9 +406,9 @@ int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
         /* calm water: d|v_r|/dt with dv_r/dt = dv/dt + omega x v_c,b for a current fixed in
            NED (with waves the central difference above) */
         vehicle_output_values o;
-        vehicle_outputs(&I->params, I->x, &in, &o);
+        vehicle_outputs(&I->sim.params, I->sim.x, &in, &o);
         const double *vrel = o.v_rel, *vcb = o.v_water;
-        const double *om = I->x + S_P;
+        const double *om = I->sim.x + S_P;
         const double cr[3] = {om[1] * vcb[2] - om[2] * vcb[1], om[2] * vcb[0] - om[0] * vcb[2],
                               om[0] * vcb[1] - om[1] * vcb[0]};
         double dot = 0.0;
@@ -541,9 +419,9 @@ int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
     }
     case VR_delta_r_actual: case VR_delta_s_actual: case VR_delta_b_actual: {
         const int ch = (int)(vr - VR_delta_r_actual);
-        const veh_actuator *a = &I->params.act[ch];
+        const veh_actuator *a = &I->sim.params.act[ch];
         const int ideal = !(a->time_constant > 0.0) && !(a->rate_limit > 0.0);
-        const double s = I->x[S_DR + ch];
+        const double s = I->sim.x[S_DR + ch];
         *value = (ideal || (a->max > 0.0 && fabs(s) > a->max)) ? 0.0 : dx[S_DR + ch];
         return 0;
     }
@@ -581,11 +459,11 @@ static void dd_eval(const fmu_instance *I, double t, const double x[VEH_NSTATE],
     vehicle_output_values o;
     vehicle_forces F;
     if (need_dx)
-        vehicle_derivatives(&I->params, x, &in, dx);
+        vehicle_derivatives(&I->sim.params, x, &in, dx);
     if (need_out)
-        vehicle_outputs(&I->params, x, &in, &o);
+        vehicle_outputs(&I->sim.params, x, &in, &o);
     if (need_forces)
-        vehicle_forces_eval(&I->params, x, &in, &F);
+        vehicle_forces_eval(&I->sim.params, x, &in, &F);
     double phi = 0, theta = 0, psi = 0;
     for (size_t k = 0; k < nu; k++) {
         const fmi2ValueReference vr = u[k].vr;
@@ -596,7 +474,7 @@ static void dd_eval(const fmu_instance *I, double t, const double x[VEH_NSTATE],
             val[k] = row < VF_COUNT ? F.tau[row][dof] : F.total[dof];
         } else if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_THR_ACTUAL + I->nthr) {
             const long j = I->thr_map[vr - FMU_VR_THR_ACTUAL];
-            val[k] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
+            val[k] = (j >= 0 && j < I->sim.params.nthrusters) ? o.thr_n[j] : 0.0;
         } else {
             switch (vr) {
             case VR_phi: case VR_theta: case VR_psi:
@@ -676,7 +554,7 @@ int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown
         double u0[KI_COUNT], nu_max = 0.0;
         input_values(I, u0);
         for (int i = 0; i < VEH_NSTATE; i++)
-            nu_max = fmax(nu_max, fabs(dxs[i]) / fmax(fabs(I->x[i]), 1.0));
+            nu_max = fmax(nu_max, fabs(dxs[i]) / fmax(fabs(I->sim.x[i]), 1.0));
         for (int i = 0; i < KI_COUNT; i++)
             nu_max = fmax(nu_max, fabs(du[i]) / fmax(fabs(u0[i]), 1.0));
         double *vplus = vp, *vminus = vp + nu;
@@ -684,8 +562,8 @@ int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown
             const double h = DD_STEP / nu_max;
             double xp[VEH_NSTATE], xm[VEH_NSTATE], up[KI_COUNT], um[KI_COUNT];
             for (int i = 0; i < VEH_NSTATE; i++) {
-                xp[i] = I->x[i] + h * dxs[i];
-                xm[i] = I->x[i] - h * dxs[i];
+                xp[i] = I->sim.x[i] + h * dxs[i];
+                xm[i] = I->sim.x[i] - h * dxs[i];
             }
             for (int i = 0; i < KI_COUNT; i++) {
                 up[i] = u0[i] + h * du[i];
@@ -694,8 +572,8 @@ int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown
             vehicle_inputs inp, inm;
             inputs_from(I, up, 0, &inp);
             inputs_from(I, um, 0, &inm);
-            dd_eval(I, I->t, xp, &inp, u, nu, need_dx, need_out, need_forces, vplus);
-            dd_eval(I, I->t, xm, &inm, u, nu, need_dx, need_out, need_forces, vminus);
+            dd_eval(I, I->sim.t, xp, &inp, u, nu, need_dx, need_out, need_forces, vplus);
+            dd_eval(I, I->sim.t, xm, &inm, u, nu, need_dx, need_out, need_forces, vminus);
             for (size_t k = 0; k < nu; k++)
                 dv_unknown[k] = u[k].state >= 0 ? dxs[u[k].state]
                                                 : (vplus[k] - vminus[k]) / (2.0 * h);

@@ -67,13 +67,13 @@ static void write_state(const fmic_base *b, fmic_writer *w)
     fmic_w_u32(w, (uint32_t)I->stop_defined);
     fmic_w_f64(w, I->tolerance);
     fmic_w_u32(w, (uint32_t)I->tolerance_defined);
-    fmic_w_f64(w, I->t);
+    fmic_w_f64(w, I->sim.t);
     fmic_w_u32(w, VEH_NSTATE);
     for (int i = 0; i < VEH_NSTATE; i++)
-        fmic_w_f64(w, I->x[i]);
-    fmic_w_f64(w, I->last_successful_time);
+        fmic_w_f64(w, I->sim.x[i]);
+    fmic_w_f64(w, I->sim.last_successful_time);
     fmic_w_u32(w, (uint32_t)I->init_dirty);
-    fmic_w_bytes(w, I->clamped, CL_COUNT);
+    fmic_w_bytes(w, I->sim.clamped, CL_COUNT);
 }
 
 static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
@@ -222,12 +222,12 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     I->stop_defined = s->stop_defined;
     I->tolerance = s->tolerance;
     I->tolerance_defined = s->tolerance_defined;
-    I->t = s->t;
-    memcpy(I->x, s->x, sizeof I->x);
-    I->last_successful_time = s->last_successful_time;
-    memcpy(I->clamped, s->clamped, sizeof I->clamped);
+    I->sim.t = s->t;
+    memcpy(I->sim.x, s->x, sizeof I->sim.x);
+    I->sim.last_successful_time = s->last_successful_time;
+    memcpy(I->sim.clamped, s->clamped, sizeof I->sim.clamped);
     I->init_dirty = s->init_dirty;
-    I->restart_pending = 1;
+    I->sim.restart_pending = 1;
     I->inputs_dirty = 0;
     I->outputs_stale = 0;
     I->renorm_pending = 0;
@@ -257,7 +257,7 @@ static int check_state(fmic_base *b, const void *buf, size_t len, char *err, siz
 void fmu_state_captured(fmic_base *b)
 {
     /* the original continues from this point exactly as a replay from the state will */
-    ((fmu_instance *)b)->restart_pending = 1;
+    ((fmu_instance *)b)->sim.restart_pending = 1;
 }
 
 int fmu_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen)

@@ -2,6 +2,7 @@
  * model (enable_<family>, F<dof>_<family>) and the packaged coefficient set (one input per
  * thruster, one fixed parameter per coefficient). */
 #include "fmu_vars.h"
+#include "sim/vehicle_sim.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -57,21 +58,20 @@ void fmu_values_defaults(fmu_values *v, const vehicle_params *sp)
 #include "variables.def"
 #undef FMU_VAR
     if (sp) {
-        /* one actuator parameter set for all channels: the first channel the set has */
-        int ch = FIN_RUDDER;
-        for (int c = 0; c < FIN_NCHAN; c++)
-            if (sp->fin_channel_present[c]) { ch = c; break; }
-        v->fin_time_constant = sp->act[ch].time_constant;
-        v->fin_rate_limit = sp->act[ch].rate_limit;
-        v->fin_max = sp->act[ch].max;
+        /* one actuator parameter set for all channels, as the sim completes a set */
+        vsim_settings st;
+        vsim_settings_defaults(sp, &st);
+        v->fin_time_constant = st.fin_time_constant;
+        v->fin_rate_limit = st.fin_rate_limit;
+        v->fin_max = st.fin_max;
     }
 }
 
 void fmu_enable_defaults(const vehicle_params *sp, int enable[VF_COUNT])
 {
-    for (int f = 0; f < VF_COUNT; f++)
-        enable[f] = sp->enable[f] ? 1 : 0;
-    enable[VF_WAVES] = 0;
+    vsim_settings st;
+    vsim_settings_defaults(sp, &st);
+    memcpy(enable, st.enable, sizeof st.enable);
 }
 
 /* ---- units ----------------------------------------------------------------------------- */

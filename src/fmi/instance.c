@@ -10,19 +10,18 @@
 #include "fmi_model.h"
 #include "fmu_instance.h"
 
-/* CVODE's messages go to logSolver; the last one is kept for the Discard warning. */
-static void solver_message(void *user, int code, const char *module, const char *function,
-                           const char *msg)
+/* The sim's messages: events to logEvents, the solver's to logSolver. */
+static void sim_log(void *user, int kind, const char *msg)
 {
     fmu_instance *I = user;
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_SOLVER, "%s %s (%d): %s", module, function, code, msg);
-    snprintf(I->err, sizeof I->err, "%s: %s", function, msg);
+    fmic_log(&I->base, fmi2OK, kind == VSIM_LOG_SOLVER ? FMIC_LOG_SOLVER : FMIC_LOG_EVENTS, "%s",
+             msg);
 }
 
 static void vf_free_instance(fmic_base *b)
 {
     fmu_instance *I = (fmu_instance *)b;
-    integ_free(I->integ);
+    vsim_free(&I->sim);
     coeffset_free(I->cs_work);
     coeffset_free(I->cs_base);
     coeffset_free(I->cs_pkg);
@@ -101,8 +100,7 @@ static int vf_instantiate(fmic_base *b, const char *uri)
     I->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *I->coef_val);
     if (!I->coef_set || !I->coef_val)
         return -1;
-    I->integ = integ_create(VEH_NSTATE, fmu_rhs, I, solver_message, I, err, sizeof err);
-    if (!I->integ) {
+    if (vsim_init(&I->sim, sim_log, I, err, sizeof err) != 0) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
         return -1;
     }
@@ -139,10 +137,10 @@ static int vf_exit_initialization(fmic_base *b, char *err, size_t errlen)
     fmu_instance *I = (fmu_instance *)b;
     if (I->init_dirty && fmu_prepare_initial(I, err, errlen) != 0)
         return -1;
-    I->restart_pending = 1;
+    I->sim.restart_pending = 1;
     I->renorm_pending = 0;
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
-             "initialized at t = %g: rtol %g, atol %g, max_step %g, depth %g m, u %g m/s", I->t,
+             "initialized at t = %g: rtol %g, atol %g, max_step %g, depth %g m, u %g m/s", I->sim.t,
              I->vals.rtol, I->vals.atol, I->vals.max_step, I->vals.z, I->vals.u);
     return 0;
 }
@@ -151,10 +149,10 @@ static void vf_terminate(fmic_base *b)
 {
     fmu_instance *I = (fmu_instance *)b;
     integ_stats s;
-    integ_get_stats(I->integ, &s);
+    integ_get_stats(I->sim.integ, &s);
     fmic_log(&I->base, fmi2OK, FMIC_LOG_SOLVER,
              "terminated at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, %ld error "
-             "test failures, %ld convergence failures, %ld restarts, %ld switches to BDF", I->t,
+             "test failures, %ld convergence failures, %ld restarts, %ld switches to BDF", I->sim.t,
              s.nsteps, s.nrhs, s.njac, s.nerrfails, s.nconvfails, s.nrestarts, s.nswitches);
 }
 
@@ -163,7 +161,7 @@ static int vf_reset(fmic_base *b, char *err, size_t errlen)
     return fmu_reset_values((fmu_instance *)b, err, errlen);
 }
 
-static double vf_time(const fmic_base *b) { return ((const fmu_instance *)b)->t; }
+static double vf_time(const fmic_base *b) { return ((const fmu_instance *)b)->sim.t; }
 
 /* ---- value access ---------------------------------------------------------------------- */
 
@@ -219,8 +217,10 @@ static double real_value(const fmu_instance *I, fmi2ValueReference vr)
     double *p = table_real((fmu_instance *)I, vr);
     if (p)
         return *p;
-    if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS)
-        return I->forces[(vr - FMU_VR_FORCE) / 6][(vr - FMU_VR_FORCE) % 6];
+    if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS) {
+        const unsigned row = (vr - FMU_VR_FORCE) / 6, dof = (vr - FMU_VR_FORCE) % 6;
+        return row < VF_COUNT ? I->sim.forces.tau[row][dof] : I->sim.forces.total[dof];
+    }
     if (vr >= FMU_VR_THRUSTER && vr < FMU_VR_THRUSTER + I->nthr)
         return I->thr_n[vr - FMU_VR_THRUSTER];
     if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_THR_ACTUAL + I->nthr)
@@ -232,7 +232,7 @@ static double real_value(const fmu_instance *I, fmi2ValueReference vr)
     }
     const int s = fmu_state_index(vr); /* the local states (the others are table outputs) */
     if (s >= 0)
-        return I->x[s];
+        return I->sim.x[s];
     return NAN;
 }
 

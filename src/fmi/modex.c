@@ -37,36 +37,36 @@ void fmu_new_discrete_states(fmic_base *b, fmi2EventInfo *info)
 {
     fmu_instance *I = (fmu_instance *)b;
     if (I->renorm_pending) {
-        const double n = sqrt(quat_norm2(I->x));
+        const double n = sqrt(quat_norm2(I->sim.x));
         if (n > 0.0 && isfinite(n))
             for (int i = S_Q0; i <= S_Q3; i++)
-                I->x[i] /= n;
+                I->sim.x[i] /= n;
         I->renorm_pending = 0;
         I->outputs_stale = 1;
         info->valuesOfContinuousStatesChanged = fmi2True;
         fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
-                 "t = %.17g: attitude quaternion renormalised (|q| was %.17g)", I->t, n);
+                 "t = %.17g: attitude quaternion renormalised (|q| was %.17g)", I->sim.t, n);
     }
 }
 
 int fmu_completed_integrator_step(fmic_base *b)
 {
     fmu_instance *I = (fmu_instance *)b;
-    I->renorm_pending = fabs(1.0 - quat_norm2(I->x)) > QUAT_DRIFT;
+    I->renorm_pending = fabs(1.0 - quat_norm2(I->sim.x)) > QUAT_DRIFT;
     return I->renorm_pending;
 }
 
 void fmu_set_time(fmic_base *b, double t)
 {
     fmu_instance *I = (fmu_instance *)b;
-    I->t = t;
+    I->sim.t = t;
     I->outputs_stale = 1;
 }
 
 void fmu_set_states(fmic_base *b, const double x[])
 {
     fmu_instance *I = (fmu_instance *)b;
-    memcpy(I->x, x, sizeof I->x);
+    memcpy(I->sim.x, x, sizeof I->sim.x);
     I->outputs_stale = 1;
 }
 
@@ -82,7 +82,7 @@ int fmu_get_states(fmic_base *b, double x[])
     fmu_instance *I = (fmu_instance *)b;
     if (fmu_refresh_initial(I, "fmi2GetContinuousStates"))
         return -1;
-    memcpy(x, I->x, sizeof I->x);
+    memcpy(x, I->sim.x, sizeof I->sim.x);
     return 0;
 }
 

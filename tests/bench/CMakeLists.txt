@@ -22,7 +22,7 @@ set(_smoke_solver "")
 find_library(SUNDIALS_NLSFIXEDPOINT_A NAMES libsundials_sunnonlinsolfixedpoint.a)
 if(TARGET sundials_static AND SUNDIALS_NLSFIXEDPOINT_A)
   add_executable(bench_solver bench_solver.c fastops.c manoeuvre.c)
-  target_link_libraries(bench_solver PRIVATE bench_common auv_coeffs auv_model
+  target_link_libraries(bench_solver PRIVATE bench_common auv_sim auv_coeffs auv_model
                         ${SUNDIALS_NLSFIXEDPOINT_A} sundials_static m)
   target_compile_definitions(bench_solver PRIVATE AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")
   list(APPEND _bench_cmds COMMAND bench_solver)
@@ -31,7 +31,7 @@ endif()
 set(_smoke_fmu "")
 if(TARGET fmus AND DEFINED AUV_FMU_ROOT AND TARGET REMUS100)
   add_executable(bench_fmu bench_fmu.c fmu_host.c manoeuvre.c)
-  target_link_libraries(bench_fmu PRIVATE bench_common auv_coeffs auv_model
+  target_link_libraries(bench_fmu PRIVATE bench_common auv_sim auv_coeffs auv_model
                         PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m)
   target_compile_definitions(bench_fmu PRIVATE AUV_FMU_ROOT="${AUV_FMU_ROOT}")
   add_dependencies(bench_fmu fmus)

@@ -8,6 +8,7 @@
 
 #include "coeffs/coeffset.h"
 #include "model/trim.h"
+#include "sim/vehicle_sim.h"
 
 /* Turns in alternating directions, a diving and a climbing turn. The rudder is never left
  * at its trim value: REMUS 100's straight run is directionally unstable in this model
@@ -27,34 +28,32 @@ size_t man_schedule(const man_event **ev)
     return sizeof schedule / sizeof schedule[0];
 }
 
-static double clamp(double v, double lim)
-{
-    return lim > 0.0 && fabs(v) > lim ? copysign(lim, v) : v;
-}
-
 int man_model_init(man_model *m, const char *set_path, char *err, size_t errlen)
 {
     memset(m, 0, sizeof *m);
     coeffset *cs = coeffset_load(set_path, NULL, err, errlen);
     if (!cs)
         return -1;
-    m->p = malloc(sizeof *m->p);
+    vehicle_params set;
     int rc = -1;
-    if (!m->p) {
+    m->sim = malloc(sizeof *m->sim);
+    if (!m->sim) {
         snprintf(err, errlen, "out of memory");
         goto done;
     }
-    if (coeffset_to_params(cs, m->p, err, errlen) != 0)
+    if (vsim_init(m->sim, NULL, NULL, err, errlen) != 0) {
+        free(m->sim);
+        m->sim = NULL;
         goto done;
-    /* the FMU applies one actuator parameter set, that of the first channel present */
-    int ch0 = FIN_RUDDER;
-    for (int c = 0; c < FIN_NCHAN; c++)
-        if (m->p->fin_channel_present[c]) { ch0 = c; break; }
-    const veh_actuator a = m->p->act[ch0];
-    for (int c = 0; c < FIN_NCHAN; c++)
-        m->p->act[c] = a;
-    if (vehicle_prepare(m->p, err, errlen) != 0)
+    }
+    /* the parameters the FMU runs: the set completed by the sim's defaults */
+    vsim_settings st;
+    if (coeffset_to_params(cs, &set, err, errlen) != 0)
         goto done;
+    vsim_settings_defaults(&set, &st);
+    if (vsim_build(m->sim, &set, &st, err, errlen) != 0)
+        goto done;
+    m->p = &m->sim->params;
     vehicle_inputs zero;
     memset(&zero, 0, sizeof zero);
     veh_trim tr;
@@ -62,10 +61,12 @@ int man_model_init(man_model *m, const char *set_path, char *err, size_t errlen)
         goto done;
     m->trim_dr = tr.delta[FIN_RUDDER];
     m->trim_ds = tr.delta[FIN_STERN];
-    memset(&m->in0, 0, sizeof m->in0);
-    m->in0.n = clamp(tr.n, m->p->has_propeller ? m->p->prop.n_max : 0.0);
+    vehicle_inputs cmd;
+    memset(&cmd, 0, sizeof cmd);
+    cmd.n = tr.n;
     for (int c = 0; c < FIN_NCHAN; c++)
-        m->in0.delta_cmd[c] = clamp(tr.delta[c], m->p->act[c].max);
+        cmd.delta_cmd[c] = tr.delta[c];
+    vsim_limit_inputs(m->sim, &cmd, NULL, 0, &m->in0);
     double phi, theta, psi;
     vehicle_state_euler(tr.x, &phi, &theta, &psi);
     const double pos[3] = {0.0, 0.0, MAN_Z0};
@@ -82,15 +83,20 @@ done:
 
 void man_model_free(man_model *m)
 {
-    free(m->p);
+    if (m->sim) {
+        vsim_free(m->sim);
+        free(m->sim);
+    }
+    m->sim = NULL;
     m->p = NULL;
 }
 
 void man_inputs(const man_model *m, double dr, double ds, vehicle_inputs *in)
 {
-    *in = m->in0;
-    in->delta_cmd[FIN_RUDDER] = clamp(m->trim_dr + dr, m->p->act[FIN_RUDDER].max);
-    in->delta_cmd[FIN_STERN] = clamp(m->trim_ds + ds, m->p->act[FIN_STERN].max);
+    vehicle_inputs cmd = m->in0;
+    cmd.delta_cmd[FIN_RUDDER] = m->trim_dr + dr;
+    cmd.delta_cmd[FIN_STERN] = m->trim_ds + ds;
+    vsim_limit_inputs(m->sim, &cmd, NULL, 0, in);
 }
 
 /* One classical RK4 step of size h at time t. */

@@ -1,12 +1,13 @@
 /* The benchmark manoeuvre and its model-side twin. The FMU flies it through fmi2DoStep;
- * the same physics (vehicle_derivatives, parameters built the way the FMU builds them, the
- * same trim and initial state) is integrated here with a plain fixed-step RK4, so end-point
+ * the same physics (vehicle_derivatives, the parameters the FMU's sim builds, the same
+ * trim and initial state) is integrated here with a plain fixed-step RK4, so end-point
  * errors of both can be compared against one tight reference. */
 #ifndef AUV_BENCH_MANOEUVRE_H
 #define AUV_BENCH_MANOEUVRE_H
 
 #include <stddef.h>
 #include "model/vehicle.h"
+#include "sim/vehicle_sim.h"
 
 #define MAN_DT 0.05         /* communication step, s */
 #define MAN_T_END 600.0     /* full manoeuvre, s */
@@ -28,7 +29,8 @@ size_t man_schedule(const man_event **ev);
 extern const char *const man_output_names[MAN_NOUT];
 
 typedef struct {
-    vehicle_params *p;        /* prepared, as fmu_build_params builds it from the set */
+    vehicle_sim *sim;         /* the FMU's simulation object, with the set's defaults */
+    const vehicle_params *p;  /* its prepared parameters */
     double x0[VEH_NSTATE];    /* trimmed initial state at depth MAN_Z0 */
     vehicle_inputs in0;       /* trim inputs (clamped as the FMU clamps them) */
     double trim_dr, trim_ds;  /* trim fin angles the schedule's offsets add to */

@@ -16,7 +16,7 @@ foreach(src ${AUV_FMU_TESTS})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^test_" "" short ${name})
   add_executable(fmutest_${short} ${src} ${CMAKE_SOURCE_DIR}/tests/unit/testutil.c ${CMAKE_SOURCE_DIR}/tests/unit/testcheck.c)
-  target_link_libraries(fmutest_${short} PRIVATE fmu_driver auv_fmi_common auv_solver auv_coeffs
+  target_link_libraries(fmutest_${short} PRIVATE fmu_driver auv_fmi_common auv_sim auv_solver auv_coeffs
                         auv_model Threads::Threads PkgConfig::MINIZIP)
   target_compile_definitions(fmutest_${short} PRIVATE
     AUV_FMU_ROOT="${AUV_FMU_ROOT}" AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources"

@@ -34,7 +34,7 @@ function(fuzz_target_deps tgt name)
     # fuzzer sees the deserializer's coverage.
     target_sources(${tgt} PRIVATE $<TARGET_OBJECTS:auv_fmi_obj> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_identity.c)
     target_include_directories(${tgt} PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
-    target_link_libraries(${tgt} PRIVATE auv_fmi_common auv_solver auv_coeffs auv_model
+    target_link_libraries(${tgt} PRIVATE auv_fmi_common auv_sim auv_solver auv_coeffs auv_model
       sundials_static PkgConfig::LIBXML2 m)
   else()
     target_link_libraries(${tgt} PRIVATE fmurun_lib)
