@@ -9,7 +9,7 @@ foreach(src ${AUV_UNIT_TESTS})
     AUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources"
     AUV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   target_link_libraries(${name} PRIVATE auv_model)
-  foreach(lib auv_coeffs auv_solver)
+  foreach(lib auv_sim auv_coeffs auv_solver)
     if(TARGET ${lib})
       target_link_libraries(${name} PRIVATE ${lib})
     endif()
