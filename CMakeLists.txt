@@ -43,7 +43,8 @@ target_link_libraries(sundials_static INTERFACE m)
 enable_testing()
 
 # Each area owns its own CMakeLists.txt.
-foreach(dir src/model src/coeffs src/solver src/sim src/fmi src/autopilot fmu tests/unit tests/fmu tests/harness tests/scenarios tests/manoeuvres tests/reliability tests/bench tests/fuzz)
+foreach(dir src/model src/coeffs src/solver src/sim src/fmi src/vehicle_fmu src/autopilot
+    src/autopilot_fmu src/fmurun fmu tests/unit tests/fmu tests/harness tests/scenarios tests/manoeuvres tests/reliability tests/bench tests/fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

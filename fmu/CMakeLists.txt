@@ -2,6 +2,14 @@
 # tree build/fmu/<NAME>/ (modelDescription.xml, binaries/linux64/<NAME>.so, resources/,
 # documentation/). The shared objects are linked from the same objects (auv_fmi_obj) and
 # differ only in <NAME>_identity.c, which mdgen writes together with modelDescription.xml.
+
+# The one zip writer (packaging here, hostile archives in tests/harness) and fmuzip.
+add_library(auv_zipwrite STATIC zipwrite.c)
+target_include_directories(auv_zipwrite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(auv_zipwrite PUBLIC PkgConfig::MINIZIP ZLIB::ZLIB)
+add_executable(fmuzip fmuzip.c)
+target_link_libraries(fmuzip PRIVATE auv_zipwrite)
+
 if(NOT TARGET auv_fmi_obj)
   message(STATUS "fmu/: vehicle FMU objects not available; no FMUs")
   return()
@@ -12,8 +20,6 @@ set(AUV_FMU_MAP ${CMAKE_CURRENT_SOURCE_DIR}/fmi2.map)
 set(AUV_FMU_DOC ${CMAKE_CURRENT_SOURCE_DIR}/documentation/index.html)
 set(AUV_FMU_TEMPLATE ${CMAKE_SOURCE_DIR}/modelDescription.xml.in)
 
-add_executable(fmuzip fmuzip.c)
-target_link_libraries(fmuzip PRIVATE PkgConfig::MINIZIP)
 
 # Everything whose change must change the GUID (sorted by the glob).
 file(GLOB_RECURSE AUV_FMU_HASHED CONFIGURE_DEPENDS
@@ -21,7 +27,9 @@ file(GLOB_RECURSE AUV_FMU_HASHED CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/coeffs/*.c ${CMAKE_SOURCE_DIR}/src/coeffs/*.h
   ${CMAKE_SOURCE_DIR}/src/solver/*.c ${CMAKE_SOURCE_DIR}/src/solver/*.h
   ${CMAKE_SOURCE_DIR}/src/sim/*.c ${CMAKE_SOURCE_DIR}/src/sim/*.h
-  ${CMAKE_SOURCE_DIR}/src/fmi/*.c ${CMAKE_SOURCE_DIR}/src/fmi/*.h ${CMAKE_SOURCE_DIR}/src/fmi/*.def)
+  ${CMAKE_SOURCE_DIR}/src/fmi/*.c ${CMAKE_SOURCE_DIR}/src/fmi/*.h
+  ${CMAKE_SOURCE_DIR}/src/vehicle_fmu/*.c ${CMAKE_SOURCE_DIR}/src/vehicle_fmu/*.h
+  ${CMAKE_SOURCE_DIR}/src/vehicle_fmu/*.def)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE}")
 
@@ -54,7 +62,7 @@ function(add_vehicle_fmu)
     VERBATIM)
 
   add_library(${F_NAME} SHARED $<TARGET_OBJECTS:auv_fmi_obj> ${gen}/${F_NAME}_identity.c)
-  target_include_directories(${F_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+  target_include_directories(${F_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/src/vehicle_fmu)
   target_link_libraries(${F_NAME} PRIVATE auv_fmi_common auv_sim auv_solver auv_coeffs auv_model
                         sundials_static PkgConfig::LIBXML2 m)
   set_target_properties(${F_NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${F_NAME}

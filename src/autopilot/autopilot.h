@@ -1,6 +1,6 @@
 /* The autopilot as one discrete-time system: mode selection (setpoints or waypoints),
  * LOS guidance and the depth/pitch, heading and speed loops, advanced once per sample.
- * Pure C, no FMI: the FMU wraps it (src/autopilot/ap_fmu*.c). */
+ * Pure C, no FMI: the FMU wraps it (src/autopilot_fmu). */
 #ifndef AUV_AP_AUTOPILOT_H
 #define AUV_AP_AUTOPILOT_H
 

@@ -12,7 +12,7 @@
 static const char *const reserved[] = {
 #define FMU_VAR(nm, ...) #nm,
 #define FMU_STATE(nm, ...) #nm,
-#include "fmi/variables.def"
+#include "vehicle_fmu/variables.def"
 #undef FMU_VAR
 #undef FMU_STATE
 };

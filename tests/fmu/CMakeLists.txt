@@ -28,8 +28,8 @@ endforeach()
 
 # test_varlist links the variable-list machinery itself (no FMU needed for it).
 if(TARGET fmutest_varlist)
-  target_sources(fmutest_varlist PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi/fmu_vars.c)
-  target_include_directories(fmutest_varlist PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+  target_sources(fmutest_varlist PRIVATE ${CMAKE_SOURCE_DIR}/src/vehicle_fmu/fmu_vars.c)
+  target_include_directories(fmutest_varlist PRIVATE ${CMAKE_SOURCE_DIR}/src/vehicle_fmu)
   target_link_libraries(fmutest_varlist PRIVATE auv_fmi_mdgen)
 endif()
 

@@ -2,9 +2,9 @@
 # GUID, a change of the compiler flags, of a hashed source or of the coefficient set gives a
 # new one (hosts such as libcosim cache unpacked FMUs by GUID).
 file(MAKE_DIRECTORY ${WORK})
-file(WRITE ${WORK}/list1.txt "${SRC}/src/fmi/variables.def\n")
+file(WRITE ${WORK}/list1.txt "${SRC}/src/vehicle_fmu/variables.def\n")
 file(WRITE ${WORK}/copy.def "extra line\n")
-file(READ ${SRC}/src/fmi/variables.def def)
+file(READ ${SRC}/src/vehicle_fmu/variables.def def)
 file(WRITE ${WORK}/variables.def "${def}/* changed */\n")
 file(WRITE ${WORK}/list2.txt "${WORK}/variables.def\n")
 function(gen tag set list flags)

@@ -143,7 +143,7 @@ int main(void)
 
     /* a jump of the right-hand side (u: 0 -> JUMP at t = 1) without a restart, of the size
        the FMU still continues through: h |df| = 0.05 JUMP is just below 100 in the error
-       norm (FMU_JUMP_RESTART, src/fmi/cosim.c). Continuing costs accuracy in proportion to
+       norm (VSIM_JUMP_RESTART, src/sim/vehicle_sim.c). Continuing costs accuracy in proportion to
        the jump: Adams' corrector weighs the new f only at the step's end, and its error
        estimate, small at high order, accepts the step, so the error stays below the jump
        measured in tolerances; which is why the FMU restarts at larger jumps. Stepping past

@@ -16,7 +16,7 @@ static size_t NOUT;
 
 /* 1: a controller in the loop also moves the stern plane by up to 2e-5 rad at every point
  * (small enough that CVODE continues through the changes without restarting, see
- * src/fmi/cosim.c) */
+ * src/sim/vehicle_sim.c) */
 static int closed_loop;
 
 /* A manoeuvre: rudder and stern-plane changes at fixed times, a current from t = 6 s. */

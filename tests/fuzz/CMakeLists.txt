@@ -33,7 +33,7 @@ function(fuzz_target_deps tgt name)
     # The vehicle FMU's own objects with a fixed identity, linked in (no dlopen), so the
     # fuzzer sees the deserializer's coverage.
     target_sources(${tgt} PRIVATE $<TARGET_OBJECTS:auv_fmi_obj> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_identity.c)
-    target_include_directories(${tgt} PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+    target_include_directories(${tgt} PRIVATE ${CMAKE_SOURCE_DIR}/src/vehicle_fmu)
     target_link_libraries(${tgt} PRIVATE auv_fmi_common auv_sim auv_solver auv_coeffs auv_model
       sundials_static PkgConfig::LIBXML2 m)
   else()

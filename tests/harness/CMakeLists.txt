@@ -1,46 +1,7 @@
-# The FMI 2.0 host side: libfmurun (lib/), the fmurun command, a tiny test FMU (testfmu/)
-# packed by our own mkfmu tool, and the harness.* tests. Nothing here links the vehicle
-# model: the harness knows FMI from the host side only.
-include(GNUInstallDirs)
-
-add_library(fmurun_lib STATIC
-  lib/fr_error.c lib/fr_archive.c lib/fr_md.c lib/fr_loader.c lib/fr_instance.c
-  lib/fr_values.c lib/fr_csv.c lib/fr_input.c lib/fr_output.c lib/fr_model.c lib/fr_run.c
-  lib/fr_ssd.c lib/fr_ssp.c lib/fr_system.c
-  lib/fr_linelog.c lib/fr_table.c lib/fr_sweep.c)
-find_package(Threads REQUIRED)
-target_include_directories(fmurun_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(fmurun_lib PUBLIC PkgConfig::LIBXML2 PkgConfig::MINIZIP ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS} m)
-
-add_executable(fmurun fmurun.c)
-target_link_libraries(fmurun PRIVATE fmurun_lib)
-target_compile_definitions(fmurun PRIVATE FMURUN_VERSION="${PROJECT_VERSION}"
-  FMURUN_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.gp")
-set_target_properties(fmurun PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-# fmurun looks for <bin>/../share/fmurun/plot_run.gp: the same layout in the build tree and installed.
-configure_file(plot_run.gp ${CMAKE_BINARY_DIR}/share/fmurun/plot_run.gp COPYONLY)
-install(TARGETS fmurun RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES plot_run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/fmurun)
-
-# add_run_plot(NAME CSV PNG): a target that plots a run's CSV with plot_run.gp.
-function(add_run_plot name csv png)
-  find_program(FR_GNUPLOT gnuplot)
-  if(NOT FR_GNUPLOT)
-    message(WARNING "add_run_plot(${name}): gnuplot not found (apt-get install gnuplot-nox)")
-    return()
-  endif()
-  add_custom_command(OUTPUT ${png}
-    COMMAND ${FR_GNUPLOT} -e "csv='${csv}'; png='${png}'" ${CMAKE_SOURCE_DIR}/tests/harness/plot_run.gp
-    DEPENDS ${csv} ${CMAKE_SOURCE_DIR}/tests/harness/plot_run.gp VERBATIM)
-  add_custom_target(${name} DEPENDS ${png})
-endfunction()
-
-# ---- test tools and the test FMU ----
-add_library(fr_zipwrite STATIC tools/zipwrite.c)
-target_include_directories(fr_zipwrite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-target_link_libraries(fr_zipwrite PUBLIC PkgConfig::MINIZIP ZLIB::ZLIB)
-add_executable(mkfmu tools/mkfmu.c)
-target_link_libraries(mkfmu PRIVATE fr_zipwrite)
+# The host's tests (fmurun and libfmurun are src/fmurun): test FMUs (testfmu/) packed by
+# fmuzip, and the harness.* tests. Nothing here links the vehicle model: the harness knows
+# FMI from the host side only.
+# ---- the test FMUs ----
 
 set(FR_TESTFMU_DIR ${CMAKE_CURRENT_BINARY_DIR}/testfmu)
 # fr_add_test_fmu(ID [defines...]): testfmu/oscillator.c as modelIdentifier ID, unpacked
@@ -60,8 +21,8 @@ function(fr_add_test_fmu id)
   configure_file(testfmu/modelDescription.xml ${dir}/modelDescription.xml @ONLY)
   configure_file(testfmu/resources/value.txt ${dir}/resources/value.txt COPYONLY)
   add_custom_command(OUTPUT ${FR_TESTFMU_DIR}/${id}.fmu
-    COMMAND mkfmu ${FR_TESTFMU_DIR}/${id}.fmu ${dir}
-    DEPENDS mkfmu testfmu_${id} ${dir}/modelDescription.xml ${dir}/resources/value.txt VERBATIM)
+    COMMAND fmuzip ${FR_TESTFMU_DIR}/${id}.fmu ${dir}
+    DEPENDS fmuzip testfmu_${id} ${dir}/modelDescription.xml ${dir}/resources/value.txt VERBATIM)
   add_custom_target(testfmu_${id}_fmu ALL DEPENDS ${FR_TESTFMU_DIR}/${id}.fmu)
 endfunction()
 fr_add_test_fmu(Oscillator)
@@ -86,8 +47,8 @@ function(fr_add_integrator_fmu id unit factor display)
   set(X_DISPLAY ${display})
   configure_file(testfmu/integrator.xml ${dir}/modelDescription.xml @ONLY)
   add_custom_command(OUTPUT ${FR_TESTFMU_DIR}/${id}.fmu
-    COMMAND mkfmu ${FR_TESTFMU_DIR}/${id}.fmu ${dir}
-    DEPENDS mkfmu testfmu_${id} ${dir}/modelDescription.xml VERBATIM)
+    COMMAND fmuzip ${FR_TESTFMU_DIR}/${id}.fmu ${dir}
+    DEPENDS fmuzip testfmu_${id} ${dir}/modelDescription.xml VERBATIM)
   add_custom_target(testfmu_${id}_fmu ALL DEPENDS ${FR_TESTFMU_DIR}/${id}.fmu)
 endfunction()
 fr_add_integrator_fmu(Integrator m 1 mm)
@@ -99,9 +60,9 @@ fr_add_integrator_fmu(IntegratorKm km 1000 m)
 add_library(fr_check_util STATIC tests/check_util.c)
 target_include_directories(fr_check_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/unit)
 add_executable(harness_check tests/harness_check.c)
-target_link_libraries(harness_check PRIVATE fr_check_util fr_zipwrite m)
+target_link_libraries(harness_check PRIVATE fr_check_util auv_zipwrite m)
 add_executable(harness_lib_test tests/harness_lib_test.c)
-target_link_libraries(harness_lib_test PRIVATE fr_check_util fmurun_lib fr_zipwrite)
+target_link_libraries(harness_lib_test PRIVATE fr_check_util fmurun_lib auv_zipwrite)
 
 set(FR_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(FR_CLI_TESTS
@@ -121,7 +82,7 @@ add_test(NAME harness.lib COMMAND harness_lib_test ${FR_WORK}/lib)
 # fmurun --system: systems of the Integrator FMUs against closed-form master recurrences,
 # malformed .ssd/.ssp files, usage (tests/system_check.c).
 add_executable(system_check tests/system_check.c)
-target_link_libraries(system_check PRIVATE fr_check_util fr_zipwrite m)
+target_link_libraries(system_check PRIVATE fr_check_util auv_zipwrite m)
 set(FR_SYSTEM_TESTS loop_jacobi loop_gauss_seidel loop_order chain default_columns ssp discard
   bad_xml missing_component unknown_connector causality_mismatch type_mismatch structure_errors
   binding_errors ssp_hostile usage)

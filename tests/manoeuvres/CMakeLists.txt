@@ -35,10 +35,10 @@ endif()
 set(MNV_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(MNV_SCN ${MNV_DIR}/scenarios)
 set(MNV_FMU_DIR ${CMAKE_BINARY_DIR}/fmu)
-set(MNV_AP_RES ${CMAKE_SOURCE_DIR}/src/autopilot/resources)
+set(MNV_AP_RES ${CMAKE_SOURCE_DIR}/src/autopilot_fmu/resources)
 set(MNV_TEST_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 find_program(MNV_GNUPLOT gnuplot)
-set(MNV_PLOT_GP ${CMAKE_SOURCE_DIR}/tests/harness/plot_run.gp)
+set(MNV_PLOT_GP ${CMAKE_SOURCE_DIR}/src/fmurun/plot_run.gp)
 
 # the ITTC manoeuvres (figures table, cross-check) and the validation runs
 set(MNV_MANOEUVRES remus_turning remus_zigzag_h remus_zigzag_v remus_depth remus_survey

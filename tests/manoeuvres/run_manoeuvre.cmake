@@ -1,6 +1,6 @@
 # Runs one manoeuvre scenario (tests/manoeuvres/scenarios/NAME.scn) and computes its figures.
 #   cmake -DSCENARIO=... -DNAME=... -DOUT=dir -DFMURUN=... -DFIGTOOL=... -DFMU_DIR=build/fmu
-#         -DAP_RESOURCES=src/autopilot/resources [-DCHECK=ON] [-DGNUPLOT=... -DPLOT_GP=...
+#         -DAP_RESOURCES=src/autopilot_fmu/resources [-DCHECK=ON] [-DGNUPLOT=... -DPLOT_GP=...
 #         -DFIG_GP=...] [-DCROSSCHECK=build/crosscheck -DTOOL_VERSION=x.y.z]
 #         -P run_manoeuvre.cmake
 #

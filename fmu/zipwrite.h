@@ -1,7 +1,7 @@
-/* A small zip writer on minizip's zip.h for the harness's own tools and tests: mkfmu
- * packs a folder into a .fmu, and the tests craft hostile archives (traversal names,
- * links, entries whose header lies about their size) at run time instead of committing
- * large or dangerous files. */
+/* The project's one zip writer, on minizip's zip.h: fmuzip packs FMU and SSP folders with
+ * it, and the host's tests craft hostile archives (traversal names, links, entries whose
+ * header lies about their size) at run time instead of committing large or dangerous
+ * files. */
 #ifndef FR_ZIPWRITE_H
 #define FR_ZIPWRITE_H
 

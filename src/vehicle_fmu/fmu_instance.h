@@ -1,4 +1,4 @@
-/* The vehicle FMU instance (private to src/fmi). */
+/* The vehicle FMU instance (private to src/vehicle_fmu). */
 #ifndef AUV_FMU_INSTANCE_H
 #define AUV_FMU_INSTANCE_H
 

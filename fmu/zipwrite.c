@@ -1,4 +1,4 @@
-/* Zip writing for tools and tests (see zipwrite.h). */
+/* Zip writing for packaging and tests (see zipwrite.h). */
 #include "zipwrite.h"
 
 #include <dirent.h>
@@ -116,19 +116,21 @@ static int add_tree_rel(zw *z, const char *root, const char *rel)
     if (!d) return -1;
     char **names = NULL;
     size_t n = 0, cap = 0;
+    int rc = 0;
     for (struct dirent *e; (e = readdir(d));) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
         if (n == cap) {
             cap = cap ? cap * 2 : 16;
             char **p = realloc(names, cap * sizeof *p);
-            if (!p) break;
+            if (!p) { rc = -1; break; }
             names = p;
         }
-        names[n++] = strdup(e->d_name);
+        char *dup = strdup(e->d_name);
+        if (!dup) { rc = -1; break; }
+        names[n++] = dup;
     }
     closedir(d);
-    qsort(names, n, sizeof *names, cmp_str);
-    int rc = 0;
+    if (n) qsort(names, n, sizeof *names, cmp_str);
     for (size_t i = 0; i < n; i++) {
         char sub[4096], full[8200];
         int k1 = snprintf(sub, sizeof sub, "%s%s%s", rel, *rel ? "/" : "", names[i]);

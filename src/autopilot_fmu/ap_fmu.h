@@ -1,4 +1,4 @@
-/* The Autopilot FMU instance (private to src/autopilot). */
+/* The Autopilot FMU instance (private to src/autopilot_fmu). */
 #ifndef AUV_AP_FMU_H
 #define AUV_AP_FMU_H
 
