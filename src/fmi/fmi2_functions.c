@@ -10,8 +10,21 @@
 
 #define M (&fmic_this_model)
 
+/* The version fmi2GetVersion reports: a test FMU builds with another to exercise the check
+ * a host makes. */
+#ifndef FMIC_FMI_VERSION
+#define FMIC_FMI_VERSION fmi2Version
+#endif
+
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
-const char *fmi2GetVersion(void) { return fmi2Version; }
+const char *fmi2GetVersion(void) { return FMIC_FMI_VERSION; }
+
+/* A function the FMU's capability flags say it lacks: an error on a valid instance. */
+static fmi2Status absent(fmi2Component c, const char *fn, const char *flag)
+{
+    fmic_base *b = fmic_base_of(c);
+    return b ? fmic_error(b, "%s: not supported (%s)", fn, flag) : fmi2Error;
+}
 
 /* ---- lifecycle ----------------------------------------------------------------------- */
 
@@ -95,7 +108,8 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
     fmic_base *b = fmic_enter_initialization_mode(c);
     if (!b)
         return fmi2Error;
-    M->enter_initialization(b);
+    if (M->enter_initialization)
+        M->enter_initialization(b);
     return fmi2OK;
 }
 
@@ -117,7 +131,8 @@ fmi2Status fmi2Terminate(fmi2Component c)
     fmic_base *b = fmic_enter(c, FMIC_MASK_Terminate, "fmi2Terminate");
     if (!b)
         return fmi2Error;
-    M->terminate(b);
+    if (M->terminate)
+        M->terminate(b);
     b->state = FMIC_TERMINATED;
     return fmi2OK;
 }
@@ -127,6 +142,8 @@ fmi2Status fmi2Reset(fmi2Component c)
     fmic_base *b = fmic_enter(c, FMIC_MASK_Reset, "fmi2Reset");
     if (!b)
         return fmi2Error;
+    if (!M->reset)
+        return fmic_error(b, "fmi2Reset: not supported");
     char err[1024];
     if (M->reset(b, err, sizeof err) != 0)
         return fmic_error(b, "fmi2Reset: %s", err);
@@ -249,11 +266,14 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
                                        size_t nvr, const fmi2Integer order[],
                                        const fmi2Real value[])
 {
-    (void)vr; (void)order; (void)value;
     fmic_base *b = fmic_enter(c, FMIC_MASK_SetRealInputDerivatives,
                               "fmi2SetRealInputDerivatives");
     if (!b)
         return fmi2Error;
+    if (nvr > 0 && (!vr || !order || !value))
+        return fmic_error(b, "fmi2SetRealInputDerivatives: NULL array");
+    if (M->input_derivatives)
+        return M->input_derivatives(b, vr, nvr, order, value);
     /* an empty call asks for nothing the FMU lacks */
     if (nvr == 0)
         return fmi2OK;
@@ -449,8 +469,12 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 /* ---- FMU states ---------------------------------------------------------------------- */
 
+#define FMIC_NO_STATES "canGetAndSetFMUstate=\"false\""
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
+    if (!M->codec)
+        return absent(c, "fmi2GetFMUstate", FMIC_NO_STATES);
     fmi2Status st = fmic_get_fmu_state(c, M->codec, FMUstate);
     if (st == fmi2OK && M->state_captured)
         M->state_captured(fmic_base_of(c));
@@ -459,6 +483,8 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
+    if (!M->codec)
+        return absent(c, "fmi2SetFMUstate", FMIC_NO_STATES);
     fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SetFMUstate");
     if (!b)
         return fmi2Error;
@@ -476,22 +502,30 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
+    if (!M->codec)
+        return absent(c, "fmi2FreeFMUstate", FMIC_NO_STATES);
     return fmic_free_fmu_state(c, M->codec, FMUstate);
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
+    if (!M->codec)
+        return absent(c, "fmi2SerializedFMUstateSize", FMIC_NO_STATES);
     return fmic_serialized_fmu_state_size(c, M->codec, FMUstate, size);
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
                                  size_t size)
 {
+    if (!M->codec)
+        return absent(c, "fmi2SerializeFMUstate", FMIC_NO_STATES);
     return fmic_serialize_fmu_state(c, M->codec, FMUstate, serializedState, size);
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate *FMUstate)
 {
+    if (!M->codec)
+        return absent(c, "fmi2DeSerializeFMUstate", FMIC_NO_STATES);
     return fmic_deserialize_fmu_state(c, M->codec, serializedState, size, FMUstate);
 }

@@ -28,13 +28,13 @@ typedef struct {
     /* Takes the experiment (times checked; an infinite stop time is "undefined"). */
     void (*setup_experiment)(fmic_base *b, int tolerance_defined, double tolerance,
                              double start, int stop_defined, double stop);
-    /* Initialization mode has begun. */
+    /* Initialization mode has begun (may be NULL). */
     void (*enter_initialization)(fmic_base *b);
     /* The work of leaving initialization mode; 0, or -1 with err. */
     int (*exit_initialization)(fmic_base *b, char *err, size_t errlen);
-    /* Logs what the run did; the framework then terminates the instance. */
+    /* Logs what the run did; the framework then terminates the instance (may be NULL). */
     void (*terminate)(fmic_base *b);
-    /* Back to the start values; 0, or -1 with err. */
+    /* Back to the start values; 0, or -1 with err. NULL: fmi2Reset is refused. */
     int (*reset)(fmic_base *b, char *err, size_t errlen);
     /* Time of the instance (communication point, or the time set in Model Exchange). */
     double (*time)(const fmic_base *b);
@@ -50,6 +50,10 @@ typedef struct {
     fmi2Status (*do_step)(fmic_base *b, double tc, double h, double tol);
     /* fmi2LastSuccessfulTime. */
     double (*last_successful_time)(const fmic_base *b);
+    /* Input derivatives held over the next step (arrays non-NULL); NULL:
+     * canInterpolateInputs false. */
+    fmi2Status (*input_derivatives)(fmic_base *b, const fmi2ValueReference vr[], size_t nvr,
+                                    const fmi2Integer order[], const fmi2Real value[]);
     /* First derivatives of outputs (arrays non-NULL); NULL: maxOutputDerivativeOrder 0. */
     fmi2Status (*output_derivatives)(fmic_base *b, const fmi2ValueReference vr[], size_t nvr,
                                      const fmi2Integer order[], fmi2Real value[]);
@@ -73,7 +77,7 @@ typedef struct {
                                   const double dv_known[], double dv_unknown[], char *err,
                                   size_t errlen);
 
-    /* ---- FMU state ---- */
+    /* ---- FMU state (codec NULL: canGetAndSetFMUstate false) ---- */
     const fmic_state_codec *codec;
     /* Applies an image the codec wrote; 0, or -1 with err. */
     int (*set_state)(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);

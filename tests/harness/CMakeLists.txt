@@ -4,14 +4,14 @@
 # ---- the test FMUs ----
 
 set(FR_TESTFMU_DIR ${CMAKE_CURRENT_BINARY_DIR}/testfmu)
-# fr_add_test_fmu(ID [defines...]): testfmu/oscillator.c as modelIdentifier ID, unpacked
-# in testfmu/ID/ and zipped to testfmu/ID.fmu.
+# fr_add_test_fmu(ID [defines...]): testfmu/oscillator.c over the FMI framework (src/fmi) as
+# modelIdentifier ID, unpacked in testfmu/ID/ and zipped to testfmu/ID.fmu.
 function(fr_add_test_fmu id)
   set(dir ${FR_TESTFMU_DIR}/${id})
   add_library(testfmu_${id} SHARED testfmu/oscillator.c)
   target_include_directories(testfmu_${id} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_compile_definitions(testfmu_${id} PRIVATE ${ARGN})
-  target_link_libraries(testfmu_${id} PRIVATE m)
+  target_compile_definitions(testfmu_${id} PRIVATE TESTFMU_ID="${id}" ${ARGN})
+  target_link_libraries(testfmu_${id} PRIVATE auv_fmi2_functions auv_fmi_common m)
   if(NOT AUV_SANITIZE) # the sanitizer runtimes are resolved from the host process
     target_link_options(testfmu_${id} PRIVATE -Wl,--no-undefined)
   endif()
@@ -26,8 +26,13 @@ function(fr_add_test_fmu id)
   add_custom_target(testfmu_${id}_fmu ALL DEPENDS ${FR_TESTFMU_DIR}/${id}.fmu)
 endfunction()
 fr_add_test_fmu(Oscillator)
-fr_add_test_fmu(NoDoStep TESTFMU_OMIT_DOSTEP)
-fr_add_test_fmu(WrongVersion TESTFMU_WRONG_VERSION)
+fr_add_test_fmu(NoDoStep)
+fr_add_test_fmu(WrongVersion FMIC_FMI_VERSION="1.0")
+# NoDoStep lacks fmi2DoStep: its version script keeps the symbol inside.
+target_link_options(testfmu_NoDoStep PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/testfmu/nodostep.map)
+set_target_properties(testfmu_NoDoStep PROPERTIES LINK_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/testfmu/nodostep.map)
 
 # The system runner's test FMU (fmurun --system): testfmu/integrator.c, x' = g*u stepped
 # exactly, with x and u in UNIT (FACTOR m; display unit DISPLAY = 1000 UNIT).
@@ -35,7 +40,8 @@ function(fr_add_integrator_fmu id unit factor display)
   set(dir ${FR_TESTFMU_DIR}/${id})
   add_library(testfmu_${id} SHARED testfmu/integrator.c)
   target_include_directories(testfmu_${id} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(testfmu_${id} PRIVATE m)
+  target_compile_definitions(testfmu_${id} PRIVATE TESTFMU_ID="${id}")
+  target_link_libraries(testfmu_${id} PRIVATE auv_fmi2_functions auv_fmi_common m)
   if(NOT AUV_SANITIZE)
     target_link_options(testfmu_${id} PRIVATE -Wl,--no-undefined)
   endif()

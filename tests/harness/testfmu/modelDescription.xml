@@ -43,7 +43,7 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents"/>
-    <Category name="logStatusDiscard"/>
+    <Category name="logStatusWarning"/>
     <Category name="logStatusError"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="2" stepSize="0.01" tolerance="1e-6"/>

@@ -4,16 +4,16 @@
  * x_p = a + c*s plus the homogeneous part advanced by the 2x2 matrix exponential, so
  * results are exact to rounding and a test can compare them with a closed form.
  *
- * Build variants (for the loader tests): -DTESTFMU_OMIT_DOSTEP leaves out fmi2DoStep,
- * -DTESTFMU_WRONG_VERSION makes fmi2GetVersion answer "1.0". */
+ * The entry points are the project's FMI framework (src/fmi) over this file's callbacks.
+ * Build variants for the loader tests (tests/harness/CMakeLists.txt): NoDoStep hides
+ * fmi2DoStep with a version script, WrongVersion makes fmi2GetVersion answer "1.0". */
 #include <math.h>
-#include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi/fmi2_api.h"
+#include "fmi/fmi_model.h"
 
 enum { R_X, R_V, R_F, R_W0, R_M, R_ZETA, R_ANGLE, R_SPEED, R_DISCARD_AT, R_ANGLE_OUT, R_SPEED_OUT, R_F_OUT,
        R_TIME_OUT, R_RESOURCE, R_TEMP, R_TEMP_OUT, R_COUNT_ };
@@ -21,13 +21,8 @@ enum { I_COUNT, I_COUNT_OUT, I_STEPS, I_COUNT_ };
 enum { B_DAMPED, B_DAMPED_OUT, B_COUNT_ };
 enum { S_LABEL, S_LABEL_OUT, S_COUNT_ };
 
-typedef enum { M_INSTANTIATED, M_INIT, M_STEP, M_STEP_FAILED, M_TERMINATED, M_ERROR } mode;
-
 typedef struct osc {
-    const fmi2CallbackFunctions *cb;
-    char *name;
-    mode mode;
-    bool logging;
+    fmic_base base; /* must stay first */
     double r[R_COUNT_];
     int steps;
     int count;
@@ -38,40 +33,10 @@ typedef struct osc {
     double last_successful;
 } osc;
 
-static void logf_(osc *o, fmi2Status st, const char *cat, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static void logf_(osc *o, fmi2Status st, const char *cat, const char *fmt, ...)
-{
-    if (!o->cb || !o->cb->logger) return;
-    char msg[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    /* The host treats the message as a format: pass ours through "%s". */
-    o->cb->logger(o->cb->componentEnvironment, o->name, st, cat, "%s", msg);
-}
-
-static fmi2Status fail(osc *o, const char *fmt, const char *what)
-{
-    logf_(o, fmi2Error, "logStatusError", fmt, what);
-    return fmi2Error;
-}
-
-static void *alloc(const fmi2CallbackFunctions *cb, size_t n)
-{
-    return cb && cb->allocateMemory ? cb->allocateMemory(1, n) : calloc(1, n);
-}
-
-static void release(const fmi2CallbackFunctions *cb, void *p)
-{
-    if (cb && cb->freeMemory) cb->freeMemory(p);
-    else free(p);
-}
-
-static char *dup_str(const fmi2CallbackFunctions *cb, const char *s)
+static char *dup_str(const char *s)
 {
     size_t n = strlen(s) + 1;
-    char *d = alloc(cb, n);
+    char *d = malloc(n);
     if (d) memcpy(d, s, n);
     return d;
 }
@@ -105,52 +70,23 @@ static double read_resource(osc *o, const char *uri)
 {
     char dir[4096], path[4200];
     if (!uri || uri_to_path(uri, dir, sizeof dir) != 0) {
-        logf_(o, fmi2Error, "logStatusError", "bad resource location '%s'", uri ? uri : "(null)");
+        fmic_log(&o->base, fmi2Error, FMIC_LOG_ERROR, "bad resource location '%s'", uri ? uri : "(null)");
         return NAN;
     }
     size_t n = strlen(dir);
     snprintf(path, sizeof path, "%s%svalue.txt", dir, n && dir[n - 1] == '/' ? "" : "/");
     FILE *f = fopen(path, "r");
     double v = NAN;
-    if (!f || fscanf(f, "%lf", &v) != 1) logf_(o, fmi2Error, "logStatusError", "cannot read '%s'", path);
+    if (!f || fscanf(f, "%lf", &v) != 1) fmic_log(&o->base, fmi2Error, FMIC_LOG_ERROR, "cannot read '%s'", path);
     if (f) fclose(f);
     return v;
 }
 
-const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
-#ifdef TESTFMU_WRONG_VERSION
-const char *fmi2GetVersion(void) { return "1.0"; }
-#else
-const char *fmi2GetVersion(void) { return fmi2Version; }
-#endif
-
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cats[])
+static int osc_instantiate(fmic_base *b, const char *resources)
 {
-    (void)n;
-    (void)cats;
-    ((osc *)c)->logging = on;
-    return fmi2OK;
-}
-
-fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
-                              const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging)
-{
-    (void)visible;
-    (void)guid;
-    if (type != fmi2CoSimulation || !name) return NULL;
-    osc *o = alloc(cb, sizeof *o);
-    if (!o) return NULL;
-    o->cb = cb;
-    o->name = dup_str(cb, name);
-    o->label = dup_str(cb, "osc");
-    if (!o->name || !o->label) {
-        release(cb, o->name);
-        release(cb, o->label);
-        release(cb, o);
-        return NULL;
-    }
-    o->logging = logging;
-    o->mode = M_INSTANTIATED;
+    osc *o = (osc *)b;
+    o->label = dup_str("osc");
+    if (!o->label) return -1;
     o->r[R_X] = 1.0;
     o->r[R_W0] = 2.0;
     o->r[R_M] = 1.0;
@@ -158,71 +94,32 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
     o->r[R_DISCARD_AT] = -1.0;
     o->r[R_TEMP] = 300.0;
     o->r[R_RESOURCE] = read_resource(o, resources);
-    if (isnan(o->r[R_RESOURCE])) {
-        release(cb, o->name);
-        release(cb, o->label);
-        release(cb, o);
-        return NULL;
+    if (isnan(o->r[R_RESOURCE])) return -1;
+    fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "instantiated with resources at %s", resources);
+    return 0;
+}
+
+static void osc_free(fmic_base *b) { free(((osc *)b)->label); }
+
+static void osc_setup(fmic_base *b, int tol_def, double tol, double start, int stop_def, double stop)
+{
+    (void)tol_def, (void)tol, (void)stop_def, (void)stop;
+    ((osc *)b)->time = start;
+}
+
+static int osc_exit_init(fmic_base *b, char *err, size_t errlen)
+{
+    osc *o = (osc *)b;
+    if (!(o->r[R_W0] > 0.0) || !(o->r[R_M] > 0.0) || o->r[R_ZETA] < 0.0) {
+        snprintf(err, errlen, "w0 and m must be > 0, zeta >= 0");
+        return -1;
     }
-    if (logging) logf_(o, fmi2OK, "logEvents", "instantiated with resources at %s", resources);
-    return o;
-}
-
-void fmi2FreeInstance(fmi2Component c)
-{
-    osc *o = c;
-    if (!o) return;
-    const fmi2CallbackFunctions *cb = o->cb;
-    release(cb, o->name);
-    release(cb, o->label);
-    release(cb, o);
-}
-
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_def, fmi2Real tol, fmi2Real start,
-                               fmi2Boolean stop_def, fmi2Real stop)
-{
-    osc *o = c;
-    (void)tol_def;
-    (void)tol;
-    (void)stop_def;
-    (void)stop;
-    if (o->mode != M_INSTANTIATED) return fail(o, "%s called in the wrong state", "fmi2SetupExperiment");
-    o->time = start;
-    return fmi2OK;
-}
-
-fmi2Status fmi2EnterInitializationMode(fmi2Component c)
-{
-    osc *o = c;
-    if (o->mode != M_INSTANTIATED) return fail(o, "%s called in the wrong state", "fmi2EnterInitializationMode");
-    o->mode = M_INIT;
-    return fmi2OK;
-}
-
-fmi2Status fmi2ExitInitializationMode(fmi2Component c)
-{
-    osc *o = c;
-    if (o->mode != M_INIT) return fail(o, "%s called in the wrong state", "fmi2ExitInitializationMode");
-    if (!(o->r[R_W0] > 0.0) || !(o->r[R_M] > 0.0) || o->r[R_ZETA] < 0.0)
-        return fail(o, "%s: w0 and m must be > 0, zeta >= 0", "fmi2ExitInitializationMode");
-    o->mode = M_STEP;
     o->last_successful = o->time;
-    return fmi2OK;
+    return 0;
 }
 
-fmi2Status fmi2Terminate(fmi2Component c)
-{
-    osc *o = c;
-    if (o->mode != M_STEP && o->mode != M_STEP_FAILED) return fail(o, "%s called in the wrong state", "fmi2Terminate");
-    o->mode = M_TERMINATED;
-    return fmi2OK;
-}
-
-fmi2Status fmi2Reset(fmi2Component c)
-{
-    (void)c;
-    return fmi2Error;
-}
+static double osc_time(const fmic_base *b) { return ((const osc *)b)->time; }
+static double osc_last_successful(const fmic_base *b) { return ((const osc *)b)->last_successful; }
 
 static void update_outputs(osc *o)
 {
@@ -233,167 +130,94 @@ static void update_outputs(osc *o)
     o->r[R_TEMP_OUT] = o->r[R_TEMP];
 }
 
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[])
+static fmi2Status osc_get(fmic_base *b, const char *fn, fmic_type t, const fmi2ValueReference vr[], size_t n,
+                          void *value)
 {
-    osc *o = c;
+    osc *o = (osc *)b;
     update_outputs(o);
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] >= R_COUNT_) return fail(o, "fmi2GetReal: %s", "unknown value reference");
-        v[i] = o->r[vr[i]];
-    }
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[])
-{
-    osc *o = c;
-    for (size_t i = 0; i < n; i++) {
-        switch (vr[i]) {
-        case I_COUNT:
-        case I_COUNT_OUT: v[i] = o->count; break;
-        case I_STEPS: v[i] = o->steps; break;
-        default: return fail(o, "fmi2GetInteger: %s", "unknown value reference");
+        switch (t) {
+        case FMIC_REAL:
+            if (vr[i] >= R_COUNT_) return fmic_unknown_vr(b, fn, vr[i]);
+            ((fmi2Real *)value)[i] = o->r[vr[i]];
+            break;
+        case FMIC_INTEGER:
+            if (vr[i] >= I_COUNT_) return fmic_unknown_vr(b, fn, vr[i]);
+            ((fmi2Integer *)value)[i] = vr[i] == I_STEPS ? o->steps : o->count;
+            break;
+        case FMIC_BOOLEAN:
+            if (vr[i] >= B_COUNT_) return fmic_unknown_vr(b, fn, vr[i]);
+            ((fmi2Boolean *)value)[i] = o->damped;
+            break;
+        case FMIC_STRING:
+            if (vr[i] >= S_COUNT_) return fmic_unknown_vr(b, fn, vr[i]);
+            ((fmi2String *)value)[i] = o->label;
+            break;
         }
     }
     return fmi2OK;
 }
 
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[])
+static bool before_step(const osc *o)
 {
-    osc *o = c;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] >= B_COUNT_) return fail(o, "fmi2GetBoolean: %s", "unknown value reference");
-        v[i] = o->damped;
-    }
-    return fmi2OK;
+    return o->base.state == FMIC_INSTANTIATED || o->base.state == FMIC_INIT_MODE;
 }
 
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[])
+static fmi2Status osc_set(fmic_base *b, const char *fn, fmic_type t, const fmi2ValueReference vr[], size_t n,
+                          const void *value)
 {
-    osc *o = c;
+    osc *o = (osc *)b;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] >= S_COUNT_) return fail(o, "fmi2GetString: %s", "unknown value reference");
-        v[i] = o->label;
-    }
-    return fmi2OK;
-}
-
-static bool before_step(const osc *o) { return o->mode == M_INSTANTIATED || o->mode == M_INIT; }
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[])
-{
-    osc *o = c;
-    for (size_t i = 0; i < n; i++) {
-        fmi2ValueReference r = vr[i];
-        if (r == R_F) {
-            if (o->mode == M_INSTANTIATED || o->mode > M_STEP) return fail(o, "fmi2SetReal: %s", "F not settable now");
-            o->r[R_F] = v[i];
-            o->F_slope = 0.0;
-        } else if (r <= R_DISCARD_AT || r == R_TEMP) {
-            if (!before_step(o)) return fail(o, "fmi2SetReal: %s", "parameters and start values are fixed after initialization");
-            o->r[r] = v[i];
-        } else {
-            return fail(o, "fmi2SetReal: %s", "not a settable value reference");
+        const fmi2ValueReference r = vr[i];
+        switch (t) {
+        case FMIC_REAL:
+            if (r == R_F) {
+                if (o->base.state == FMIC_INSTANTIATED) return fmic_error(b, "%s: F not settable now", fn);
+                o->r[R_F] = ((const fmi2Real *)value)[i];
+                o->F_slope = 0.0;
+            } else if (r <= R_DISCARD_AT || r == R_TEMP) {
+                if (!before_step(o))
+                    return fmic_error(b, "%s: parameters and start values are fixed after initialization", fn);
+                o->r[r] = ((const fmi2Real *)value)[i];
+            } else {
+                return fmic_error(b, "%s: not a settable value reference", fn);
+            }
+            break;
+        case FMIC_INTEGER:
+            if (r != I_COUNT) return fmic_error(b, "%s: not a settable value reference", fn);
+            if (o->base.state == FMIC_INSTANTIATED) return fmic_error(b, "%s: count not settable now", fn);
+            o->count = ((const fmi2Integer *)value)[i];
+            break;
+        case FMIC_BOOLEAN:
+            if (r != B_DAMPED || !before_step(o)) return fmic_error(b, "%s: not settable", fn);
+            o->damped = ((const fmi2Boolean *)value)[i] ? fmi2True : fmi2False;
+            break;
+        case FMIC_STRING: {
+            const char *v = ((const fmi2String *)value)[i];
+            if (r != S_LABEL || !before_step(o) || !v) return fmic_error(b, "%s: not settable", fn);
+            char *s = dup_str(v);
+            if (!s) return fmic_error(b, "%s: out of memory", fn);
+            free(o->label);
+            o->label = s;
+            break;
+        }
         }
     }
     return fmi2OK;
 }
 
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[])
+static fmi2Status osc_input_derivatives(fmic_base *b, const fmi2ValueReference vr[], size_t n,
+                                        const fmi2Integer order[], const fmi2Real v[])
 {
-    osc *o = c;
+    osc *o = (osc *)b;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] != I_COUNT) return fail(o, "fmi2SetInteger: %s", "not a settable value reference");
-        if (o->mode == M_INSTANTIATED || o->mode > M_STEP) return fail(o, "fmi2SetInteger: %s", "count not settable now");
-        o->count = v[i];
-    }
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[])
-{
-    osc *o = c;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] != B_DAMPED || !before_step(o)) return fail(o, "fmi2SetBoolean: %s", "not settable");
-        o->damped = v[i] ? fmi2True : fmi2False;
-    }
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[])
-{
-    osc *o = c;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] != S_LABEL || !before_step(o) || !v[i]) return fail(o, "fmi2SetString: %s", "not settable");
-        char *s = dup_str(o->cb, v[i]);
-        if (!s) return fail(o, "fmi2SetString: %s", "out of memory");
-        release(o->cb, o->label);
-        o->label = s;
-    }
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
-{
-    (void)s;
-    return fail(c, "%s is not supported", "fmi2GetFMUstate");
-}
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
-{
-    (void)s;
-    return fail(c, "%s is not supported", "fmi2SetFMUstate");
-}
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
-{
-    (void)s;
-    return fail(c, "%s is not supported", "fmi2FreeFMUstate");
-}
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n)
-{
-    (void)s;
-    (void)n;
-    return fail(c, "%s is not supported", "fmi2SerializedFMUstateSize");
-}
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n)
-{
-    (void)s;
-    (void)b;
-    (void)n;
-    return fail(c, "%s is not supported", "fmi2SerializeFMUstate");
-}
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s)
-{
-    (void)s;
-    (void)b;
-    (void)n;
-    return fail(c, "%s is not supported", "fmi2DeSerializeFMUstate");
-}
-fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
-                                        const fmi2ValueReference k[], size_t nk, const fmi2Real dk[], fmi2Real du[])
-{
-    (void)u, (void)nu, (void)k, (void)nk, (void)dk, (void)du;
-    return fail(c, "%s is not supported", "fmi2GetDirectionalDerivative");
-}
-
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
-                                       const fmi2Integer order[], const fmi2Real v[])
-{
-    osc *o = c;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] != R_F || order[i] != 1) return fail(o, "fmi2SetRealInputDerivatives: %s", "only dF/dt (order 1)");
+        if (vr[i] != R_F || order[i] != 1)
+            return fmic_error(b, "fmi2SetRealInputDerivatives: only dF/dt (order 1)");
         o->F_slope = v[i];
     }
     return fmi2OK;
 }
 
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
-                                        const fmi2Integer order[], fmi2Real v[])
-{
-    (void)vr, (void)n, (void)order, (void)v;
-    return fail(c, "%s is not supported", "fmi2GetRealOutputDerivatives");
-}
-
-#ifndef TESTFMU_OMIT_DOSTEP
 /* Advances the state by h under F(s) = F0 + F1*s (see the file comment). */
 static void exact_step(osc *o, double h)
 {
@@ -424,18 +248,13 @@ static void exact_step(osc *o, double h)
     o->r[R_F] = F0 + F1 * h;
 }
 
-fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior)
+static fmi2Status osc_do_step(fmic_base *b, double t, double h, double tol)
 {
-    osc *o = c;
-    (void)no_prior;
-    if (o->mode != M_STEP) return fail(o, "%s called in the wrong state", "fmi2DoStep");
-    if (t != o->time) {
-        logf_(o, fmi2Error, "logStatusError",
-              "fmi2DoStep: currentCommunicationPoint %.17g is not the FMU's time %.17g", t, o->time);
-        o->mode = M_ERROR;
-        return fmi2Error;
-    }
-    if (h < 0.0) return fail(o, "%s: negative step", "fmi2DoStep");
+    (void)tol; /* this FMU insists on exact communication points */
+    osc *o = (osc *)b;
+    if (t != o->time)
+        return fmic_error(b, "fmi2DoStep: currentCommunicationPoint %.17g is not the FMU's time %.17g", t,
+                          o->time);
     if (h == 0.0) return fmi2OK;
     const double limit = o->r[R_DISCARD_AT];
     if (limit >= 0.0 && t + h > limit) {
@@ -444,9 +263,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_pr
             o->time = limit;
         }
         o->last_successful = o->time;
-        o->mode = M_STEP_FAILED;
-        logf_(o, fmi2Discard, "logStatusDiscard", "the step to t=%.17g passes discard_at=%.17g; stopped at %.17g",
-              t + h, limit, o->time);
+        o->base.state = FMIC_STEP_FAILED;
+        fmic_log(b, fmi2Discard, FMIC_LOG_WARNING, "the step to t=%.17g passes discard_at=%.17g; stopped at %.17g",
+                 t + h, limit, o->time);
         return fmi2Discard;
     }
     exact_step(o, h);
@@ -455,44 +274,20 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_pr
     o->steps++;
     return fmi2OK;
 }
-#endif
 
-fmi2Status fmi2CancelStep(fmi2Component c) { return fail(c, "%s is not supported", "fmi2CancelStep"); }
-
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind k, fmi2Status *v)
-{
-    osc *o = c;
-    if (k != fmi2DoStepStatus) return fail(o, "fmi2GetStatus: %s", "only fmi2DoStepStatus");
-    *v = o->mode == M_STEP_FAILED ? fmi2Discard : fmi2OK;
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind k, fmi2Real *v)
-{
-    osc *o = c;
-    if (k != fmi2LastSuccessfulTime) return fail(o, "fmi2GetRealStatus: %s", "only fmi2LastSuccessfulTime");
-    *v = o->last_successful;
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind k, fmi2Integer *v)
-{
-    (void)k;
-    (void)v;
-    return fail(c, "%s is not supported", "fmi2GetIntegerStatus");
-}
-
-fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind k, fmi2Boolean *v)
-{
-    osc *o = c;
-    if (k != fmi2Terminated) return fail(o, "fmi2GetBooleanStatus: %s", "only fmi2Terminated");
-    *v = fmi2False;
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind k, fmi2String *v)
-{
-    (void)k;
-    (void)v;
-    return fail(c, "%s is not supported", "fmi2GetStringStatus");
-}
+const fmic_model fmic_this_model = {
+    .name = TESTFMU_ID,
+    .guid = "{5c8a3f0e-8f0d-4d3e-9a57-harness-oscillator-1}",
+    .interfaces = FMIC_IF_COSIM,
+    .instance_size = sizeof(osc),
+    .instantiate = osc_instantiate,
+    .free_instance = osc_free,
+    .setup_experiment = osc_setup,
+    .exit_initialization = osc_exit_init,
+    .time = osc_time,
+    .get = osc_get,
+    .set = osc_set,
+    .do_step = osc_do_step,
+    .last_successful_time = osc_last_successful,
+    .input_derivatives = osc_input_derivatives,
+};

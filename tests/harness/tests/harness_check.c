@@ -425,7 +425,7 @@ static void t_discard(void)
     char *f = fmu("Oscillator"), *o = work_path("out.csv");
     cu_result r = RUN(f, "--stop", "1", "--step", "0.1", "--set", "discard_at=0.35", "--output", o);
     CHECK(r.code == 1, "exit %d, expected 1", r.code);
-    CHECK(strstr(r.err, "[Oscillator] Discard logStatusDiscard: "), "the FMU's message is not logged as [instance] status category: message");
+    CHECK(strstr(r.err, "[Oscillator] Discard logStatusWarning: "), "the FMU's message is not logged as [instance] status category: message");
     CHECK(strstr(r.err, "returned fmi2Discard; last successful time 0.34999999999999998"), "no Discard report");
     CHECK(strstr(r.err, "rows up to t=0.34999999999999998"), "no note on the rows written");
     cu_free_result(&r);
