@@ -31,7 +31,7 @@ endif()
 set(_smoke_fmu "")
 if(TARGET fmus AND DEFINED AUV_FMU_ROOT AND TARGET REMUS100)
   add_executable(bench_fmu bench_fmu.c fmu_host.c manoeuvre.c)
-  target_link_libraries(bench_fmu PRIVATE bench_common auv_sim auv_coeffs auv_model
+  target_link_libraries(bench_fmu PRIVATE bench_common fmu_driver auv_sim auv_coeffs auv_model
                         PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m)
   target_compile_definitions(bench_fmu PRIVATE AUV_FMU_ROOT="${AUV_FMU_ROOT}")
   add_dependencies(bench_fmu fmus)

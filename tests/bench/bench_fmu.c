@@ -39,7 +39,7 @@
 #define MAX_REPS 31
 
 typedef struct {
-    bh_fmu f;
+    fmud_fmu f;
     int quick;
     double t_end;               /* manoeuvre length */
     fmi2ValueReference vr_out[MAN_NOUT];
@@ -61,8 +61,11 @@ typedef struct {
 
 static int lookup(bench *b, const char *name, fmi2ValueReference *vr)
 {
-    if (bh_vr(&b->f, name, vr) == 0)
+    const fmud_var *v = fmud_var_by_name(&b->f, name);
+    if (v) {
+        *vr = v->vr;
         return 0;
+    }
     fprintf(stderr, "bench_fmu: the FMU has no variable %s\n", name);
     return -1;
 }
@@ -74,7 +77,7 @@ static int lookup(bench *b, const char *name, fmi2ValueReference *vr)
 static fmi2Component start(bench *b, const fmi2CallbackFunctions *cb, const char *name,
                            double rtol, double atol, double stop, int at_rest)
 {
-    bh_fmu *f = &b->f;
+    fmud_fmu *f = &b->f;
     fmi2Component c = f->Instantiate(name, fmi2CoSimulation, f->guid, f->resource_uri, cb,
                                      fmi2False, fmi2False);
     if (!c) {
@@ -118,7 +121,7 @@ static void finish(bench *b, fmi2Component c, bh_log *log, bh_solver_stats *st)
  * and restarts it only on large jumps). 0 or -1. */
 static int fly(bench *b, fmi2Component c, fmu_run *r, int every_step)
 {
-    bh_fmu *f = &b->f;
+    fmud_fmu *f = &b->f;
     const man_event *ev;
     const size_t nev = man_schedule(&ev);
     const fmi2ValueReference trim_vr[2] = {b->vr_trim_dr, b->vr_trim_ds};
@@ -333,7 +336,7 @@ static int bench_instantiate(bench *b, double *ms_total)
     const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
     const int reps = b->quick ? 3 : 31;
     double ti[MAX_REPS], tn[MAX_REPS], tt[MAX_REPS], tf[MAX_REPS];
-    bh_fmu *f = &b->f;
+    fmud_fmu *f = &b->f;
     const fmi2ValueReference vr[2] = {b->vr_trim_speed, b->vr_z0};
     const double val[2] = {MAN_SPEED, MAN_Z0};
     for (int r = 0; r < reps; r++) {
@@ -599,8 +602,9 @@ static int bench_rk4(bench *b, const fmu_run *fmu, rk4_result *res)
 static int setup(bench *b, const char *dir, int with_twin)
 {
     char err[1024];
-    if (bh_open(&b->f, dir, err, sizeof err) != 0) {
+    if (fmud_open(&b->f, dir, err, sizeof err) != 0) {
         fprintf(stderr, "bench_fmu: %s\n", err);
+        fmud_close(&b->f);
         return -1;
     }
     for (int i = 0; i < MAN_NOUT; i++)
@@ -650,7 +654,7 @@ int main(int argc, char **argv)
         ninst = b.quick ? 10 : 1000;
     b.t_end = b.quick ? MAN_T_QUICK : MAN_T_END;
     if (setup(&b, dir, profile == NULL) != 0) {
-        bh_close(&b.f);
+        fmud_close(&b.f);
         man_model_free(&b.model);
         return 1;
     }
@@ -662,7 +666,7 @@ int main(int argc, char **argv)
         if (rc == 0 && strcmp(profile, "idle") != 0)
             printf("profile: manoeuvre %.0f s in %.4f s\n", b.t_end, r.secs);
         man_model_free(&b.model);
-        bh_close(&b.f);
+        fmud_close(&b.f);
         return rc == 0 ? 0 : 1;
     }
     printf("bench_fmu: %s (%s)%s\n", b.f.id, dir, b.quick ? " [quick mode: numbers are not "
@@ -725,6 +729,6 @@ int main(int argc, char **argv)
     bench_row_info(label, (double)inst.differ, "", "must be 0 (same inputs)");
     printf("  (ratio < 1 meets the target; for x real time the ratio is target/measured)\n");
     man_model_free(&b.model);
-    bh_close(&b.f);
+    fmud_close(&b.f);
     return b.failed ? 1 : 0;
 }
