@@ -1,4 +1,4 @@
-/* Expansions of ap_variables.def: descriptors, value access, defaults, units. */
+/* Expansions of ap_variables.def: descriptors, value access, defaults. */
 #include "ap_fmu_vars.h"
 
 #include <string.h>
@@ -82,24 +82,3 @@ int *ap_fmu_int(ap_fmu_data *d, fmi2ValueReference vr) { return where(d, FMIC_IN
 int *ap_fmu_bool(ap_fmu_data *d, fmi2ValueReference vr) { return where(d, FMIC_BOOLEAN, vr); }
 char *ap_fmu_string(ap_fmu_data *d, fmi2ValueReference vr) { return where(d, FMIC_STRING, vr); }
 
-#define DEG 57.29577951308232
-/* exponents: kg m s A K mol cd rad */
-static const fmic_unit units[] = {
-    {"m", {0, 1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-    {"s", {0, 0, 1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-    {"m/s", {0, 1, -1, 0, 0, 0, 0, 0}, 1, 0, {{"km/h", 3.6, 0}, {"kn", 3600.0 / 1852.0, 0}}, 2},
-    {"rad", {0, 0, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg", DEG, 0}}, 1},
-    {"rad/s", {0, 0, -1, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s", DEG, 0}}, 1},
-    {"1/s", {0, 0, -1, 0, 0, 0, 0, 0}, 1, 0, {{"rpm", 60.0, 0}}, 1},
-    {"rad/m", {0, -1, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg/m", DEG, 0}}, 1},
-    {"rad/(m.s)", {0, -1, -1, 0, 0, 0, 0, 1}, 1, 0, {{0}}, 0},
-    {"rad.s/m", {0, -1, 1, 0, 0, 0, 0, 1}, 1, 0, {{0}}, 0},
-    {"1/m", {0, -1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-    {"1/(m.s)", {0, -1, -1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-};
-
-const fmic_unit *ap_fmu_units(size_t *n)
-{
-    *n = sizeof units / sizeof units[0];
-    return units;
-}

@@ -43,7 +43,5 @@ int *ap_fmu_int(ap_fmu_data *d, fmi2ValueReference vr);
 int *ap_fmu_bool(ap_fmu_data *d, fmi2ValueReference vr);
 char *ap_fmu_string(ap_fmu_data *d, fmi2ValueReference vr);
 
-/* Unit definitions used by the table (for the generator). */
-const fmic_unit *ap_fmu_units(size_t *n);
 
 #endif

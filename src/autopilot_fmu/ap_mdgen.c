@@ -40,7 +40,7 @@ int main(int argc, char **argv)
         return die(err);
     ap_fmu_describe(vars, defaults);
     size_t nunits;
-    const fmic_unit *units = ap_fmu_units(&nunits);
+    const fmic_unit *units = fmic_units(&nunits);
     size_t tlen;
     char *tpl = fmic_read_file(tpl_path, &tlen, err, sizeof err);
     if (!tpl)

@@ -426,6 +426,33 @@ static int check_vars(const fmic_var *vars, size_t nvars, const fmic_unit *units
     return 0;
 }
 
+#define DEG 57.29577951308232
+/* exponents: kg m s A K mol cd rad */
+static const fmic_unit units[] = {
+    {"m", {0, 1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"s", {0, 0, 1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"m/s", {0, 1, -1, 0, 0, 0, 0, 0}, 1, 0, {{"km/h", 3.6, 0}, {"kn", 3600.0 / 1852.0, 0}}, 2},
+    {"rad", {0, 0, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg", DEG, 0}}, 1},
+    {"rad/s", {0, 0, -1, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s", DEG, 0}}, 1},
+    {"m/s2", {0, 1, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"rad/s2", {0, 0, -2, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s2", DEG, 0}}, 1},
+    {"1/s", {0, 0, -1, 0, 0, 0, 0, 0}, 1, 0, {{"rpm", 60.0, 0}}, 1},
+    {"N", {1, 1, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"N.m", {1, 2, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"rad/m", {0, -1, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg/m", DEG, 0}}, 1},
+    {"rad/(m.s)", {0, -1, -1, 0, 0, 0, 0, 1}, 1, 0, {{0}}, 0},
+    {"rad.s/m", {0, -1, 1, 0, 0, 0, 0, 1}, 1, 0, {{0}}, 0},
+    {"1/m", {0, -1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+    {"1/(m.s)", {0, -1, -1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
+};
+#undef DEG
+
+const fmic_unit *fmic_units(size_t *n)
+{
+    *n = sizeof units / sizeof units[0];
+    return units;
+}
+
 static int write_units(FILE *out, const fmic_var *vars, size_t nvars, const fmic_unit *units,
                        size_t nunits)
 {

@@ -25,6 +25,10 @@ typedef struct {
     int ndisplay;
 } fmic_unit;
 
+/* The project's one table of the units its FMUs' fixed variables use (a generator writes
+ * only those its variables name, in this order). */
+const fmic_unit *fmic_units(size_t *n);
+
 typedef struct {
     const char *key;          /* without the @ signs, e.g. "MODEL_IDENTIFIER" */
     const char *value;        /* inserted verbatim (caller escapes XML if needed) */

@@ -76,26 +76,11 @@ void fmu_enable_defaults(const vehicle_params *sp, int enable[VF_COUNT])
 
 /* ---- units ----------------------------------------------------------------------------- */
 
-#define DEG 57.29577951308232
-static const fmic_unit table_units[] = {
-    {"m", {0, 1, 0, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-    {"s", {0, 0, 1, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-    {"m/s", {0, 1, -1, 0, 0, 0, 0, 0}, 1, 0, {{"km/h", 3.6, 0}, {"kn", 3600.0 / 1852.0, 0}}, 2},
-    {"rad", {0, 0, 0, 0, 0, 0, 0, 1}, 1, 0, {{"deg", DEG, 0}}, 1},
-    {"rad/s", {0, 0, -1, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s", DEG, 0}}, 1},
-    {"m/s2", {0, 1, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-    {"rad/s2", {0, 0, -2, 0, 0, 0, 0, 1}, 1, 0, {{"deg/s2", DEG, 0}}, 1},
-    {"1/s", {0, 0, -1, 0, 0, 0, 0, 0}, 1, 0, {{"rpm", 60.0, 0}}, 1},
-    {"N", {1, 1, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-    {"N.m", {1, 2, -2, 0, 0, 0, 0, 0}, 1, 0, {{0}}, 0},
-};
-#define N_TABLE_UNITS (sizeof table_units / sizeof table_units[0])
-
 /* SI unit of coefficient i (the set's canonical SI name and exponents) plus a display unit
  * when the file writes it in a non-SI unit (deg, rpm). Returns 0 when the entry has a
  * unit, 1 when it is dimensionless or non-dimensional (no unit attribute). */
-static int coef_unit(const coeffset *cs, size_t i, fmic_unit *u, char *name, size_t namelen,
-                     char *disp, size_t displen)
+int fmu_coef_unit(const coeffset *cs, size_t i, fmic_unit *u, char *name, size_t namelen,
+                  char *disp, size_t displen)
 {
     const char *si = coeffset_unit(cs, i);
     if (!si || !si[0] || coeffset_nondim_scale(cs, i) >= 0)
@@ -304,7 +289,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
     for (size_t i = 0; i < ncoef; i++) {
         fmic_unit u;
         char un[128], dn[64];
-        int nounit = coef_unit(pkg, i, &u, un, sizeof un, dn, sizeof dn);
+        int nounit = fmu_coef_unit(pkg, i, &u, un, sizeof un, dn, sizeof dn);
         const char *d = coeffset_description(pkg, i);
         snprintf(ds, sizeof ds, "Coefficient %s%s%s", coeffset_name(pkg, i), d && d[0] ? ": " : "",
                  d ? d : "");
@@ -387,30 +372,3 @@ const fmic_var *fmu_varlist_find(const fmu_varlist *L, fmic_type type, fmi2Value
     return NULL;
 }
 
-fmic_unit *fmu_units_build(const coeffset *pkg, size_t *n, char **strings, char *err,
-                           size_t errlen)
-{
-    const size_t ncoef = coeffset_count(pkg);
-    fmic_unit *u = calloc(N_TABLE_UNITS + ncoef, sizeof *u);
-    char *pool = calloc(ncoef ? ncoef : 1, 192);
-    if (!u || !pool) {
-        free(u);
-        free(pool);
-        snprintf(err, errlen, "out of memory building units");
-        return NULL;
-    }
-    memcpy(u, table_units, sizeof table_units);
-    size_t k = N_TABLE_UNITS;
-    for (size_t i = 0; i < ncoef; i++) {
-        char *name = pool + 192 * i, *disp = name + 128;
-        if (coef_unit(pkg, i, &u[k], name, 128, disp, 64) == 0) {
-            u[k].name = name;
-            if (u[k].ndisplay)
-                u[k].display[0].name = disp;
-            k++;
-        }
-    }
-    *n = k;
-    *strings = pool;
-    return u;
-}

@@ -106,10 +106,10 @@ void fmu_varlist_free(fmu_varlist *L);
 /* Descriptor of (type, vr), or NULL. */
 const fmic_var *fmu_varlist_find(const fmu_varlist *L, fmic_type type, fmi2ValueReference vr);
 
-/* Units of the table and of the set's coefficients, for the generator. *n receives the
- * count; the array is malloc'ed (names point into the set or static text or *strings). */
-fmic_unit *fmu_units_build(const coeffset *pkg, size_t *n, char **strings, char *err,
-                           size_t errlen);
+/* SI unit of coefficient i of cs (name and exponents) plus a display unit when the file
+ * writes it in a non-SI unit; 0 when it has a unit, 1 when it is dimensionless. */
+int fmu_coef_unit(const coeffset *cs, size_t i, fmic_unit *u, char *name, size_t namelen,
+                  char *disp, size_t displen);
 
 /* Force/moment letter of a dof (X Y Z K M N). */
 char fmu_dof_letter(int dof);

@@ -22,6 +22,39 @@ static int die(const char *msg)
     return 1;
 }
 
+/* The project's unit table (fmic_units) and the set's coefficient units, for the generator.
+ * *n receives the count; the array is malloc'ed (names point into the set or static text
+ * or *strings). */
+static fmic_unit *units_build(const coeffset *pkg, size_t *n, char **strings, char *err,
+                              size_t errlen)
+{
+    const size_t ncoef = coeffset_count(pkg);
+    size_t ntable;
+    const fmic_unit *table = fmic_units(&ntable);
+    fmic_unit *u = calloc(ntable + ncoef, sizeof *u);
+    char *pool = calloc(ncoef ? ncoef : 1, 192);
+    if (!u || !pool) {
+        free(u);
+        free(pool);
+        snprintf(err, errlen, "out of memory building units");
+        return NULL;
+    }
+    memcpy(u, table, ntable * sizeof *table);
+    size_t k = ntable;
+    for (size_t i = 0; i < ncoef; i++) {
+        char *name = pool + 192 * i, *disp = name + 128;
+        if (fmu_coef_unit(pkg, i, &u[k], name, 128, disp, 64) == 0) {
+            u[k].name = name;
+            if (u[k].ndisplay)
+                u[k].display[0].name = disp;
+            k++;
+        }
+    }
+    *n = k;
+    *strings = pool;
+    return u;
+}
+
 int main(int argc, char **argv)
 {
     const char *tpl_path = fmic_arg(argc, argv, "--template"),
@@ -49,7 +82,7 @@ int main(int argc, char **argv)
         return die(err);
     size_t nunits;
     char *unit_strings;
-    fmic_unit *units = fmu_units_build(cs, &nunits, &unit_strings, err, sizeof err);
+    fmic_unit *units = units_build(cs, &nunits, &unit_strings, err, sizeof err);
     if (!units)
         return die(err);
     size_t tlen;
