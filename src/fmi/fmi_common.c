@@ -129,7 +129,7 @@ static void escape_percent(const char *src, char *dst, size_t dstlen)
     dst[j] = '\0';
 }
 
-static void vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, va_list ap)
+void fmic_vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, va_list ap)
 {
     if (!b || !b->logger)
         return;
@@ -150,7 +150,7 @@ void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, .
 {
     va_list ap;
     va_start(ap, fmt);
-    vlog(b, status, cat, fmt, ap);
+    fmic_vlog(b, status, cat, fmt, ap);
     va_end(ap);
 }
 
@@ -158,7 +158,7 @@ fmi2Status fmic_error(fmic_base *b, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vlog(b, fmi2Error, FMIC_LOG_ERROR, fmt, ap);
+    fmic_vlog(b, fmi2Error, FMIC_LOG_ERROR, fmt, ap);
     va_end(ap);
     if (b->state != FMIC_FATAL)
         b->state = FMIC_ERROR;

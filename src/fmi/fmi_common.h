@@ -5,6 +5,7 @@
 #ifndef AUV_FMI_COMMON_H
 #define AUV_FMI_COMMON_H
 
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "fmi2_api.h"
@@ -115,6 +116,9 @@ int fmic_check_guid(fmic_base *b, fmi2String given, const char *expected);
  * '%' in the formatted text is escaped, since hosts treat the message as a format. */
 void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
+
+/* fmic_log with a va_list (the message is formatted only when it will be delivered). */
+void fmic_vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, va_list ap);
 
 /* Logs an error, moves the instance to FMIC_ERROR and returns fmi2Error. */
 fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

@@ -57,12 +57,10 @@ static void say(const vehicle_sim *S, int kind, const char *fmt, ...)
 {
     if (!S->log)
         return;
-    char msg[1024];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    S->log(S->log_user, kind, fmt, ap);
     va_end(ap);
-    S->log(S->log_user, kind, msg);
 }
 
 /* CVODE's messages go to the solver log; the last one is kept for the failure message. */

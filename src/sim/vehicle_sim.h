@@ -6,14 +6,16 @@
 #ifndef AUV_VEHICLE_SIM_H
 #define AUV_VEHICLE_SIM_H
 
+#include <stdarg.h>
 #include <stddef.h>
 #include "integrator.h"
 #include "model/vehicle.h"
 #include "model/waves.h"
 
-/* What the sim reports: events (input clamping) or solver messages (restarts, CVODE). */
+/* What the sim reports: events (input clamping) or solver messages (restarts, CVODE), as a
+ * printf format and its arguments, so a receiver that drops the kind never formats it. */
 enum { VSIM_LOG_EVENTS, VSIM_LOG_SOLVER };
-typedef void (*vsim_log_fn)(void *user, int kind, const char *msg);
+typedef void (*vsim_log_fn)(void *user, int kind, const char *fmt, va_list ap);
 
 /* Input channels that are limited (logged once per excursion beyond the limit). */
 enum { VSIM_CL_RUDDER, VSIM_CL_STERN, VSIM_CL_BOW, VSIM_CL_PROP, VSIM_CL_THR0,

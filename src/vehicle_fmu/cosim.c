@@ -35,7 +35,7 @@ fmi2Status fmu_do_step(fmic_base *b, double tc, double h, double tol)
     }
     switch (vsim_step(S, h, tol, changed)) {
     case VSIM_OK:
-        (void)fmu_copy_outputs(I);
+        fmu_copy_outputs(I);
         I->outputs_stale = 0;
         return fmi2OK;
     case VSIM_RESTART_FAILED:
@@ -51,7 +51,7 @@ fmi2Status fmu_do_step(fmic_base *b, double tc, double h, double tol)
                  S->err, t0);
         return fmi2Discard;
     default: /* VSIM_NOT_FINITE */
-        (void)fmu_copy_outputs(I);
+        fmu_copy_outputs(I);
         I->outputs_stale = 0;
         I->base.state = FMIC_STEP_FAILED;
         fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,

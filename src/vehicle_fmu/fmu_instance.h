@@ -71,8 +71,8 @@ void fmu_update_inputs(fmu_instance *I);
 /* Recomputes every output from (t, x) and the inputs; 0, or -1 when one of them is not
  * finite (a state far outside any physical range: a step that ends there has failed). */
 int fmu_compute_outputs(fmu_instance *I);
-/* The output values from the sim's outputs as they are; 0 or -1 as fmu_compute_outputs. */
-int fmu_copy_outputs(fmu_instance *I);
+/* The output values from the sim's outputs as they are. */
+void fmu_copy_outputs(fmu_instance *I);
 /* Applies tolerances etc. to the integrator; 0 or -1. */
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen);
 /* First time derivative of the Real output vr at the current point; 0 or -1. */

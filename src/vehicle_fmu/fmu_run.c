@@ -201,11 +201,12 @@ static int waves_on(const fmu_instance *I)
 
 int fmu_compute_outputs(fmu_instance *I)
 {
-    (void)vsim_update_outputs(&I->sim); /* the table's check below says what is not finite */
-    return fmu_copy_outputs(I);
+    const int rc = vsim_update_outputs(&I->sim); /* it checks every value an output copies */
+    fmu_copy_outputs(I);
+    return rc;
 }
 
-int fmu_copy_outputs(fmu_instance *I)
+void fmu_copy_outputs(fmu_instance *I)
 {
     fmu_values *v = &I->vals;
     const double *x = I->sim.x;
@@ -232,30 +233,6 @@ int fmu_copy_outputs(fmu_instance *I)
         const long j = I->thr_map[t];
         I->thr_actual[t] = (j >= 0 && j < I->sim.params.nthrusters) ? o.thr_n[j] : 0.0;
     }
-    /* every Real output: the table's (from variables.def, so a new output is checked too),
-       the force breakdown, the thrusters' */
-    enum { OUT_OUTPUT = 1, OUT_INPUT = 0, OUT_PARAMETER = 0, OUT_CALCULATED_PARAMETER = 0 };
-    int finite = 1;
-#define FMU_OUT_REAL(field, caus) if (OUT_##caus) finite &= isfinite(v->field) != 0;
-#define FMU_OUT_INTEGER(field, caus)
-#define FMU_OUT_BOOLEAN(field, caus)
-#define FMU_OUT_STRING(field, caus)
-#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
-    FMU_OUT_##type(field, caus)
-#include "variables.def"
-#undef FMU_VAR
-#undef FMU_OUT_REAL
-#undef FMU_OUT_INTEGER
-#undef FMU_OUT_BOOLEAN
-#undef FMU_OUT_STRING
-    for (int f = 0; f < VF_COUNT; f++)
-        for (int d = 0; d < 6; d++)
-            finite &= isfinite(I->sim.forces.tau[f][d]) != 0;
-    for (int d = 0; d < 6; d++)
-        finite &= isfinite(I->sim.forces.total[d]) != 0;
-    for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++)
-        finite &= isfinite(I->thr_actual[t]) != 0;
-    return finite ? 0 : -1;
 }
 
 int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen)

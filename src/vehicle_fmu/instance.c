@@ -11,11 +11,11 @@
 #include "fmu_instance.h"
 
 /* The sim's messages: events to logEvents, the solver's to logSolver. */
-static void sim_log(void *user, int kind, const char *msg)
+static void sim_log(void *user, int kind, const char *fmt, va_list ap)
 {
     fmu_instance *I = user;
-    fmic_log(&I->base, fmi2OK, kind == VSIM_LOG_SOLVER ? FMIC_LOG_SOLVER : FMIC_LOG_EVENTS, "%s",
-             msg);
+    fmic_vlog(&I->base, fmi2OK, kind == VSIM_LOG_SOLVER ? FMIC_LOG_SOLVER : FMIC_LOG_EVENTS, fmt,
+              ap);
 }
 
 static void vf_free_instance(fmic_base *b)

@@ -6,6 +6,7 @@
  * - inputs beyond their limits are clamped and logged once per excursion;
  * - bad settings are refused with the setting's name. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -14,12 +15,13 @@
 #include "sim/vehicle_sim.h"
 #include "testcheck.h"
 
-static int nlog;
-static void count_log(void *user, int kind, const char *msg)
+/* Counts the clamp lines into *user. */
+static void count_log(void *user, int kind, const char *fmt, va_list ap)
 {
-    (void)user;
+    char msg[512];
+    vsnprintf(msg, sizeof msg, fmt, ap);
     if (kind == VSIM_LOG_EVENTS && strstr(msg, "clamped"))
-        nlog++;
+        ++*(int *)user;
 }
 
 static void rk4(const vehicle_params *p, const vehicle_inputs *in0, double t_end, double h,
@@ -43,7 +45,7 @@ static void rk4(const vehicle_params *p, const vehicle_inputs *in0, double t_end
 
 /* Builds S from the REMUS 100 set with fin time constant tc (0: ideal fins) and puts it in
  * trim at 1.54 m/s with the rudder 0.1 rad off its trim value. 0 or -1. */
-static int setup(vehicle_sim *S, double tc, vehicle_inputs *cmd)
+static int setup(vehicle_sim *S, double tc, vehicle_inputs *cmd, int *nlog)
 {
     char err[1024];
     coeffset *cs = coeffset_load(AUV_RESOURCES_DIR "/remus100.xml", NULL, err, sizeof err);
@@ -54,7 +56,7 @@ static int setup(vehicle_sim *S, double tc, vehicle_inputs *cmd)
     int rc = coeffset_to_params(cs, &set, err, sizeof err);
     coeffset_free(cs);
     CHECK(rc == 0, "params: %s", err);
-    if (rc != 0 || vsim_init(S, count_log, NULL, err, sizeof err) != 0)
+    if (rc != 0 || vsim_init(S, count_log, nlog, err, sizeof err) != 0)
         return -1;
     vsim_settings st;
     vsim_settings_defaults(&set, &st);
@@ -86,10 +88,11 @@ int main(void)
 {
     vehicle_sim S;
     vehicle_inputs cmd;
+    int nlog = 0;
     const double h = 0.1, t_end = 10.0;
 
     /* a first-order fin lag: every state is integrated */
-    if (setup(&S, 0.1, &cmd) == 0) {
+    if (setup(&S, 0.1, &cmd, &nlog) == 0) {
         double ref[VEH_NSTATE];
         memcpy(ref, S.x, sizeof ref);
         int ok = 1;
@@ -113,7 +116,7 @@ int main(void)
     }
 
     /* ideal fins: fewer states integrated, the fin states unchanged to the bit */
-    if (setup(&S, 0.0, &cmd) == 0) {
+    if (setup(&S, 0.0, &cmd, &nlog) == 0) {
         double fins[FIN_NCHAN];
         memcpy(fins, S.x + S_DR, sizeof fins);
         S.x[S_DR] = 0.03125; /* a value the RHS must keep, not one it would compute */
