@@ -5,6 +5,7 @@
 #ifndef AUV_FMI_COMMON_H
 #define AUV_FMI_COMMON_H
 
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "fmi2_api.h"
@@ -84,6 +85,7 @@ typedef struct {
     int logging_on;
     unsigned cat_mask;                    /* enabled categories, bit per fmic_log_category */
     int state;                            /* enum fmic_state */
+    int is_me;                            /* instantiated for Model Exchange (else co-simulation) */
     unsigned long magic;                  /* guards against foreign pointers */
     void *states;                         /* live FMU states (fmi_states.c), freed with it */
 } fmic_base;
@@ -114,6 +116,9 @@ int fmic_check_guid(fmic_base *b, fmi2String given, const char *expected);
  * '%' in the formatted text is escaped, since hosts treat the message as a format. */
 void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
+
+/* fmic_log with a va_list (the message is formatted only when it will be delivered). */
+void fmic_vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, va_list ap);
 
 /* Logs an error, moves the instance to FMIC_ERROR and returns fmi2Error. */
 fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -161,9 +166,6 @@ fmi2Status fmic_get_boolean_status(fmic_base *b, fmi2StatusKind s, fmi2Boolean *
 fmi2Status fmic_get_string_status(fmic_base *b, fmi2StatusKind s, fmi2String *value);
 /* fmi2CancelStep: steps are synchronous, so there is never one to cancel. */
 fmi2Status fmic_cancel_step(fmi2Component c);
-/* A capability the FMU declares absent: OK for an empty call (n == 0), else an error
- * "<what>". */
-fmi2Status fmic_not_provided(fmi2Component c, size_t n, const char *what);
 
 /* ---- resource location ------------------------------------------------------------- */
 

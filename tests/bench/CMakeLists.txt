@@ -21,7 +21,7 @@ set(_smoke_solver "")
 # bench_solver: CVODE configurations on the model directly (solver tuning evidence).
 if(TARGET sundials_static)
   add_executable(bench_solver bench_solver.c fastops.c manoeuvre.c)
-  target_link_libraries(bench_solver PRIVATE bench_common auv_coeffs auv_model
+  target_link_libraries(bench_solver PRIVATE bench_common auv_sim auv_coeffs auv_model
                         sundials_static m)
   target_compile_definitions(bench_solver PRIVATE AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")
   list(APPEND _bench_cmds COMMAND bench_solver)
@@ -30,7 +30,7 @@ endif()
 set(_smoke_fmu "")
 if(TARGET fmus AND DEFINED AUV_FMU_ROOT AND TARGET REMUS100)
   add_executable(bench_fmu bench_fmu.c fmu_host.c manoeuvre.c)
-  target_link_libraries(bench_fmu PRIVATE bench_common auv_coeffs auv_model
+  target_link_libraries(bench_fmu PRIVATE bench_common fmu_driver auv_sim auv_coeffs auv_model
                         auv_libxml2 ${CMAKE_DL_LIBS} m)
   target_compile_definitions(bench_fmu PRIVATE AUV_FMU_ROOT="${AUV_FMU_ROOT}")
   add_dependencies(bench_fmu fmus)

@@ -96,12 +96,13 @@ if(REL_ALLOC_TREE)
     set(_tree ${REL_ALLOC_TREE})
     add_library(rel_REMUS100_shared_libxml2 SHARED $<TARGET_OBJECTS:auv_fmi_obj>
                 ${CMAKE_BINARY_DIR}/fmu/gen/REMUS100/REMUS100_identity.c)
-    target_include_directories(rel_REMUS100_shared_libxml2 PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+    target_include_directories(rel_REMUS100_shared_libxml2 PRIVATE ${CMAKE_SOURCE_DIR}/src/vehicle_fmu
+                               ${CMAKE_SOURCE_DIR}/src/fmi)
     # Our static libraries as files, so that auv_coeffs' own libxml2 is not linked in.
     target_link_libraries(rel_REMUS100_shared_libxml2 PRIVATE
-      $<TARGET_FILE:auv_fmi_common> $<TARGET_FILE:auv_solver> $<TARGET_FILE:auv_coeffs>
+      $<TARGET_FILE:auv_fmi_common> $<TARGET_FILE:auv_sim> $<TARGET_FILE:auv_solver> $<TARGET_FILE:auv_coeffs>
       $<TARGET_FILE:auv_model> sundials_static PkgConfig::REL_SYS_LIBXML2 Threads::Threads m)
-    add_dependencies(rel_REMUS100_shared_libxml2 auv_fmi_common auv_solver auv_coeffs auv_model REMUS100_fmu)
+    add_dependencies(rel_REMUS100_shared_libxml2 auv_fmi_common auv_sim auv_solver auv_coeffs auv_model REMUS100_fmu)
     set_target_properties(rel_REMUS100_shared_libxml2 PROPERTIES PREFIX "" OUTPUT_NAME REMUS100
       C_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${_tree}/binaries/linux64)
     target_link_options(rel_REMUS100_shared_libxml2 PRIVATE
