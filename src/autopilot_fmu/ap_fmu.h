@@ -23,9 +23,12 @@ typedef struct {
 /* Handle check: the instance, or NULL for a foreign or NULL pointer. */
 ap_instance *ap_of(fmi2Component c);
 
-/* The autopilot's callbacks for the framework (fmi_model.h): ap_cosim.c, ap_fmu_state.c. */
+/* The autopilot's callbacks for the framework (fmi_model.h). */
+/* ap_cosim.c: one controller sample. */
 fmi2Status ap_do_step(fmic_base *b, double tc, double h, double tol);
+/* ap_fmu_state.c: the autopilot's FMU-state image format. */
 extern const fmic_state_codec ap_state_codec;
+/* ap_fmu_state.c: checks and applies an image; 0, or -1 with err. */
 int ap_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
 
 /* Loads the waypoint file named by d.waypoint_file (relative to resources/) into *w;

@@ -86,22 +86,35 @@ int fmu_directional_derivative(fmu_instance *I, const fmi2ValueReference unknown
                                const fmi2ValueReference known[], size_t nk, const double dv_known[],
                                double dv_unknown[], char *err, size_t errlen);
 
-/* the vehicle's callbacks for the framework (fmi_model.h): cosim.c, modex.c, fmu_state.c */
+/* The vehicle's callbacks for the framework (fmi_model.h says what each must do). */
+/* cosim.c: a co-simulation step through the sim, mapped to status and log lines. */
 fmi2Status fmu_do_step(fmic_base *b, double tc, double h, double tol);
+/* cosim.c: fmi2LastSuccessfulTime. */
 double fmu_last_successful_time(const fmic_base *b);
+/* cosim.c: first time derivatives of Real outputs (maxOutputDerivativeOrder 1). */
 fmi2Status fmu_output_derivatives(fmic_base *b, const fmi2ValueReference vr[], size_t nvr,
                                   const fmi2Integer order[], fmi2Real value[]);
+/* modex.c: the event iteration (quaternion renormalisation). */
 void fmu_new_discrete_states(fmic_base *b, fmi2EventInfo *info);
+/* modex.c: 1 when |q| drifted enough to ask for event mode. */
 int fmu_completed_integrator_step(fmic_base *b);
+/* modex.c: the host's time. */
 void fmu_set_time(fmic_base *b, double t);
+/* modex.c: the host's states. */
 void fmu_set_states(fmic_base *b, const double x[]);
+/* modex.c: the states (after the initial values are refreshed); 0 or -1. */
 int fmu_get_states(fmic_base *b, double x[]);
+/* modex.c: the state derivatives with the inputs set so far. */
 void fmu_get_derivatives(fmic_base *b, double dx[]);
+/* modex.c: fmi2GetDirectionalDerivative's work (fmu_directional_derivative). */
 int fmu_dirder(fmic_base *b, const fmi2ValueReference unknown[], size_t nu,
                const fmi2ValueReference known[], size_t nk, const double dv_known[],
                double dv_unknown[], char *err, size_t errlen);
+/* fmu_state.c: the vehicle's FMU-state image format. */
 extern const fmic_state_codec fmu_state_codec;
+/* fmu_state.c: checks and applies an image; 0, or -1 with err. */
 int fmu_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
+/* fmu_state.c: a state was captured here: restart the integrator at this point. */
 void fmu_state_captured(fmic_base *b);
 
 /* instance.c ------------------------------------------------------------------------ */
