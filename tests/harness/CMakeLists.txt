@@ -146,10 +146,10 @@ if(TARGET REMUS100_fmu)
 endif()
 
 # fmurun --sweep: per-row files against single runs and closed forms, --jobs 1/3/64 alike,
-# the summary, a failing row, bad tables, unit columns; remus: the vehicle FMU in 2 threads.
+# the summary, parts of a table (--rows), a failing row, bad tables, unit columns; remus: the vehicle FMU in 2 threads.
 add_executable(sweep_check tests/sweep_check.c)
 target_link_libraries(sweep_check PRIVATE fr_check_util m)
-foreach(t rows_match_single jobs_identical summary failing_row bad_table units)
+foreach(t rows_match_single jobs_identical summary rows failing_row bad_table units)
   add_test(NAME harness.sweep.${t}
     COMMAND sweep_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/sweep_${t})
 endforeach()

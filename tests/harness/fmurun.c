@@ -1,11 +1,14 @@
 /* fmurun: run an FMI 2.0 co-simulation FMU from the command line (see usage()). The work
  * is done by libfmurun (lib/); this file only reads options and, with --plot, hands the
  * result to gnuplot. */
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <signal.h>
+#include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,7 +41,8 @@ static void usage(FILE *f)
     fputs(
         "Usage: fmurun [options] MODEL.fmu|MODEL_DIR\n"
         "       fmurun --system FILE.ssd|FILE.ssp [options]\n"
-        "       fmurun --sweep TABLE.csv [--jobs N] [--output-dir DIR] [options] MODEL.fmu|DIR\n"
+        "       fmurun --sweep TABLE.csv [--jobs N] [--output-dir DIR] [--rows A-B] [--no-timing]\n"
+        "              [options] MODEL.fmu|DIR\n"
         "\n"
         "Runs an FMI 2.0 co-simulation FMU (any vendor's) from start to stop time and writes\n"
         "its outputs as CSV. A .fmu is unpacked into a private temporary folder that is removed\n"
@@ -100,6 +104,12 @@ static void usage(FILE *f)
         "  --jobs N             with --sweep: N worker threads, 1..64 (default: one per\n"
         "                       processor); each takes the next row from a shared queue\n"
         "  --output-dir DIR     with --sweep: where the CSVs go (default sweep_out; created)\n"
+        "  --rows A-B           with --sweep: run only rows A to B (or --rows A: row A) of the\n"
+        "                       table, numbered as in the whole table (run_A.csv ... run_B.csv,\n"
+        "                       summary lines A..B), so that parts of one table run apart give\n"
+        "                       the files of one sweep\n"
+        "  --no-timing          with --sweep: summary.csv without its wall_time_s column, so a\n"
+        "                       summary is the same bytes every time (and merged parts equal it)\n"
         "  --me, --interface me|cs\n"
         "                       run the FMU's Model Exchange interface (same binary) with\n"
         "                       fmurun's own fixed-step integrator, step = --step on the same\n"
@@ -236,12 +246,38 @@ static int run_gnuplot(const char *script, const char *csv, const char *png, con
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
+/* Reads --rows A-B or --rows A (whole numbers from 1, A <= B) into *first, *last. */
+static int parse_rows(const char *text, size_t *first, size_t *last)
+{
+    char *end;
+    errno = 0;
+    unsigned long long a = strtoull(text, &end, 10), b = a;
+    int ok = isdigit((unsigned char)text[0]) && errno != ERANGE;
+    if (ok && *end == '-') {
+        const char *second = end + 1;
+        b = strtoull(second, &end, 10);
+        ok = isdigit((unsigned char)*second) && errno != ERANGE;
+    }
+    if (!ok || *end || a < 1 || b < a || b > SIZE_MAX) {
+        fprintf(stderr, "fmurun: --rows '%s': expected A-B or A, whole row numbers from 1 with A <= B\n", text);
+        return -1;
+    }
+    *first = (size_t)a;
+    *last = (size_t)b;
+    return 0;
+}
+
 /* The --sweep options and what they exclude; *jobs gets the thread count. */
-static int sweep_check(const char *table, const char *jobs_text, const char *output_dir, const fr_run_options *opt,
-                       const char *plot, const char *system_file, unsigned *jobs)
+static int sweep_check(const char *table, const char *jobs_text, const char *output_dir, const char *rows_text,
+                       bool no_timing, const fr_run_options *opt, const char *plot, const char *system_file,
+                       unsigned *jobs)
 {
     if (!table) {
-        const char *alone = jobs_text ? "--jobs" : output_dir ? "--output-dir" : NULL;
+        const char *alone = jobs_text    ? "--jobs"
+                            : output_dir ? "--output-dir"
+                            : rows_text  ? "--rows"
+                            : no_timing  ? "--no-timing"
+                                         : NULL;
         if (alone) fprintf(stderr, "fmurun: %s needs --sweep TABLE.csv\n", alone);
         return alone ? -1 : 0;
     }
@@ -270,7 +306,7 @@ int main(int argc, char **argv)
     enum {
         O_START = 256, O_STOP, O_STEP, O_TOL, O_SET, O_INPUT, O_OUTPUT, O_VARS, O_LOGCALLS, O_FMULOG, O_NAME,
         O_PLOT, O_PLOT_COMPONENT, O_SYSTEM, O_MASTER, O_SWEEP, O_JOBS, O_OUTPUT_DIR, O_HELP, O_VERSION,
-        O_ME, O_INTERFACE, O_INTEGRATOR
+        O_ME, O_INTERFACE, O_INTEGRATOR, O_ROWS, O_NO_TIMING
     };
     static const struct option longopts[] = {
         {"start", required_argument, NULL, O_START},
@@ -291,6 +327,8 @@ int main(int argc, char **argv)
         {"sweep", required_argument, NULL, O_SWEEP},
         {"jobs", required_argument, NULL, O_JOBS},
         {"output-dir", required_argument, NULL, O_OUTPUT_DIR},
+        {"rows", required_argument, NULL, O_ROWS},
+        {"no-timing", no_argument, NULL, O_NO_TIMING},
         {"me", no_argument, NULL, O_ME},
         {"interface", required_argument, NULL, O_INTERFACE},
         {"integrator", required_argument, NULL, O_INTEGRATOR},
@@ -301,7 +339,8 @@ int main(int argc, char **argv)
     fr_run_options opt = fr_run_defaults();
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
     const char *plot = NULL, *system_file = NULL, *master = NULL, *plot_component = "vehicle";
-    const char *sweep_table = NULL, *output_dir = NULL, *jobs_text = NULL, *integrator = NULL;
+    const char *sweep_table = NULL, *output_dir = NULL, *jobs_text = NULL, *integrator = NULL, *rows_text = NULL;
+    bool no_timing = false;
     if (!sets) {
         fputs("fmurun: out of memory\n", stderr);
         return FR_EXIT_SIM_FAILED;
@@ -329,6 +368,8 @@ int main(int argc, char **argv)
         case O_SWEEP: sweep_table = optarg; break;
         case O_JOBS: jobs_text = optarg; break;
         case O_OUTPUT_DIR: output_dir = optarg; break;
+        case O_ROWS: rows_text = optarg; break;
+        case O_NO_TIMING: no_timing = true; break;
         case O_ME: opt.model_exchange = true; break;
         case O_INTERFACE:
             if (strcmp(optarg, "me") == 0 || strcmp(optarg, "cs") == 0) {
@@ -384,7 +425,9 @@ int main(int argc, char **argv)
         return FR_EXIT_USAGE;
     }
     unsigned jobs = 0;
-    if (sweep_check(sweep_table, jobs_text, output_dir, &opt, plot, system_file, &jobs) != 0) {
+    size_t first_row = 0, last_row = 0;
+    if (sweep_check(sweep_table, jobs_text, output_dir, rows_text, no_timing, &opt, plot, system_file, &jobs) != 0 ||
+        (rows_text && parse_rows(rows_text, &first_row, &last_row) != 0)) {
         free(sets);
         return FR_EXIT_USAGE;
     }
@@ -440,6 +483,9 @@ int main(int argc, char **argv)
         so.table_path = sweep_table;
         so.output_dir = output_dir;
         so.jobs = jobs;
+        so.first_row = first_row;
+        so.last_row = last_row;
+        so.no_timing = no_timing;
         fr_sweep_result sr;
         code = fr_sweep_path(argv[optind], &so, &sr, &err);
         /* after the runs the sweep has printed its "N runs: ..." line */

@@ -40,6 +40,7 @@ typedef struct sweep {
     const char *base_name;
     size_t n_vars; /* output columns besides time */
     fr_linelog log;
+    size_t first, end;  /* the rows to run: first..end-1 (0-based) */
     atomic_size_t next; /* the queue: the next row to take */
     row_result *results;
 } sweep;
@@ -312,7 +313,7 @@ static void *worker(void *arg)
     for (;;) {
         if (s->opt->run.interrupted && *s->opt->run.interrupted) break;
         size_t r = atomic_fetch_add(&s->next, 1);
-        if (r >= s->table->n_rows) break;
+        if (r >= s->end) break;
         if (!sets) {
             s->results[r].ran = true;
             s->results[r].code = FR_EXIT_SIM_FAILED;
@@ -340,19 +341,19 @@ static int write_summary(const sweep *s, const fr_variable *const *cols, fr_erro
         free(path);
         return -1;
     }
-    fputs("row,status,exit_code,end_time,wall_time_s", f);
+    fputs(s->opt->no_timing ? "row,status,exit_code,end_time" : "row,status,exit_code,end_time,wall_time_s", f);
     for (size_t c = 0; c < s->n_vars; c++) {
         fputc(',', f);
         fr_csv_write_field(f, cols[c]->name);
     }
     fputs(",message\n", f);
-    for (size_t r = 0; r < s->table->n_rows; r++) {
+    for (size_t r = s->first; r < s->end; r++) {
         const row_result *x = &s->results[r];
         if (!x->ran) {
-            fprintf(f, "%zu,not run,,,", r + 1);
+            fprintf(f, s->opt->no_timing ? "%zu,not run,," : "%zu,not run,,,", r + 1);
         } else {
-            fprintf(f, "%zu,%s,%d,%.17g,%.6f", r + 1, x->code == FR_EXIT_OK ? "ok" : "failed", x->code, x->end_time,
-                    x->wall);
+            fprintf(f, "%zu,%s,%d,%.17g", r + 1, x->code == FR_EXIT_OK ? "ok" : "failed", x->code, x->end_time);
+            if (!s->opt->no_timing) fprintf(f, ",%.6f", x->wall);
         }
         if (x->values) {
             fprintf(f, ",%s", x->values);
@@ -405,6 +406,15 @@ int fr_sweep_model(fr_model *m, const fr_sweep_options *opt, fr_sweep_result *re
     }
     if (fr_table_load(opt->table_path, md, &table, err) != 0) goto done;
     have_table = true;
+    size_t first = 0, end = table.n_rows;
+    if (opt->first_row || opt->last_row) {
+        if (opt->first_row < 1 || opt->last_row < opt->first_row || opt->last_row > table.n_rows) {
+            fr_error_set(err, "--rows %zu-%zu: the table has rows 1-%zu", opt->first_row, opt->last_row, table.n_rows);
+            goto done;
+        }
+        first = opt->first_row - 1;
+        end = opt->last_row;
+    }
     if (check_sets(md, opt->run.sets, opt->run.n_sets, set_vars, err) != 0) goto done;
     size_t n_base = 0;
     for (size_t i = 0; i < opt->run.n_sets; i++) {
@@ -433,7 +443,7 @@ int fr_sweep_model(fr_model *m, const fr_sweep_options *opt, fr_sweep_result *re
     if (fr_linelog_init(&s.log, opt->run.log, err) != 0) goto done;
     have_log = true;
     unsigned jobs = opt->jobs;
-    if ((size_t)jobs > table.n_rows) jobs = (unsigned)table.n_rows;
+    if ((size_t)jobs > end - first) jobs = (unsigned)(end - first);
     if (jobs > 1 && md->cs.can_be_instantiated_only_once_per_process) {
         fr_linelog_printf(&s.log, "fmurun: the FMU can be instantiated only once per process "
                                   "(canBeInstantiatedOnlyOncePerProcess): running the rows one after another");
@@ -448,7 +458,9 @@ int fr_sweep_model(fr_model *m, const fr_sweep_options *opt, fr_sweep_result *re
     s.base_name = opt->run.instance_name ? opt->run.instance_name : md->model_identifier;
     s.n_vars = n_vars;
     s.results = results;
-    atomic_init(&s.next, 0);
+    s.first = first;
+    s.end = end;
+    atomic_init(&s.next, first);
 
     double t0 = now();
     pthread_t threads[FR_SWEEP_MAX_JOBS];
@@ -466,10 +478,10 @@ int fr_sweep_model(fr_model *m, const fr_sweep_options *opt, fr_sweep_result *re
     for (unsigned j = 0; j < started; j++) pthread_join(threads[j], NULL);
     res->wall = now() - t0;
     res->jobs = started ? started : 1;
-    res->rows = table.n_rows;
+    res->rows = end - first;
     char failed_list[256] = "";
     size_t used = 0;
-    for (size_t r = 0; r < table.n_rows; r++) {
+    for (size_t r = first; r < end; r++) {
         if (!results[r].ran) {
             res->not_run++;
         } else if (results[r].code == FR_EXIT_OK) {

@@ -5,10 +5,13 @@
  * and thread-safe. Each row writes DIR/run_<row>.csv (rows numbered from 1, the first
  * line after the header) exactly as a single fmurun run with the same --set values would;
  * at the end DIR/summary.csv holds one line per row: row, status, exit_code, end_time,
- * wall_time_s, the final value of every output column, message. */
+ * wall_time_s (left out with no_timing), the final value of every output column, message.
+ * A range of rows can be run alone with their numbers in the whole table, so that parts
+ * of one table run on different machines give the files of one sweep. */
 #ifndef FR_SWEEP_H
 #define FR_SWEEP_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "fr_error.h"
@@ -26,10 +29,12 @@ typedef struct fr_sweep_options {
     const char *table_path;
     const char *output_dir; /* NULL: "sweep_out"; created if missing */
     unsigned jobs;          /* worker threads, 1..FR_SWEEP_MAX_JOBS (fewer if there are fewer rows) */
+    size_t first_row, last_row; /* run rows first..last (1-based, inclusive) only; 0, 0: every row */
+    bool no_timing;             /* summary without the wall_time_s column: the same bytes every time */
 } fr_sweep_options;
 
 typedef struct fr_sweep_result {
-    size_t rows;    /* rows of the table */
+    size_t rows;    /* rows of the table in the range run */
     size_t ok;      /* rows that reached the stop time */
     size_t failed;  /* rows that ran and did not */
     size_t not_run; /* rows left when a signal stopped the sweep */

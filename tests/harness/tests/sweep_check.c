@@ -7,6 +7,8 @@
  *   - x(t) of each row against the closed form of x'' + 2 zeta w0 x' + w0^2 x = F/m for
  *     that row's parameters, and unit columns against the unit definitions of the
  *     modelDescription (deg factor 57.29577951308232, rpm 60, degC offset -273.15);
+ *   - --rows A-B: the parts of a table write the full sweep's run files, and with
+ *     --no-timing their summaries' lines under one header are the full summary's bytes;
  *   - summary.csv against the runs' own last rows and the closed form; a row that fails
  *     (discard_at) is reported and the others complete; a bad table is refused before
  *     anything runs.
@@ -199,18 +201,26 @@ static const char *const MAIN_SETS[][6] = {
 };
 #define MAIN_ROWS (sizeof MAIN_CASES / sizeof MAIN_CASES[0])
 
-/* Sweeps MAIN_TABLE into dir with jobs threads; returns stderr (malloc'd). */
-static char *main_sweep(const char *dir, const char *jobs)
+/* Sweeps MAIN_TABLE into dir with jobs threads and the options extra (NULL: none);
+ * returns stderr (malloc'd). */
+static char *main_sweep_with(const char *dir, const char *jobs, const char *const *extra)
 {
     char *table = wpath("main.csv"), *f = fmu("Oscillator");
     cu_write_text(table, MAIN_TABLE);
     cu_rm_tree(dir);
-    char *err = RUN_EXPECT(0, "--sweep", table, "--jobs", jobs, "--output-dir", dir, "--set", "w0=10", "--set",
-                           "m=2", "--stop", "3", "--step", "0.01", f);
+    const char *args[32] = {"--sweep", table, "--jobs", jobs, "--output-dir", dir, "--set", "w0=10", "--set",
+                            "m=2", "--stop", "3", "--step", "0.01"};
+    size_t n = 14;
+    for (size_t i = 0; extra && extra[i] && n < 30; i++) args[n++] = extra[i];
+    args[n++] = f;
+    args[n] = NULL;
+    char *err = run_expect(0, args);
     free(table);
     free(f);
     return err;
 }
+
+static char *main_sweep(const char *dir, const char *jobs) { return main_sweep_with(dir, jobs, NULL); }
 
 static void check_closed_forms(const char *dir)
 {
@@ -329,6 +339,71 @@ static void t_summary(void)
     free(dir);
 }
 
+/* --rows A-B runs a part of the table with the rows' numbers in the whole table, and
+ * --no-timing leaves the wall time out of the summary: the parts' run files are the full
+ * sweep's, and their summaries' lines, under one header, are the full summary's bytes. */
+static void t_rows(void)
+{
+    char *full = wpath("full"), *full1 = wpath("full1");
+    free(main_sweep_with(full, "2", (const char *const[]){"--no-timing", NULL}));
+    free(main_sweep_with(full1, "1", (const char *const[]){"--no-timing", NULL}));
+    check_closed_forms(full);
+    char *sum = cu_path(full, "summary.csv"), *text = cu_read_text(sum, NULL);
+    const char *head = "row,status,exit_code,end_time,x,v,angle_out,speed_out,F_out,time_out,"
+                       "resource_value,temp_out,count_out,steps,damped_out,label_out,message\n";
+    CHECK(text && strncmp(text, head, strlen(head)) == 0, "--no-timing summary header:\n%s", text ? text : "(none)");
+    char *sum1 = cu_path(full1, "summary.csv");
+    CHECK(same_file(sum, sum1), "--no-timing summaries of --jobs 2 and --jobs 1 differ");
+    /* the parts 1, 2-3, 4 */
+    const char *ranges[] = {"1", "2-3", "4"};
+    const size_t firsts[] = {1, 2, 4}, lasts[] = {1, 3, 4};
+    size_t size = strlen(head) + 1, used = strlen(head);
+    char *merged = malloc(size);
+    CHECK(merged != NULL, "out of memory");
+    memcpy(merged, head, used + 1);
+    for (size_t k = 0; k < 3; k++) {
+        char name[16];
+        snprintf(name, sizeof name, "part%zu", k + 1);
+        char *dir = wpath(name);
+        char *err = main_sweep_with(dir, "2", (const char *const[]){"--no-timing", "--rows", ranges[k], NULL});
+        char line[80];
+        size_t n = lasts[k] - firsts[k] + 1;
+        snprintf(line, sizeof line, "fmurun: %zu runs: %zu ok, 0 failed; %zu threads,", n, n, n);
+        CHECK(strstr(err, line) != NULL, "--rows %s: no \"%s\" in\n%s", ranges[k], line, err);
+        free(err);
+        CHECK(cu_count_entries(dir) == (int)n + 1, "--rows %s: %d files, expected %zu runs + summary", ranges[k],
+              cu_count_entries(dir), n);
+        for (size_t r = firsts[k]; r <= lasts[k]; r++) {
+            char *a = run_file(full, r), *b = run_file(dir, r);
+            CHECK(same_file(a, b), "--rows %s: run_%zu differs from the full sweep's", ranges[k], r);
+            free(a);
+            free(b);
+        }
+        char *ps = cu_path(dir, "summary.csv"), *pt = cu_read_text(ps, NULL);
+        CHECK(pt && strncmp(pt, head, strlen(head)) == 0, "--rows %s: summary header", ranges[k]);
+        if (pt && strlen(pt) >= strlen(head)) {
+            size_t add = strlen(pt) - strlen(head);
+            char *grown = realloc(merged, size + add);
+            CHECK(grown != NULL, "out of memory");
+            merged = grown;
+            size += add;
+            memcpy(merged + used, pt + strlen(head), add + 1);
+            used += add;
+        }
+        free(pt);
+        free(ps);
+        free(dir);
+    }
+    CHECK(text && strcmp(merged, text) == 0, "the parts' summaries do not add up to the full summary:\n%s\nvs\n%s",
+          merged, text ? text : "(none)");
+    free(merged);
+    free(text);
+    free(sum);
+    free(sum1);
+    free(full);
+    free(full1);
+}
+
 static void t_failing_row(void)
 {
     char *table = wpath("fail.csv"), *dir = wpath("sweep"), *f = fmu("Oscillator");
@@ -427,6 +502,20 @@ static void t_bad_table(void)
     free(in);
     char *err = RUN_EXPECT(2, "--jobs", "2", "x.fmu");
     CHECK(strstr(err, "--jobs needs --sweep TABLE.csv") != NULL, "--jobs alone");
+    free(err);
+    /* --rows outside the table or not a range */
+    const char *table3 = "w0\n1\n2\n3\n";
+    expect_refused(table3, 2, "--rows 2-4: the table has rows 1-3", (const char *const[]){"--rows", "2-4", NULL});
+    expect_refused(table3, 2, "--rows 4-4: the table has rows 1-3", (const char *const[]){"--rows", "4", NULL});
+    const char *bad_rows[] = {"0-2", "3-2", "0", "-1", "2-", "x", "1-2x", " 1", "1--2", "1-+2"};
+    for (size_t i = 0; i < sizeof bad_rows / sizeof bad_rows[0]; i++)
+        expect_refused(table3, 2, "expected A-B or A, whole row numbers from 1 with A <= B",
+                       (const char *const[]){"--rows", bad_rows[i], NULL});
+    err = RUN_EXPECT(2, "--rows", "1-2", "x.fmu");
+    CHECK(strstr(err, "--rows needs --sweep TABLE.csv") != NULL, "--rows alone");
+    free(err);
+    err = RUN_EXPECT(2, "--no-timing", "x.fmu");
+    CHECK(strstr(err, "--no-timing needs --sweep TABLE.csv") != NULL, "--no-timing alone");
     free(err);
 }
 
@@ -539,6 +628,7 @@ static const cu_case TESTS[] = {
     {"rows_match_single", t_rows_match_single},
     {"jobs_identical", t_jobs_identical},
     {"summary", t_summary},
+    {"rows", t_rows},
     {"failing_row", t_failing_row},
     {"bad_table", t_bad_table},
     {"units", t_units},
