@@ -160,6 +160,32 @@ if(TARGET REMUS100_fmu)
     ENVIRONMENT "SWEEP_CHECK_REMUS=${AUV_FMU_ROOT}/REMUS100.fmu")
 endif()
 
+# Beyond one machine (scaleout/): a table run in parts with fmurun --sweep --rows, on Dask
+# (dask_sweep.py) and as a Slurm array job (slurm_sweep.sbatch), merged by sweep_merge.py,
+# against a single-machine sweep byte for byte (scaleout/test_scaleout.py). Debian's
+# python3 first: python3-distributed is installed for it. A case that cannot run here
+# (no Dask, no Slurm, not root for slurmd) is reported skipped with its reason.
+install(PROGRAMS scaleout/dask_sweep.py scaleout/sweep_merge.py scaleout/slurm_sweep.sbatch
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/fmurun/scaleout)
+find_program(FR_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FR_PYTHON3)
+  find_program(FR_PYTHON3 python3)
+endif()
+if(TARGET REMUS100_fmu AND FR_PYTHON3)
+  foreach(t dask_parts dask_killed_worker dask_lost_part slurm_script slurm_cluster)
+    add_test(NAME harness.scaleout.${t}
+      COMMAND ${FR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scaleout/test_scaleout.py ${t} $<TARGET_FILE:fmurun>
+              ${AUV_FMU_ROOT}/REMUS100.fmu ${FR_WORK}/scaleout_${t})
+    set_tests_properties(harness.scaleout.${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+    # a local cluster or Slurm daemons take seconds to start: out of the -LE slow loop
+    if(NOT t STREQUAL slurm_script)
+      set_tests_properties(harness.scaleout.${t} PROPERTIES LABELS slow)
+    endif()
+  endforeach()
+elseif(NOT FR_PYTHON3)
+  message(WARNING "python3 not found: the harness.scaleout.* tests are not defined")
+endif()
+
 # The same cases with fmurun under valgrind: no invalid access, no definite leak, on the
 # happy path and on the refusal paths (valgrind's own exit code 99 fails the check).
 find_program(FR_VALGRIND valgrind)
