@@ -58,8 +58,10 @@ def run_part(first, last, table, fmu, fmu_name, fmurun, fmurun_args, jobs, scrat
         proc = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                               check=False)
         log = proc.stderr.decode(errors='replace')
-        if proc.returncode not in (0, 1):  # 2, 3: nothing ran; the same in every retry
-            raise RuntimeError('fmurun exited with %d on rows %d-%d:\n%s' % (proc.returncode, first, last, log))
+        if proc.returncode not in (0, 1):  # 2, 3: nothing ran, and a retry would not change that
+            sys.stderr.write(log)
+            last_line = ([ln for ln in log.splitlines() if ln.strip()] or ['(no message)'])[-1]
+            raise RuntimeError('fmurun exited with %d: %s' % (proc.returncode, last_line))
         files = {}
         for name in os.listdir(out):
             with open(os.path.join(out, name), 'rb') as f:
@@ -101,8 +103,8 @@ def sweep(client, args, fmurun_args):
         try:
             res = fut.result()
         except Exception as e:  # the task's error, or KilledWorker: the part is reported
-            msg = 'rows %d-%d: task failed: %s: %s' % (a, b, type(e).__name__, str(e).strip().splitlines()[0]
-                                                       if str(e).strip() else '')
+            first_line = (str(e).strip().splitlines() or [''])[0]
+            msg = 'rows %d-%d: task failed: %s: %s' % (a, b, type(e).__name__, first_line)
             print('dask_sweep: %s' % msg, file=sys.stderr)
             why.update({r: msg for r in range(a, b + 1)})
             continue
