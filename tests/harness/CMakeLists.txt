@@ -172,7 +172,7 @@ if(NOT FR_PYTHON3)
   find_program(FR_PYTHON3 python3)
 endif()
 if(TARGET REMUS100_fmu AND FR_PYTHON3)
-  foreach(t dask_parts dask_killed_worker dask_lost_part slurm_script slurm_cluster)
+  foreach(t dask_parts dask_scheduler dask_killed_worker dask_lost_part slurm_script slurm_cluster)
     add_test(NAME harness.scaleout.${t}
       COMMAND ${FR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scaleout/test_scaleout.py ${t} $<TARGET_FILE:fmurun>
               ${AUV_FMU_ROOT}/REMUS100.fmu ${FR_WORK}/scaleout_${t})

@@ -5,6 +5,8 @@ Runs a scale-out recipe of this folder with the command lines the README shows, 
 compares DIR/run_R.csv and DIR/summary.csv byte for byte with a single-machine
 `fmurun --sweep` of the same table on REMUS 100 (--no-timing in both):
   dask_parts          dask_sweep.py, a LocalCluster of 2 worker processes, 3 tasks of 2 rows;
+  dask_scheduler      the same on a running cluster: dask-scheduler and dask-worker
+                      --nworkers 2 on 127.0.0.1, dask_sweep.py --scheduler;
   dask_killed_worker  one task per row; the worker running rows 3-3 is killed (SIGKILL)
                       after fmurun has written that row: Dask runs the task again elsewhere,
                       and the merged files still equal the single sweep (no row lost or
@@ -93,6 +95,37 @@ def run(cmd, timeout=240, env=None):
     return p.returncode, text
 
 
+def start(cmd, log_path, env=None):
+    """cmd in the background, output to log_path; it ends with this test even if the test
+    is killed (setpriv: parent-death signal)."""
+    setpriv = shutil.which('setpriv')
+    with open(log_path, 'wb') as out:
+        return subprocess.Popen(([setpriv, '--pdeathsig', 'TERM', '--'] if setpriv else []) + cmd, env=env,
+                                stdin=subprocess.DEVNULL, stdout=out, stderr=subprocess.STDOUT)
+
+
+def stop(procs):
+    """Ends the processes start() began, the last first."""
+    for p in reversed(procs):
+        p.send_signal(signal.SIGTERM)
+        try:
+            p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+def free_ports(n):
+    """n TCP ports of 127.0.0.1 free at this moment."""
+    socks = [socket.socket() for _ in range(n)]
+    for s in socks:
+        s.bind(('127.0.0.1', 0))
+    ports = [s.getsockname()[1] for s in socks]
+    for s in socks:
+        s.close()
+    return ports
+
+
 def compare(runs, ref, n_rows, lost=frozenset()):
     """runs/ against the single sweep ref/: every file the same bytes, one summary line per
     row, except the rows in lost, which must be reported not run and have no run file."""
@@ -122,14 +155,34 @@ def dask_case(case, fmurun, fmu, work, table, n_rows, ref):
         print('SKIP: Dask is not installed for %s (Debian: apt-get install python3-distributed)' % sys.executable)
         return SKIP
     runs, scratch = os.path.join(work, 'runs'), os.path.join(work, 'scratch')
-    per_task = '2' if case == 'dask_parts' else '1'
-    program = fmurun if case == 'dask_parts' else fake_fmurun(work, fmurun)
+    killing = case in ('dask_killed_worker', 'dask_lost_part')
+    per_task = '1' if killing else '2'
+    program = fake_fmurun(work, fmurun) if killing else fmurun
     cmd = [sys.executable, os.path.join(HERE, 'dask_sweep.py'), '--fmurun', program, '--table', table,
-           '--fmu', fmu, '--output-dir', runs, '--local-workers', '2', '--rows-per-task', per_task,
-           '--scratch', scratch]
-    if case == 'dask_lost_part':
-        cmd += ['--allowed-failures', '0']
-    code, _ = run(cmd + ['--'] + FMURUN_OPTIONS)
+           '--fmu', fmu, '--output-dir', runs]
+    daemons = []
+    try:
+        if case == 'dask_scheduler':
+            # a cluster as on many machines: a scheduler, and workers that connect to it
+            port = free_ports(1)[0]
+            search = os.path.dirname(os.path.realpath(sys.executable)) + ':/usr/bin'
+            scheduler, worker = shutil.which('dask-scheduler', path=search), shutil.which('dask-worker', path=search)
+            if not scheduler or not worker:
+                print('SKIP: dask-scheduler or dask-worker not found beside %s' % sys.executable)
+                return SKIP
+            daemons.append(start([sys.executable, scheduler, '--host', '127.0.0.1', '--port', str(port),
+                                  '--no-dashboard'], os.path.join(work, 'scheduler.out')))
+            daemons.append(start([sys.executable, worker, '127.0.0.1:%d' % port, '--nworkers', '2', '--nthreads', '1', '--host', '127.0.0.1',
+                                  '--no-dashboard', '--local-directory', os.path.join(work, 'workers')],
+                                 os.path.join(work, 'workers.out')))
+            cmd += ['--scheduler', '127.0.0.1:%d' % port, '--rows-per-task', per_task]
+        else:
+            cmd += ['--local-workers', '2', '--rows-per-task', per_task, '--scratch', scratch]
+        if case == 'dask_lost_part':
+            cmd += ['--allowed-failures', '0']
+        code, _ = run(cmd + ['--'] + FMURUN_OPTIONS)
+    finally:
+        stop(daemons)
     want_code = 1 if case == 'dask_lost_part' else 0
     check(code == want_code, 'dask_sweep exit %d, expected %d' % (code, want_code))
     lost = set()
@@ -141,7 +194,7 @@ def dask_case(case, fmurun, fmu, work, table, n_rows, ref):
     rows = compare(runs, ref, n_rows, lost)
     for r in lost:
         check('KilledWorker' in rows.get(r, ''), 'row %d: not run without the reason: %s' % (r, rows.get(r)))
-    if case != 'dask_parts':
+    if killing:
         pid_file = os.path.join(work, 'killed', 'pid')
         check(os.path.exists(pid_file), 'no worker was killed')
         if os.path.exists(pid_file):
@@ -216,17 +269,6 @@ def slurm_script_case(fmurun, fmu, work, table, n_rows, ref):
     return 0
 
 
-def free_ports(n):
-    """n TCP ports of 127.0.0.1 free at this moment."""
-    socks = [socket.socket() for _ in range(n)]
-    for s in socks:
-        s.bind(('127.0.0.1', 0))
-    ports = [s.getsockname()[1] for s in socks]
-    for s in socks:
-        s.close()
-    return ports
-
-
 SLURM_CONF = """ClusterName=fmuruntest
 SlurmctldHost=localhost(127.0.0.1)
 SlurmctldPort={ctld_port}
@@ -265,7 +307,7 @@ def slurm_cluster_case(fmurun, fmu, work, table, n_rows, ref):
         print('SKIP: slurmd must run as root to start jobs (run the test as root, as CI does)')
         return SKIP
     search = os.environ.get('PATH', '') + ':/usr/sbin:/sbin'  # the daemons are in sbin
-    prog = {p: shutil.which(p, path=search) for p in ('slurmctld', 'slurmd', 'sbatch', 'sinfo', 'scancel', 'setpriv')}
+    prog = {p: shutil.which(p, path=search) for p in ('slurmctld', 'slurmd', 'sbatch', 'sinfo', 'scancel')}
     missing = [p for p, path in prog.items() if not path]
     if missing:
         print('SKIP: %s not installed (Debian: apt-get install slurm-wlm)' % ', '.join(missing))
@@ -278,14 +320,10 @@ def slurm_cluster_case(fmurun, fmu, work, table, n_rows, ref):
     with open(conf, 'w') as f:
         f.write(SLURM_CONF.format(ctld_port=ctld_port, d_port=d_port, dir=d, cpus=os.cpu_count() or 1))
     env = dict(os.environ, SLURM_CONF=conf)
-    # the daemons end with this test, even if it is killed (setpriv: parent-death signal)
     daemons = []
     try:
         for name, cmd in (('slurmctld', ['-D', '-f', conf]), ('slurmd', ['-D', '-f', conf, '-N', 'fmurun1'])):
-            with open(os.path.join(d, name + '.out'), 'wb') as out:
-                daemons.append(subprocess.Popen([prog['setpriv'], '--pdeathsig', 'TERM', '--', prog[name]] + cmd,
-                                                env=env, stdin=subprocess.DEVNULL, stdout=out,
-                                                stderr=subprocess.STDOUT))
+            daemons.append(start([prog[name]] + cmd, os.path.join(d, name + '.out'), env))
         deadline, state = time.time() + 60, ''
         while time.time() < deadline and state != 'idle':
             time.sleep(0.5)
@@ -318,13 +356,7 @@ def slurm_cluster_case(fmurun, fmu, work, table, n_rows, ref):
                            check=False)
         except subprocess.TimeoutExpired:
             print('scancel did not answer within 30 s', file=sys.stderr)
-        for p in reversed(daemons):
-            p.send_signal(signal.SIGTERM)
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
+        stop(daemons)
     return 0
 
 
