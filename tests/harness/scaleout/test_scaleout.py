@@ -84,9 +84,8 @@ def summary_lines(data):
     return dict(zip(rows, lines))
 
 
-
 def run(cmd, timeout=240, env=None):
-    """Runs cmd, echoing it and its stderr; returns (exit status, stderr text)."""
+    """Runs cmd, echoing it and its output; returns (exit status, output text)."""
     print('$ ' + ' '.join(cmd), file=sys.stderr)
     p = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                        timeout=timeout, env=env, check=False)
@@ -172,8 +171,9 @@ def dask_case(case, fmurun, fmu, work, table, n_rows, ref):
                 return SKIP
             daemons.append(start([sys.executable, scheduler, '--host', '127.0.0.1', '--port', str(port),
                                   '--no-dashboard'], os.path.join(work, 'scheduler.out')))
-            daemons.append(start([sys.executable, worker, '127.0.0.1:%d' % port, '--nworkers', '2', '--nthreads', '1', '--host', '127.0.0.1',
-                                  '--no-dashboard', '--local-directory', os.path.join(work, 'workers')],
+            daemons.append(start([sys.executable, worker, '127.0.0.1:%d' % port, '--nworkers', '2', '--nthreads', '1',
+                                  '--host', '127.0.0.1', '--no-dashboard',
+                                  '--local-directory', os.path.join(work, 'workers')],
                                  os.path.join(work, 'workers.out')))
             cmd += ['--scheduler', '127.0.0.1:%d' % port, '--rows-per-task', per_task]
         else:
@@ -188,8 +188,10 @@ def dask_case(case, fmurun, fmu, work, table, n_rows, ref):
     lost = set()
     if case == 'dask_lost_part':
         # the killed task, and any task queued on the same worker, lose their worker once
-        with open(os.path.join(runs, 'summary.csv')) as f:
-            lost = {int(ln.split(',', 1)[0]) for ln in f.read().splitlines()[1:] if ',not run,' in ln}
+        summary = os.path.join(runs, 'summary.csv')
+        if os.path.exists(summary):
+            with open(summary) as f:
+                lost = {int(ln.split(',', 1)[0]) for ln in f.read().splitlines()[1:] if ',not run,' in ln}
         check(3 in lost and len(lost) < n_rows, 'rows reported not run: %s (expected 3, not all)' % sorted(lost))
     rows = compare(runs, ref, n_rows, lost)
     for r in lost:
