@@ -113,6 +113,7 @@ def sweep(client, args, fmurun_args):
         if 'summary.csv' in res['files']:
             parts[d] = sweep_merge.read_summary(d)
     if not parts:
+        shutil.rmtree(parts_dir)
         print('dask_sweep: no part completed', file=sys.stderr)
         return 1
     counts = sweep_merge.merge(parts, n_rows, args.output_dir, why)

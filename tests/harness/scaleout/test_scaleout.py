@@ -6,7 +6,8 @@ compares DIR/run_R.csv and DIR/summary.csv byte for byte with a single-machine
 `fmurun --sweep` of the same table on REMUS 100 (--no-timing in both):
   dask_parts          dask_sweep.py, a LocalCluster of 2 worker processes, 3 tasks of 2 rows;
   dask_scheduler      the same on a running cluster: dask-scheduler and dask-worker
-                      --nworkers 2 on 127.0.0.1, dask_sweep.py --scheduler;
+                      --nworkers 2 on 127.0.0.1, dask_sweep.py --scheduler; then parts that
+                      fmurun refuses (a bad --set): reported with fmurun's message, exit 1;
   dask_killed_worker  one task per row; the worker running rows 3-3 is killed (SIGKILL)
                       after fmurun has written that row: Dask runs the task again elsewhere,
                       and the merged files still equal the single sweep (no row lost or
@@ -181,6 +182,13 @@ def dask_case(case, fmurun, fmu, work, table, n_rows, ref):
         if case == 'dask_lost_part':
             cmd += ['--allowed-failures', '0']
         code, _ = run(cmd + ['--'] + FMURUN_OPTIONS)
+        if case == 'dask_scheduler':
+            # parts that fmurun refuses (exit 2) are not retried: reported, with fmurun's message
+            bad = [a if a != runs else os.path.join(work, 'refused') for a in cmd]
+            bad_code, text = run(bad + ['--'] + FMURUN_OPTIONS + ['--set', 'nosuch=1'])
+            check(bad_code == 1 and text.count("fmurun exited with 2: fmurun: --set: the model has no variable "
+                                               "'nosuch'") == 3 and 'no part completed' in text,
+                  'refused parts: exit %d, expected 1 with the 3 parts reported' % bad_code)
     finally:
         stop(daemons)
     want_code = 1 if case == 'dask_lost_part' else 0
