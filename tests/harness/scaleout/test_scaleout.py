@@ -189,6 +189,7 @@ def dask_case(case, fmurun, fmu, work, table, n_rows, ref):
             check(bad_code == 1 and text.count("fmurun exited with 2: fmurun: --set: the model has no variable "
                                                "'nosuch'") == 3 and 'no part completed' in text,
                   'refused parts: exit %d, expected 1 with the 3 parts reported' % bad_code)
+            check(not os.path.exists(os.path.join(work, 'refused', '.parts')), 'refused parts left .parts behind')
     finally:
         stop(daemons)
     want_code = 1 if case == 'dask_lost_part' else 0
