@@ -113,10 +113,10 @@ if(TARGET REMUS100_fmu)
 endif()
 
 # fmurun --sweep: per-row files against single runs and closed forms, --jobs 1/3/64 alike,
-# the summary, a failing row, bad tables, unit columns; remus: the vehicle FMU in 2 threads.
+# the summary, parts of a table (--rows), a failing row, bad tables, unit columns; remus: the vehicle FMU in 2 threads.
 add_executable(sweep_check tests/sweep_check.c)
 target_link_libraries(sweep_check PRIVATE fr_check_util m)
-foreach(t rows_match_single jobs_identical summary failing_row bad_table units)
+foreach(t rows_match_single jobs_identical summary rows failing_row bad_table units)
   add_test(NAME harness.sweep.${t}
     COMMAND sweep_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/sweep_${t})
 endforeach()
@@ -125,6 +125,32 @@ if(TARGET REMUS100_fmu)
     COMMAND sweep_check remus $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/sweep_remus)
   set_tests_properties(harness.sweep.remus PROPERTIES
     ENVIRONMENT "SWEEP_CHECK_REMUS=${AUV_FMU_ROOT}/REMUS100.fmu")
+endif()
+
+# Beyond one machine (scaleout/): a table run in parts with fmurun --sweep --rows, on Dask
+# (dask_sweep.py) and as a Slurm array job (slurm_sweep.sbatch), merged by sweep_merge.py,
+# against a single-machine sweep byte for byte (scaleout/test_scaleout.py). Debian's
+# python3 first: python3-distributed is installed for it. A case that cannot run here
+# (no Dask, no Slurm, not root for slurmd) is reported skipped with its reason.
+install(PROGRAMS scaleout/dask_sweep.py scaleout/sweep_merge.py scaleout/slurm_sweep.sbatch
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/fmurun/scaleout)
+find_program(FR_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FR_PYTHON3)
+  find_program(FR_PYTHON3 python3)
+endif()
+if(TARGET REMUS100_fmu AND FR_PYTHON3)
+  foreach(t dask_parts dask_scheduler dask_killed_worker dask_lost_part slurm_script slurm_cluster)
+    add_test(NAME harness.scaleout.${t}
+      COMMAND ${FR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scaleout/test_scaleout.py ${t} $<TARGET_FILE:fmurun>
+              ${AUV_FMU_ROOT}/REMUS100.fmu ${FR_WORK}/scaleout_${t})
+    set_tests_properties(harness.scaleout.${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+    # a local cluster or Slurm daemons take seconds to start: out of the -LE slow loop
+    if(NOT t STREQUAL slurm_script)
+      set_tests_properties(harness.scaleout.${t} PROPERTIES LABELS slow)
+    endif()
+  endforeach()
+elseif(NOT FR_PYTHON3)
+  message(WARNING "python3 not found: the harness.scaleout.* tests are not defined")
 endif()
 
 # The same cases with fmurun under valgrind: no invalid access, no definite leak, on the
