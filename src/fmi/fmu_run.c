@@ -322,6 +322,8 @@ int fmu_compute_outputs(fmu_instance *I)
     v->delta_b_actual = o.delta[FIN_BOW];
     v->n_actual = o.n;
     v->wave_elevation = o.zeta;
+    v->submerged_fraction = o.wet;
+    v->draft = o.draft;
     for (size_t t = 0; t < I->nthr && t < VEH_MAX_THRUSTERS; t++) {
         const long j = I->thr_map[t];
         I->thr_actual[t] = (j >= 0 && j < I->params.nthrusters) ? o.thr_n[j] : 0.0;
@@ -475,7 +477,7 @@ static double output_at(const fmu_instance *I, const double x[VEH_NSTATE], doubl
     }
     vehicle_output_values o;
     vehicle_outputs(&I->params, x, &in, &o);
-    return vr == VR_U ? o.U : o.zeta;
+    return vr == VR_U ? o.U : vr == VR_submerged_fraction ? o.wet : vr == VR_draft ? o.draft : o.zeta;
 }
 
 /* d/dt of output_at along the trajectory (inputs held): central difference in time, the
@@ -505,7 +507,8 @@ int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
     vehicle_derivatives(&I->params, I->x, &in, dx);
     const fmu_values *v = &I->vals;
     const double cph = cos(v->phi), sph = sin(v->phi), cth = cos(v->theta);
-    if (is_force_vr(vr) || vr == VR_wave_elevation || (vr == VR_U && waves_on(I))) {
+    if (is_force_vr(vr) || vr == VR_wave_elevation || vr == VR_submerged_fraction ||
+        vr == VR_draft || (vr == VR_U && waves_on(I))) {
         *value = along_trajectory(I, dx, vr);
         return 0;
     }
@@ -609,6 +612,8 @@ static void dd_eval(const fmu_instance *I, double t, const double x[VEH_NSTATE],
             case VR_delta_b_actual: val[k] = o.delta[FIN_BOW]; break;
             case VR_n_actual: val[k] = o.n; break;
             case VR_wave_elevation: val[k] = o.zeta; break;
+            case VR_submerged_fraction: val[k] = o.wet; break;
+            case VR_draft: val[k] = o.draft; break;
             default: val[k] = NAN; break;
             }
         }

@@ -192,7 +192,7 @@ static unsigned family_deps(int fam)
     const unsigned fluid = DEP_CUR | DEP_POS | DEP_QUAT | DEP_LIN | DEP_ANG;
     switch (fam) {
     case VF_RIGID_BODY: return DEP_LIN | DEP_ANG; /* -C_RB(nu) nu, absolute velocities */
-    case VF_HYDROSTATICS: return DEP_S(S_Z) | DEP_QUAT; /* rho(z), Vol(z), attitude */
+    case VF_HYDROSTATICS: return DEP_POS | DEP_QUAT; /* rho(z), Vol(z), attitude; the wave surface over x, y */
     case VF_WAVES: return DEP_POS | DEP_QUAT; /* the sea's acceleration where the CB is; time */
     case VF_ADDED_MASS:
     case VF_CROSSFLOW: return fluid;

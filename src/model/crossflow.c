@@ -32,7 +32,7 @@ static void legendre(int n, double x, double *pn, double *dpn)
     *dpn = n * (x * p1 - p0) / (x * x - 1.0);
 }
 
-/* Gauss-Legendre nodes/weights of order n on [-1, 1], by Newton on P_n (n <= VEH_MAX_GAUSS). */
+/* Gauss-Legendre nodes/weights of order n on [-1, 1], by Newton on P_n (n <= VEH_HULL_SECTIONS). */
 static void gauss_legendre(int n, double *xn, double *wn)
 {
     for (int i = 0; i < n; i++) {
@@ -84,7 +84,7 @@ static double myring_radius(const veh_crossflow *cf, double xi)
 /* Appends an m-point Gauss rule on [x0, x1] to the node arrays starting at k. */
 static int append_rule(double *gx, double *gw, int k, int m, double x0, double x1)
 {
-    double t[VEH_MAX_GAUSS], w[VEH_MAX_GAUSS];
+    double t[VEH_HULL_SECTIONS], w[VEH_HULL_SECTIONS];
     gauss_legendre(m, t, w);
     double half = 0.5 * (x1 - x0), mid = 0.5 * (x1 + x0);
     for (int i = 0; i < m; i++) {
@@ -94,9 +94,8 @@ static int append_rule(double *gx, double *gw, int k, int m, double x0, double x
     return k + m;
 }
 
-/* Validates the hull description and fills gx, gwh, gwb, gws. ngauss == 0 selects
- * VEH_MAX_GAUSS. CF_MYRING splits the points over nose, midbody and tail (each smooth) in
- * proportion to their lengths, the nose counted twice; CF_TABLE uses one rule from st_x[0] to st_x[n-1]. */
+/* Validates the hull description and fills gx, gwh, gwb, gws (crossflow_sections' rule).
+ * ngauss == 0 selects VEH_MAX_GAUSS. */
 int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen)
 {
     if (cf->kind == CF_NONE) return 0;
@@ -119,8 +118,6 @@ int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen)
             snprintf(err, errlen, "crossflow: drag coefficients must be finite and >= 0");
             return -1;
         }
-    double gw[VEH_MAX_GAUSS];
-    const int ng = cf->ngauss;
     if (cf->kind == CF_TABLE) {
         const int n = cf->nstations;
         if (n < 2 || n > VEH_MAX_STATIONS) {
@@ -138,29 +135,56 @@ int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen)
                 return -1;
             }
         }
-        append_rule(cf->gx, gw, 0, ng, cf->st_x[0], cf->st_x[n - 1]);
-        for (int k = 0; k < ng; k++) {
-            cf->gwh[k] = gw[k] * table_interp(n, cf->st_x, cf->st_h, cf->gx[k]);
-            cf->gwb[k] = gw[k] * table_interp(n, cf->st_x, cf->st_b, cf->gx[k]);
-            cf->gws[k] = 0.25 * PI * cf->gwh[k] * table_interp(n, cf->st_x, cf->st_b, cf->gx[k]);
-        }
-        return 0;
-    }
-    /* CF_MYRING */
-    const double a = cf->my_a, ao = cf->my_a_offset, b = cf->my_b, c = cf->my_c, co = cf->my_c_offset;
-    const double vals[9] = { a, ao, b, c, co, cf->my_n, cf->my_theta, cf->my_d, cf->x_nose };
-    for (int i = 0; i < 9; i++)
-        if (!isfinite(vals[i])) {
-            snprintf(err, errlen, "crossflow: Myring parameters must be finite");
+    } else {
+        const double a = cf->my_a, ao = cf->my_a_offset, b = cf->my_b, c = cf->my_c,
+                     co = cf->my_c_offset;
+        const double vals[9] = { a, ao, b, c, co, cf->my_n, cf->my_theta, cf->my_d, cf->x_nose };
+        for (int i = 0; i < 9; i++)
+            if (!isfinite(vals[i])) {
+                snprintf(err, errlen, "crossflow: Myring parameters must be finite");
+                return -1;
+            }
+        if (!(a > 0.0) || ao < 0.0 || ao >= a || b < 0.0 || !(c > 0.0) || co < 0.0 || co >= c ||
+            !(cf->my_n > 0.0) || !(cf->my_d > 0.0) || cf->my_theta < 0.0 || cf->my_theta >= 1.5707963) {
+            snprintf(err, errlen, "crossflow: Myring parameters out of range (need a, c, d, n > 0, "
+                     "0 <= offsets < lengths, b >= 0, 0 <= theta < pi/2)");
             return -1;
         }
-    if (!(a > 0.0) || ao < 0.0 || ao >= a || b < 0.0 || !(c > 0.0) || co < 0.0 || co >= c ||
-        !(cf->my_n > 0.0) || !(cf->my_d > 0.0) || cf->my_theta < 0.0 || cf->my_theta >= 1.5707963) {
-        snprintf(err, errlen, "crossflow: Myring parameters out of range (need a, c, d, n > 0, "
-                 "0 <= offsets < lengths, b >= 0, 0 <= theta < pi/2)");
+    }
+    double gw[VEH_MAX_GAUSS], h[VEH_MAX_GAUSS], b[VEH_MAX_GAUSS];
+    const int k = crossflow_sections(cf, cf->ngauss, cf->gx, gw, h, b);
+    if (k < 0) {
+        snprintf(err, errlen, "crossflow: cannot split %d Gauss points over the hull", cf->ngauss);
         return -1;
     }
-    const double len[3] = { a - ao, b, c - co };  /* nose, midbody, tail */
+    for (int i = 0; i < k; i++) {
+        cf->gwh[i] = gw[i] * h[i];
+        cf->gwb[i] = gw[i] * b[i];
+        /* the same products as before the rule was shared (results bit-identical) */
+        cf->gws[i] = cf->kind == CF_TABLE ? 0.25 * PI * cf->gwh[i] * b[i]
+                                          : 0.25 * PI * h[i] * h[i] * gw[i];
+    }
+    return 0;
+}
+
+/* Quadrature of a validated hull: ng nodes (body x), weights and section height h and
+ * breadth b at each node; returns the node count or -1. CF_MYRING splits the points over
+ * nose, midbody and tail (each smooth) in proportion to their lengths, the nose counted
+ * twice; CF_TABLE uses one rule from st_x[0] to st_x[n-1]. ng <= VEH_HULL_SECTIONS. */
+int crossflow_sections(const veh_crossflow *cf, int ng, double x[], double w[], double h[],
+                       double b[])
+{
+    if (ng < 1 || ng > VEH_HULL_SECTIONS) return -1;
+    if (cf->kind == CF_TABLE) {
+        const int n = cf->nstations;
+        append_rule(x, w, 0, ng, cf->st_x[0], cf->st_x[n - 1]);
+        for (int k = 0; k < ng; k++) {
+            h[k] = table_interp(n, cf->st_x, cf->st_h, x[k]);
+            b[k] = table_interp(n, cf->st_x, cf->st_b, x[k]);
+        }
+        return ng;
+    }
+    const double len[3] = { cf->my_a - cf->my_a_offset, cf->my_b, cf->my_c - cf->my_c_offset };
     /* the nose counts double: its radius has a square-root-like rise near the tip
        (with 32 points the nose gets 7 and its area error is ~1e-7) */
     const double weight[3] = { 2.0 * len[0], len[1], len[2] };
@@ -180,30 +204,24 @@ int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen)
             if (m[s] > m[big]) big = s;
         }
         m[big] += ng - used; /* rounding remainder goes to the largest section */
-        if (m[big] < 1) {
-            snprintf(err, errlen, "crossflow: cannot split %d Gauss points over the hull", ng);
-            return -1;
-        }
+        if (m[big] < 1) return -1;
     }
     int k = 0;
     if (m[1] == 0 && m[2] == 0) {
-        k = append_rule(cf->gx, gw, 0, ng, 0.0, total);
+        k = append_rule(x, w, 0, ng, 0.0, total);
     } else {
         double xi0 = 0.0;
         for (int s = 0; s < 3; s++) {
-            if (m[s] > 0) k = append_rule(cf->gx, gw, k, m[s], xi0, xi0 + len[s]);
+            if (m[s] > 0) k = append_rule(x, w, k, m[s], xi0, xi0 + len[s]);
             xi0 += len[s];
         }
     }
     for (int i = 0; i < k; i++) {
-        double xi = cf->gx[i];
-        double h = 2.0 * myring_radius(cf, xi);
-        cf->gx[i] = cf->x_nose - xi;  /* body x: the hull runs aft (-x) from the nose */
-        cf->gwh[i] = gw[i] * h;
-        cf->gwb[i] = gw[i] * h;
-        cf->gws[i] = 0.25 * PI * h * h * gw[i];
+        const double xi = x[i];
+        h[i] = b[i] = 2.0 * myring_radius(cf, xi);
+        x[i] = cf->x_nose - xi;  /* body x: the hull runs aft (-x) from the nose */
     }
-    return 0;
+    return k;
 }
 
 /* Water-relative cross-flow (vy, vz) of node k at body x. nu_r holds the wave velocity at

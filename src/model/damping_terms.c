@@ -3,6 +3,18 @@
  * propeller-race terms. The factors are evaluated once per call by kin_context(). */
 #include "forces.h"
 
+/* Immersion of the fins a coefficient-form fin term belongs to: the channel of its first
+ * deflection factor (a term without one, e.g. a race term, counts as stern planes). */
+static double fin_term_wet(const veh_ctx *c, const veh_term *t)
+{
+    for (int k = 0; k < t->nfactors; k++) {
+        const int f = t->factor[k];
+        if (f >= TF_DR && f <= TF_DB) return c->chan_wet[f - TF_DR];
+        if (f >= TF_ABS_DR && f <= TF_ABS_DB) return c->chan_wet[f - TF_ABS_DR];
+    }
+    return c->chan_wet[FIN_STERN];
+}
+
 /* Adds every table term of an enabled family to tau[family][dof]. Disabled families are
  * skipped here because this one call feeds several families at once. */
 void term_table_forces(const vehicle_params *p, const veh_ctx *c, double tau[VF_COUNT][6])
@@ -13,6 +25,7 @@ void term_table_forces(const vehicle_params *p, const veh_ctx *c, double tau[VF_
         if (!p->enable[t->family]) continue;
         double v = t->coeff;
         for (int k = 0; k < t->nfactors; k++) v *= c->factor[t->factor[k]];
+        if (c->surfaced && t->family == VF_FINS) v *= fin_term_wet(c, t);
         tau[t->family][t->dof] += v;
     }
 }

@@ -69,8 +69,10 @@ void fins_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
            (e1, e2), because e1 x a = -e2 and e2 x a = e1 */
         const double f1 = qA * (CD * w1 + CL * w2) / V;
         const double f2 = qA * (CD * w2 - CL * w1) / V;
-        const double F[3] = { f1 * e1[0] + f2 * e2[0], f1 * e1[1] + f2 * e2[1],
+        double F[3] = { f1 * e1[0] + f2 * e2[0], f1 * e1[1] + f2 * e2[1],
                               f1 * e1[2] + f2 * e2[2] };
+        if (c->surfaced && c->fin_wet[j] != 1.0) /* out of the water: no lift, no drag */
+            for (int i = 0; i < 3; i++) F[i] *= c->fin_wet[j];
         forces_add_at(tau, r, F);
     }
 }

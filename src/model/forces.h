@@ -42,6 +42,13 @@ void wave_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
 /* crossflow.c */
 int crossflow_prepare(veh_crossflow *cf, char *err, size_t errlen);
 void crossflow_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);
+int crossflow_sections(const veh_crossflow *cf, int ng, double x[], double w[], double h[],
+                       double b[]);
+/* hydrostatics.c: the free-surface hull (vehicle_prepare) and the immersion of one call
+   (kin_context); the draft of the outputs */
+int hydrostatics_prepare(vehicle_params *p, char *err, size_t errlen);
+void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ctx *c);
+double surface_draft(const vehicle_params *p, const double x[VEH_NSTATE], const veh_ctx *c);
 /* propulsion.c: main propeller, hull resistance; also computes the race correction eps */
 double propulsion_race_eps(const vehicle_params *p, double u_r, double n);
 void propulsion_forces(const vehicle_params *p, const veh_ctx *c, double tau[6]);

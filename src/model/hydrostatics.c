@@ -5,8 +5,24 @@
  * Since k_b = [-sin(theta), cos(theta) sin(phi), cos(theta) cos(phi)] this is eq. (8)
  * component by component, e.g. K = (yG W - yB B) cos(theta) cos(phi)
  * - (zG W - zB B) cos(theta) sin(phi). Using R (not Euler angles) keeps it valid at
- * theta = +-90 deg. */
+ * theta = +-90 deg.
+ *
+ * At the free surface the buoyancy is the pressure of the water below the local surface,
+ * integrated strip by strip: the hull is cut into sections normal to its axis (the
+ * cross-flow profile), each section's wet part is the part of its ellipse below the
+ * waterline (the straight line where the locally horizontal surface, calm or at the wave
+ * elevation above that section, cuts the section plane), and B = rho g Vol sum wv_k phi_k
+ * acts at the centre of the wet volume. Slicing normal to the axis makes this exact for
+ * any pitch and roll (up to the quadrature) in calm water; in waves it takes the surface as
+ * flat across a section (hull diameter << wave length). Fully submerged, the constant
+ * B = rho g Vol at rB of the set is used unchanged. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
 #include "forces.h"
+#include "waves.h"
+
+#define PI 3.14159265358979323846
 
 /* Linear interpolation in a depth table, held constant beyond its ends. */
 static double profile_at(const veh_profile *t, double z)
@@ -30,14 +46,219 @@ double vehicle_rho_at(const vehicle_params *p, double z) { return profile_at(&p-
 /* Displaced volume at depth z (hull compressibility), from the volume profile. */
 double vehicle_volume_at(const vehicle_params *p, double z) { return profile_at(&p->volume, z); }
 
-/* Adds the restoring force; buoyancy uses rho and volume at the depth of the body origin. */
+/* Wet fraction of the unit disc with its centre t radii below the waterline: the circular
+ * segment below a chord at distance t, area alpha - sin(alpha) cos(alpha) with
+ * alpha = acos(-t) its half angle, over pi. */
+double surface_disc_wet(double t)
+{
+    if (t >= 1.0) return 1.0;
+    if (t <= -1.0) return 0.0;
+    const double al = acos(-t);
+    return (al - sin(al) * cos(al)) / PI;
+}
+
+/* First moment of that wet segment about the centre along the downward normal, over pi:
+ * the full disc has none, so it is minus the dry cap's, (2/3)(1 - t^2)^(3/2). */
+double surface_disc_moment(double t)
+{
+    if (t >= 1.0 || t <= -1.0) return 0.0;
+    const double s2 = 1.0 - t * t;
+    return 2.0 / 3.0 * s2 * sqrt(s2) / PI;
+}
+
+static double dist3(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* Radius of the disc standing in for lift/drag fin j: the disc of the fin's area. */
+static double fin_radius(const veh_fin *f) { return sqrt(fmax(f->area, 0.0) / PI); }
+
+/* Sections of the free-surface hull from the cross-flow profile (VEH_HULL_SECTIONS nodes),
+ * normalised to the set's volume and shifted onto its centre of buoyancy; the bounding
+ * radius also holds the fins and the propeller disc. No profile: n = 0. */
+int hydrostatics_prepare(vehicle_params *p, char *err, size_t errlen)
+{
+    veh_hull *H = &p->hull;
+    memset(H, 0, sizeof *H);
+    const veh_crossflow *cf = &p->crossflow;
+    if (cf->kind == CF_NONE) return 0;
+    double w[VEH_HULL_SECTIONS], h[VEH_HULL_SECTIONS], b[VEH_HULL_SECTIONS];
+    const int n = crossflow_sections(cf, VEH_HULL_SECTIONS, H->x, w, h, b);
+    if (n < 1) {
+        snprintf(err, errlen, "hydrostatics: no hull sections from the cross-flow profile");
+        return -1;
+    }
+    double vol = 0.0, mx = 0.0;
+    H->x_fwd = -INFINITY;
+    H->x_aft = INFINITY;
+    for (int k = 0; k < n; k++) {
+        H->ay[k] = 0.5 * b[k];
+        H->az[k] = 0.5 * h[k];
+        H->wv[k] = w[k] * PI * H->ay[k] * H->az[k];
+        vol += H->wv[k];
+        mx += H->wv[k] * H->x[k];
+        H->r_max = fmax(H->r_max, fmax(H->ay[k], H->az[k]));
+    }
+    if (!(vol > 0.0) || !isfinite(vol)) {
+        snprintf(err, errlen, "hydrostatics: the cross-flow profile encloses no volume");
+        return -1;
+    }
+    /* the hull's ends: the profile's, not the outermost nodes */
+    if (cf->kind == CF_TABLE) {
+        H->x_aft = cf->st_x[0];
+        H->x_fwd = cf->st_x[cf->nstations - 1];
+    } else {
+        H->x_fwd = cf->x_nose;
+        H->x_aft = cf->x_nose - (cf->my_a - cf->my_a_offset + cf->my_b + cf->my_c - cf->my_c_offset);
+    }
+    const double shift = p->rB[0] - mx / vol;
+    for (int k = 0; k < n; k++) {
+        H->x[k] += shift;
+        H->wv[k] /= vol;
+    }
+    H->x_fwd += shift;
+    H->x_aft += shift;
+    H->yc = p->rB[1];
+    H->zc = p->rB[2];
+    double rb = 0.0;
+    for (int k = 0; k < n; k++) {
+        const double P[3] = {H->x[k], H->yc, H->zc};
+        rb = fmax(rb, dist3(P, p->rB) + fmax(H->ay[k], H->az[k]));
+    }
+    const double ends[2][3] = {{H->x_fwd, H->yc, H->zc}, {H->x_aft, H->yc, H->zc}};
+    for (int e = 0; e < 2; e++) rb = fmax(rb, dist3(ends[e], p->rB) + H->r_max);
+    for (int j = 0; j < p->nfins; j++)
+        rb = fmax(rb, dist3(p->fins[j].r, p->rB) + fin_radius(&p->fins[j]));
+    H->r_bound = rb;
+    H->n = n;
+    return 0;
+}
+
+/* Depth of body point P below the local surface (calm: z = 0; waves: the elevation above
+ * P's horizontal position, the waves module's sea_elevation). */
+static double depth_below_surface(const vehicle_params *p, const double x[VEH_NSTATE],
+                                  const veh_ctx *c, const double P[3], int waves)
+{
+    const double (*R)[3] = (const double (*)[3])c->R;
+    const double zn = x[S_Z] + R[2][0] * P[0] + R[2][1] * P[1] + R[2][2] * P[2];
+    if (!waves) return zn;
+    const double xn = x[S_X] + R[0][0] * P[0] + R[0][1] * P[1] + R[0][2] * P[2];
+    const double yn = x[S_Y] + R[1][0] * P[0] + R[1][1] * P[1] + R[1][2] * P[2];
+    return zn + sea_elevation(p->sea, xn, yn, c->t);
+}
+
+/* Wet fraction of a disc of radius r normal to the body x axis, centred at body point P. */
+static double disc_immersion(const vehicle_params *p, const double x[VEH_NSTATE],
+                             const veh_ctx *c, const double P[3], double r, int waves)
+{
+    const double d = depth_below_surface(p, x, c, P, waves);
+    const double rho = r * hypot(c->R[2][1], c->R[2][2]); /* half extent along the depth */
+    if (d >= rho) return 1.0;
+    if (d <= -rho) return 0.0;
+    return surface_disc_wet(d / rho);
+}
+
+/* 1 when the waves act on the vehicle, so that the surface is the wave elevation. */
+static int surface_waves(const vehicle_params *p)
+{
+    return p->enable[VF_WAVES] && sea_active(p->sea);
+}
+
+/* Immersion of hull, fins and propeller for one RHS call. A sphere test first: when the
+ * whole vehicle lies deeper than the highest the surface can reach over it, everything stays
+ * 1 and nothing else is computed (submerged runs are bit-identical to the constant
+ * buoyancy model). */
+void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ctx *c)
+{
+    c->surfaced = 0;
+    c->wet = 1.0;
+    c->prop_wet = 1.0;
+    for (int i = 0; i < 3; i++) c->wet_c[i] = p->rB[i];
+    for (int ch = 0; ch < FIN_NCHAN; ch++) c->chan_wet[ch] = 1.0;
+    for (int j = 0; j < VEH_MAX_FINS; j++) c->fin_wet[j] = 1.0;
+    const veh_hull *H = &p->hull;
+    if (H->n == 0) return;
+    const int waves = surface_waves(p);
+    const double (*R)[3] = (const double (*)[3])c->R;
+    const double *rB = p->rB;
+    const double zcb = x[S_Z] + R[2][0] * rB[0] + R[2][1] * rB[1] + R[2][2] * rB[2];
+    const double crest = waves ? c->zeta + H->r_bound * sea_slope_bound(p->sea) : 0.0;
+    if (zcb + crest - H->r_bound >= 0.0) return;
+    c->surfaced = 1;
+
+    const double k1 = R[2][1], k2 = R[2][2]; /* the down direction in the section plane */
+    double S = 0.0, Q[3] = {0.0, 0.0, 0.0};
+    int all_wet = 1;
+    for (int k = 0; k < H->n; k++) {
+        const double P[3] = {H->x[k], H->yc, H->zc};
+        const double d = depth_below_surface(p, x, c, P, waves);
+        const double ey = H->ay[k] * k1, ez = H->az[k] * k2;
+        const double rho = hypot(ey, ez);
+        double phi = 1.0, m = 0.0;
+        if (d < rho) {
+            all_wet = 0;
+            if (d > -rho) {
+                phi = surface_disc_wet(d / rho);
+                m = surface_disc_moment(d / rho) / rho; /* times (ay ey, az ez): the offset */
+            } else {
+                phi = 0.0;
+            }
+        }
+        const double wv = H->wv[k];
+        S += wv * phi;
+        Q[0] += wv * phi * P[0];
+        Q[1] += wv * (phi * P[1] + m * H->ay[k] * ey);
+        Q[2] += wv * (phi * P[2] + m * H->az[k] * ez);
+    }
+    if (!all_wet) {
+        c->wet = S;
+        if (S > 0.0)
+            for (int i = 0; i < 3; i++) c->wet_c[i] = Q[i] / S;
+    }
+    const double aft[3] = {H->x_aft, H->yc, H->zc}, fwd[3] = {H->x_fwd, H->yc, H->zc};
+    const double tail = disc_immersion(p, x, c, aft, H->r_max, waves);
+    c->prop_wet = tail;
+    c->chan_wet[FIN_RUDDER] = c->chan_wet[FIN_STERN] = tail;
+    c->chan_wet[FIN_BOW] = disc_immersion(p, x, c, fwd, H->r_max, waves);
+    for (int j = 0; j < p->nfins && j < VEH_MAX_FINS; j++)
+        c->fin_wet[j] = disc_immersion(p, x, c, p->fins[j].r, fin_radius(&p->fins[j]), waves);
+}
+
+/* Depth of the hull's lowest point below the local surface: over the sections, the axis
+ * depth plus the section's half extent along the vertical. Without a hull profile, the
+ * depth of the CB. */
+double surface_draft(const vehicle_params *p, const double x[VEH_NSTATE], const veh_ctx *c)
+{
+    const veh_hull *H = &p->hull;
+    const int waves = surface_waves(p);
+    if (H->n == 0) return depth_below_surface(p, x, c, p->rB, waves);
+    const double k1 = c->R[2][1], k2 = c->R[2][2];
+    double dmax = -INFINITY;
+    for (int k = 0; k < H->n; k++) {
+        const double P[3] = {H->x[k], H->yc, H->zc};
+        const double d = depth_below_surface(p, x, c, P, waves) +
+                         hypot(H->ay[k] * k1, H->az[k] * k2);
+        dmax = fmax(dmax, d);
+    }
+    return dmax;
+}
+
+/* Adds the restoring force; buoyancy uses rho and volume at the depth of the body origin,
+ * times the submerged fraction at the centre of the wet volume near the surface. */
 void hydrostatics_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
 {
     const double W = p->m * p->g;
-    const double B = c->rho * p->g * vehicle_volume_at(p, c->z);
+    double B = c->rho * p->g * vehicle_volume_at(p, c->z);
+    const double *rB = p->rB;
+    if (c->surfaced && c->wet != 1.0) {
+        B *= c->wet;
+        rB = c->wet_c;
+    }
     const double k[3] = {c->R[2][0], c->R[2][1], c->R[2][2]}; /* R^T e3 = third row of R */
     double a[3];
-    for (int i = 0; i < 3; i++) a[i] = W * p->rG[i] - B * p->rB[i];
+    for (int i = 0; i < 3; i++) a[i] = W * p->rG[i] - B * rB[i];
     for (int i = 0; i < 3; i++) tau[i] += (W - B) * k[i];
     tau[3] += a[1] * k[2] - a[2] * k[1];
     tau[4] += a[2] * k[0] - a[0] * k[2];

@@ -146,6 +146,7 @@ void kin_context(const vehicle_params *p, const double x[VEH_NSTATE],
 
     c->z = x[S_Z];
     c->rho = vehicle_rho_at(p, c->z);
+    surface_context(p, x, c);
 
     /* ideal actuators follow the command at once; others use the integrated state */
     for (int ch = 0; ch < FIN_NCHAN; ch++)

@@ -45,8 +45,12 @@ void propulsion_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
         const double n = c->n;
         const double an = fabs(n);
         const double ua = (1.0 - pr->wake) * u_r;
-        const double T = pr->T_nn * n * an + pr->T_nU * an * ua;
-        const double Q = pr->Q_nn * n * an + pr->Q_nU * an * ua;
+        double T = pr->T_nn * n * an + pr->T_nU * an * ua;
+        double Q = pr->Q_nn * n * an + pr->Q_nU * an * ua;
+        if (c->surfaced && c->prop_wet != 1.0) { /* ventilating: the wet disc part's thrust */
+            T *= c->prop_wet;
+            Q *= c->prop_wet;
+        }
         tau[0] += (1.0 - pr->thrust_deduction) * T;
         tau[3] += pr->hand * Q;
     }

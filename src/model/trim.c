@@ -31,6 +31,14 @@ typedef struct {
     int pitch_ch;        /* FIN_STERN, FIN_BOW or -1 */
 } trim_problem;
 
+/* The trim is the submerged run: the origin at the depth of the bounding sphere of hull,
+ * fins and propeller (0 without a hull profile, where nothing emerges). */
+double vehicle_trim_depth(const vehicle_params *p)
+{
+    if (p->hull.n == 0) return 0.0;
+    return p->hull.r_bound + sqrt(p->rB[0] * p->rB[0] + p->rB[1] * p->rB[1] + p->rB[2] * p->rB[2]);
+}
+
 /* Builds the state and inputs of unknowns z. */
 static void trim_state(trim_problem *tp, const double z[NZ], double x[VEH_NSTATE])
 {
@@ -39,7 +47,7 @@ static void trim_state(trim_problem *tp, const double z[NZ], double x[VEH_NSTATE
     kin_rotation(q, R);
     const double vn[3] = { tp->speed * cos(z[Z_CHI]), tp->speed * sin(z[Z_CHI]), 0.0 };
     for (int i = 0; i < 3; i++) nu[i] = R[0][i] * vn[0] + R[1][i] * vn[1] + R[2][i] * vn[2];
-    const double pos[3] = { 0.0, 0.0, 0.0 };
+    const double pos[3] = { 0.0, 0.0, vehicle_trim_depth(tp->p) };
     vehicle_state_from_euler(x, pos, z[Z_PHI], z[Z_THETA], 0.0, nu);
     for (int ch = 0; ch < FIN_NCHAN; ch++) tp->in.delta_cmd[ch] = 0.0;
     tp->in.delta_cmd[FIN_RUDDER] = z[Z_DR];

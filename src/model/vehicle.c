@@ -216,6 +216,7 @@ int vehicle_prepare(vehicle_params *p, char *err, size_t errlen)
 
     if (p->crossflow.kind != CF_NONE && crossflow_prepare(&p->crossflow, err, errlen))
         return -1;
+    if (hydrostatics_prepare(p, err, errlen)) return -1;
     if (check_waves(p, err, errlen)) return -1;
     p->prepared = 1;
     return 0;
@@ -297,8 +298,8 @@ double vehicle_wave_elevation(const vehicle_params *p, const double x[VEH_NSTATE
 }
 
 /* The output quantities of a context (the unprepared case is the callers'). */
-static void outputs_from_context(const vehicle_params *p, const veh_ctx *c,
-                                 vehicle_output_values *out)
+static void outputs_from_context(const vehicle_params *p, const double x[VEH_NSTATE],
+                                 const veh_ctx *c, vehicle_output_values *out)
 {
     memset(out, 0, sizeof *out);
     for (int i = 0; i < 3; i++) {
@@ -314,12 +315,14 @@ static void outputs_from_context(const vehicle_params *p, const veh_ctx *c,
         out->thr_n[j] = lim > 0.0 ? fmax(-lim, fmin(lim, n)) : n;
     }
     out->zeta = c->zeta;
+    out->wet = c->wet;
+    out->draft = surface_draft(p, x, c);
 }
 
 static void outputs_unprepared(vehicle_output_values *out)
 {
     memset(out, 0, sizeof *out);
-    out->U = out->n = out->zeta = NAN;
+    out->U = out->n = out->zeta = out->wet = out->draft = NAN;
     for (int i = 0; i < 3; i++) out->v_rel[i] = out->v_water[i] = NAN;
     for (int ch = 0; ch < FIN_NCHAN; ch++) out->delta[ch] = NAN;
     for (int j = 0; j < VEH_MAX_THRUSTERS; j++) out->thr_n[j] = NAN;
@@ -335,7 +338,7 @@ void vehicle_outputs(const vehicle_params *p, const double x[VEH_NSTATE],
     }
     veh_ctx c;
     kin_context(p, x, in, &c);
-    outputs_from_context(p, &c, out);
+    outputs_from_context(p, x, &c, out);
 }
 
 /* vehicle_forces_eval and vehicle_outputs of one state from one context (the FMU's outputs
@@ -350,7 +353,7 @@ void vehicle_evaluate(const vehicle_params *p, const double x[VEH_NSTATE],
     }
     veh_ctx c;
     forces_core(p, x, in, &c, F);
-    outputs_from_context(p, &c, out);
+    outputs_from_context(p, x, &c, out);
 }
 
 /* Fills a state from position, zyx Euler angles and body velocities; fins at zero. */

@@ -61,6 +61,7 @@ enum veh_factor {
 #define VEH_MAX_TERMS        192
 #define VEH_MAX_STATIONS     64   /* tabulated cross-flow stations */
 #define VEH_MAX_GAUSS        32   /* Gauss-Legendre points of the cross-flow integral */
+#define VEH_HULL_SECTIONS    64   /* hull sections of the free-surface hydrostatics */
 #define VEH_MAX_THRUSTERS    8
 #define VEH_MAX_FINS         8
 #define VEH_MAX_PROFILE      32   /* depth-profile table rows */
@@ -98,6 +99,21 @@ typedef struct {
     double gx[VEH_MAX_GAUSS], gwh[VEH_MAX_GAUSS], gwb[VEH_MAX_GAUSS];
     double gws[VEH_MAX_GAUSS]; /* weight * section area (pi h b / 4): along-hull waves */
 } veh_crossflow;
+
+/* Hull sections for the hydrostatics at the free surface, derived by vehicle_prepare() from
+ * the cross-flow hull description (n = 0 without one: constant buoyancy everywhere).
+ * Elliptic sections (semi-axes ay horizontal, az vertical) on the axis (x, yc, zc); the
+ * weights wv are the quadrature weight times the full section area, normalised to sum 1,
+ * and x is shifted so that sum wv x = rB[0]: fully submerged, the strips give exactly the
+ * set's volume and centre of buoyancy (the hull shape only says how it emerges). */
+typedef struct {
+    int n;
+    double x[VEH_HULL_SECTIONS], wv[VEH_HULL_SECTIONS], ay[VEH_HULL_SECTIONS], az[VEH_HULL_SECTIONS];
+    double yc, zc;            /* the hull axis in body axes: rB[1], rB[2] */
+    double r_bound;           /* radius about the CB of a sphere holding hull, fins, propeller */
+    double x_fwd, x_aft;      /* body x of the hull's ends (bow planes; propeller, tail fins) */
+    double r_max;             /* largest section semi-axis: propeller and coefficient-form fin disc */
+} veh_hull;
 
 /* Main propeller, eqs. (17)-(23): T = T_nn n|n| + T_nU |n| U_A, U_A = (1-w) u_r. */
 typedef struct {
@@ -171,6 +187,7 @@ typedef struct {
     veh_fin fins[VEH_MAX_FINS];
     int fin_channel_present[FIN_NCHAN];
     veh_actuator act[FIN_NCHAN];
+    veh_hull hull;                    /* derived by vehicle_prepare() */
     /* surface waves: the sea is NOT owned (whoever built it keeps it alive while p is used;
        NULL = calm water); wave_mode is an enum veh_wave_mode */
     const struct veh_sea_s *sea;
@@ -227,6 +244,15 @@ typedef struct {
     int wave_nst;                     /* stations filled below (WAVES_ALONG_HULL), else 0 */
     double vw_st[VEH_MAX_GAUSS][3];   /* wave velocity at cross-flow node k (x = gx[k]) */
     double aw_st[VEH_MAX_GAUSS][3];   /* wave material acceleration at node k */
+    /* free surface (hydrostatics.c, surface_context): surfaced = 0 when the hull, its fins
+       and propeller are certainly below the local surface; the forces then read none of the
+       fields after it (all 1 and rB: a context built by hand may leave them 0) */
+    int surfaced;                     /* 1: some part may be out of the water */
+    double wet;                       /* submerged fraction of the hull volume */
+    double wet_c[3];                  /* centre of the submerged volume, body axes (rB when 1) */
+    double chan_wet[FIN_NCHAN];       /* coefficient-form fins: immersion of each channel */
+    double fin_wet[VEH_MAX_FINS];     /* lift/drag fins: immersion of each fin */
+    double prop_wet;                  /* immersion of the propeller disc */
     const vehicle_inputs *in;
 } veh_ctx;
 
@@ -275,6 +301,9 @@ typedef struct {
                                          p->nthrusters */
     double zeta;                      /* wave elevation above the CB at in->t, m, up positive
                                          (0 when the waves family is off or the sea calm) */
+    double wet;                       /* submerged fraction of the hull volume, 0..1 */
+    double draft;                     /* depth of the hull's lowest point below the local
+                                         surface, m (the keel depth when submerged) */
 } vehicle_output_values;
 
 /* Fills out from (p, x, in) with the same context the RHS builds; p must be prepared (else
@@ -284,6 +313,12 @@ void vehicle_outputs(const vehicle_params *p, const double x[VEH_NSTATE],
 /* vehicle_forces_eval and vehicle_outputs of one state at the cost of one evaluation. */
 void vehicle_evaluate(const vehicle_params *p, const double x[VEH_NSTATE],
                       const vehicle_inputs *in, vehicle_forces *F, vehicle_output_values *out);
+
+/* Submerged area fraction of a unit disc whose centre is t radii below a straight waterline
+ * (1 for t >= 1, 0 for t <= -1), and the first moment of that wet part about the centre
+ * along the downward direction, divided by pi (times R^3 / R^2 gives the offset). */
+double surface_disc_wet(double t);
+double surface_disc_moment(double t);
 
 /* Family names as used in FMI variable names (enable_<name>, F<dof>_<name>). */
 const char *vehicle_family_name(int family);

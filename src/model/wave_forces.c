@@ -9,14 +9,18 @@
  *   added-mass reaction  M_A [a_f; 0]                  (only when M_A is in the mass matrix)
  *   Froude-Krylov        [rho Vol a_f; r_B x rho Vol a_f]
  * so that a neutrally buoyant body (rho Vol = m, CG = CB) accelerates with the water for any
- * M_A: (m + M_A) a = (rho Vol + M_A) a_f. */
+ * M_A: (m + M_A) a = (rho Vol + M_A) a_f. At the surface the pressure acts on the wet volume
+ * only: Vol becomes Vol times the submerged fraction, at the wet centroid, while the
+ * hydrostatics take the buoyancy below the local elevation (together the pressure of the
+ * undisturbed wave on the wet hull); M_A stays, as in the mass matrix. */
 #include "forces.h"
 #include "waves.h"
 
 /* Adds Froude-Krylov (at the CB, or integrated over the cross-flow nodes) and M_A [a_f; 0]. */
 void wave_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
 {
-    const double vol = vehicle_volume_at(p, c->z); /* as the hydrostatics use it */
+    /* as the hydrostatics use it: at the surface the wave pressure acts on the wet volume */
+    const double vol = vehicle_volume_at(p, c->z) * (c->surfaced ? c->wet : 1.0);
     const double *a = c->aw_b;
     if (c->wave_nst > 0) {
         /* nodes on the hull axis; the area weights are rescaled to rho Vol in total */
@@ -24,7 +28,7 @@ void wave_forces(const vehicle_params *p, const veh_ctx *c, double tau[6])
         waves_strip_fk(c->wave_nst, p->crossflow.gx, axis, p->crossflow.gws,
                        (const double (*)[3])c->aw_st, c->rho, vol, tau);
     } else {
-        const double rv = c->rho * vol, *rB = p->rB;
+        const double rv = c->rho * vol, *rB = c->surfaced ? c->wet_c : p->rB;
         const double F[3] = {rv * a[0], rv * a[1], rv * a[2]};
         for (int i = 0; i < 3; i++) tau[i] += F[i];
         tau[3] += rB[1] * F[2] - rB[2] * F[1];

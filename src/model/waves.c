@@ -330,6 +330,15 @@ int sea_build(veh_sea *s, const sea_spec *sp, char *err, size_t errlen)
 
 int sea_active(const veh_sea *s) { return s != NULL && s->n > 0; }
 
+/* sum A_i k_i: no slope of the surface is steeper, so over a horizontal distance r the
+ * elevation changes by at most r times this. */
+double sea_slope_bound(const veh_sea *s)
+{
+    double b = 0.0;
+    for (int i = 0; s && i < s->n; i++) b += s->A[i] * s->k[i];
+    return b;
+}
+
 /* ---- evaluation ------------------------------------------------------------------------ */
 
 /* One pass over the components. The flags are compile-time constants at every call site,

@@ -118,6 +118,8 @@ double sea_wavenumber(double omega, double h, double g);
 double sea_spectrum(const veh_sea *s, double omega);
 /* 1 when the sea has components (evaluating it can change anything). */
 int sea_active(const veh_sea *s);
+/* Upper bound of the surface slope |grad zeta| (sum of A_i k_i; 0 when calm). */
+double sea_slope_bound(const veh_sea *s);
 
 /* ---- evaluation (hot path: no allocation, O(n) with one sin, cos and exp each) ------ */
 /* Elevation (up positive) at NED (x, y), time t. */
@@ -190,8 +192,10 @@ void waves_strip_fk(int n, const double xs[], const double r0[3], const double w
  * -M_A dnu/dt stays on the left side (mass matrix). The term -M_A [w x (v_c,b + v_f,b); 0]
  * is exactly what added_mass.c already adds for vc_b once v_f,b is added into c->vc_b.
  * What remains for the wave family is  tau_ma = M_A [R^T a_f ; 0]  plus the Froude-Krylov
- * force tau_fk = [rho Vol R^T a_f ; rB x rho Vol R^T a_f]. Hydrostatics keep using eta
- * (the dynamic pressure of the wave IS the Froude-Krylov term; don't add zeta to depth).
+ * force tau_fk = [rho Vol R^T a_f ; rB x rho Vol R^T a_f]. Submerged, the hydrostatics keep
+ * using eta (the dynamic pressure of the wave IS the Froude-Krylov term; don't add zeta to
+ * depth); a hull piercing the surface is immersed below the local elevation and Vol is
+ * its wet volume (hydrostatics.c).
  *
  * Which a_f. MODEL.md takes the fixed-point dv/dt (wp.a_b). Then a neutrally buoyant body's
  * acceleration equals dv/dt at its position for any M_A, but the water particle's is

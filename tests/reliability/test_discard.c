@@ -7,7 +7,8 @@
  *      (CV_FIRST_RHSFUNC_ERR);
  *   C  zb = -1e6 m (centre of buoyancy a thousand km above): roll restoring moment B zb
  *      sin(phi) gives omega = sqrt(B |zb| / I') ~ 3.5e4 rad/s, ~5600 undamped periods in a
- *      1 s step, more than CVODE's step budget (CV_TOO_MUCH_WORK); 0.01 s steps are fine.
+ *      1 s step, more than CVODE's step budget (CV_TOO_MUCH_WORK); 0.01 s steps are fine
+ *      (z0 = 1000 km + 10 m, so that the hull, on the CB's axis, is under water).
  * Each must return fmi2Discard with one warning line, report fmi2LastSuccessfulTime = the
  * start of the failed step, keep every output at the last good point (bitwise), and go on
  * after fmi2SetFMUstate of the state at that point (then with smaller steps) or of an earlier
@@ -29,11 +30,13 @@ static void outputs(fmi2Component c, double *v)
     CHECK(F.GetReal(c, OUT, NOUT, v) == fmi2OK, "GetReal of every output");
 }
 
-/* Instance with coefficient `coef` = value and one more start value, initialised at t = 0.
+/* Instance with coefficient `coef` = value and one or two more start values (p2 may be
+ * NULL), initialised at t = 0.
  * *before receives the FMU state captured in the instantiated state, before the coefficient
  * was set (when before != NULL). */
 static fmi2Component start(fmud_log *log, const fmi2CallbackFunctions *cb, const char *coef,
-                           double value, const char *p, double pv, fmi2FMUstate *before)
+                           double value, const char *p, double pv, const char *p2, double pv2,
+                           fmi2FMUstate *before)
 {
     fmi2Component c = fmud_instantiate(&F, "discard", cb, 0);
     CHECK(c != NULL, "instantiate");
@@ -45,6 +48,7 @@ static fmi2Component start(fmud_log *log, const fmi2CallbackFunctions *cb, const
     CHECK(fmud_set(&F, c, coef, value) == fmi2OK, "%s = %g accepted (in range): %s", coef, value,
           log->text);
     CHECK(fmud_set(&F, c, p, pv) == fmi2OK, "%s", p);
+    if (p2) CHECK(fmud_set(&F, c, p2, pv2) == fmi2OK, "%s", p2);
     CHECK(F.EnterInitializationMode(c) == fmi2OK && F.ExitInitializationMode(c) == fmi2OK,
           "init: %s", log->text);
     return c;
@@ -85,7 +89,7 @@ static void blow_up(void)
 {
     fmud_log log = {0};
     fmi2CallbackFunctions cb = FMUD_CALLBACKS(&log);
-    fmi2Component c = start(&log, &cb, "Kpp", 2.0, "p0", 1.0, NULL);
+    fmi2Component c = start(&log, &cb, "Kpp", 2.0, "p0", 1.0, NULL, 0.0, NULL);
     if (!c)
         return;
     double *at0 = calloc(NOUT, sizeof *at0), *first = calloc(NOUT, sizeof *first),
@@ -139,7 +143,7 @@ static void overflow(void)
     fmud_log log = {0};
     fmi2CallbackFunctions cb = FMUD_CALLBACKS(&log);
     fmi2FMUstate clean = NULL;
-    fmi2Component c = start(&log, &cb, "Xuu", -1e308, "u0", 2.0, &clean);
+    fmi2Component c = start(&log, &cb, "Xuu", -1e308, "u0", 2.0, NULL, 0.0, &clean);
     if (!c)
         return;
     expect_discard(c, &log, 0.0, 0.1, "CV_FIRST_RHSFUNC_ERR");
@@ -169,7 +173,9 @@ static void too_much_work(void)
 {
     fmud_log log = {0};
     fmi2CallbackFunctions cb = FMUD_CALLBACKS(&log);
-    fmi2Component c = start(&log, &cb, "zb", -1e6, "phi0", 0.1, NULL);
+    /* the hull is on the CB's axis, 1000 km above the origin: the origin 1000 km + 10 m
+       deep keeps it under water (rolling only takes it deeper) */
+    fmi2Component c = start(&log, &cb, "zb", -1e6, "phi0", 0.1, "z0", 1e6 + 10.0, NULL);
     if (!c)
         return;
     fmi2FMUstate s0 = NULL;

@@ -26,7 +26,8 @@ static void family_force(const vehicle_params *p, int family, const double nu[6]
                          double n, double out[6])
 {
     double x[VEH_NSTATE];
-    vehicle_state_from_euler(x, NULL, 0.0, 0.0, 0.0, nu);
+    const double deep[3] = {0.0, 0.0, 10.0}; /* the submerged forces: far from the surface */
+    vehicle_state_from_euler(x, deep, 0.0, 0.0, 0.0, nu);
     for (int k = 0; k < 3; k++) x[S_DR + k] = d[k]; /* actuators have a lag: set the states */
     vehicle_inputs in;
     memset(&in, 0, sizeof in);

@@ -47,7 +47,8 @@ static void family_force(const vehicle_params *p, int family, const double nu[6]
                          double ds, double n, double out[6])
 {
     double x[VEH_NSTATE];
-    vehicle_state_from_euler(x, NULL, 0.0, 0.0, 0.0, nu);
+    const double deep[3] = {0.0, 0.0, 10.0}; /* the submerged forces: far from the surface */
+    vehicle_state_from_euler(x, deep, 0.0, 0.0, 0.0, nu);
     vehicle_inputs in;
     memset(&in, 0, sizeof in);
     in.delta_cmd[FIN_RUDDER] = dr;

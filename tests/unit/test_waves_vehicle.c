@@ -82,25 +82,6 @@ static void mul_t(double R[3][3], const double v[3], double o[3])
 }
 static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-/* RK4 step that sets the time of every stage, as the solver's RHS wrapper must. */
-static void rk4_t(const vehicle_params *p, double x[VEH_NSTATE], vehicle_inputs *in, double t,
-                  double h)
-{
-    double k1[VEH_NSTATE], k2[VEH_NSTATE], k3[VEH_NSTATE], k4[VEH_NSTATE], tmp[VEH_NSTATE];
-    in->t = t;
-    vehicle_derivatives(p, x, in, k1);
-    for (int i = 0; i < VEH_NSTATE; i++) tmp[i] = x[i] + 0.5 * h * k1[i];
-    in->t = t + 0.5 * h;
-    vehicle_derivatives(p, tmp, in, k2);
-    for (int i = 0; i < VEH_NSTATE; i++) tmp[i] = x[i] + 0.5 * h * k2[i];
-    vehicle_derivatives(p, tmp, in, k3);
-    for (int i = 0; i < VEH_NSTATE; i++) tmp[i] = x[i] + h * k3[i];
-    in->t = t + h;
-    vehicle_derivatives(p, tmp, in, k4);
-    for (int i = 0; i < VEH_NSTATE; i++)
-        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-}
-
 /* ---- (a) the free neutrally buoyant body moves with the water -------------------------- */
 static void free_body(const double MA[6][6], const char *label)
 {
@@ -176,7 +157,7 @@ static void free_body(const double MA[6][6], const char *label)
             if (norm3(am) > amax) amax = norm3(am);
         }
         if (s == n) break;
-        rk4_t(&P, x, &in, t, h);
+        tu_rk4_step_t(&P, x, &in, t, h);
         /* the particle path x' = v_f(x, t), same RK4 */
         double k1[3], k2[3], k3[3], k4[3], y[3];
         airy_kin(&W, xp, t, k1, NULL, NULL);
@@ -428,7 +409,7 @@ static void manoeuvre(const vehicle_params *P, double traj[][VEH_NSTATE], int n,
     double x[VEH_NSTATE];
     vehicle_state_from_euler(x, pos, 0.0, 0.02, 0.3, nu);
     for (int s = 0; s < n; s++) {
-        rk4_t(P, x, &in, s * h, h);
+        tu_rk4_step_t(P, x, &in, s * h, h);
         memcpy(traj[s], x, sizeof x);
     }
     in.t = n * h;

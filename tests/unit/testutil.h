@@ -13,4 +13,9 @@ void tu_rk4(const vehicle_params *p, double x[VEH_NSTATE], const vehicle_inputs 
             double t_end, double dt,
             void (*cb)(double t, const double *x, void *user), void *user);
 
+/* One RK4 step of size h from time t that sets in->t at every stage, as the solver's RHS
+ * wrapper does (a sea makes the RHS time-dependent). */
+void tu_rk4_step_t(const vehicle_params *p, double x[VEH_NSTATE], vehicle_inputs *in,
+                   double t, double h);
+
 #endif
