@@ -167,17 +167,13 @@ static int surface_waves(const vehicle_params *p)
 }
 
 /* Immersion of hull, fins and propeller for one RHS call. A sphere test first: when the
- * whole vehicle lies deeper than the highest the surface can reach over it, everything stays
- * 1 and nothing else is computed (submerged runs are bit-identical to the constant
+ * whole vehicle lies deeper than the highest the surface can reach over it, surfaced = 0,
+ * wet = 1 and nothing else is computed (submerged runs are bit-identical to the constant
  * buoyancy model). */
 void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ctx *c)
 {
     c->surfaced = 0;
     c->wet = 1.0;
-    c->prop_wet = 1.0;
-    for (int i = 0; i < 3; i++) c->wet_c[i] = p->rB[i];
-    for (int ch = 0; ch < FIN_NCHAN; ch++) c->chan_wet[ch] = 1.0;
-    for (int j = 0; j < VEH_MAX_FINS; j++) c->fin_wet[j] = 1.0;
     const veh_hull *H = &p->hull;
     if (H->n == 0) return;
     const int waves = surface_waves(p);
@@ -185,8 +181,10 @@ void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ct
     const double *rB = p->rB;
     const double zcb = x[S_Z] + R[2][0] * rB[0] + R[2][1] * rB[1] + R[2][2] * rB[2];
     const double crest = waves ? c->zeta + H->r_bound * sea_slope_bound(p->sea) : 0.0;
-    if (zcb + crest - H->r_bound >= 0.0) return;
+    if (zcb + crest - H->r_bound >= 0.0) return; /* the forces read nothing else then */
     c->surfaced = 1;
+    for (int i = 0; i < 3; i++) c->wet_c[i] = p->rB[i];
+    for (int j = 0; j < VEH_MAX_FINS; j++) c->fin_wet[j] = 1.0;
 
     const double k1 = R[2][1], k2 = R[2][2]; /* the down direction in the section plane */
     double S = 0.0, Q[3] = {0.0, 0.0, 0.0};
