@@ -15,17 +15,26 @@ static double fin_term_wet(const veh_ctx *c, const veh_term *t)
     return c->chan_wet[FIN_STERN];
 }
 
+static inline double term_value(const veh_ctx *c, const veh_term *t)
+{
+    double v = t->coeff;
+    for (int k = 0; k < t->nfactors; k++) v *= c->factor[t->factor[k]];
+    return v;
+}
+
 /* Adds every table term of an enabled family to tau[family][dof]. Disabled families are
- * skipped here because this one call feeds several families at once. */
+ * skipped here because this one call feeds several families at once. At the surface a
+ * second pass takes the dry part of each fin term off again (the submerged loop stays as
+ * it was: same results, no per-term test). */
 void term_table_forces(const vehicle_params *p, const veh_ctx *c, double tau[VF_COUNT][6])
 {
     const veh_term *t = p->terms;
     const veh_term *end = t + p->nterms;
     for (; t < end; t++) {
         if (!p->enable[t->family]) continue;
-        double v = t->coeff;
-        for (int k = 0; k < t->nfactors; k++) v *= c->factor[t->factor[k]];
-        if (c->surfaced && t->family == VF_FINS) v *= fin_term_wet(c, t);
-        tau[t->family][t->dof] += v;
+        tau[t->family][t->dof] += term_value(c, t);
     }
+    if (!c->surfaced || !p->enable[VF_FINS]) return;
+    for (t = p->terms; t < end; t++)
+        if (t->family == VF_FINS) tau[VF_FINS][t->dof] -= (1.0 - fin_term_wet(c, t)) * term_value(c, t);
 }

@@ -75,6 +75,33 @@ static double dist3(const double a[3], const double b[3])
 /* Radius of the disc standing in for lift/drag fin j: the disc of the fin's area. */
 static double fin_radius(const veh_fin *f) { return sqrt(fmax(f->area, 0.0) / PI); }
 
+/* The sections on the upper convex hull of the profile points (x, ay), left to right
+ * (monotone chain; collinear points dropped, so the chain turns strictly): max over the
+ * sections of s x + c ay with c >= 0, the depth of the lowest point of a circular-section
+ * hull, is attained at one of them. */
+static void profile_upper_hull(veh_hull *H, int n)
+{
+    int idx[VEH_HULL_SECTIONS];
+    for (int k = 0; k < n; k++) {
+        int j = k;
+        for (; j > 0 && H->x[idx[j - 1]] > H->x[k]; j--) idx[j] = idx[j - 1];
+        idx[j] = k;
+    }
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        const int b = idx[i];
+        while (m >= 2) {
+            const int o = H->up[m - 2], a = H->up[m - 1];
+            const double cr = (H->x[a] - H->x[o]) * (H->ay[b] - H->ay[o]) -
+                              (H->ay[a] - H->ay[o]) * (H->x[b] - H->x[o]);
+            if (cr < 0.0) break; /* a right turn: a stays on the upper hull */
+            m--;
+        }
+        H->up[m++] = b;
+    }
+    H->nup = m;
+}
+
 /* Sections of the free-surface hull from the cross-flow profile (VEH_HULL_SECTIONS nodes),
  * normalised to the set's volume and shifted onto its centre of buoyancy; the bounding
  * radius also holds the fins and the propeller disc. No profile: n = 0. */
@@ -122,6 +149,9 @@ int hydrostatics_prepare(vehicle_params *p, char *err, size_t errlen)
     H->x_aft += shift;
     H->yc = p->rB[1];
     H->zc = p->rB[2];
+    H->circular = 1;
+    for (int k = 0; k < n; k++) H->circular &= H->ay[k] == H->az[k];
+    profile_upper_hull(H, n);
     double rb = 0.0;
     for (int k = 0; k < n; k++) {
         const double P[3] = {H->x[k], H->yc, H->zc};
@@ -154,7 +184,8 @@ static double disc_immersion(const vehicle_params *p, const double x[VEH_NSTATE]
                              const veh_ctx *c, const double P[3], double r, int waves)
 {
     const double d = depth_below_surface(p, x, c, P, waves);
-    const double rho = r * hypot(c->R[2][1], c->R[2][2]); /* half extent along the depth */
+    /* half extent along the depth (sqrt: |k| <= 1, no overflow to guard against) */
+    const double rho = r * sqrt(c->R[2][1] * c->R[2][1] + c->R[2][2] * c->R[2][2]);
     if (d >= rho) return 1.0;
     if (d <= -rho) return 0.0;
     return surface_disc_wet(d / rho);
@@ -193,7 +224,9 @@ void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ct
         const double P[3] = {H->x[k], H->yc, H->zc};
         const double d = depth_below_surface(p, x, c, P, waves);
         const double ey = H->ay[k] * k1, ez = H->az[k] * k2;
-        const double rho = hypot(ey, ez);
+        const double rho = sqrt(ey * ey + ez * ez);
+        c->sec_d[k] = d;
+        c->sec_rho[k] = rho;
         double phi = 1.0, m = 0.0;
         if (d < rho) {
             all_wet = 0;
@@ -225,22 +258,43 @@ void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ct
 }
 
 /* Depth of the hull's lowest point below the local surface: over the sections, the axis
- * depth plus the section's half extent along the vertical. Without a hull profile, the
- * depth of the CB. */
+ * depth plus the section's half extent along the vertical. Surfaced, from the sections the
+ * context immersed; submerged (no section near the surface) from the surface above the CB,
+ * which spares a sea evaluation per section. Without a hull profile, the depth of the CB. */
 double surface_draft(const vehicle_params *p, const double x[VEH_NSTATE], const veh_ctx *c)
 {
     const veh_hull *H = &p->hull;
-    const int waves = surface_waves(p);
-    if (H->n == 0) return depth_below_surface(p, x, c, p->rB, waves);
-    const double k1 = c->R[2][1], k2 = c->R[2][2];
     double dmax = -INFINITY;
-    for (int k = 0; k < H->n; k++) {
-        const double P[3] = {H->x[k], H->yc, H->zc};
-        const double d = depth_below_surface(p, x, c, P, waves) +
-                         hypot(H->ay[k] * k1, H->az[k] * k2);
-        dmax = fmax(dmax, d);
+    if (c->surfaced) {
+        for (int k = 0; k < H->n; k++) dmax = fmax(dmax, c->sec_d[k] + c->sec_rho[k]);
+        return dmax;
     }
-    return dmax;
+    const double (*R)[3] = (const double (*)[3])c->R;
+    const double *rB = p->rB;
+    const double zeta = surface_waves(p) ? c->zeta : 0.0;
+    const double zcb = x[S_Z] + R[2][0] * rB[0] + R[2][1] * rB[1] + R[2][2] * rB[2] + zeta;
+    if (H->n == 0) return zcb;
+    /* the axis depth below the CB's surface: zcb + R20 (x_k - xB) (axis through the CB) */
+    const double k1 = R[2][1], k2 = R[2][2];
+    if (H->circular) {
+        /* along the upper hull the depth is strictly concave: bisect on its increments */
+        const double kk = sqrt(k1 * k1 + k2 * k2), s0 = R[2][0];
+#define HULL_DEPTH(i) (s0 * (H->x[H->up[i]] - rB[0]) + H->ay[H->up[i]] * kk)
+        int lo = 0, hi = H->nup - 1;
+        while (lo < hi) {
+            const int mid = (lo + hi) / 2;
+            if (HULL_DEPTH(mid) < HULL_DEPTH(mid + 1)) lo = mid + 1;
+            else hi = mid;
+        }
+        dmax = HULL_DEPTH(lo);
+#undef HULL_DEPTH
+        return zcb + dmax;
+    }
+    for (int k = 0; k < H->n; k++) {
+        const double ey = H->ay[k] * k1, ez = H->az[k] * k2;
+        dmax = fmax(dmax, R[2][0] * (H->x[k] - rB[0]) + sqrt(ey * ey + ez * ez));
+    }
+    return zcb + dmax;
 }
 
 /* Adds the restoring force; buoyancy uses rho and volume at the depth of the body origin,

@@ -110,6 +110,9 @@ typedef struct {
     int n;
     double x[VEH_HULL_SECTIONS], wv[VEH_HULL_SECTIONS], ay[VEH_HULL_SECTIONS], az[VEH_HULL_SECTIONS];
     double yc, zc;            /* the hull axis in body axes: rB[1], rB[2] */
+    int circular;             /* 1: every section is a circle (ay == az) */
+    int nup, up[VEH_HULL_SECTIONS]; /* circular: sections on the upper convex hull of the
+                                 profile (x, ay), where the lowest point of the hull lies */
     double r_bound;           /* radius about the CB of a sphere holding hull, fins, propeller */
     double x_fwd, x_aft;      /* body x of the hull's ends (bow planes; propeller, tail fins) */
     double r_max;             /* largest section semi-axis: propeller and coefficient-form fin disc */
@@ -253,6 +256,8 @@ typedef struct {
     double chan_wet[FIN_NCHAN];       /* coefficient-form fins: immersion of each channel */
     double fin_wet[VEH_MAX_FINS];     /* lift/drag fins: immersion of each fin */
     double prop_wet;                  /* immersion of the propeller disc */
+    double sec_d[VEH_HULL_SECTIONS];  /* surfaced: axis depth of each hull section */
+    double sec_rho[VEH_HULL_SECTIONS]; /* surfaced: its half extent along the depth */
     const vehicle_inputs *in;
 } veh_ctx;
 

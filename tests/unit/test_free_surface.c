@@ -240,7 +240,8 @@ static void check_submerged(const vehicle_params *p, const veh_sea *sea)
         const double th = 0.4 * (rand() / (double)RAND_MAX - 0.5) * (i < 200);
         const double nu[6] = {1.5, 0.1, -0.05, 0.2, 0.1, -0.1};
         const double pos[3] = {3.0, -2.0, z};
-        vehicle_state_from_euler(x, pos, 0.3 * (rand() / (double)RAND_MAX - 0.5), th, 1.0, nu);
+        const double ph = 0.3 * (rand() / (double)RAND_MAX - 0.5);
+        vehicle_state_from_euler(x, pos, ph, th, 1.0, nu);
         vehicle_inputs in;
         memset(&in, 0, sizeof in);
         in.n = 25.0;
@@ -255,6 +256,17 @@ static void check_submerged(const vehicle_params *p, const veh_sea *sea)
            (in waves the crest is 0.5 m higher at most: those states start at 1.3 m) */
         const double safe = sea ? 1.3 : 0.8;
         if (i >= 200 ? !sea : z > safe) same &= memcmp(&a, &b, sizeof a) == 0;
+        /* the draft (lowest point) against every section, in calm water */
+        if (!sea) {
+            const double k0 = -sin(th), k1 = cos(th) * sin(ph), k2 = cos(th) * cos(ph);
+            double low = -INFINITY;
+            for (int k = 0; k < q.hull.n; k++)
+                low = fmax(low, z + k0 * q.hull.x[k] + k1 * q.hull.yc + k2 * q.hull.zc +
+                                    q.hull.ay[k] * sqrt(k1 * k1 + k2 * k2));
+            vehicle_output_values o;
+            vehicle_outputs(&q, x, &in, &o);
+            CHECK_NEAR(o.draft, low, 1e-12, "draft = the lowest section");
+        }
     }
     CHECK(same, "submerged forces differ from the constant-buoyancy model");
 }
