@@ -167,13 +167,19 @@ int hydrostatics_prepare(vehicle_params *p, char *err, size_t errlen)
 }
 
 /* Depth of body point P below the local surface (calm: z = 0; waves: the elevation above
- * P's horizontal position, the waves module's sea_elevation). */
+ * P's horizontal position, the waves module's sea_elevation). With waves, `slope` (the
+ * sea's slope bound) first gives a lower bound from the elevation above the CB, zeta plus
+ * at most slope |P - rB|: when that is already at least `need`, the point is known to be
+ * that deep and the sea is not evaluated (the bound is returned). */
 static double depth_below_surface(const vehicle_params *p, const double x[VEH_NSTATE],
-                                  const veh_ctx *c, const double P[3], int waves)
+                                  const veh_ctx *c, const double P[3], int waves, double slope,
+                                  double need)
 {
     const double (*R)[3] = (const double (*)[3])c->R;
     const double zn = x[S_Z] + R[2][0] * P[0] + R[2][1] * P[1] + R[2][2] * P[2];
     if (!waves) return zn;
+    const double low = zn + c->zeta - slope * dist3(P, p->rB);
+    if (low >= need) return low;
     const double xn = x[S_X] + R[0][0] * P[0] + R[0][1] * P[1] + R[0][2] * P[2];
     const double yn = x[S_Y] + R[1][0] * P[0] + R[1][1] * P[1] + R[1][2] * P[2];
     return zn + sea_elevation(p->sea, xn, yn, c->t);
@@ -181,11 +187,12 @@ static double depth_below_surface(const vehicle_params *p, const double x[VEH_NS
 
 /* Wet fraction of a disc of radius r normal to the body x axis, centred at body point P. */
 static double disc_immersion(const vehicle_params *p, const double x[VEH_NSTATE],
-                             const veh_ctx *c, const double P[3], double r, int waves)
+                             const veh_ctx *c, const double P[3], double r, int waves,
+                             double slope)
 {
-    const double d = depth_below_surface(p, x, c, P, waves);
     /* half extent along the depth (sqrt: |k| <= 1, no overflow to guard against) */
     const double rho = r * sqrt(c->R[2][1] * c->R[2][1] + c->R[2][2] * c->R[2][2]);
+    const double d = depth_below_surface(p, x, c, P, waves, slope, rho);
     if (d >= rho) return 1.0;
     if (d <= -rho) return 0.0;
     return surface_disc_wet(d / rho);
@@ -211,7 +218,8 @@ void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ct
     const double (*R)[3] = (const double (*)[3])c->R;
     const double *rB = p->rB;
     const double zcb = x[S_Z] + R[2][0] * rB[0] + R[2][1] * rB[1] + R[2][2] * rB[2];
-    const double crest = waves ? c->zeta + H->r_bound * sea_slope_bound(p->sea) : 0.0;
+    const double slope = waves ? sea_slope_bound(p->sea) : 0.0;
+    const double crest = waves ? c->zeta + H->r_bound * slope : 0.0;
     if (zcb + crest - H->r_bound >= 0.0) return; /* the forces read nothing else then */
     c->surfaced = 1;
     for (int i = 0; i < 3; i++) c->wet_c[i] = p->rB[i];
@@ -222,11 +230,9 @@ void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ct
     int all_wet = 1;
     for (int k = 0; k < H->n; k++) {
         const double P[3] = {H->x[k], H->yc, H->zc};
-        const double d = depth_below_surface(p, x, c, P, waves);
         const double ey = H->ay[k] * k1, ez = H->az[k] * k2;
         const double rho = sqrt(ey * ey + ez * ez);
-        c->sec_d[k] = d;
-        c->sec_rho[k] = rho;
+        const double d = depth_below_surface(p, x, c, P, waves, slope, rho);
         double phi = 1.0, m = 0.0;
         if (d < rho) {
             all_wet = 0;
@@ -249,26 +255,23 @@ void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ct
             for (int i = 0; i < 3; i++) c->wet_c[i] = Q[i] / S;
     }
     const double aft[3] = {H->x_aft, H->yc, H->zc}, fwd[3] = {H->x_fwd, H->yc, H->zc};
-    const double tail = disc_immersion(p, x, c, aft, H->r_max, waves);
+    const double tail = disc_immersion(p, x, c, aft, H->r_max, waves, slope);
     c->prop_wet = tail;
     c->chan_wet[FIN_RUDDER] = c->chan_wet[FIN_STERN] = tail;
-    c->chan_wet[FIN_BOW] = disc_immersion(p, x, c, fwd, H->r_max, waves);
+    c->chan_wet[FIN_BOW] = disc_immersion(p, x, c, fwd, H->r_max, waves, slope);
     for (int j = 0; j < p->nfins && j < VEH_MAX_FINS; j++)
-        c->fin_wet[j] = disc_immersion(p, x, c, p->fins[j].r, fin_radius(&p->fins[j]), waves);
+        c->fin_wet[j] = disc_immersion(p, x, c, p->fins[j].r, fin_radius(&p->fins[j]), waves,
+                                       slope);
 }
 
-/* Depth of the hull's lowest point below the local surface: over the sections, the axis
- * depth plus the section's half extent along the vertical. Surfaced, from the sections the
- * context immersed; submerged (no section near the surface) from the surface above the CB,
- * which spares a sea evaluation per section. Without a hull profile, the depth of the CB. */
+/* Depth of the hull's lowest point below the surface: over the sections, the axis depth
+ * plus the section's half extent along the vertical. Calm water: the exact lowest point;
+ * with waves measured from the surface above the CB (one sea evaluation, not one per
+ * section at every output). Without a hull profile, the depth of the CB. */
 double surface_draft(const vehicle_params *p, const double x[VEH_NSTATE], const veh_ctx *c)
 {
     const veh_hull *H = &p->hull;
     double dmax = -INFINITY;
-    if (c->surfaced) {
-        for (int k = 0; k < H->n; k++) dmax = fmax(dmax, c->sec_d[k] + c->sec_rho[k]);
-        return dmax;
-    }
     const double (*R)[3] = (const double (*)[3])c->R;
     const double *rB = p->rB;
     const double zeta = surface_waves(p) ? c->zeta : 0.0;

@@ -256,8 +256,6 @@ typedef struct {
     double chan_wet[FIN_NCHAN];       /* coefficient-form fins: immersion of each channel */
     double fin_wet[VEH_MAX_FINS];     /* lift/drag fins: immersion of each fin */
     double prop_wet;                  /* immersion of the propeller disc */
-    double sec_d[VEH_HULL_SECTIONS];  /* surfaced: axis depth of each hull section */
-    double sec_rho[VEH_HULL_SECTIONS]; /* surfaced: its half extent along the depth */
     const vehicle_inputs *in;
 } veh_ctx;
 
