@@ -75,31 +75,20 @@ static double dist3(const double a[3], const double b[3])
 /* Radius of the disc standing in for lift/drag fin j: the disc of the fin's area. */
 static double fin_radius(const veh_fin *f) { return sqrt(fmax(f->area, 0.0) / PI); }
 
-/* The sections on the upper convex hull of the profile points (x, ay), left to right
- * (monotone chain; collinear points dropped, so the chain turns strictly): max over the
- * sections of s x + c ay with c >= 0, the depth of the lowest point of a circular-section
- * hull, is attained at one of them. */
-static void profile_upper_hull(veh_hull *H, int n)
+/* Semi-axes of the section through x = xb, linear between the nearest sections on either
+ * side (the nearest one when xb lies beyond them all). */
+static void section_at(veh_hull *H, int n, double xb)
 {
-    int idx[VEH_HULL_SECTIONS];
+    int lo = -1, hi = -1;
     for (int k = 0; k < n; k++) {
-        int j = k;
-        for (; j > 0 && H->x[idx[j - 1]] > H->x[k]; j--) idx[j] = idx[j - 1];
-        idx[j] = k;
+        if (H->x[k] <= xb && (lo < 0 || H->x[k] > H->x[lo])) lo = k;
+        if (H->x[k] >= xb && (hi < 0 || H->x[k] < H->x[hi])) hi = k;
     }
-    int m = 0;
-    for (int i = 0; i < n; i++) {
-        const int b = idx[i];
-        while (m >= 2) {
-            const int o = H->up[m - 2], a = H->up[m - 1];
-            const double cr = (H->x[a] - H->x[o]) * (H->ay[b] - H->ay[o]) -
-                              (H->ay[a] - H->ay[o]) * (H->x[b] - H->x[o]);
-            if (cr < 0.0) break; /* a right turn: a stays on the upper hull */
-            m--;
-        }
-        H->up[m++] = b;
-    }
-    H->nup = m;
+    if (lo < 0) lo = hi;
+    if (hi < 0) hi = lo;
+    const double s = H->x[hi] > H->x[lo] ? (xb - H->x[lo]) / (H->x[hi] - H->x[lo]) : 0.0;
+    H->ay_cb = H->ay[lo] + s * (H->ay[hi] - H->ay[lo]);
+    H->az_cb = H->az[lo] + s * (H->az[hi] - H->az[lo]);
 }
 
 /* Sections of the free-surface hull from the cross-flow profile (VEH_HULL_SECTIONS nodes),
@@ -149,9 +138,7 @@ int hydrostatics_prepare(vehicle_params *p, char *err, size_t errlen)
     H->x_aft += shift;
     H->yc = p->rB[1];
     H->zc = p->rB[2];
-    H->circular = 1;
-    for (int k = 0; k < n; k++) H->circular &= H->ay[k] == H->az[k];
-    profile_upper_hull(H, n);
+    section_at(H, n, p->rB[0]);
     double rb = 0.0;
     for (int k = 0; k < n; k++) {
         const double P[3] = {H->x[k], H->yc, H->zc};
@@ -264,40 +251,20 @@ void surface_context(const vehicle_params *p, const double x[VEH_NSTATE], veh_ct
                                        slope);
 }
 
-/* Depth of the hull's lowest point below the surface: over the sections, the axis depth
- * plus the section's half extent along the vertical. Calm water: the exact lowest point;
- * with waves measured from the surface above the CB (one sea evaluation, not one per
- * section at every output). Without a hull profile, the depth of the CB. */
+/* Draft at the CB: the depth below the surface above the CB of the bottom of the hull's
+ * section there (its half extent along the vertical). A smooth function of the state,
+ * unlike the lowest point of the whole hull, which jumps between stations with the trim.
+ * Without a hull profile, the depth of the CB. */
 double surface_draft(const vehicle_params *p, const double x[VEH_NSTATE], const veh_ctx *c)
 {
     const veh_hull *H = &p->hull;
-    double dmax = -INFINITY;
     const double (*R)[3] = (const double (*)[3])c->R;
     const double *rB = p->rB;
     const double zeta = surface_waves(p) ? c->zeta : 0.0;
     const double zcb = x[S_Z] + R[2][0] * rB[0] + R[2][1] * rB[1] + R[2][2] * rB[2] + zeta;
     if (H->n == 0) return zcb;
-    /* the axis depth below the CB's surface: zcb + R20 (x_k - xB) (axis through the CB) */
-    const double k1 = R[2][1], k2 = R[2][2];
-    if (H->circular) {
-        /* along the upper hull the depth is strictly concave: bisect on its increments */
-        const double kk = sqrt(k1 * k1 + k2 * k2), s0 = R[2][0];
-#define HULL_DEPTH(i) (s0 * (H->x[H->up[i]] - rB[0]) + H->ay[H->up[i]] * kk)
-        int lo = 0, hi = H->nup - 1;
-        while (lo < hi) {
-            const int mid = (lo + hi) / 2;
-            if (HULL_DEPTH(mid) < HULL_DEPTH(mid + 1)) lo = mid + 1;
-            else hi = mid;
-        }
-        dmax = HULL_DEPTH(lo);
-#undef HULL_DEPTH
-        return zcb + dmax;
-    }
-    for (int k = 0; k < H->n; k++) {
-        const double ey = H->ay[k] * k1, ez = H->az[k] * k2;
-        dmax = fmax(dmax, R[2][0] * (H->x[k] - rB[0]) + sqrt(ey * ey + ez * ez));
-    }
-    return zcb + dmax;
+    const double ey = H->ay_cb * R[2][1], ez = H->az_cb * R[2][2];
+    return zcb + sqrt(ey * ey + ez * ez);
 }
 
 /* Adds the restoring force; buoyancy uses rho and volume at the depth of the body origin,

@@ -110,9 +110,7 @@ typedef struct {
     int n;
     double x[VEH_HULL_SECTIONS], wv[VEH_HULL_SECTIONS], ay[VEH_HULL_SECTIONS], az[VEH_HULL_SECTIONS];
     double yc, zc;            /* the hull axis in body axes: rB[1], rB[2] */
-    int circular;             /* 1: every section is a circle (ay == az) */
-    int nup, up[VEH_HULL_SECTIONS]; /* circular: sections on the upper convex hull of the
-                                 profile (x, ay), where the lowest point of the hull lies */
+    double ay_cb, az_cb;      /* semi-axes of the section through the CB (interpolated) */
     double r_bound;           /* radius about the CB of a sphere holding hull, fins, propeller */
     double x_fwd, x_aft;      /* body x of the hull's ends (bow planes; propeller, tail fins) */
     double r_max;             /* largest section semi-axis: propeller and coefficient-form fin disc */
@@ -305,8 +303,8 @@ typedef struct {
     double zeta;                      /* wave elevation above the CB at in->t, m, up positive
                                          (0 when the waves family is off or the sea calm) */
     double wet;                       /* submerged fraction of the hull volume, 0..1 */
-    double draft;                     /* depth of the hull's lowest point below the local
-                                         surface, m (the keel depth when submerged) */
+    double draft;                     /* draft at the CB: depth of the hull's bottom below
+                                         the surface above the CB, m (keel depth there) */
 } vehicle_output_values;
 
 /* Fills out from (p, x, in) with the same context the RHS builds; p must be prepared (else

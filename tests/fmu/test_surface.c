@@ -2,7 +2,8 @@
  *  (1) the defaults: z0 = 2 m, outputs submerged_fraction (start 1) and draft;
  *  (2) REMUS 100 with no settings rises from 2 m (7 N positively buoyant), never leaves the
  *      water, and floats: averaged over the last 20 s of 120 s the submerged fraction is
- *      W/B = 299/306 (static equilibrium), the draft is the CB depth plus the hull radius;
+ *      W/B = 299/306 (static equilibrium), the draft at the CB is its depth plus the hull
+ *      radius;
  *  (3) NPS AUV II with no settings (neutrally buoyant) stays at 2 m, fully submerged. */
 #include <math.h>
 #include <stdio.h>
@@ -86,11 +87,9 @@ int main(void)
         CHECK_NEAR(r.wetmean, W / B, 1e-3, "floats with the wet volume carrying the weight");
         CHECK(r.zmin > 0.0, "never flies out of the water: highest CB depth %.4f m", r.zmin);
         CHECK(r.zmean > 0.0 && r.zmean < radius, "floats with the CB awash: %.4f", r.zmean);
-        /* the lowest point: the keel at the forward end of the parallel midbody, 0.43 m
-           ahead of the CB (nose tip 0.61 m, nose 0.1745 m long), lowered by the trim */
-        const double x_mid = 0.61 - 0.1745;
-        CHECK_NEAR(r.draftmean, r.zmean + radius * cos(r.thmean) - x_mid * sin(r.thmean), 1e-3,
-                   "draft = CB depth + hull radius + trim");
+        /* the CB lies in the parallel midbody: its keel is the radius below it (times
+           cos(theta), 1 - 1.5e-5 at the trim) */
+        CHECK_NEAR(r.draftmean, r.zmean + radius, 1e-4, "draft at the CB = CB depth + radius");
     }
     fmud_close(&F);
 

@@ -256,16 +256,12 @@ static void check_submerged(const vehicle_params *p, const veh_sea *sea)
            (in waves the crest is 0.5 m higher at most: those states start at 1.3 m) */
         const double safe = sea ? 1.3 : 0.8;
         if (i >= 200 ? !sea : z > safe) same &= memcmp(&a, &b, sizeof a) == 0;
-        /* the draft (lowest point) against every section, in calm water */
+        /* the draft at the CB (x = 0, in REMUS's parallel midbody, radius d/2), calm water:
+           the CB's depth plus the radius times the section's vertical extent cos(theta) */
         if (!sea) {
-            const double k0 = -sin(th), k1 = cos(th) * sin(ph), k2 = cos(th) * cos(ph);
-            double low = -INFINITY;
-            for (int k = 0; k < q.hull.n; k++)
-                low = fmax(low, z + k0 * q.hull.x[k] + k1 * q.hull.yc + k2 * q.hull.zc +
-                                    q.hull.ay[k] * sqrt(k1 * k1 + k2 * k2));
             vehicle_output_values o;
             vehicle_outputs(&q, x, &in, &o);
-            CHECK_NEAR(o.draft, low, 1e-12, "draft = the lowest section");
+            CHECK_NEAR(o.draft, z + 0.5 * q.crossflow.my_d * cos(th), 1e-12, "draft at the CB");
         }
     }
     CHECK(same, "submerged forces differ from the constant-buoyancy model");
