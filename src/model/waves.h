@@ -118,6 +118,8 @@ double sea_wavenumber(double omega, double h, double g);
 double sea_spectrum(const veh_sea *s, double omega);
 /* 1 when the sea has components (evaluating it can change anything). */
 int sea_active(const veh_sea *s);
+/* Upper bound of the surface slope |grad zeta| (sum of A_i k_i; 0 when calm). */
+double sea_slope_bound(const veh_sea *s);
 
 /* ---- evaluation (hot path: no allocation, O(n) with one sin, cos and exp each) ------ */
 /* Elevation (up positive) at NED (x, y), time t. */
@@ -185,6 +187,9 @@ void waves_strip_fk(int n, const double xs[], const double r0[3], const double w
  * Froude-Krylov force rho Vol R^T a_f (at the CB, or along the hull with waves_strip_fk)
  * and M_A [R^T a_f; 0]. a_f is the material acceleration (waves_point.am_b), not the
  * fixed-point dv/dt (a_b): with a_b a neutrally buoyant body leaves the water at second
- * order, sinking 0.15 m/s relative to it after 60 s in test_waves_body (Hs 0.5 m, Tp 6 s). */
+ * order, sinking 0.15 m/s relative to it after 60 s in test_waves_body (Hs 0.5 m, Tp 6 s).
+ * Submerged, the hydrostatics keep the still-water depth (the wave's dynamic pressure is the
+ * Froude-Krylov term); a hull piercing the surface is immersed below the local elevation,
+ * section by section, and Vol is its wet volume (hydrostatics.c). */
 
 #endif

@@ -289,7 +289,8 @@ int vsim_update_outputs(vehicle_sim *S)
         finite &= isfinite(S->x[i]) != 0;
     for (int i = 0; i < 3; i++)
         finite &= isfinite(S->euler[i]) != 0;
-    finite &= isfinite(S->out.U) && isfinite(S->out.n) && isfinite(S->out.zeta);
+    finite &= isfinite(S->out.U) && isfinite(S->out.n) && isfinite(S->out.zeta) &&
+              isfinite(S->out.wet) && isfinite(S->out.draft);
     for (int ch = 0; ch < FIN_NCHAN; ch++)
         finite &= isfinite(S->out.delta[ch]) != 0;
     for (int j = 0; j < S->params.nthrusters && j < VEH_MAX_THRUSTERS; j++)
