@@ -8,8 +8,8 @@
  * loads is a set that simulates. Nothing is returned until all of that succeeded.
  *
  * Thread safety: no libxml2 global handler is touched; every error callback receives its
- * own context. xmlInitParser() is run once per process through pthread_once (it is
- * idempotent, but its first run is not safe against a concurrent first run). The loader
+ * own context. xmlInitParser() and xmlSchemaInitTypes() are run once per process through
+ * pthread_once (neither first run is safe against a concurrent one). The loader
  * never calls xmlCleanupParser(): the host process may be using libxml2 too. */
 #include <errno.h>
 #include <limits.h>
@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include <libxml/parser.h>
+#include <libxml/xmlschemastypes.h>
 #include <libxml/tree.h>
 #include <libxml/xmlschemas.h>
 
@@ -65,7 +66,13 @@ static void xsd_error_cb(void *data, xmlErrorPtr e)
 /* ---- entry points ------------------------------------------------------------------------ */
 
 static pthread_once_t xml_once = PTHREAD_ONCE_INIT;
-static void xml_init_once(void) { xmlInitParser(); }
+/* libxml2 2.9 builds its XSD type library lazily in the first xmlSchemaParse, unguarded:
+ * two first loads in two threads would both build it (one copy lost). Build it here, once. */
+static void xml_init_once(void)
+{
+    xmlInitParser();
+    xmlSchemaInitTypes();
+}
 
 /* Directory of `path` + "/coeffset.xsd" (or "coeffset.xsd" when path has no directory). */
 static char *default_xsd(const char *path)
