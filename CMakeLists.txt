@@ -32,6 +32,11 @@ include(fmu/deps/Dependencies.cmake)
 
 enable_testing()
 
+# The platforms the FMUs carry binaries for: "<FMI 2.0 binaries directory>=<FMI 3.0 platform
+# tuple>". Each FMI 3.0 .fmu gets every binaries/<2.0 directory>/ its 2.0 tree has, under
+# the tuple's name (fmu/fmi3_tree.cmake); a new platform of the 2.0 FMUs is one entry here.
+set(AUV_FMI3_PLATFORMS "linux64=x86_64-linux,win64=x86_64-windows")
+
 # Each area owns its own CMakeLists.txt.
 foreach(dir src/model src/coeffs src/solver src/sim src/fmi src/vehicle_fmu src/autopilot
     src/autopilot_fmu src/fmurun fmu tests/unit tests/fmu tests/harness tests/scenarios tests/manoeuvres tests/reliability tests/portable tests/bench tests/fuzz)

@@ -16,9 +16,10 @@ if(NOT TARGET auv_fmi_obj)
 endif()
 
 set(AUV_FMU_ROOT ${CMAKE_BINARY_DIR}/fmu CACHE INTERNAL "unpacked FMU trees and .fmu files")
-set(AUV_FMU_MAP ${CMAKE_CURRENT_SOURCE_DIR}/fmi2.map)
+set(AUV_FMU_MAP ${CMAKE_CURRENT_SOURCE_DIR}/fmi.map)
 set(AUV_FMU_DOC ${CMAKE_CURRENT_SOURCE_DIR}/documentation/index.html)
 set(AUV_FMU_TEMPLATE ${CMAKE_SOURCE_DIR}/modelDescription.xml.in)
+set(AUV_FMU_TEMPLATE3 ${CMAKE_SOURCE_DIR}/modelDescription3.xml.in)
 
 
 # Everything whose change must change the GUID (sorted by the glob).
@@ -55,17 +56,21 @@ function(add_vehicle_fmu)
   set(set_file ${CMAKE_SOURCE_DIR}/resources/${F_COEFFSET})
   set(xsd ${CMAKE_SOURCE_DIR}/resources/coeffset.xsd)
   set(hash_list ${gen}/hash_inputs.txt)
-  set(hashed ${AUV_FMU_HASHED} ${set_file} ${xsd} ${AUV_FMU_TEMPLATE} ${AUV_FMU_MAP})
+  set(tree3 ${AUV_FMU_ROOT}/${F_NAME}-fmi3)
+  set(hashed ${AUV_FMU_HASHED} ${set_file} ${xsd} ${AUV_FMU_TEMPLATE} ${AUV_FMU_TEMPLATE3}
+      ${AUV_FMU_MAP})
   string(REPLACE ";" "\n" hash_content "${hashed}")
   file(CONFIGURE OUTPUT ${hash_list} CONTENT "${hash_content}\n")
 
   add_custom_command(
-    OUTPUT ${tree}/modelDescription.xml ${gen}/${F_NAME}_identity.c
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${tree}
+    OUTPUT ${tree}/modelDescription.xml ${tree3}/modelDescription.xml
+           ${gen}/${F_NAME}_identity.c
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${tree} ${tree3}
     COMMAND mdgen --template ${AUV_FMU_TEMPLATE} --coeffset ${set_file} --xsd ${xsd}
             --id ${F_NAME} --hash-list ${hash_list} --flags "${AUV_FMU_FLAGS}"
             --version ${PROJECT_VERSION}
             --out-xml ${tree}/modelDescription.xml --out-identity ${gen}/${F_NAME}_identity.c
+            --template3 ${AUV_FMU_TEMPLATE3} --out-xml3 ${tree3}/modelDescription.xml
     DEPENDS mdgen ${hashed} ${hash_list}
     COMMENT "mdgen: ${F_NAME} modelDescription.xml and GUID"
     VERBATIM)
@@ -105,6 +110,19 @@ function(add_vehicle_fmu)
     VERBATIM)
   add_custom_target(${F_NAME}_fmu ALL DEPENDS ${AUV_FMU_ROOT}/${F_NAME}.fmu)
   add_dependencies(fmus ${F_NAME}_fmu)
+
+  # <NAME>-fmi3.fmu: the 3.0 description beside the same binaries, resources, documentation
+  add_custom_command(
+    OUTPUT ${AUV_FMU_ROOT}/${F_NAME}-fmi3.fmu
+    COMMAND ${CMAKE_COMMAND} -DTREE2=${tree} -DTREE3=${tree3}
+            "-DPLATFORMS=${AUV_FMI3_PLATFORMS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_tree.cmake
+    COMMAND fmuzip ${AUV_FMU_ROOT}/${F_NAME}-fmi3.fmu ${tree3}
+    DEPENDS fmuzip ${AUV_FMU_ROOT}/${F_NAME}.fmu ${tree3}/modelDescription.xml
+            ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_tree.cmake
+    COMMENT "fmuzip: ${F_NAME}-fmi3.fmu"
+    VERBATIM)
+  add_custom_target(${F_NAME}_fmu3 ALL DEPENDS ${AUV_FMU_ROOT}/${F_NAME}-fmi3.fmu)
+  add_dependencies(fmus ${F_NAME}_fmu3)
 endfunction()
 
 foreach(pair "REMUS100;remus100.xml" "NPSAUV2;npsauv2.xml")

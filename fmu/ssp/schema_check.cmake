@@ -1,8 +1,9 @@
 # ctest ssp.schema_*: an SSD (or the SystemStructure.ssd inside an .ssp) against the project's
 # SSP 1.0 schema fmu/ssp/schema/ssd.xsd with xmllint; with MUTATE=ON, broken copies of the
-# SSD must be refused, each with its own message.
-#   cmake -DXMLLINT=xmllint -DSCHEMA=ssd.xsd -DFILE=x.ssd|x.ssp -DWORK=dir [-DMUTATE=ON]
-#         -P schema_check.cmake
+# SSD must be refused, each with its own message. Any other XML file and schema the same
+# way (fmu.md3_schema_*: the FMI 3.0 modelDescriptions), with the mutations of CASES.
+#   cmake -DXMLLINT=xmllint -DSCHEMA=ssd.xsd -DFILE=x.ssd|x.ssp|x.xml -DWORK=dir
+#         [-DMUTATE=ON [-DCASES=file: lines "text|replacement|message"]] -P schema_check.cmake
 cmake_minimum_required(VERSION 3.25)
 foreach(v XMLLINT SCHEMA FILE WORK)
   if(NOT DEFINED ${v})
@@ -53,6 +54,9 @@ set(cases
   "baseStepSize=\"0.05\"|stepSize=\"0.05\"|baseStepSize' is required"
   "implementation=\"CoSimulation\"|implementation=\"cs\"|attribute 'implementation'"
   "</ssd:Units>|</ssd:Units><ssd:Units/>|Units")
+if(DEFINED CASES)
+  file(STRINGS ${CASES} cases REGEX "^[^#]")
+endif()
 set(i 0)
 foreach(c IN LISTS cases)
   string(REPLACE "|" ";" c "${c}")
@@ -67,8 +71,8 @@ foreach(c IN LISTS cases)
   string(LENGTH "${from}" fl)
   math(EXPR after "${at} + ${fl}")
   string(SUBSTRING "${text}" ${after} -1 tail)
-  file(WRITE ${WORK}/mutant_${i}.ssd "${head}${to}${tail}")
-  validate(${WORK}/mutant_${i}.ssd rc out)
+  file(WRITE ${WORK}/mutant_${i}.xml "${head}${to}${tail}")
+  validate(${WORK}/mutant_${i}.xml rc out)
   if(rc EQUAL 0 OR NOT out MATCHES "${expect}")
     message(FATAL_ERROR "mutation ${i} ('${from}' -> '${to}') not refused with '${expect}' "
                         "(xmllint exit ${rc}):\n${out}")

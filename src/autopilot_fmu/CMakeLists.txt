@@ -42,13 +42,16 @@ endif()
 set(AP_TREE ${CMAKE_BINARY_DIR}/fmu/Autopilot)
 set(AP_GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(AP_TEMPLATE ${CMAKE_CURRENT_SOURCE_DIR}/modelDescription.xml.in)
-set(AP_MAP ${CMAKE_SOURCE_DIR}/fmu/fmi2.map)
+set(AP_MAP ${CMAKE_SOURCE_DIR}/fmu/fmi.map)
+set(AP_TREE3 ${CMAKE_BINARY_DIR}/fmu/Autopilot-fmi3)
+set(AP_TEMPLATE3 ${CMAKE_CURRENT_SOURCE_DIR}/modelDescription3.xml.in)
 file(GLOB AP_RESOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/resources/*.csv)
 
 # the FMU's objects without the generated identity (shared by the .so and the FMU test)
 add_library(auv_ap_fmu_obj OBJECT ap_fmu_vars.c ap_fmu.c ap_cosim.c ap_fmu_state.c)
 target_include_directories(auv_ap_fmu_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(auv_ap_fmu_obj PUBLIC auv_autopilot auv_fmi_common PRIVATE auv_fmi2_functions)
+target_link_libraries(auv_ap_fmu_obj PUBLIC auv_autopilot auv_fmi_common PRIVATE auv_fmi2_functions
+                      auv_fmi3_functions)
 set_target_properties(auv_ap_fmu_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 
 add_executable(ap_mdgen ap_mdgen.c ap_fmu_vars.c)
@@ -62,19 +65,22 @@ file(GLOB AP_HASHED CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.h
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.h
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_api.h ${CMAKE_SOURCE_DIR}/src/fmi/fmi_model.h
-  ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_functions.c)
-list(APPEND AP_HASHED ${AP_TEMPLATE} ${AP_MAP})
+  ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_functions.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi3_functions.c
+  ${CMAKE_SOURCE_DIR}/src/fmi/fmi3_api.h)
+list(APPEND AP_HASHED ${AP_TEMPLATE} ${AP_TEMPLATE3} ${AP_MAP})
 string(REPLACE ";" "\n" _ap_hash_content "${AP_HASHED}")
 file(CONFIGURE OUTPUT ${AP_GEN}/hash_inputs.txt CONTENT "${_ap_hash_content}\n")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _ap_bt)
 set(AP_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_ap_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC}")
 
 add_custom_command(
-  OUTPUT ${AP_TREE}/modelDescription.xml ${AP_GEN}/Autopilot_identity.c
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${AP_TREE}
+  OUTPUT ${AP_TREE}/modelDescription.xml ${AP_TREE3}/modelDescription.xml
+         ${AP_GEN}/Autopilot_identity.c
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${AP_TREE} ${AP_TREE3}
   COMMAND ap_mdgen --template ${AP_TEMPLATE} --hash-list ${AP_GEN}/hash_inputs.txt
           --flags "${AP_FLAGS}" --version ${PROJECT_VERSION}
           --out-xml ${AP_TREE}/modelDescription.xml --out-identity ${AP_GEN}/Autopilot_identity.c
+          --template3 ${AP_TEMPLATE3} --out-xml3 ${AP_TREE3}/modelDescription.xml
   DEPENDS ap_mdgen ${AP_HASHED} ${AP_GEN}/hash_inputs.txt
   COMMENT "ap_mdgen: Autopilot modelDescription.xml and GUID"
   VERBATIM)
@@ -110,6 +116,17 @@ add_custom_command(
   COMMENT "fmuzip: Autopilot.fmu"
   VERBATIM)
 add_custom_target(Autopilot_fmu ALL DEPENDS ${AP_FMU})
+# The FMI 3.0 FMU: the same binaries under FMI 3.0's platform names (auv_fmi3_tree).
+set(AP_FMU3 ${CMAKE_BINARY_DIR}/fmu/Autopilot-fmi3.fmu)
+add_custom_command(
+  OUTPUT ${AP_FMU3}
+  COMMAND ${CMAKE_COMMAND} -DTREE2=${AP_TREE} -DTREE3=${AP_TREE3}
+          "-DPLATFORMS=${AUV_FMI3_PLATFORMS}" -P ${CMAKE_SOURCE_DIR}/fmu/fmi3_tree.cmake
+  COMMAND fmuzip ${AP_FMU3} ${AP_TREE3}
+  DEPENDS fmuzip ${AP_FMU} ${AP_TREE3}/modelDescription.xml ${CMAKE_SOURCE_DIR}/fmu/fmi3_tree.cmake
+  COMMENT "fmuzip: Autopilot-fmi3.fmu"
+  VERBATIM)
+add_custom_target(Autopilot_fmu3 ALL DEPENDS ${AP_FMU3})
 
 # fmuzip is defined by fmu/CMakeLists.txt, read after this directory; say so if it is not.
 function(auv_autopilot_check_fmuzip)

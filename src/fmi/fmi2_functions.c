@@ -61,7 +61,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         return NULL;
     }
     b->is_me = want == FMIC_IF_ME;
-    if (fmic_check_guid(b, fmuGUID, M->guid) != 0 ||
+    if (fmic_check_guid(b, "fmi2Instantiate", fmuGUID, M->guid) != 0 ||
         M->instantiate(b, fmuResourceLocation) != 0) {
         M->free_instance(b);
         fmic_instance_delete(b);
@@ -96,7 +96,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
                           tolerance);
     if (stopTimeDefined && stopTime == INFINITY)
         stopTimeDefined = fmi2False; /* a host without an end (Simulink's stop time "inf") */
-    if (fmic_check_experiment(b, startTime, stopTimeDefined, stopTime) != 0)
+    if (fmic_check_experiment(b, "fmi2SetupExperiment", startTime, stopTimeDefined,
+                              stopTime) != 0)
         return fmi2Error;
     M->setup_experiment(b, toleranceDefined != 0, tolerance, startTime, stopTimeDefined != 0,
                         stopTime);
@@ -225,8 +226,8 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     if (!b)
         return fmi2Error;
     double tol;
-    if (fmic_do_step_begin(b, currentCommunicationPoint, communicationStepSize, M->time(b),
-                           &tol) != 0)
+    if (fmic_do_step_begin(b, "fmi2DoStep", currentCommunicationPoint, communicationStepSize,
+                           M->time(b), &tol) != 0)
         return fmi2Error;
     return M->do_step(b, currentCommunicationPoint, communicationStepSize, tol);
 }
@@ -475,7 +476,7 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     if (!M->codec)
         return absent(c, "fmi2GetFMUstate", FMIC_NO_STATES);
-    fmi2Status st = fmic_get_fmu_state(c, M->codec, FMUstate);
+    fmi2Status st = fmic_get_fmu_state(c, "fmi2GetFMUstate", M->codec, FMUstate);
     if (st == fmi2OK && M->state_captured)
         M->state_captured(fmic_base_of(c));
     return st;
@@ -504,14 +505,14 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     if (!M->codec)
         return absent(c, "fmi2FreeFMUstate", FMIC_NO_STATES);
-    return fmic_free_fmu_state(c, M->codec, FMUstate);
+    return fmic_free_fmu_state(c, "fmi2FreeFMUstate", M->codec, FMUstate);
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
     if (!M->codec)
         return absent(c, "fmi2SerializedFMUstateSize", FMIC_NO_STATES);
-    return fmic_serialized_fmu_state_size(c, M->codec, FMUstate, size);
+    return fmic_serialized_fmu_state_size(c, "fmi2SerializedFMUstateSize", M->codec, FMUstate, size);
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
@@ -519,7 +520,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byt
 {
     if (!M->codec)
         return absent(c, "fmi2SerializeFMUstate", FMIC_NO_STATES);
-    return fmic_serialize_fmu_state(c, M->codec, FMUstate, serializedState, size);
+    return fmic_serialize_fmu_state(c, "fmi2SerializeFMUstate", M->codec, FMUstate, serializedState, size);
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
@@ -527,5 +528,5 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
 {
     if (!M->codec)
         return absent(c, "fmi2DeSerializeFMUstate", FMIC_NO_STATES);
-    return fmic_deserialize_fmu_state(c, M->codec, serializedState, size, FMUstate);
+    return fmic_deserialize_fmu_state(c, "fmi2DeSerializeFMUstate", M->codec, serializedState, size, FMUstate);
 }

@@ -106,13 +106,13 @@ void fmic_instance_delete(fmic_base *b)
     free(b);
 }
 
-int fmic_check_guid(fmic_base *b, fmi2String given, const char *expected)
+int fmic_check_guid(fmic_base *b, const char *fn, fmi2String given, const char *expected)
 {
     if (given && strcmp(given, expected) == 0)
         return 0;
     fmic_log(b, fmi2Error, FMIC_LOG_ERROR,
-             "fmi2Instantiate: GUID mismatch: the host passed %s, this binary is %s "
-             "(modelDescription.xml and binary come from different builds)",
+             "%s: GUID mismatch: the host passed %s, this binary is %s "
+             "(modelDescription.xml and binary come from different builds)", fn,
              given ? given : "(null)", expected);
     return -1;
 }
@@ -131,7 +131,7 @@ static void escape_percent(const char *src, char *dst, size_t dstlen)
 
 void fmic_vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, va_list ap)
 {
-    if (!b || !b->logger)
+    if (!b || (!b->logger && !b->log3))
         return;
     if (status == fmi2Error || status == fmi2Fatal)
         cat = FMIC_LOG_ERROR;
@@ -141,6 +141,11 @@ void fmic_vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, 
         return;
     char raw[1024], esc[2048];
     vsnprintf(raw, sizeof raw, fmt, ap);
+    if (b->log3) {
+        /* an FMI 3.0 message is plain text, never a format: no escaping */
+        b->log3(b->env, (fmi3Status)status, fmic_log_category_name(cat), raw);
+        return;
+    }
     escape_percent(raw, esc, sizeof esc);
     b->logger(b->env, b->instance_name ? b->instance_name : "instance", status,
               fmic_log_category_name(cat), esc);
@@ -228,28 +233,30 @@ fmic_base *fmic_enter_initialization_mode(fmi2Component c)
     return b;
 }
 
-int fmic_check_experiment(fmic_base *b, double start, int stop_defined, double stop)
+int fmic_check_experiment(fmic_base *b, const char *fn, double start, int stop_defined,
+                          double stop)
 {
     if (!isfinite(start)) {
-        fmic_error(b, "fmi2SetupExperiment: startTime is not finite");
+        fmic_error(b, "%s: startTime is not finite", fn);
         return -1;
     }
     if (stop_defined && !(stop >= start && isfinite(stop))) {
-        fmic_error(b, "fmi2SetupExperiment: stopTime %g before startTime %g", stop, start);
+        fmic_error(b, "%s: stopTime %g before startTime %g", fn, stop, start);
         return -1;
     }
     return 0;
 }
 
-int fmic_do_step_begin(fmic_base *b, double tc, double h, double t, double *tol)
+int fmic_do_step_begin(fmic_base *b, const char *fn, double tc, double h, double t,
+                       double *tol)
 {
-    fmic_log(b, fmi2OK, FMIC_LOG_ALL, "fmi2DoStep(%.17g, %.17g)", tc, h);
+    fmic_log(b, fmi2OK, FMIC_LOG_ALL, "%s(%.17g, %.17g)", fn, tc, h);
     if (!isfinite(tc) || !isfinite(h)) {
-        fmic_error(b, "fmi2DoStep: non-finite time %g or step %g", tc, h);
+        fmic_error(b, "%s: non-finite time %g or step %g", fn, tc, h);
         return -1;
     }
     if (h < 0.0) {
-        fmic_error(b, "fmi2DoStep: negative communication step %g", h);
+        fmic_error(b, "%s: negative communication step %g", fn, h);
         return -1;
     }
     *tol = 1e3 * DBL_EPSILON * fmax(1.0, fabs(t));

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "fmi2_api.h"
+#include "fmi3_api.h"
 
 /* ---- log categories (declared in <LogCategories> in this order) --------------------- */
 enum fmic_log_category {
@@ -79,7 +80,8 @@ const char *fmic_state_name(int state);
 
 /* ---- instance base: embed as the FIRST member of an FMU's instance struct ----------- */
 typedef struct {
-    fmi2CallbackLogger logger;            /* may be NULL: then nothing is logged */
+    fmi2CallbackLogger logger;            /* FMI 2.0 host's logger, may be NULL */
+    fmi3LogMessageCallback log3;          /* FMI 3.0 host's logger, may be NULL */
     fmi2ComponentEnvironment env;         /* passed back to the logger, may be NULL */
     char *instance_name;                  /* never NULL once initialised */
     int logging_on;
@@ -109,8 +111,9 @@ void *fmic_instance_new(size_t size, fmi2String instance_name, const char *fallb
                         const fmi2CallbackFunctions *cb, fmi2Boolean logging_on);
 /* Frees an instance made by fmic_instance_new after its FMU-specific parts are released. */
 void fmic_instance_delete(fmic_base *b);
-/* fmi2Instantiate's GUID check: 0, or -1 with an error logged. */
-int fmic_check_guid(fmic_base *b, fmi2String given, const char *expected);
+/* The instantiation's GUID (instantiationToken) check, fn naming the entry point: 0, or -1
+ * with an error logged. */
+int fmic_check_guid(fmic_base *b, const char *fn, fmi2String given, const char *expected);
 
 /* Logs a printf-style message if the category is enabled (errors and warnings always).
  * '%' in the formatted text is escaped, since hosts treat the message as a format. */
@@ -143,13 +146,16 @@ fmic_base *fmic_enter_vr(fmi2Component c, unsigned mask, const char *fn, size_t 
 /* fmic_enter for fmi2EnterInitializationMode; moves the instance to FMIC_INIT_MODE. */
 fmic_base *fmic_enter_initialization_mode(fmi2Component c);
 
-/* fmi2SetupExperiment's checks of the times: 0, or -1 (logged, error state). */
-int fmic_check_experiment(fmic_base *b, double start, int stop_defined, double stop);
+/* The checks of the experiment's times (fmi2SetupExperiment, fmi3EnterInitializationMode:
+ * fn): 0, or -1 (logged, error state). */
+int fmic_check_experiment(fmic_base *b, const char *fn, double start, int stop_defined,
+                          double stop);
 
-/* The common part of fmi2DoStep(tc, h) for an FMU at time t: logs the call under logAll,
+/* The common part of a step fn(tc, h) (fmi2DoStep, fmi3DoStep) for an FMU at time t: logs the call under logAll,
  * rejects non-finite or negative arguments (-1, logged, error state) and gives in *tol how
  * far tc may be from t and still count as the same time. */
-int fmic_do_step_begin(fmic_base *b, double tc, double h, double t, double *tol);
+int fmic_do_step_begin(fmic_base *b, const char *fn, double tc, double h, double t,
+                       double *tol);
 
 /* ---- status functions of a co-simulation FMU with synchronous steps (b may be NULL:
  * fmi2Error). Kinds other than those named are Discard, with a warning. ------------------ */

@@ -160,16 +160,43 @@ void fmic_cosim_capabilities(char *out, size_t outlen, const char *id_xml, int m
              id_xml, max_order, directional ? "true" : "false");
 }
 
-int fmic_mdgen_write_file(const char *path, const char *tpl, const fmic_subst *subst,
-                          size_t nsubst, const fmic_var *vars, size_t nvars,
-                          const fmic_unit *units, size_t nunits, char *err, size_t errlen)
+void fmic_cosim_capabilities3(char *out, size_t outlen, const char *id_xml, int max_order,
+                              int directional)
+{
+    const char *d = directional ? "true" : "false";
+    snprintf(out, outlen,
+             "modelIdentifier=\"%s\"\n    needsExecutionTool=\"false\"\n"
+             "    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
+             "    canGetAndSetFMUState=\"true\"\n    canSerializeFMUState=\"true\"\n"
+             "    providesDirectionalDerivatives=\"%s\"\n    providesAdjointDerivatives=\"%s\"\n"
+             "    providesPerElementDependencies=\"false\"\n"
+             "    canHandleVariableCommunicationStepSize=\"true\"\n"
+             "    maxOutputDerivativeOrder=\"%d\"\n    providesIntermediateUpdate=\"false\"\n"
+             "    mightReturnEarlyFromDoStep=\"false\"\n"
+             "    canReturnEarlyAfterIntermediateUpdate=\"false\"\n"
+             "    hasEventMode=\"false\"\n    providesEvaluateDiscreteStates=\"false\"",
+             id_xml, d, d, max_order);
+}
+
+void fmic_subst_set(fmic_subst *subst, size_t nsubst, const char *key, const char *value)
+{
+    for (size_t k = 0; k < nsubst; k++)
+        if (strcmp(subst[k].key, key) == 0)
+            subst[k].value = value;
+}
+
+int fmic_mdgen_write_file(const char *path, int version, const char *tpl,
+                          const fmic_subst *subst, size_t nsubst, const fmic_var *vars,
+                          size_t nvars, const fmic_unit *units, size_t nunits, char *err,
+                          size_t errlen)
 {
     FILE *out = fopen(path, "w");
     if (!out) {
         ferr(err, errlen, "cannot write the modelDescription");
         return -1;
     }
-    int rc = fmic_mdgen_write(out, tpl, subst, nsubst, vars, nvars, units, nunits, err, errlen);
+    int rc = fmic_mdgen_write(out, version, tpl, subst, nsubst, vars, nvars, units, nunits, err,
+                              errlen);
     if (fclose(out) != 0 && rc == 0) {
         ferr(err, errlen, "write error on the modelDescription");
         return -1;
@@ -580,16 +607,21 @@ static int cmp_size(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-/* Writes dependencies="..." of v: indices of its inputs and states, ascending. */
-static void write_dependencies(FILE *out, const fmic_var *vars, size_t nvars, const fmic_var *v)
+/* Writes dependencies="..." of v: its inputs and states, ascending, by index (FMI 2.0) or
+ * by value reference (by_vr, FMI 3.0). */
+static void write_dependencies(FILE *out, const fmic_var *vars, size_t nvars, const fmic_var *v,
+                               int by_vr)
 {
     size_t idx[512], n = 0;
     if (v->depends && v->depends[0]) {
         char buf[4096];
         snprintf(buf, sizeof buf, "%s", v->depends);
         for (char *tok = strtok(buf, " "); tok && n < 512; tok = strtok(NULL, " "))
-            if (is_output_dep_ok(vars, nvars, tok, &idx[n]))
+            if (is_output_dep_ok(vars, nvars, tok, &idx[n])) {
+                if (by_vr)
+                    idx[n] = vars[idx[n] - 1].vr;
                 n++;
+            }
     }
     qsort(idx, n, sizeof idx[0], cmp_size);
     fprintf(out, " dependencies=\"");
@@ -629,7 +661,7 @@ static int write_structure(FILE *out, const fmic_var *vars, size_t nvars)
             if (v->causality != FMIC_OUTPUT)
                 continue;
             fprintf(out, "      <Unknown index=\"%zu\"", i + 1);
-            write_dependencies(out, vars, nvars, v);
+            write_dependencies(out, vars, nvars, v, 0);
             fprintf(out, "/>\n");
         }
         fprintf(out, "    </Outputs>\n");
@@ -640,7 +672,7 @@ static int write_structure(FILE *out, const fmic_var *vars, size_t nvars)
             if (!vars[i].derivative)
                 continue;
             fprintf(out, "      <Unknown index=\"%zu\"", i + 1);
-            write_dependencies(out, vars, nvars, &vars[i]);
+            write_dependencies(out, vars, nvars, &vars[i], 0);
             fprintf(out, "/>\n");
         }
         fprintf(out, "    </Derivatives>\n");
@@ -658,13 +690,123 @@ static int write_structure(FILE *out, const fmic_var *vars, size_t nvars)
     return 0;
 }
 
-static int write_all(FILE *out, const char *tpl, const fmic_subst *subst, size_t nsubst,
-                     const fmic_var *vars, size_t nvars, const fmic_unit *units, size_t nunits,
-                     char *err, size_t errlen);
+/* ---- FMI 3.0: variables by type element, structure by value reference ---------------- */
 
-int fmic_mdgen_write(FILE *out, const char *tpl, const fmic_subst *subst, size_t nsubst,
-                     const fmic_var *vars, size_t nvars, const fmic_unit *units, size_t nunits,
-                     char *err, size_t errlen)
+/* FMI 3.0 section 2.4.7: value references are unique over all variables, whatever type. */
+static int check_vrs3(const fmic_var *vars, size_t nvars, char *err, size_t errlen)
+{
+    for (size_t i = 0; i < nvars; i++)
+        for (size_t j = 0; j < i; j++)
+            if (vars[j].vr == vars[i].vr) {
+                ferr(err, errlen, "FMI 3.0: value reference %u of %s is already used by %s",
+                     vars[i].vr, vars[i].name, vars[j].name);
+                return -1;
+            }
+    return 0;
+}
+
+static const char *type_name3(fmic_type t)
+{
+    switch (t) {
+    case FMIC_REAL: return "Float64";
+    case FMIC_INTEGER: return "Int32";
+    case FMIC_BOOLEAN: return "Boolean";
+    case FMIC_STRING: return "String";
+    }
+    return "Float64";
+}
+
+/* Writes name="escaped value" (nothing for NULL or ""). -1 when out of memory. */
+static int write_attr(FILE *out, const char *name, const char *value)
+{
+    if (!value || !value[0])
+        return 0;
+    char *x = fmic_xml_escape(value);
+    if (!x)
+        return -1;
+    fprintf(out, " %s=\"%s\"", name, x);
+    free(x);
+    return 0;
+}
+
+static int write_variables3(FILE *out, const fmic_var *vars, size_t nvars)
+{
+    fprintf(out, "<ModelVariables>\n");
+    for (size_t i = 0; i < nvars; i++) {
+        const fmic_var *v = &vars[i];
+        fprintf(out, "    <%s", type_name3(v->type));
+        if (write_attr(out, "name", v->name))
+            return -1;
+        fprintf(out, " valueReference=\"%u\"", v->vr);
+        if (write_attr(out, "description", v->description))
+            return -1;
+        fprintf(out, " causality=\"%s\" variability=\"%s\"", fmic_causality_name(v->causality),
+                fmic_variability_name(v->variability));
+        if (v->initial != FMIC_INITIAL_NONE)
+            fprintf(out, " initial=\"%s\"", fmic_initial_name(v->initial));
+        if (write_attr(out, "unit", v->unit) || write_attr(out, "displayUnit", v->display_unit))
+            return -1;
+        if (v->derivative)
+            fprintf(out, " derivative=\"%u\"",
+                    vars[index_of(vars, nvars, v->derivative) - 1].vr);
+        const int has_start = v->initial == FMIC_EXACT || v->initial == FMIC_APPROX ||
+                              v->causality == FMIC_INPUT;
+        char num[40];
+        if (has_start && v->type == FMIC_STRING) {
+            /* a String's start is an element of its own */
+            char *s = fmic_xml_escape(v->start_string);
+            if (!s)
+                return -1;
+            fprintf(out, ">\n      <Start value=\"%s\"/>\n    </String>\n", s);
+            free(s);
+            continue;
+        }
+        if (has_start) {
+            switch (v->type) {
+            case FMIC_REAL: fmt_real(num, sizeof num, v->start); fprintf(out, " start=\"%s\"", num); break;
+            case FMIC_INTEGER: fprintf(out, " start=\"%d\"", (int)v->start); break;
+            case FMIC_BOOLEAN: fprintf(out, " start=\"%s\"", v->start != 0.0 ? "true" : "false"); break;
+            case FMIC_STRING: break;
+            }
+        }
+        fprintf(out, "/>\n");
+    }
+    fprintf(out, "  </ModelVariables>");
+    return 0;
+}
+
+/* FMI 3.0 section 2.4.8: Output, ContinuousStateDerivative and InitialUnknown elements in
+ * this order, each naming its variable and its dependencies by value reference. */
+static int write_structure3(FILE *out, const fmic_var *vars, size_t nvars)
+{
+    fprintf(out, "<ModelStructure>\n");
+    for (size_t i = 0; i < nvars; i++)
+        if (vars[i].causality == FMIC_OUTPUT) {
+            fprintf(out, "    <Output valueReference=\"%u\"", vars[i].vr);
+            write_dependencies(out, vars, nvars, &vars[i], 1);
+            fprintf(out, "/>\n");
+        }
+    for (size_t i = 0; i < nvars; i++)
+        if (vars[i].derivative) {
+            fprintf(out, "    <ContinuousStateDerivative valueReference=\"%u\"", vars[i].vr);
+            write_dependencies(out, vars, nvars, &vars[i], 1);
+            fprintf(out, "/>\n");
+        }
+    /* dependencies omitted, as in FMI 2.0: an initial unknown may depend on every known */
+    for (size_t i = 0; i < nvars; i++)
+        if (is_initial_unknown(vars, nvars, i))
+            fprintf(out, "    <InitialUnknown valueReference=\"%u\"/>\n", vars[i].vr);
+    fprintf(out, "  </ModelStructure>");
+    return 0;
+}
+
+static int write_all(FILE *out, int version, const char *tpl, const fmic_subst *subst,
+                     size_t nsubst, const fmic_var *vars, size_t nvars, const fmic_unit *units,
+                     size_t nunits, char *err, size_t errlen);
+
+int fmic_mdgen_write(FILE *out, int version, const char *tpl, const fmic_subst *subst,
+                     size_t nsubst, const fmic_var *vars, size_t nvars, const fmic_unit *units,
+                     size_t nunits, char *err, size_t errlen)
 {
     fmic_unit *merged = calloc(nunits ? nunits : 1, sizeof *merged);
     if (!merged) {
@@ -672,17 +814,23 @@ int fmic_mdgen_write(FILE *out, const char *tpl, const fmic_subst *subst, size_t
         return -1;
     }
     long nm = merge_units(units, nunits, merged, err, errlen);
-    int rc = nm < 0 ? -1 : write_all(out, tpl, subst, nsubst, vars, nvars, merged, (size_t)nm,
-                                     err, errlen);
+    if (version != 2 && version != 3) {
+        ferr(err, errlen, "FMI version %d: only 2 and 3 are written", version);
+        nm = -1;
+    }
+    int rc = nm < 0 ? -1 : write_all(out, version, tpl, subst, nsubst, vars, nvars, merged,
+                                     (size_t)nm, err, errlen);
     free(merged);
     return rc;
 }
 
-static int write_all(FILE *out, const char *tpl, const fmic_subst *subst, size_t nsubst,
-                     const fmic_var *vars, size_t nvars, const fmic_unit *units, size_t nunits,
-                     char *err, size_t errlen)
+static int write_all(FILE *out, int version, const char *tpl, const fmic_subst *subst,
+                     size_t nsubst, const fmic_var *vars, size_t nvars, const fmic_unit *units,
+                     size_t nunits, char *err, size_t errlen)
 {
     if (check_vars(vars, nvars, units, nunits, err, errlen))
+        return -1;
+    if (version == 3 && check_vrs3(vars, nvars, err, errlen))
         return -1;
     const char *p = tpl;
     while (*p) {
@@ -710,9 +858,11 @@ static int write_all(FILE *out, const char *tpl, const fmic_subst *subst, size_t
         key[klen] = '\0';
         int rc = 0;
         if (strcmp(key, "MODEL_VARIABLES") == 0)
-            rc = write_variables(out, vars, nvars);
+            rc = version == 3 ? write_variables3(out, vars, nvars)
+                              : write_variables(out, vars, nvars);
         else if (strcmp(key, "MODEL_STRUCTURE") == 0)
-            rc = write_structure(out, vars, nvars);
+            rc = version == 3 ? write_structure3(out, vars, nvars)
+                              : write_structure(out, vars, nvars);
         else if (strcmp(key, "UNIT_DEFINITIONS") == 0)
             rc = write_units(out, vars, nvars, units, nunits);
         else if (strcmp(key, "LOG_CATEGORIES") == 0)

@@ -34,15 +34,17 @@ typedef struct {
     const char *value;        /* inserted verbatim (caller escapes XML if needed) */
 } fmic_subst;
 
-/* Writes the filled template to out. Built-in placeholders: @MODEL_VARIABLES@,
+/* Writes the filled template to out, in the form of FMI fmi_version (2 or 3: the 3.0 form
+ * has typed variable elements and names variables by value reference, which must then be
+ * unique over all types). Built-in placeholders: @MODEL_VARIABLES@,
  * @MODEL_STRUCTURE@, @UNIT_DEFINITIONS@ (only units in use), @LOG_CATEGORIES@; every other
  * @KEY@ must be in subst. Checks: unique names, unique value references per type, legal
  * causality/variability/initial combinations, start values where required, units and
  * display units defined (and defined consistently), output dependencies naming inputs.
  * Returns 0, or -1 with a message in err (nothing useful is written then). */
-int fmic_mdgen_write(FILE *out, const char *template_text, const fmic_subst *subst,
-                     size_t nsubst, const fmic_var *vars, size_t nvars, const fmic_unit *units,
-                     size_t nunits, char *err, size_t errlen);
+int fmic_mdgen_write(FILE *out, int fmi_version, const char *template_text,
+                     const fmic_subst *subst, size_t nsubst, const fmic_var *vars, size_t nvars,
+                     const fmic_unit *units, size_t nunits, char *err, size_t errlen);
 
 /* Escapes text for an XML attribute into a malloc'ed string (NULL when out of memory). */
 char *fmic_xml_escape(const char *s);
@@ -73,11 +75,17 @@ int fmic_hash_file_list(fmic_hash *h, const char *list, char *err, size_t errlen
  * providesDirectionalDerivative. */
 void fmic_cosim_capabilities(char *out, size_t outlen, const char *id_xml, int max_order,
                              int directional);
+/* The same for FMI 3.0 (the capability attributes of both interfaces, for CoSimulation). */
+void fmic_cosim_capabilities3(char *out, size_t outlen, const char *id_xml, int max_order,
+                              int directional);
+/* Sets the value of key in subst (the 3.0 capabilities in a copy of the 2.0 list). */
+void fmic_subst_set(fmic_subst *subst, size_t nsubst, const char *key, const char *value);
 /* fmic_mdgen_write into the file at path (removed again when generation fails). 0, or -1
  * with err. */
-int fmic_mdgen_write_file(const char *path, const char *template_text, const fmic_subst *subst,
-                          size_t nsubst, const fmic_var *vars, size_t nvars,
-                          const fmic_unit *units, size_t nunits, char *err, size_t errlen);
+int fmic_mdgen_write_file(const char *path, int fmi_version, const char *template_text,
+                          const fmic_subst *subst, size_t nsubst, const fmic_var *vars,
+                          size_t nvars, const fmic_unit *units, size_t nunits, char *err,
+                          size_t errlen);
 /* Writes text to the file at path ("cannot write the <what>" / "write error on the <what>").
  * 0, or -1 with err. */
 int fmic_write_text_file(const char *path, const char *text, const char *what, char *err,

@@ -118,23 +118,25 @@ static void hand_over(fmic_base *b, const fmic_state_codec *k, state_blob *s, fm
     *st = s;
 }
 
-fmi2Status fmic_get_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate *st)
+fmi2Status fmic_get_fmu_state(fmi2Component c, const char *fn,
+                                    const fmic_state_codec *k, fmi2FMUstate *st)
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2GetFMUstate");
+    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, fn);
     if (!b)
         return fmi2Error;
     if (!st)
-        return fmic_error(b, "fmi2GetFMUstate: FMUstate is NULL");
+        return fmic_error(b, "%s: FMUstate is NULL", fn);
     state_blob *s = make_blob(b, k);
     if (!s)
-        return fmic_error(b, "fmi2GetFMUstate: out of memory");
+        return fmic_error(b, "%s: out of memory", fn);
     hand_over(b, k, s, st);
     return fmi2OK;
 }
 
-fmi2Status fmic_free_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate *st)
+fmi2Status fmic_free_fmu_state(fmi2Component c, const char *fn,
+                                    const fmic_state_codec *k, fmi2FMUstate *st)
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2FreeFMUstate");
+    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, fn);
     if (!b)
         return fmi2Error;
     if (!st)
@@ -145,69 +147,72 @@ fmi2Status fmic_free_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2F
            value */
         blob_free((state_blob *)(void *)st);
         fmic_log(b, fmi2OK, FMIC_LOG_EVENTS,
-                 "fmi2FreeFMUstate: got the state instead of its address; freed it");
+                 "%s: got the state instead of its address; freed it", fn);
         return fmi2OK;
     }
     if (!*st)
         return fmi2OK;
     state_blob *s = *st;
     if (s->tag != k->tag)
-        return fmic_error(b, "fmi2FreeFMUstate: not an FMU state of this FMU");
+        return fmic_error(b, "%s: not an FMU state of this FMU", fn);
     blob_free(s);
     *st = NULL;
     return fmi2OK;
 }
 
-fmi2Status fmic_serialized_fmu_state_size(fmi2Component c, const fmic_state_codec *k,
+fmi2Status fmic_serialized_fmu_state_size(fmi2Component c, const char *fn,
+                                    const fmic_state_codec *k,
                                           fmi2FMUstate st, size_t *size)
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SerializedFMUstateSize");
+    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, fn);
     if (!b)
         return fmi2Error;
-    const state_blob *s = blob_of(b, k, st, "fmi2SerializedFMUstateSize");
+    const state_blob *s = blob_of(b, k, st, fn);
     if (!s)
         return fmi2Error;
     if (!size)
-        return fmic_error(b, "fmi2SerializedFMUstateSize: size is NULL");
+        return fmic_error(b, "%s: size is NULL", fn);
     *size = s->len;
     return fmi2OK;
 }
 
-fmi2Status fmic_serialize_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate st,
+fmi2Status fmic_serialize_fmu_state(fmi2Component c, const char *fn,
+                                    const fmic_state_codec *k, fmi2FMUstate st,
                                     fmi2Byte buf[], size_t size)
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SerializeFMUstate");
+    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, fn);
     if (!b)
         return fmi2Error;
-    const state_blob *s = blob_of(b, k, st, "fmi2SerializeFMUstate");
+    const state_blob *s = blob_of(b, k, st, fn);
     if (!s)
         return fmi2Error;
     if (!buf || size < s->len)
-        return fmic_error(b, "fmi2SerializeFMUstate: buffer of %zu bytes, %zu needed",
+        return fmic_error(b, "%s: buffer of %zu bytes, %zu needed", fn,
                           buf ? size : 0, s->len);
     memcpy(buf, s->data, s->len);
     return fmi2OK;
 }
 
-fmi2Status fmic_deserialize_fmu_state(fmi2Component c, const fmic_state_codec *k,
+fmi2Status fmic_deserialize_fmu_state(fmi2Component c, const char *fn,
+                                    const fmic_state_codec *k,
                                       const fmi2Byte buf[], size_t size, fmi2FMUstate *st)
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2DeSerializeFMUstate");
+    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, fn);
     if (!b)
         return fmi2Error;
     if (!st)
-        return fmic_error(b, "fmi2DeSerializeFMUstate: FMUstate is NULL");
+        return fmic_error(b, "%s: FMUstate is NULL", fn);
     char err[1024];
     if (k->check(b, buf, size, err, sizeof err) != 0)
-        return fmic_error(b, "fmi2DeSerializeFMUstate: %s", err);
+        return fmic_error(b, "%s: %s", fn, err);
     /* keep the image only: a host may hand over a larger buffer than the state */
     fmic_reader r;
     if (fmic_open(buf, size, k->magic, k->version, &r, err, sizeof err) != 0)
-        return fmic_error(b, "fmi2DeSerializeFMUstate: %s", err);
+        return fmic_error(b, "%s: %s", fn, err);
     const size_t len = r.len + FMIC_ENVELOPE_HEAD + FMIC_ENVELOPE_TAIL;
     state_blob *s = malloc(sizeof *s + len);
     if (!s)
-        return fmic_error(b, "fmi2DeSerializeFMUstate: out of memory");
+        return fmic_error(b, "%s: out of memory", fn);
     memcpy(s->data, buf, len);
     s->tag = k->tag;
     s->len = len;

@@ -32,16 +32,21 @@ int fmic_state_open(const fmic_state_codec *k, const void *buf, size_t len, fmic
 const void *fmic_state_image(fmic_base *b, const fmic_state_codec *k, fmi2FMUstate st,
                              const char *fn, size_t *len);
 
-/* The FMU-state functions of the standard, complete but for fmi2SetFMUstate (which applies
- * the image and is the FMU's own). Handle and state are checked here. */
-fmi2Status fmic_get_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate *st);
-fmi2Status fmic_free_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate *st);
-fmi2Status fmic_serialized_fmu_state_size(fmi2Component c, const fmic_state_codec *k,
-                                          fmi2FMUstate st, size_t *size);
-fmi2Status fmic_serialize_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate st,
-                                    fmi2Byte buf[], size_t size);
-fmi2Status fmic_deserialize_fmu_state(fmi2Component c, const fmic_state_codec *k,
-                                      const fmi2Byte buf[], size_t size, fmi2FMUstate *st);
+/* The FMU-state functions of the standard, complete but for setting a state (which applies
+ * the image and is the FMU's own). Handle and state are checked here; fn names the entry
+ * point (fmi2GetFMUstate, fmi3GetFMUState ...) in messages. */
+fmi2Status fmic_get_fmu_state(fmi2Component c, const char *fn, const fmic_state_codec *k,
+                              fmi2FMUstate *st);
+fmi2Status fmic_free_fmu_state(fmi2Component c, const char *fn, const fmic_state_codec *k,
+                               fmi2FMUstate *st);
+fmi2Status fmic_serialized_fmu_state_size(fmi2Component c, const char *fn,
+                                          const fmic_state_codec *k, fmi2FMUstate st,
+                                          size_t *size);
+fmi2Status fmic_serialize_fmu_state(fmi2Component c, const char *fn, const fmic_state_codec *k,
+                                    fmi2FMUstate st, fmi2Byte buf[], size_t size);
+fmi2Status fmic_deserialize_fmu_state(fmi2Component c, const char *fn,
+                                      const fmic_state_codec *k, const fmi2Byte buf[],
+                                      size_t size, fmi2FMUstate *st);
 
 /* Frees the states of b the host did not free (fmic_base_free calls it). */
 void fmic_states_free_all(fmic_base *b);

@@ -9,7 +9,7 @@ endif()
 add_library(auv_fmi_obj OBJECT instance.c cosim.c modex.c fmu_state.c fmu_run.c fmu_vars.c)
 target_include_directories(auv_fmi_obj PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auv_fmi_obj PUBLIC auv_fmi_common auv_sim auv_solver auv_coeffs auv_model
-                      PRIVATE auv_fmi2_functions)
+                      PRIVATE auv_fmi2_functions auv_fmi3_functions)
 set_target_properties(auv_fmi_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 
 # mdgen: writes modelDescription.xml + <ID>_identity.c at build time.

@@ -46,3 +46,24 @@ add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE
 add_test(NAME fmu.guid COMMAND ${CMAKE_COMMAND} -DMDGEN=$<TARGET_FILE:mdgen>
          -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/guid_test
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_guid.cmake)
+
+# fmu.md3_schema_<ID>: every FMI 3.0 modelDescription against the project's FMI 3.0 schema
+# (fmu/schema/fmi3ModelDescription.xsd) with xmllint; REMUS100's broken copies
+# (fmu/schema/md3_mutations.txt) must be refused.
+find_program(AUV_XMLLINT_MD3 xmllint)
+if(AUV_XMLLINT_MD3)
+  foreach(_id REMUS100 NPSAUV2 Autopilot)
+    set(_md3_args "")
+    if(_id STREQUAL "REMUS100")
+      set(_md3_args -DMUTATE=ON -DCASES=${CMAKE_SOURCE_DIR}/fmu/schema/md3_mutations.txt)
+    endif()
+    add_test(NAME fmu.md3_schema_${_id}
+      COMMAND ${CMAKE_COMMAND} -DXMLLINT=${AUV_XMLLINT_MD3}
+              -DSCHEMA=${CMAKE_SOURCE_DIR}/fmu/schema/fmi3ModelDescription.xsd
+              -DFILE=${AUV_FMU_ROOT}/${_id}-fmi3/modelDescription.xml
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/md3_schema/${_id} ${_md3_args}
+              -P ${CMAKE_SOURCE_DIR}/fmu/ssp/schema_check.cmake)
+  endforeach()
+else()
+  message(WARNING "xmllint (libxml2-utils) not found: the fmu.md3_schema_* tests are not defined")
+endif()

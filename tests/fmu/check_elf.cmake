@@ -1,10 +1,12 @@
-# fmu.elf: each FMU's shared object exports only fmi2* functions and depends only on the C
+# fmu.elf: each FMU's shared object (binaries/linux64 of the FMI 2.0 trees, the same file under
+# binaries/x86_64-linux of the FMI 3.0 trees) exports only fmi2* and fmi3* functions, all of
+# both versions, and depends only on the C
 # library; with PORTABLE=ON (the shipped build: glibc pinning, dependencies built in) on libc,
 # libm, libpthread and libdl, asking for no glibc symbol version newer than GLIBC_2.28.
 # Run as: cmake -DROOT=<build>/fmu [-DPORTABLE=ON] [-DSANITIZE=ON] -P check_elf.cmake
 find_program(READELF readelf REQUIRED)
 find_program(NM nm REQUIRED)
-file(GLOB sos ${ROOT}/*/binaries/linux64/*.so)
+file(GLOB sos ${ROOT}/*/binaries/linux64/*.so ${ROOT}/*/binaries/x86_64-linux/*.so)
 if(NOT sos)
   message(FATAL_ERROR "no FMU shared objects under ${ROOT}")
 endif()
@@ -53,18 +55,28 @@ foreach(so ${sos})
   endif()
   string(REPLACE "\n" ";" lines "${syms}")
   set(nfmi 0)
+  set(nfmi3 0)
   foreach(line ${lines})
     if(line STREQUAL "")
       continue()
     endif()
     string(REGEX REPLACE "^[0-9a-fA-F]* *[A-Za-z] +" "" sym "${line}")
+    if(sym MATCHES "^fmi3")
+      math(EXPR nfmi3 "${nfmi3} + 1")
+      continue()
+    endif()
     if(NOT sym MATCHES "^fmi2")
-      message(FATAL_ERROR "${so} exports ${sym} (only fmi2* allowed)")
+      message(FATAL_ERROR "${so} exports ${sym} (only fmi2* and fmi3* allowed)")
     endif()
     math(EXPR nfmi "${nfmi} + 1")
   endforeach()
   if(nfmi LESS 30)
     message(FATAL_ERROR "${so} exports only ${nfmi} fmi2 functions")
   endif()
-  message(STATUS "${so}: ${n} NEEDED, newest GLIBC_${newest}, ${nfmi} exported fmi2 symbols")
+  # every function of FMI 3.0 (src/fmi/fmi3_api.h, FMI3_FUNCTIONS): a host resolves them all
+  if(NOT nfmi3 EQUAL 75)
+    message(FATAL_ERROR "${so} exports ${nfmi3} fmi3 functions (FMI 3.0 has 75)")
+  endif()
+  message(STATUS "${so}: ${n} NEEDED, newest GLIBC_${newest}, ${nfmi} fmi2 and ${nfmi3} fmi3 "
+                 "symbols exported")
 endforeach()
