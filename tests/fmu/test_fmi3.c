@@ -371,6 +371,195 @@ static void me_compare(const char *id, const fmud_fmu *f, const fmi3_fmu *g, con
     g->FreeInstance(c3);
 }
 
+/* The call sequences of two FMI 3.0 hosts, replayed on both versions of one FMU; FMI 2.0
+ * gets the same calls in its own form, so the outputs must agree bit for bit.
+ *  fmusim (Reference-FMUs, fmusim/FMI3CSSimulation.c): InstantiateCoSimulation (resource
+ *    path "<unzipdir>/resources/", eventModeUsed and earlyReturnAllowed false, no
+ *    intermediate variables or callback); with --initial-fmu-state-file, Deserialize and
+ *    SetFMUState right after instantiation and no initialization; start values;
+ *    EnterInitializationMode(tolerance > 0, tolerance, start, setStopTime, stop); inputs;
+ *    ExitInitializationMode; outputs sampled; per step: inputs, DoStep(t, h, true, ...),
+ *    outputs; with --final-fmu-state-file GetFMUState and SerializeFMUState; Terminate;
+ *    FreeInstance.
+ *  FMPy (fmpy/simulation.py, simulateCS for FMI 3.0): start values settable when
+ *    instantiated; EnterInitializationMode(tolerance, start, stop); start values settable in
+ *    initialization mode; inputs; ExitInitializationMode; per step: inputs, DoStep, outputs;
+ *    Terminate; FreeInstance. */
+typedef struct {
+    const fmud_fmu *f;
+    const fmi3_fmu *g;
+    const run_vars *v;
+    int v3;             /* 1: the FMI 3.0 calls, 0: the FMI 2.0 ones */
+    void *c;
+    fmud_log l2;
+    log3 l3;
+} host;
+
+static int h_instantiate(host *h)
+{
+    fmi2CallbackFunctions cb = FMUD_CALLBACKS(&h->l2);
+    h->c = h->v3 ? h->g->InstantiateCoSimulation("replay", h->g->token, h->g->resources, 0, 0,
+                                                  0, 0, NULL, 0, &h->l3, logger3, NULL)
+                 : fmud_instantiate(h->f, "replay", &cb, 0);
+    return h->c ? 0 : -1;
+}
+
+static int h_init(host *h, int set_stop, double stop, int inputs_in_init)
+{
+    /* a start value set when instantiated: the vehicle's x0 (the Autopilot takes none) */
+    const unsigned vr_x0 = h->f->me_id[0] ? fmud_vr(h->f, "x0") : 0;
+    double start_value = 3.5;
+    double u[64];
+    inputs_at(h->v, 0, u);
+    int ok;
+    if (h->v3) {
+        const fmi3_fmu *g = h->g;
+        ok = (h->f->me_id[0] ? g->SetFloat64(h->c, &vr_x0, 1, &start_value, 1) == fmi3OK : 1) &&
+             g->EnterInitializationMode(h->c, 1, 1e-6, 0.0, set_stop, stop) == fmi3OK &&
+             (!inputs_in_init || g->SetFloat64(h->c, h->v->in, h->v->nin, u, h->v->nin) == fmi3OK) &&
+             g->ExitInitializationMode(h->c) == fmi3OK;
+    } else {
+        const fmud_fmu *f = h->f;
+        ok = f->SetupExperiment(h->c, 1, 1e-6, 0.0, set_stop, stop) == fmi2OK &&
+             (f->me_id[0] ? f->SetReal(h->c, &vr_x0, 1, &start_value) == fmi2OK : 1) &&
+             f->EnterInitializationMode(h->c) == fmi2OK &&
+             (!inputs_in_init || f->SetReal(h->c, h->v->in, h->v->nin, u) == fmi2OK) &&
+             f->ExitInitializationMode(h->c) == fmi2OK;
+    }
+    return ok ? 0 : -1;
+}
+
+/* Steps k0 .. k1-1 (inputs, step, outputs into out[(k - k0) * nreal ...]). */
+static int h_steps(host *h, int k0, int k1, double *out)
+{
+    double u[64];
+    for (int k = k0; k < k1; k++) {
+        inputs_at(h->v, k, u);
+        double *o = out + (size_t)(k - k0) * h->v->nreal;
+        if (h->v3) {
+            fmi3Boolean ev, term, early;
+            double last;
+            if (h->g->SetFloat64(h->c, h->v->in, h->v->nin, u, h->v->nin) != fmi3OK ||
+                h->g->DoStep(h->c, k * H, H, fmi3True, &ev, &term, &early, &last) != fmi3OK ||
+                h->g->GetFloat64(h->c, h->v->out_real, h->v->nreal, o, h->v->nreal) != fmi3OK)
+                return -1;
+        } else if (h->f->SetReal(h->c, h->v->in, h->v->nin, u) != fmi2OK ||
+                   h->f->DoStep(h->c, k * H, H, fmi2True) != fmi2OK ||
+                   h->f->GetReal(h->c, h->v->out_real, h->v->nreal, o) != fmi2OK)
+            return -1;
+    }
+    return 0;
+}
+
+/* The serialized state now (malloc'ed, *n bytes), or NULL. */
+static unsigned char *h_save(host *h, size_t *n)
+{
+    unsigned char *buf = NULL;
+    if (h->v3) {
+        fmi3FMUState st = NULL;
+        if (h->g->GetFMUState(h->c, &st) == fmi3OK &&
+            h->g->SerializedFMUStateSize(h->c, st, n) == fmi3OK && (buf = malloc(*n)) &&
+            h->g->SerializeFMUState(h->c, st, buf, *n) != fmi3OK) {
+            free(buf);
+            buf = NULL;
+        }
+        h->g->FreeFMUState(h->c, &st);
+    } else {
+        fmi2FMUstate st = NULL;
+        if (h->f->GetFMUstate(h->c, &st) == fmi2OK &&
+            h->f->SerializedFMUstateSize(h->c, st, n) == fmi2OK && (buf = malloc(*n)) &&
+            h->f->SerializeFMUstate(h->c, st, (fmi2Byte *)buf, *n) != fmi2OK) {
+            free(buf);
+            buf = NULL;
+        }
+        h->f->FreeFMUstate(h->c, &st);
+    }
+    return buf;
+}
+
+static int h_restore(host *h, const unsigned char *buf, size_t n)
+{
+    if (h->v3) {
+        fmi3FMUState st = NULL;
+        int ok = h->g->DeserializeFMUState(h->c, buf, n, &st) == fmi3OK &&
+                 h->g->SetFMUState(h->c, st) == fmi3OK;
+        h->g->FreeFMUState(h->c, &st);
+        return ok ? 0 : -1;
+    }
+    fmi2FMUstate st = NULL;
+    int ok = h->f->DeSerializeFMUstate(h->c, (const fmi2Byte *)buf, n, &st) == fmi2OK &&
+             h->f->SetFMUstate(h->c, st) == fmi2OK;
+    h->f->FreeFMUstate(h->c, &st);
+    return ok ? 0 : -1;
+}
+
+static void h_end(host *h)
+{
+    if (h->v3) {
+        CHECK(h->g->Terminate(h->c) == fmi3OK, "fmi3Terminate: %s", h->l3.last);
+        h->g->FreeInstance(h->c);
+    } else {
+        CHECK(h->f->Terminate(h->c) == fmi2OK, "fmi2Terminate");
+        h->f->FreeInstance(h->c);
+    }
+}
+
+#define NREPLAY 60
+
+/* One host's sequence on one version; out: 2 * NREPLAY steps of outputs. 0 or -1. */
+static int replay(host *h, int fmusim, double *out)
+{
+    if (h_instantiate(h) != 0)
+        return -1;
+    int rc = h_init(h, 1, 2 * NREPLAY * H, 1);
+    if (!fmusim) {
+        rc = rc ? rc : h_steps(h, 0, 2 * NREPLAY, out);
+        h_end(h);
+        return rc;
+    }
+    /* fmusim --final-fmu-state-file, then a second run from it (--initial-fmu-state-file) */
+    rc = rc ? rc : h_steps(h, 0, NREPLAY, out);
+    size_t n = 0;
+    unsigned char *st = rc ? NULL : h_save(h, &n);
+    h_end(h);
+    if (!st)
+        return -1;
+    rc = h_instantiate(h);
+    if (rc == 0) {
+        rc = h_restore(h, st, n) == 0 &&
+                     h_steps(h, NREPLAY, 2 * NREPLAY, out + (size_t)NREPLAY * h->v->nreal) == 0
+                 ? 0
+                 : -1;
+        h_end(h);
+    }
+    free(st);
+    return rc;
+}
+
+static void replays(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const run_vars *v)
+{
+    const char *names[] = {"FMPy", "fmusim"};
+    for (int fmusim = 0; fmusim < 2; fmusim++) {
+        double *o[2];
+        int rc[2];
+        for (int v3 = 0; v3 < 2; v3++) {
+            host h;
+            memset(&h, 0, sizeof h);
+            h.f = f, h.g = g, h.v = v, h.v3 = v3;
+            o[v3] = calloc((size_t)2 * NREPLAY * v->nreal, sizeof(double));
+            rc[v3] = replay(&h, fmusim, o[v3]);
+            CHECK(rc[v3] == 0, "%s: %s replay on FMI %d.0 failed (%s)", id, names[fmusim],
+                  v3 ? 3 : 2, v3 ? h.l3.last : h.l2.text);
+        }
+        const int same = memcmp(o[0], o[1], (size_t)2 * NREPLAY * v->nreal * sizeof(double)) == 0;
+        CHECK(same, "%s: %s replay: FMI 3.0 outputs differ from FMI 2.0", id, names[fmusim]);
+        printf("%s: %s's FMI 3.0 call sequence: %s\n", id, names[fmusim],
+               rc[0] == 0 && rc[1] == 0 && same ? "the same outputs as FMI 2.0" : "FAILED");
+        free(o[0]);
+        free(o[1]);
+    }
+}
+
 /* The calls FMI 3.0 forbids, or that the description declares absent, and bad arguments:
  * each an error (or NULL), never a crash. */
 static void refusals(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const run_vars *v)
@@ -483,6 +672,7 @@ int main(void)
         cs_compare(ids[k], &f, &g, &v);
         if (f.me_id[0])
             me_compare(ids[k], &f, &g, &v);
+        replays(ids[k], &f, &g, &v);
         refusals(ids[k], &f, &g, &v);
         dlclose(g.so);
         fmud_close(&f);
