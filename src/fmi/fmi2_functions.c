@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "fmi_model.h"
+#include "fmi_calls.h"
 
 #define M (&fmic_this_model)
 
@@ -19,21 +19,7 @@
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char *fmi2GetVersion(void) { return FMIC_FMI_VERSION; }
 
-/* A function the FMU's capability flags say it lacks: an error on a valid instance. */
-static fmi2Status absent(fmi2Component c, const char *fn, const char *flag)
-{
-    fmic_base *b = fmic_base_of(c);
-    return b ? fmic_error(b, "%s: not supported (%s)", fn, flag) : fmi2Error;
-}
-
 /* ---- lifecycle ----------------------------------------------------------------------- */
-
-static const char *interfaces_name(unsigned i)
-{
-    return i == (FMIC_IF_COSIM | FMIC_IF_ME) ? "fmi2ModelExchange and fmi2CoSimulation"
-           : i == FMIC_IF_ME                 ? "fmi2ModelExchange"
-                                             : "fmi2CoSimulation";
-}
 
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                               fmi2String fmuResourceLocation,
@@ -49,35 +35,17 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                           : fmuType == fmi2ModelExchange ? FMIC_IF_ME
                                                          : 0u;
     if (!want) {
-        fmic_log(b, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: unknown fmuType %d (%s "
-                 "supports %s)", (int)fmuType, M->name, interfaces_name(M->interfaces));
+        fmic_log(b, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: unknown fmuType %d",
+                 (int)fmuType);
         fmic_instance_delete(b);
         return NULL;
     }
-    if (!(M->interfaces & want)) {
-        fmic_log(b, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s supports %s only (fmuType %d)",
-                 M->name, interfaces_name(M->interfaces), (int)fmuType);
-        fmic_instance_delete(b);
-        return NULL;
-    }
-    b->is_me = want == FMIC_IF_ME;
-    if (fmic_check_guid(b, "fmi2Instantiate", fmuGUID, M->guid) != 0 ||
-        M->instantiate(b, fmuResourceLocation) != 0) {
-        M->free_instance(b);
-        fmic_instance_delete(b);
-        return NULL;
-    }
-    return b;
+    return fmic_call_instantiate(b, "fmi2Instantiate", want, fmuGUID, fmuResourceLocation)
+               ? b
+               : NULL;
 }
 
-void fmi2FreeInstance(fmi2Component c)
-{
-    fmic_base *b = fmic_base_of(c);
-    if (!b)
-        return;
-    M->free_instance(b);
-    fmic_instance_delete(b); /* with the FMU states the host did not free */
-}
+void fmi2FreeInstance(fmi2Component c) { fmic_call_free(c); }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
@@ -89,69 +57,28 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
     fmic_base *b = fmic_enter(c, FMIC_MASK_SetupExperiment, "fmi2SetupExperiment");
-    if (!b)
-        return fmi2Error;
-    if (M->checks_tolerance && toleranceDefined && !(tolerance > 0.0 && isfinite(tolerance)))
-        return fmic_error(b, "fmi2SetupExperiment: tolerance %g must be finite and > 0",
-                          tolerance);
-    if (stopTimeDefined && stopTime == INFINITY)
-        stopTimeDefined = fmi2False; /* a host without an end (Simulink's stop time "inf") */
-    if (fmic_check_experiment(b, "fmi2SetupExperiment", startTime, stopTimeDefined,
-                              stopTime) != 0)
-        return fmi2Error;
-    M->setup_experiment(b, toleranceDefined != 0, tolerance, startTime, stopTimeDefined != 0,
-                        stopTime);
-    return fmi2OK;
+    return b ? fmic_call_experiment(b, "fmi2SetupExperiment", toleranceDefined, tolerance,
+                                    startTime, stopTimeDefined, stopTime)
+             : fmi2Error;
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
-    fmic_base *b = fmic_enter_initialization_mode(c);
+    fmic_base *b = fmic_enter(c, FMIC_MASK_EnterInitializationMode, "fmi2EnterInitializationMode");
     if (!b)
         return fmi2Error;
-    if (M->enter_initialization)
-        M->enter_initialization(b);
+    fmic_call_enter_initialization(b);
     return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_ExitInitializationMode, "fmi2ExitInitializationMode");
-    if (!b)
-        return fmi2Error;
-    char err[2048];
-    if (M->exit_initialization(b, err, sizeof err) != 0)
-        return fmic_error(b, "fmi2ExitInitializationMode: %s", err);
-    /* Model Exchange starts in event mode: the host integrates */
-    b->state = b->is_me ? FMIC_EVENT_MODE : FMIC_STEP_COMPLETE;
-    return fmi2OK;
+    return fmic_call_exit_initialization(c, "fmi2ExitInitializationMode");
 }
 
-fmi2Status fmi2Terminate(fmi2Component c)
-{
-    fmic_base *b = fmic_enter(c, FMIC_MASK_Terminate, "fmi2Terminate");
-    if (!b)
-        return fmi2Error;
-    if (M->terminate)
-        M->terminate(b);
-    b->state = FMIC_TERMINATED;
-    return fmi2OK;
-}
+fmi2Status fmi2Terminate(fmi2Component c) { return fmic_call_terminate(c, "fmi2Terminate"); }
 
-fmi2Status fmi2Reset(fmi2Component c)
-{
-    fmic_base *b = fmic_enter(c, FMIC_MASK_Reset, "fmi2Reset");
-    if (!b)
-        return fmi2Error;
-    if (!M->reset)
-        return fmic_error(b, "fmi2Reset: not supported");
-    char err[1024];
-    if (M->reset(b, err, sizeof err) != 0)
-        return fmic_error(b, "fmi2Reset: %s", err);
-    b->state = FMIC_INSTANTIATED;
-    fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "reset");
-    return fmi2OK;
-}
+fmi2Status fmi2Reset(fmi2Component c) { return fmic_call_reset(c, "fmi2Reset"); }
 
 /* ---- values -------------------------------------------------------------------------- */
 
@@ -222,14 +149,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
     (void)noSetFMUStatePriorToCurrentPoint;
-    fmic_base *b = fmic_enter(c, FMIC_MASK_DoStep, "fmi2DoStep");
-    if (!b)
-        return fmi2Error;
-    double tol;
-    if (fmic_do_step_begin(b, "fmi2DoStep", currentCommunicationPoint, communicationStepSize,
-                           M->time(b), &tol) != 0)
-        return fmi2Error;
-    return M->do_step(b, currentCommunicationPoint, communicationStepSize, tol);
+    return fmic_call_do_step(c, "fmi2DoStep", currentCommunicationPoint, communicationStepSize);
 }
 
 /* steps are synchronous: there is never a step in progress to cancel */
@@ -304,146 +224,71 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
 
 /* ---- Model Exchange ------------------------------------------------------------------ */
 
-/* The opening of a Model Exchange function: a valid instance of that kind, in a state that
- * allows the call. */
-static fmic_base *me_enter(fmi2Component c, unsigned mask, const char *fn)
-{
-    fmic_base *b = fmic_base_of(c);
-    if (!b)
-        return NULL;
-    if (!b->is_me) {
-        fmic_error(b, "%s: this instance was instantiated for co-simulation, not Model "
-                   "Exchange", fn);
-        return NULL;
-    }
-    return fmic_allowed(b, mask, fn) ? b : NULL;
-}
-
 fmi2Status fmi2EnterEventMode(fmi2Component c)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_EnterEventMode, "fmi2EnterEventMode");
-    if (!b)
-        return fmi2Error;
-    b->state = FMIC_EVENT_MODE;
-    fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "event mode at t = %.17g", M->time(b));
-    return fmi2OK;
+    return fmic_call_enter_event_mode(c, "fmi2EnterEventMode");
 }
 
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_NewDiscreteStates, "fmi2NewDiscreteStates");
-    if (!b)
-        return fmi2Error;
-    if (!info)
-        return fmic_error(b, "fmi2NewDiscreteStates: fmi2EventInfo is NULL");
-    memset(info, 0, sizeof *info);
-    M->new_discrete_states(b, info);
-    return fmi2OK;
+    if (!info) {
+        fmic_base *b = fmic_base_of(c);
+        return b ? fmic_error(b, "fmi2NewDiscreteStates: fmi2EventInfo is NULL") : fmi2Error;
+    }
+    return fmic_call_new_discrete_states(c, "fmi2NewDiscreteStates", info);
 }
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_EnterContinuousTimeMode, "fmi2EnterContinuousTimeMode");
-    if (!b)
-        return fmi2Error;
-    b->state = FMIC_CT_MODE;
-    return fmi2OK;
+    return fmic_call_enter_ct_mode(c, "fmi2EnterContinuousTimeMode");
 }
 
 fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation)
 {
     (void)noSetFMUStatePriorToCurrentPoint;
-    fmic_base *b = me_enter(c, FMIC_MASK_CompletedIntegratorStep, "fmi2CompletedIntegratorStep");
-    if (!b)
-        return fmi2Error;
-    if (!enterEventMode || !terminateSimulation)
-        return fmic_error(b, "fmi2CompletedIntegratorStep: NULL result pointer");
-    *terminateSimulation = fmi2False;
-    *enterEventMode = M->completed_integrator_step(b) ? fmi2True : fmi2False;
-    return fmi2OK;
+    if (!enterEventMode || !terminateSimulation) {
+        fmic_base *b = fmic_base_of(c);
+        return b ? fmic_error(b, "fmi2CompletedIntegratorStep: NULL result pointer") : fmi2Error;
+    }
+    int enter = 0;
+    fmi2Status s = fmic_call_completed_step(c, "fmi2CompletedIntegratorStep", &enter);
+    if (s == fmi2OK) {
+        *terminateSimulation = fmi2False;
+        *enterEventMode = enter ? fmi2True : fmi2False;
+    }
+    return s;
 }
 
 fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_SetTime, "fmi2SetTime");
-    if (!b)
-        return fmi2Error;
-    if (!isfinite(time))
-        return fmic_error(b, "fmi2SetTime: time is not finite");
-    M->set_time(b, time);
-    return fmi2OK;
-}
-
-/* The size check of the state-vector functions: 0, or -1 (logged, error state). */
-static int check_nx(fmic_base *b, const char *fn, const char *what, const void *x, size_t nx)
-{
-    if (nx == M->n_states && x)
-        return 0;
-    fmic_error(b, "%s: %zu %s%s, the model has %zu", fn, nx, what, x ? "" : " (NULL array)",
-               M->n_states);
-    return -1;
+    return fmic_call_set_time(c, "fmi2SetTime", time);
 }
 
 fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_SetContinuousStates, "fmi2SetContinuousStates");
-    if (!b || check_nx(b, "fmi2SetContinuousStates", "states", x, nx) != 0)
-        return fmi2Error;
-    for (size_t i = 0; i < nx; i++)
-        if (!isfinite(x[i]))
-            return fmic_error(b, "fmi2SetContinuousStates: state %zu is not finite; "
-                              "nothing was set", i);
-    M->set_states(b, x);
-    return fmi2OK;
+    return fmic_call_set_states(c, "fmi2SetContinuousStates", x, nx);
 }
 
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_GetDerivatives, "fmi2GetDerivatives");
-    if (!b || check_nx(b, "fmi2GetDerivatives", "derivatives", derivatives, nx) != 0)
-        return fmi2Error;
-    M->get_derivatives(b, derivatives);
-    for (size_t i = 0; i < nx; i++)
-        if (!isfinite(derivatives[i])) {
-            /* outside the model's domain: the host can retry with a smaller step */
-            fmic_log(b, fmi2Discard, FMIC_LOG_WARNING,
-                     "fmi2GetDerivatives: derivative %zu is not finite at t = %.17g", i,
-                     M->time(b));
-            return fmi2Discard;
-        }
-    return fmi2OK;
+    return fmic_call_get_derivatives(c, "fmi2GetDerivatives", derivatives, nx);
 }
 
 fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni)
 {
     (void)eventIndicators;
-    fmic_base *b = me_enter(c, FMIC_MASK_GetEventIndicators, "fmi2GetEventIndicators");
-    if (!b)
-        return fmi2Error;
-    if (ni != 0)
-        return fmic_error(b, "fmi2GetEventIndicators: %zu requested, the model has none "
-                          "(numberOfEventIndicators=\"0\")", ni);
-    return fmi2OK;
+    return fmic_call_get_event_indicators(c, "fmi2GetEventIndicators", ni);
 }
 
 fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_GetContinuousStates, "fmi2GetContinuousStates");
-    if (!b || check_nx(b, "fmi2GetContinuousStates", "states", x, nx) != 0)
-        return fmi2Error;
-    return M->get_states(b, x) == 0 ? fmi2OK : fmi2Error;
+    return fmic_call_get_states(c, "fmi2GetContinuousStates", x, nx);
 }
 
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_GetNominalsOfContinuousStates,
-                            "fmi2GetNominalsOfContinuousStates");
-    if (!b || check_nx(b, "fmi2GetNominalsOfContinuousStates", "states", x_nominal, nx) != 0)
-        return fmi2Error;
-    for (size_t i = 0; i < nx; i++)
-        x_nominal[i] = 1.0; /* the modelDescription's default nominal: SI units of order 1 */
-    return fmi2OK;
+    return fmic_call_get_nominals(c, "fmi2GetNominalsOfContinuousStates", x_nominal, nx);
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
@@ -474,44 +319,25 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    if (!M->codec)
-        return absent(c, "fmi2GetFMUstate", FMIC_NO_STATES);
-    fmi2Status st = fmic_get_fmu_state(c, "fmi2GetFMUstate", M->codec, FMUstate);
-    if (st == fmi2OK && M->state_captured)
-        M->state_captured(fmic_base_of(c));
-    return st;
+    return fmic_call_get_fmu_state(c, "fmi2GetFMUstate", FMIC_NO_STATES, FMUstate);
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
-    if (!M->codec)
-        return absent(c, "fmi2SetFMUstate", FMIC_NO_STATES);
-    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SetFMUstate");
-    if (!b)
-        return fmi2Error;
-    size_t len;
-    const void *buf = fmic_state_image(b, M->codec, FMUstate, "fmi2SetFMUstate", &len);
-    if (!buf)
-        return fmi2Error;
-    char err[1024];
-    if (M->set_state(b, buf, len, err, sizeof err) != 0)
-        return fmic_error(b, "fmi2SetFMUstate: %s", err);
-    fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "FMU state restored at t = %.17g (%s)", M->time(b),
-             fmic_state_name(b->state));
-    return fmi2OK;
+    return fmic_call_set_fmu_state(c, "fmi2SetFMUstate", FMIC_NO_STATES, FMUstate);
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     if (!M->codec)
-        return absent(c, "fmi2FreeFMUstate", FMIC_NO_STATES);
+        return fmic_call_absent(c, "fmi2FreeFMUstate", FMIC_NO_STATES);
     return fmic_free_fmu_state(c, "fmi2FreeFMUstate", M->codec, FMUstate);
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
     if (!M->codec)
-        return absent(c, "fmi2SerializedFMUstateSize", FMIC_NO_STATES);
+        return fmic_call_absent(c, "fmi2SerializedFMUstateSize", FMIC_NO_STATES);
     return fmic_serialized_fmu_state_size(c, "fmi2SerializedFMUstateSize", M->codec, FMUstate, size);
 }
 
@@ -519,7 +345,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byt
                                  size_t size)
 {
     if (!M->codec)
-        return absent(c, "fmi2SerializeFMUstate", FMIC_NO_STATES);
+        return fmic_call_absent(c, "fmi2SerializeFMUstate", FMIC_NO_STATES);
     return fmic_serialize_fmu_state(c, "fmi2SerializeFMUstate", M->codec, FMUstate, serializedState, size);
 }
 
@@ -527,6 +353,6 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
                                    fmi2FMUstate *FMUstate)
 {
     if (!M->codec)
-        return absent(c, "fmi2DeSerializeFMUstate", FMIC_NO_STATES);
+        return fmic_call_absent(c, "fmi2DeSerializeFMUstate", FMIC_NO_STATES);
     return fmic_deserialize_fmu_state(c, "fmi2DeSerializeFMUstate", M->codec, serializedState, size, FMUstate);
 }

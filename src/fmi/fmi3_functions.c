@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi_model.h"
+#include "fmi_calls.h"
 
 #define M (&fmic_this_model)
 
@@ -42,20 +42,8 @@ static fmic_base *instantiate(const char *fn, unsigned want, fmi3String instance
     if (!b)
         return NULL;
     b->log3 = log;
-    if (!(M->interfaces & want)) {
-        fmic_log(b, fmi2Error, FMIC_LOG_ERROR, "%s: %s does not provide %s", fn, M->name,
-                 want == FMIC_IF_ME ? "Model Exchange" : "Co-Simulation");
-        fmic_instance_delete(b);
-        return NULL;
-    }
-    b->is_me = want == FMIC_IF_ME;
     /* resourcePath is a directory path; the URI parser takes absolute paths as they are */
-    if (fmic_check_guid(b, fn, token, M->guid) != 0 || M->instantiate(b, resourcePath) != 0) {
-        M->free_instance(b);
-        fmic_instance_delete(b);
-        return NULL;
-    }
-    return b;
+    return fmic_call_instantiate(b, fn, want, token, resourcePath) ? b : NULL;
 }
 
 fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String instantiationToken,
@@ -115,14 +103,7 @@ fmi3Instance fmi3InstantiateScheduledExecution(
     return NULL;
 }
 
-void fmi3FreeInstance(fmi3Instance c)
-{
-    fmic_base *b = fmic_base_of(c);
-    if (!b)
-        return;
-    M->free_instance(b);
-    fmic_instance_delete(b);
-}
+void fmi3FreeInstance(fmi3Instance c) { fmic_call_free(c); }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean toleranceDefined,
                                        fmi3Float64 tolerance, fmi3Float64 startTime,
@@ -130,59 +111,22 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean toleranceDefi
 {
     static const char fn[] = "fmi3EnterInitializationMode";
     fmic_base *b = fmic_enter(c, FMIC_MASK_EnterInitializationMode, fn);
-    if (!b)
+    if (!b || fmic_call_experiment(b, fn, toleranceDefined, tolerance, startTime,
+                                   stopTimeDefined, stopTime) != fmi2OK)
         return fmi3Error;
-    if (M->checks_tolerance && toleranceDefined && !(tolerance > 0.0 && isfinite(tolerance)))
-        return st3(fmic_error(b, "%s: tolerance %g must be finite and > 0", fn, tolerance));
-    if (stopTimeDefined && stopTime == INFINITY)
-        stopTimeDefined = fmi3False; /* a host without an end */
-    if (fmic_check_experiment(b, fn, startTime, stopTimeDefined, stopTime) != 0)
-        return fmi3Error;
-    M->setup_experiment(b, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime);
-    b->state = FMIC_INIT_MODE;
-    if (M->enter_initialization)
-        M->enter_initialization(b);
+    fmic_call_enter_initialization(b);
     return fmi3OK;
 }
 
 fmi3Status fmi3ExitInitializationMode(fmi3Instance c)
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_ExitInitializationMode, "fmi3ExitInitializationMode");
-    if (!b)
-        return fmi3Error;
-    char err[2048];
-    if (M->exit_initialization(b, err, sizeof err) != 0)
-        return st3(fmic_error(b, "fmi3ExitInitializationMode: %s", err));
-    /* Model Exchange starts in event mode; co-simulation (no event mode) in step mode */
-    b->state = b->is_me ? FMIC_EVENT_MODE : FMIC_STEP_COMPLETE;
-    return fmi3OK;
+    /* co-simulation has no event mode here: it goes to step mode */
+    return st3(fmic_call_exit_initialization(c, "fmi3ExitInitializationMode"));
 }
 
-fmi3Status fmi3Terminate(fmi3Instance c)
-{
-    fmic_base *b = fmic_enter(c, FMIC_MASK_Terminate, "fmi3Terminate");
-    if (!b)
-        return fmi3Error;
-    if (M->terminate)
-        M->terminate(b);
-    b->state = FMIC_TERMINATED;
-    return fmi3OK;
-}
+fmi3Status fmi3Terminate(fmi3Instance c) { return st3(fmic_call_terminate(c, "fmi3Terminate")); }
 
-fmi3Status fmi3Reset(fmi3Instance c)
-{
-    fmic_base *b = fmic_enter(c, FMIC_MASK_Reset, "fmi3Reset");
-    if (!b)
-        return fmi3Error;
-    if (!M->reset)
-        return st3(fmic_error(b, "fmi3Reset: not supported"));
-    char err[1024];
-    if (M->reset(b, err, sizeof err) != 0)
-        return st3(fmic_error(b, "fmi3Reset: %s", err));
-    b->state = FMIC_INSTANTIATED;
-    fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "reset");
-    return fmi3OK;
-}
+fmi3Status fmi3Reset(fmi3Instance c) { return st3(fmic_call_reset(c, "fmi3Reset")); }
 
 /* ---- values -------------------------------------------------------------------------- */
 
@@ -201,47 +145,36 @@ static fmic_base *values_enter(fmi3Instance c, unsigned mask, const char *fn,
     return b;
 }
 
-fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                          fmi3Float64 values[], size_t nValues)
+/* Get and Set of the types the callbacks take as they are (Float64, Int32, String). */
+static fmi3Status get3(fmi3Instance c, const char *fn, fmic_type t, const fmi3ValueReference vr[],
+                       size_t nvr, void *values, size_t nValues)
 {
-    fmic_base *b = values_enter(c, FMIC_MASK_Get, "fmi3GetFloat64", vr, nvr, values, nValues);
-    return b ? st3(M->get(b, "fmi3GetFloat64", FMIC_REAL, vr, nvr, values)) : fmi3Error;
+    fmic_base *b = values_enter(c, FMIC_MASK_Get, fn, vr, nvr, values, nValues);
+    return b ? st3(M->get(b, fn, t, vr, nvr, values)) : fmi3Error;
 }
 
-fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                          const fmi3Float64 values[], size_t nValues)
+static fmi3Status set3(fmi3Instance c, const char *fn, fmic_type t, const fmi3ValueReference vr[],
+                       size_t nvr, const void *values, size_t nValues)
 {
-    fmic_base *b = values_enter(c, FMIC_MASK_Set, "fmi3SetFloat64", vr, nvr, values, nValues);
-    return b ? st3(M->set(b, "fmi3SetFloat64", FMIC_REAL, vr, nvr, values)) : fmi3Error;
+    fmic_base *b = values_enter(c, FMIC_MASK_Set, fn, vr, nvr, values, nValues);
+    return b ? st3(M->set(b, fn, t, vr, nvr, values)) : fmi3Error;
 }
 
-fmi3Status fmi3GetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                        fmi3Int32 values[], size_t nValues)
-{
-    fmic_base *b = values_enter(c, FMIC_MASK_Get, "fmi3GetInt32", vr, nvr, values, nValues);
-    return b ? st3(M->get(b, "fmi3GetInt32", FMIC_INTEGER, vr, nvr, values)) : fmi3Error;
-}
-
-fmi3Status fmi3SetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                        const fmi3Int32 values[], size_t nValues)
-{
-    fmic_base *b = values_enter(c, FMIC_MASK_Set, "fmi3SetInt32", vr, nvr, values, nValues);
-    return b ? st3(M->set(b, "fmi3SetInt32", FMIC_INTEGER, vr, nvr, values)) : fmi3Error;
-}
-
-fmi3Status fmi3GetString(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                         fmi3String values[], size_t nValues)
-{
-    fmic_base *b = values_enter(c, FMIC_MASK_Get, "fmi3GetString", vr, nvr, values, nValues);
-    return b ? st3(M->get(b, "fmi3GetString", FMIC_STRING, vr, nvr, values)) : fmi3Error;
-}
-
-fmi3Status fmi3SetString(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                         const fmi3String values[], size_t nValues)
-{
-    fmic_base *b = values_enter(c, FMIC_MASK_Set, "fmi3SetString", vr, nvr, values, nValues);
-    return b ? st3(M->set(b, "fmi3SetString", FMIC_STRING, vr, nvr, values)) : fmi3Error;
-}
+#define GETSET(T, N, FT)                                                                    \
+    fmi3Status fmi3Get##N(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,       \
+                          T values[], size_t nValues)                                       \
+    {                                                                                       \
+        return get3(c, "fmi3Get" #N, FT, vr, nvr, values, nValues);                         \
+    }                                                                                       \
+    fmi3Status fmi3Set##N(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,       \
+                          const T values[], size_t nValues)                                 \
+    {                                                                                       \
+        return set3(c, "fmi3Set" #N, FT, vr, nvr, values, nValues);                         \
+    }
+GETSET(fmi3Float64, Float64, FMIC_REAL)
+GETSET(fmi3Int32, Int32, FMIC_INTEGER)
+GETSET(fmi3String, String, FMIC_STRING)
+#undef GETSET
 
 /* Booleans: the callbacks read and write FMI 2.0's int, FMI 3.0 passes bool. A buffer of
  * ints for n values (small on the stack, else malloc'ed into *heap), or NULL. */
@@ -356,8 +289,7 @@ fmi3Status fmi3SetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nv
 /* An error on a valid instance, saying what the modelDescription declares. */
 static fmi3Status absent(fmi3Instance c, const char *fn, const char *why)
 {
-    fmic_base *b = fmic_base_of(c);
-    return b ? st3(fmic_error(b, "%s: not provided (%s)", fn, why)) : fmi3Error;
+    return st3(fmic_call_absent(c, fn, why));
 }
 
 #define NO_DEPS "the dependencies are in modelDescription.xml: every variable is a scalar"
@@ -478,16 +410,14 @@ fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoint,
 {
     (void)noSetFMUStatePriorToCurrentPoint;
     static const char fn[] = "fmi3DoStep";
-    fmic_base *b = fmic_enter(c, FMIC_MASK_DoStep, fn);
-    if (!b)
+    if (!eventHandlingNeeded || !terminateSimulation || !earlyReturn || !lastSuccessfulTime) {
+        fmic_base *b = fmic_base_of(c);
+        return b ? st3(fmic_error(b, "%s: NULL result pointer", fn)) : fmi3Error;
+    }
+    fmi2Status s = fmic_call_do_step(c, fn, currentCommunicationPoint, communicationStepSize);
+    if (s == fmi2Error)
         return fmi3Error;
-    if (!eventHandlingNeeded || !terminateSimulation || !earlyReturn || !lastSuccessfulTime)
-        return st3(fmic_error(b, "%s: NULL result pointer", fn));
-    double tol;
-    if (fmic_do_step_begin(b, fn, currentCommunicationPoint, communicationStepSize, M->time(b),
-                           &tol) != 0)
-        return fmi3Error;
-    fmi2Status s = M->do_step(b, currentCommunicationPoint, communicationStepSize, tol);
+    fmic_base *b = fmic_base_of(c);
     *eventHandlingNeeded = fmi3False;
     *terminateSimulation = fmi3False; /* after a discard the host may restore a state */
     *earlyReturn = fmi3False;
@@ -518,29 +448,9 @@ fmi3Status fmi3GetOutputDerivatives(fmi3Instance c, const fmi3ValueReference vr[
 
 /* ---- Model Exchange ------------------------------------------------------------------ */
 
-/* The opening of a Model Exchange function: a valid Model Exchange instance in a state that
- * allows the call. */
-static fmic_base *me_enter(fmi3Instance c, unsigned mask, const char *fn)
-{
-    fmic_base *b = fmic_base_of(c);
-    if (!b)
-        return NULL;
-    if (!b->is_me) {
-        fmic_error(b, "%s: this instance was instantiated for co-simulation, not Model "
-                   "Exchange", fn);
-        return NULL;
-    }
-    return fmic_allowed(b, mask, fn) ? b : NULL;
-}
-
 fmi3Status fmi3EnterEventMode(fmi3Instance c)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_EnterEventMode, "fmi3EnterEventMode");
-    if (!b)
-        return fmi3Error;
-    b->state = FMIC_EVENT_MODE;
-    fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "event mode at t = %.17g", M->time(b));
-    return fmi3OK;
+    return st3(fmic_call_enter_event_mode(c, "fmi3EnterEventMode"));
 }
 
 fmi3Status fmi3UpdateDiscreteStates(fmi3Instance c, fmi3Boolean *discreteStatesNeedUpdate,
@@ -550,12 +460,9 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance c, fmi3Boolean *discreteStatesN
                                     fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_NewDiscreteStates, "fmi3UpdateDiscreteStates");
-    if (!b)
-        return fmi3Error;
     fmi2EventInfo info;
-    memset(&info, 0, sizeof info);
-    M->new_discrete_states(b, &info);
+    if (fmic_call_new_discrete_states(c, "fmi3UpdateDiscreteStates", &info) != fmi2OK)
+        return fmi3Error;
     /* the standard lets a host pass NULL for what it does not want to know */
     if (discreteStatesNeedUpdate)
         *discreteStatesNeedUpdate = info.newDiscreteStatesNeeded != fmi2False;
@@ -574,11 +481,7 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance c, fmi3Boolean *discreteStatesN
 
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance c)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_EnterContinuousTimeMode, "fmi3EnterContinuousTimeMode");
-    if (!b)
-        return fmi3Error;
-    b->state = FMIC_CT_MODE;
-    return fmi3OK;
+    return st3(fmic_call_enter_ct_mode(c, "fmi3EnterContinuousTimeMode"));
 }
 
 fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c,
@@ -587,98 +490,51 @@ fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c,
                                        fmi3Boolean *terminateSimulation)
 {
     (void)noSetFMUStatePriorToCurrentPoint;
-    fmic_base *b = me_enter(c, FMIC_MASK_CompletedIntegratorStep, "fmi3CompletedIntegratorStep");
-    if (!b)
-        return fmi3Error;
-    if (!enterEventMode || !terminateSimulation)
-        return st3(fmic_error(b, "fmi3CompletedIntegratorStep: NULL result pointer"));
-    *terminateSimulation = fmi3False;
-    *enterEventMode = M->completed_integrator_step(b) != 0;
-    return fmi3OK;
+    if (!enterEventMode || !terminateSimulation) {
+        fmic_base *b = fmic_base_of(c);
+        return b ? st3(fmic_error(b, "fmi3CompletedIntegratorStep: NULL result pointer"))
+                 : fmi3Error;
+    }
+    int enter = 0;
+    fmi2Status s = fmic_call_completed_step(c, "fmi3CompletedIntegratorStep", &enter);
+    if (s == fmi2OK) {
+        *terminateSimulation = fmi3False;
+        *enterEventMode = enter != 0;
+    }
+    return st3(s);
 }
 
 fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 time)
 {
-    fmic_base *b = me_enter(c, FMIC_MASK_SetTime, "fmi3SetTime");
-    if (!b)
-        return fmi3Error;
-    if (!isfinite(time))
-        return st3(fmic_error(b, "fmi3SetTime: time is not finite"));
-    M->set_time(b, time);
-    return fmi3OK;
-}
-
-/* The size check of the state-vector functions: 0, or -1 (logged, error state). */
-static int check_nx(fmic_base *b, const char *fn, const void *x, size_t nx)
-{
-    if (nx == M->n_states && x)
-        return 0;
-    fmic_error(b, "%s: %zu values%s, the model has %zu continuous states", fn, nx,
-               x ? "" : " (NULL array)", M->n_states);
-    return -1;
+    return st3(fmic_call_set_time(c, "fmi3SetTime", time));
 }
 
 fmi3Status fmi3SetContinuousStates(fmi3Instance c, const fmi3Float64 x[], size_t nx)
 {
-    static const char fn[] = "fmi3SetContinuousStates";
-    fmic_base *b = me_enter(c, FMIC_MASK_SetContinuousStates, fn);
-    if (!b || check_nx(b, fn, x, nx) != 0)
-        return fmi3Error;
-    for (size_t i = 0; i < nx; i++)
-        if (!isfinite(x[i]))
-            return st3(fmic_error(b, "%s: state %zu is not finite; nothing was set", fn, i));
-    M->set_states(b, x);
-    return fmi3OK;
+    return st3(fmic_call_set_states(c, "fmi3SetContinuousStates", x, nx));
 }
 
 fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance c, fmi3Float64 derivatives[],
                                              size_t nx)
 {
-    static const char fn[] = "fmi3GetContinuousStateDerivatives";
-    fmic_base *b = me_enter(c, FMIC_MASK_GetDerivatives, fn);
-    if (!b || check_nx(b, fn, derivatives, nx) != 0)
-        return fmi3Error;
-    M->get_derivatives(b, derivatives);
-    for (size_t i = 0; i < nx; i++)
-        if (!isfinite(derivatives[i])) {
-            /* outside the model's domain: the host can retry with a smaller step */
-            fmic_log(b, fmi2Discard, FMIC_LOG_WARNING, "%s: derivative %zu is not finite at "
-                     "t = %.17g", fn, i, M->time(b));
-            return fmi3Discard;
-        }
-    return fmi3OK;
+    return st3(fmic_call_get_derivatives(c, "fmi3GetContinuousStateDerivatives", derivatives,
+                                         nx));
 }
 
 fmi3Status fmi3GetEventIndicators(fmi3Instance c, fmi3Float64 eventIndicators[], size_t ni)
 {
     (void)eventIndicators;
-    fmic_base *b = me_enter(c, FMIC_MASK_GetEventIndicators, "fmi3GetEventIndicators");
-    if (!b)
-        return fmi3Error;
-    if (ni != 0)
-        return st3(fmic_error(b, "fmi3GetEventIndicators: %zu requested, the model has none",
-                              ni));
-    return fmi3OK;
+    return st3(fmic_call_get_event_indicators(c, "fmi3GetEventIndicators", ni));
 }
 
 fmi3Status fmi3GetContinuousStates(fmi3Instance c, fmi3Float64 x[], size_t nx)
 {
-    static const char fn[] = "fmi3GetContinuousStates";
-    fmic_base *b = me_enter(c, FMIC_MASK_GetContinuousStates, fn);
-    if (!b || check_nx(b, fn, x, nx) != 0)
-        return fmi3Error;
-    return M->get_states(b, x) == 0 ? fmi3OK : fmi3Error;
+    return st3(fmic_call_get_states(c, "fmi3GetContinuousStates", x, nx));
 }
 
 fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float64 nominals[], size_t nx)
 {
-    static const char fn[] = "fmi3GetNominalsOfContinuousStates";
-    fmic_base *b = me_enter(c, FMIC_MASK_GetNominalsOfContinuousStates, fn);
-    if (!b || check_nx(b, fn, nominals, nx) != 0)
-        return fmi3Error;
-    for (size_t i = 0; i < nx; i++)
-        nominals[i] = 1.0; /* the modelDescription's default nominal: SI units of order 1 */
-    return fmi3OK;
+    return st3(fmic_call_get_nominals(c, "fmi3GetNominalsOfContinuousStates", nominals, nx));
 }
 
 fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance c, size_t *nEventIndicators)
@@ -782,32 +638,12 @@ fmi3Status fmi3GetAdjointDerivative(fmi3Instance c, const fmi3ValueReference unk
 
 fmi3Status fmi3GetFMUState(fmi3Instance c, fmi3FMUState *FMUState)
 {
-    if (!M->codec)
-        return absent(c, "fmi3GetFMUState", NO_STATES);
-    fmi2Status st = fmic_get_fmu_state(c, "fmi3GetFMUState", M->codec, FMUState);
-    if (st == fmi2OK && M->state_captured)
-        M->state_captured(fmic_base_of(c));
-    return st3(st);
+    return st3(fmic_call_get_fmu_state(c, "fmi3GetFMUState", NO_STATES, FMUState));
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance c, fmi3FMUState FMUState)
 {
-    static const char fn[] = "fmi3SetFMUState";
-    if (!M->codec)
-        return absent(c, fn, NO_STATES);
-    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, fn);
-    if (!b)
-        return fmi3Error;
-    size_t len;
-    const void *buf = fmic_state_image(b, M->codec, FMUState, fn, &len);
-    if (!buf)
-        return fmi3Error;
-    char err[1024];
-    if (M->set_state(b, buf, len, err, sizeof err) != 0)
-        return st3(fmic_error(b, "%s: %s", fn, err));
-    fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "FMU state restored at t = %.17g (%s)", M->time(b),
-             fmic_state_name(b->state));
-    return fmi3OK;
+    return st3(fmic_call_set_fmu_state(c, "fmi3SetFMUState", NO_STATES, FMUState));
 }
 
 fmi3Status fmi3FreeFMUState(fmi3Instance c, fmi3FMUState *FMUState)
