@@ -110,6 +110,11 @@ target_link_libraries(me_check PRIVATE fr_check_util m)
 if(TARGET REMUS100_fmu)
   add_test(NAME harness.me_remus COMMAND me_check $<TARGET_FILE:fmurun> ${AUV_FMU_ROOT}/REMUS100.fmu
            ${FR_TESTFMU_DIR}/Oscillator.fmu ${FR_WORK}/me_remus)
+  # fmurun --me on a Model Exchange only FMU (REMUS100 without its <CoSimulation>)
+  add_test(NAME harness.me_only COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+           -DFMUZIP=$<TARGET_FILE:fmuzip> -DTREE=${AUV_FMU_ROOT}/REMUS100
+           -DFMU=${AUV_FMU_ROOT}/REMUS100.fmu -DWORK=${FR_WORK}/me_only
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/me_only.cmake)
 endif()
 
 # fmurun --sweep: per-row files against single runs and closed forms, --jobs 1/3/64 alike,

@@ -168,6 +168,11 @@ static bool ready(fr_instance *i, bool present, const char *fn)
 fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, const fr_instance_options *opt,
                              fr_error *err)
 {
+    if (!(opt && opt->model_exchange) && !md->cs.present) {
+        fr_error_set(err, "the FMU has no <CoSimulation> interface (it is Model Exchange only: run it "
+                          "with --me)");
+        return NULL;
+    }
     fr_instance *i = calloc(1, sizeof *i);
     if (!i) {
         fr_error_set(err, "out of memory");
@@ -187,6 +192,7 @@ fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, 
     }
     fmi2Boolean visible = opt && opt->visible, logging = opt && opt->logging_on;
     const bool me = opt && opt->model_exchange;
+
     i->c = fmu->api.Instantiate(i->name, me ? fmi2ModelExchange : fmi2CoSimulation, md->guid, fmu->resource_uri,
                                 &i->callbacks, visible, logging);
     if (i->log_calls) {

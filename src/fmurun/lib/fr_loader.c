@@ -12,7 +12,7 @@
 
 _Static_assert(sizeof(void *) == sizeof(void (*)(void)), "dlsym results are stored as function pointers");
 
-typedef enum { REQ_ALWAYS, REQ_STATE, REQ_SERIALIZE, REQ_DIRDER, REQ_INTERP, REQ_OUTDER, REQ_ASYNC, REQ_ME } requirement;
+typedef enum { REQ_ALWAYS, REQ_CS, REQ_STATE, REQ_SERIALIZE, REQ_DIRDER, REQ_INTERP, REQ_OUTDER, REQ_ASYNC, REQ_ME } requirement;
 
 typedef struct sym_entry {
     const char *name;
@@ -30,9 +30,9 @@ static const sym_entry SYMBOLS[] = {
     SYM(SetString, REQ_ALWAYS), SYM(GetFMUstate, REQ_STATE), SYM(SetFMUstate, REQ_STATE),
     SYM(FreeFMUstate, REQ_STATE), SYM(SerializedFMUstateSize, REQ_SERIALIZE), SYM(SerializeFMUstate, REQ_SERIALIZE),
     SYM(DeSerializeFMUstate, REQ_SERIALIZE), SYM(GetDirectionalDerivative, REQ_DIRDER),
-    SYM(SetRealInputDerivatives, REQ_INTERP), SYM(GetRealOutputDerivatives, REQ_OUTDER), SYM(DoStep, REQ_ALWAYS),
-    SYM(CancelStep, REQ_ASYNC), SYM(GetStatus, REQ_ALWAYS), SYM(GetRealStatus, REQ_ALWAYS),
-    SYM(GetIntegerStatus, REQ_ALWAYS), SYM(GetBooleanStatus, REQ_ALWAYS), SYM(GetStringStatus, REQ_ALWAYS),
+    SYM(SetRealInputDerivatives, REQ_INTERP), SYM(GetRealOutputDerivatives, REQ_OUTDER), SYM(DoStep, REQ_CS),
+    SYM(CancelStep, REQ_ASYNC), SYM(GetStatus, REQ_CS), SYM(GetRealStatus, REQ_CS),
+    SYM(GetIntegerStatus, REQ_CS), SYM(GetBooleanStatus, REQ_CS), SYM(GetStringStatus, REQ_CS),
     SYM(EnterEventMode, REQ_ME), SYM(NewDiscreteStates, REQ_ME), SYM(EnterContinuousTimeMode, REQ_ME),
     SYM(CompletedIntegratorStep, REQ_ME), SYM(SetTime, REQ_ME), SYM(SetContinuousStates, REQ_ME),
     SYM(GetDerivatives, REQ_ME), SYM(GetEventIndicators, REQ_ME), SYM(GetContinuousStates, REQ_ME),
@@ -47,7 +47,8 @@ static bool required(requirement r, const fr_model_description *md, const char *
     case REQ_ME: /* in the same binary only when both interfaces share the modelIdentifier */
         *why = "<ModelExchange> with the same modelIdentifier";
         return md->me.present && strcmp(md->me.model_identifier, md->model_identifier) == 0;
-    case REQ_ALWAYS: *why = "every co-simulation FMU"; return true;
+    case REQ_ALWAYS: *why = "every FMU"; return true;
+    case REQ_CS: *why = "every co-simulation FMU"; return cs->present;
     case REQ_STATE: *why = "canGetAndSetFMUstate=\"true\""; return cs->can_get_and_set_fmu_state;
     case REQ_SERIALIZE: *why = "canSerializeFMUstate=\"true\""; return cs->can_serialize_fmu_state;
     case REQ_DIRDER: *why = "providesDirectionalDerivative=\"true\""; return cs->provides_directional_derivative;

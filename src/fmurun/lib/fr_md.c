@@ -625,6 +625,7 @@ static int parse_cosim(parse_ctx *c, const xmlNode *cs)
     if (!valid_identifier(md->model_identifier))
         return fail(c, cs, "modelIdentifier \"%s\" is not a valid C identifier", md->model_identifier);
     fr_cs_capabilities *k = &md->cs;
+    k->present = true;
     if (opt_bool(c, cs, "needsExecutionTool", &k->needs_execution_tool) ||
         opt_bool(c, cs, "canHandleVariableCommunicationStepSize", &k->can_handle_variable_step) ||
         opt_bool(c, cs, "canInterpolateInputs", &k->can_interpolate_inputs) ||
@@ -712,14 +713,18 @@ static int parse_root(parse_ctx *c, const xmlNode *root)
         if (found[i]) return fail(c, n, "<%s> appears twice (first at line %d)", known[i], line_of(c, found[i]));
         found[i] = n;
     }
-    if (!found[7])
-        return fail(c, root, "no <CoSimulation> element: the FMU does not support co-simulation%s",
-                    found[8] ? " (it is Model Exchange only)" : "");
+    if (!found[7] && !found[8])
+        return fail(c, root, "neither <CoSimulation> nor <ModelExchange>: the FMU offers no interface");
     if (!found[5]) return fail(c, root, "no <ModelVariables> element");
     if (found[0] && parse_units(c, found[0])) return -1;
     if (found[1] && parse_types(c, found[1])) return -1;
-    if (parse_cosim(c, found[7])) return -1;
+    if (found[7] && parse_cosim(c, found[7])) return -1;
     if (found[8] && parse_me(c, found[8])) return -1;
+    if (!found[7]) {
+        /* Model Exchange only: its binary is the one to load (run with --me) */
+        md->model_identifier = strdup(md->me.model_identifier);
+        if (!md->model_identifier) return fail(c, root, "out of memory");
+    }
     if (found[6]) count_states(c, found[6]);
     char *nev = attr(root, "numberOfEventIndicators");
     if (nev) {

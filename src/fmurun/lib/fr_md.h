@@ -67,6 +67,7 @@ typedef struct fr_cs_capabilities {
     bool can_get_and_set_fmu_state;
     bool can_serialize_fmu_state;
     bool provides_directional_derivative;
+    bool present; /* the FMU has <CoSimulation> (else it is Model Exchange only) */
 } fr_cs_capabilities;
 
 /* <ModelExchange>, when the FMU also has that interface. */
@@ -90,7 +91,7 @@ typedef struct fr_model_description {
     char *model_name;
     char *guid;
     char *generation_tool; /* NULL if absent */
-    char *model_identifier; /* from <CoSimulation> */
+    char *model_identifier; /* from <CoSimulation>, or <ModelExchange> without it */
     fr_cs_capabilities cs;
     fr_me_capabilities me;
     size_t n_states;           /* <ModelStructure><Derivatives> entries */

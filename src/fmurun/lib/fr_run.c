@@ -349,6 +349,11 @@ int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_
     }
 
     code = FR_EXIT_SIM_FAILED;
+    if (!opt->model_exchange && !md->cs.present) {
+        fr_error_set(err, "the FMU has no <CoSimulation> interface (it is Model Exchange only: run it with --me)");
+        code = FR_EXIT_USAGE;
+        goto done;
+    }
     if (opt->model_exchange && (!md->me.present || strcmp(md->me.model_identifier, md->model_identifier) != 0)) {
         fr_error_set(err, md->me.present ? "the Model Exchange interface has its own modelIdentifier \"%s\" (a second "
                                            "binary), which fmurun does not load"

@@ -875,12 +875,21 @@ static void t_md_bad_combination(void)
     free(md);
 }
 
+/* A Model Exchange only FMU loads; without --me fmurun says how to run it (the --me run of
+ * such an FMU: harness.me_only). */
 static void t_md_no_cosimulation(void)
 {
     char *md = fixture_md();
     char *bad = replace(md, "<CoSimulation", "<ModelExchange");
-    md_case(bad, line_of(md, "<fmiModelDescription"), "no <CoSimulation> element: the FMU does not support co-simulation (it is Model Exchange only)");
+    char *z = work_path("me_only.fmu");
+    zw *w = base_zip(z, bad, 1, 1);
+    CHECK(w && zw_close(w) == 0, "craft");
+    cu_expect_fail(RUN(z), 2, "the FMU has no <CoSimulation> interface (it is Model Exchange only: run it with --me)");
+    free(z);
     free(bad);
+    char *none = replace(md, "<CoSimulation", "<VendorAnnotations");
+    md_case(none, line_of(md, "<fmiModelDescription"), "neither <CoSimulation> nor <ModelExchange>");
+    free(none);
     free(md);
 }
 
