@@ -122,6 +122,8 @@ function(add_vehicle_fmu)
     COMMENT "fmuzip: ${F_NAME}-fmi3.fmu"
     VERBATIM)
   add_custom_target(${F_NAME}_fmu3 ALL DEPENDS ${AUV_FMU_ROOT}/${F_NAME}-fmi3.fmu)
+  # after the 2.0 FMU's target, so that its rules (mdgen, fmuzip) never run twice at once
+  add_dependencies(${F_NAME}_fmu3 ${F_NAME}_fmu)
   add_dependencies(fmus ${F_NAME}_fmu3)
 endfunction()
 

@@ -127,6 +127,8 @@ add_custom_command(
   COMMENT "fmuzip: Autopilot-fmi3.fmu"
   VERBATIM)
 add_custom_target(Autopilot_fmu3 ALL DEPENDS ${AP_FMU3})
+# after the 2.0 FMU's target, so that its rules (ap_mdgen, fmuzip) never run twice at once
+add_dependencies(Autopilot_fmu3 Autopilot_fmu)
 
 # fmuzip is defined by fmu/CMakeLists.txt, read after this directory; say so if it is not.
 function(auv_autopilot_check_fmuzip)

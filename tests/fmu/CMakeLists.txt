@@ -47,6 +47,11 @@ add_test(NAME fmu.guid COMMAND ${CMAKE_COMMAND} -DMDGEN=$<TARGET_FILE:mdgen>
          -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/guid_test
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_guid.cmake)
 
+# fmu.fmi3 also compares the Autopilot's two versions
+if(TARGET fmutest_fmi3 AND TARGET Autopilot_fmu3)
+  add_dependencies(fmutest_fmi3 Autopilot_fmu3)
+endif()
+
 # fmu.md3_schema_<ID>: every FMI 3.0 modelDescription against the project's FMI 3.0 schema
 # (fmu/schema/fmi3ModelDescription.xsd) with xmllint; REMUS100's broken copies
 # (fmu/schema/md3_mutations.txt) must be refused.
