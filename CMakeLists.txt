@@ -18,6 +18,18 @@ if(AUV_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(AUV_WIN64_SUBBUILD)
+  # The win64 sub-build (fmu/deps/Win64.cmake starts it with the mingw-w64 toolchain): the
+  # libraries of the FMUs from the same sources, then the DLLs and Windows programs.
+  include(fmu/deps/Dependencies.cmake)
+# win64 DLLs for every FMU, cross-built with mingw-w64 in a sub-build (AUV_WIN64).
+include(fmu/deps/Win64.cmake)
+  foreach(dir src/port src/model src/coeffs src/solver src/fmi src/autopilot fmu/win64)
+    add_subdirectory(${dir})
+  endforeach()
+  return()
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
 find_package(ZLIB REQUIRED)
@@ -29,12 +41,15 @@ include(fmu/deps/Portability.cmake)
 # goes into an FMU, built from Debian's source packages. The host and the tests link the
 # same libraries, so no binary mixes two copies of libxml2.
 include(fmu/deps/Dependencies.cmake)
+# win64 DLLs for every FMU, cross-built with mingw-w64 in a sub-build (AUV_WIN64).
+include(fmu/deps/Win64.cmake)
 
 enable_testing()
 
 # Each area owns its own CMakeLists.txt.
-foreach(dir src/model src/coeffs src/solver src/fmi src/autopilot fmu tests/unit tests/fmu tests/harness tests/scenarios tests/manoeuvres tests/reliability tests/portable tests/bench tests/fuzz)
+foreach(dir src/port src/model src/coeffs src/solver src/fmi src/autopilot fmu tests/unit tests/fmu tests/harness tests/scenarios tests/manoeuvres tests/reliability tests/portable tests/bench tests/fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+auv_win64_subbuild()

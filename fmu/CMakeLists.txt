@@ -20,16 +20,18 @@ file(GLOB_RECURSE AUV_FMU_HASHED CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/model/*.h
   ${CMAKE_SOURCE_DIR}/src/coeffs/*.c ${CMAKE_SOURCE_DIR}/src/coeffs/*.h
   ${CMAKE_SOURCE_DIR}/src/solver/*.c ${CMAKE_SOURCE_DIR}/src/solver/*.h
+  ${CMAKE_SOURCE_DIR}/src/port/*.c ${CMAKE_SOURCE_DIR}/src/port/*.h
   ${CMAKE_SOURCE_DIR}/src/fmi/*.c ${CMAKE_SOURCE_DIR}/src/fmi/*.h ${CMAKE_SOURCE_DIR}/src/fmi/*.def
   ${CMAKE_SOURCE_DIR}/fmu/deps/*.c ${CMAKE_SOURCE_DIR}/fmu/deps/*.h ${CMAKE_SOURCE_DIR}/fmu/deps/*.cmake)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 # ... and the machine code that goes in with them: compiler, flags and the dependency builds.
-set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC} deps: ${AUV_DEPS_IDENTITY}")
+set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC} deps: ${AUV_DEPS_IDENTITY} ${AUV_WIN64_IDENTITY}")
 # documentation/dependencies.txt of every FMU: what is built into its binaries.
 set(AUV_FMU_DEPS_DOC ${CMAKE_CURRENT_BINARY_DIR}/dependencies.txt)
 file(CONFIGURE OUTPUT ${AUV_FMU_DEPS_DOC} CONTENT "Built into the binaries of this FMU (auv_fmu ${PROJECT_VERSION}):
 @AUV_DEPS_IDENTITY@
 Compiler: ${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}; linux64 glibc symbols pinned to GLIBC_2.28: ${AUV_PORTABLE_GLIBC}.
+${AUV_WIN64_IDENTITY}
 Their licences are in licenses/.
 " @ONLY)
 
@@ -73,6 +75,7 @@ function(add_vehicle_fmu)
                       -Wl,--exclude-libs,ALL)
   auv_portable_fmu(${F_NAME})
 
+  auv_win64_pack_deps(${F_NAME} _win64)
   set(_lic_cmds COMMAND ${CMAKE_COMMAND} -E make_directory ${tree}/documentation/licenses)
   foreach(lic ${AUV_DEPS_LICENSES})
     # .../src/<package>/<file> -> licenses/<package>-<file>.txt
@@ -91,7 +94,7 @@ function(add_vehicle_fmu)
     ${_lic_cmds}
     COMMAND fmuzip ${AUV_FMU_ROOT}/${F_NAME}.fmu ${tree}
     DEPENDS fmuzip ${F_NAME} $<TARGET_FILE:${F_NAME}> ${tree}/modelDescription.xml ${set_file}
-            ${xsd} ${AUV_FMU_DOC} ${AUV_FMU_DEPS_DOC}
+            ${xsd} ${AUV_FMU_DOC} ${AUV_FMU_DEPS_DOC} ${_win64}
     COMMENT "fmuzip: ${F_NAME}.fmu"
     VERBATIM)
   add_custom_target(${F_NAME}_fmu ALL DEPENDS ${AUV_FMU_ROOT}/${F_NAME}.fmu)

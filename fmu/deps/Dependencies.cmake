@@ -108,6 +108,11 @@ endif()
 # Flags of the dependency builds: CMake's Release optimisation (-O3), PIC, no -ffast-math and
 # no -march; the same glibc symbol pinning as our own code.
 set(AUV_DEPS_C_FLAGS "${AUV_PORTABLE_C_FLAGS}")
+if(WIN32)
+  # libxml2's headers mark its API dllexport unless told the library is static: without
+  # this every FMU DLL would export all of libxml2.
+  set(AUV_DEPS_C_FLAGS "${AUV_DEPS_C_FLAGS} -DLIBXML_STATIC")
+endif()
 set(_prefix ${_deps_dir}/install)
 set(AUV_DEPS_IDENTITY "")
 
@@ -123,7 +128,7 @@ function(_auv_build_dep pkg dsc)
   file(STRINGS ${dsc} _verline REGEX "^Version: ")
   string(REPLACE "Version: " "" _ver "${_verline}")
   file(SHA256 ${dsc} _dsc_sha)
-  set(_key "${pkg} ${_ver} ${_dsc_sha} ${CMAKE_C_COMPILER} ${CMAKE_C_COMPILER_VERSION} ${AUV_DEPS_C_FLAGS} ${ARGN}")
+  set(_key "${pkg} ${_ver} ${_dsc_sha} ${CMAKE_TOOLCHAIN_FILE} ${CMAKE_C_COMPILER} ${CMAKE_C_COMPILER_VERSION} ${AUV_DEPS_C_FLAGS} ${ARGN}")
   set(_stamp ${_deps_dir}/${pkg}.stamp)
   set(AUV_DEPS_IDENTITY "${AUV_DEPS_IDENTITY}${pkg} ${_ver} (Debian source package, -O3 -fPIC, static); " PARENT_SCOPE)
   set(AUV_DEP_${pkg}_VERSION ${_ver} PARENT_SCOPE)
@@ -144,8 +149,13 @@ function(_auv_build_dep pkg dsc)
   if(_ncpu LESS 1)
     set(_ncpu 1)
   endif()
+  set(_cross "")
+  if(CMAKE_TOOLCHAIN_FILE)
+    # the win64 sub-build: the same source packages, cross-compiled
+    set(_cross -DCMAKE_TOOLCHAIN_FILE=${CMAKE_TOOLCHAIN_FILE})
+  endif()
   _auv_run("configure ${pkg}" ${CMAKE_COMMAND} -S ${_src} -B ${_bld} -G ${CMAKE_GENERATOR}
-    -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER} -DCMAKE_BUILD_TYPE=Release
+    ${_cross} -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER} -DCMAKE_BUILD_TYPE=Release
     "-DCMAKE_C_FLAGS=${AUV_DEPS_C_FLAGS}" "-DCMAKE_C_FLAGS_RELEASE=-O3 -DNDEBUG"
     -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DCMAKE_INSTALL_PREFIX=${_prefix}
     -DCMAKE_INSTALL_LIBDIR=lib -DBUILD_SHARED_LIBS=OFF ${ARGN})

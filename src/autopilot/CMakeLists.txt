@@ -7,7 +7,7 @@
 # The SSP system (fmu/ssp) is added from here as well, since it needs this FMU.
 add_library(auv_autopilot STATIC control.c guidance.c waypoints_csv.c autopilot.c manoeuvre.c)
 target_include_directories(auv_autopilot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(auv_autopilot PUBLIC m)
+target_link_libraries(auv_autopilot PUBLIC auv_port m)
 set_target_properties(auv_autopilot PROPERTIES C_VISIBILITY_PRESET hidden)
 
 # tests/unit/test_autopilot_*.c are built by tests/unit/CMakeLists.txt, which is processed
@@ -63,6 +63,9 @@ set_target_properties(auv_ap_fmu_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 
 add_executable(ap_mdgen ap_mdgen.c ap_fmu_vars.c)
 target_link_libraries(ap_mdgen PRIVATE auv_autopilot auv_fmi_mdgen)
+if(AUV_WIN64_SUBBUILD)
+  return() # fmu/win64 links the DLL with the identity file the native build generated
+endif()
 
 # GUID inputs: everything whose change changes the binary or the description
 file(GLOB AP_HASHED CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
@@ -70,12 +73,13 @@ file(GLOB AP_HASHED CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_common.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_common.h
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_states.h
   ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.c ${CMAKE_SOURCE_DIR}/src/fmi/fmi_mdgen.h
-  ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_api.h)
+  ${CMAKE_SOURCE_DIR}/src/fmi/fmi2_api.h ${CMAKE_SOURCE_DIR}/src/port/port.c
+  ${CMAKE_SOURCE_DIR}/src/port/port.h)
 list(APPEND AP_HASHED ${AP_TEMPLATE} ${AP_MAP})
 string(REPLACE ";" "\n" _ap_hash_content "${AP_HASHED}")
 file(CONFIGURE OUTPUT ${AP_GEN}/hash_inputs.txt CONTENT "${_ap_hash_content}\n")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _ap_bt)
-set(AP_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_ap_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC}")
+set(AP_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_ap_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC} ${AUV_WIN64_IDENTITY}")
 
 add_custom_command(
   OUTPUT ${AP_TREE}/modelDescription.xml ${AP_GEN}/Autopilot_identity.c
@@ -107,13 +111,14 @@ foreach(r ${AP_RESOURCES})
   get_filename_component(_rn ${r} NAME)
   list(APPEND AP_RES_COPIES ${AP_TREE}/resources/${_rn})
 endforeach()
+auv_win64_pack_deps(Autopilot _ap_win64)
 add_custom_command(
   OUTPUT ${AP_FMU}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${AP_TREE}/resources
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${AP_RESOURCES} ${AP_TREE}/resources/
   COMMAND fmuzip ${AP_FMU} ${AP_TREE}
   DEPENDS fmuzip Autopilot $<TARGET_FILE:Autopilot> ${AP_TREE}/modelDescription.xml
-          ${AP_RESOURCES}
+          ${AP_RESOURCES} ${_ap_win64}
   COMMENT "fmuzip: Autopilot.fmu"
   VERBATIM)
 add_custom_target(Autopilot_fmu ALL DEPENDS ${AP_FMU})

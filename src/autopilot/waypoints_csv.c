@@ -1,5 +1,6 @@
 /* Waypoint list from a CSV resource file (see guidance.h). */
 #include "guidance.h"
+#include "port.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -27,7 +28,7 @@ static int parse_field(const char **p, double *v)
 
 int ap_waypoints_read_csv(const char *path, ap_waypoints *w, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = port_fopen(path, "r");
     if (!f) {
         snprintf(err, errlen, "%s: cannot open", path);
         return -1;

@@ -8,12 +8,11 @@
  * loads is a set that simulates. Nothing is returned until all of that succeeded.
  *
  * Thread safety: no libxml2 global handler is touched; every error callback receives its
- * own context. xmlInitParser() is run once per process through pthread_once (it is
+ * own context. xmlInitParser() is run once per process through port_once (it is
  * idempotent, but its first run is not safe against a concurrent first run). The loader
  * never calls xmlCleanupParser(): the host process may be using libxml2 too. */
 #include <errno.h>
 #include <limits.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +22,7 @@
 #include <libxml/xmlschemas.h>
 
 #include "cs_xml.h"
+#include "port.h"
 
 /* libxml2 parser errors arrive here with the parser context as data. */
 static void parser_error_cb(void *data, xmlErrorPtr e)
@@ -64,7 +64,7 @@ static void xsd_error_cb(void *data, xmlErrorPtr e)
 
 /* ---- entry points ------------------------------------------------------------------------ */
 
-static pthread_once_t xml_once = PTHREAD_ONCE_INIT;
+static port_once_t xml_once = PORT_ONCE_INIT;
 static void xml_init_once(void) { xmlInitParser(); }
 
 /* Directory of `path` + "/coeffset.xsd" (or "coeffset.xsd" when path has no directory). */
@@ -91,7 +91,7 @@ static int read_file(cs_errs *x, const char *path, char **out, size_t *outlen)
 {
     *out = NULL;
     *outlen = 0;
-    FILE *f = fopen(path, "rb");
+    FILE *f = port_fopen(path, "rb");
     if (!f) return cs_reportf(x, 0, NULL, "none", "", "cannot open: %s", strerror(errno));
     size_t cap = 65536, len = 0;
     char *buf = malloc(cap);
@@ -193,7 +193,7 @@ static coeffset *load_memory(const char *buf, size_t len, const char *name,
 coeffset *coeffset_load_memory(const char *buf, size_t len, const char *name,
                                const char *xsd_path, char *err, size_t errlen)
 {
-    pthread_once(&xml_once, xml_init_once);
+    port_once(&xml_once, xml_init_once);
     /* libxml2 keeps the generic handler per thread: concurrent loads do not interfere */
     xmlGenericErrorFunc old_fn = xmlGenericError;
     void *old_ctx = xmlGenericErrorContext;
@@ -216,7 +216,7 @@ static coeffset *load_memory(const char *buf, size_t len, const char *name,
         cs_report(&x, 1, NULL, "none", "", "file larger than 16 MiB");
         return NULL;
     }
-    pthread_once(&xml_once, xml_init_once);
+    port_once(&xml_once, xml_init_once);
 
     coeffset *cs = NULL;
     char *xsd_alloc = NULL;

@@ -3,6 +3,7 @@
 # blobs (fmi_states.c); and the generator core with the generators' shared driver steps.
 add_library(auv_fmi_common STATIC fmi_common.c fmi_states.c)
 target_include_directories(auv_fmi_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(auv_fmi_common PUBLIC auv_port)
 set_target_properties(auv_fmi_common PROPERTIES C_VISIBILITY_PRESET hidden)
 add_library(auv_fmi_mdgen STATIC fmi_mdgen.c)
 target_link_libraries(auv_fmi_mdgen PUBLIC auv_fmi_common)

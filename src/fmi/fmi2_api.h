@@ -109,7 +109,11 @@ typedef fmi2Status fmi2GetBooleanStatusTYPE(fmi2Component, const fmi2StatusKind,
 typedef fmi2Status fmi2GetStringStatusTYPE(fmi2Component, const fmi2StatusKind, fmi2String *);
 
 /* ---- exported symbols (an FMU defines these; FMI2_EXPORT makes them visible) ---- */
+#ifdef _WIN32
+#define FMI2_EXPORT __declspec(dllexport)
+#else
 #define FMI2_EXPORT __attribute__((visibility("default")))
+#endif
 
 FMI2_EXPORT fmi2GetTypesPlatformTYPE fmi2GetTypesPlatform;
 FMI2_EXPORT fmi2GetVersionTYPE fmi2GetVersion;

@@ -1,9 +1,8 @@
 /* Generic FMI 2.0 plumbing: see fmi_common.h. */
-#define _GNU_SOURCE /* dladdr */
 #include "fmi_common.h"
 #include "fmi_states.h"
+#include "port.h"
 
-#include <dlfcn.h>
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -353,6 +352,17 @@ static int hexval(int c)
     return -1;
 }
 
+/* "C:/", "C:\\" or "C:" at s: a Windows drive. */
+static int is_drive(const char *s)
+{
+    return ((s[0] >= 'A' && s[0] <= 'Z') || (s[0] >= 'a' && s[0] <= 'z')) && s[1] == ':' &&
+           (s[2] == '/' || s[2] == '\\' || s[2] == '\0');
+}
+
+/* The spellings hosts pass: file:///abs, file:/abs, file://localhost/abs, OMSimulator's
+ * file:////abs, and from Windows hosts file:///C:/x, file:/C:/x, file://C:/x, backslashes,
+ * and (on Windows) shares file://server/share/x. Windows paths come out as C:/x/ and
+ * //server/share/x/, which the wide-character file APIs take as they are. */
 int fmic_uri_to_dir(const char *uri, char *out, size_t outlen, char *err, size_t errlen)
 {
     if (!uri || !uri[0]) {
@@ -360,16 +370,21 @@ int fmic_uri_to_dir(const char *uri, char *out, size_t outlen, char *err, size_t
         return -1;
     }
     const char *p = uri;
+    int unc = 0;
     if (strncasecmp(p, "file:", 5) == 0) {
         p += 5;
-        if (strncmp(p, "//", 2) == 0) {
-            /* authority: empty (file:///abs, file:////abs) or localhost */
+        if (strncmp(p, "//", 2) == 0 || strncmp(p, "\\\\", 2) == 0) {
+            /* authority: empty (file:///abs, file:////abs), localhost, a drive written as
+             * one (file://C:/x) or, on Windows, the server of a share */
             const char *auth = p + 2;
-            if (strncasecmp(auth, "localhost/", 10) == 0)
+            if (strncasecmp(auth, "localhost/", 10) == 0 || strncasecmp(auth, "localhost\\", 10) == 0)
                 p = auth + 9;
-            else if (auth[0] == '/')
+            else if (auth[0] == '/' || auth[0] == '\\' || is_drive(auth))
                 p = auth;
-            else {
+            else if (PORT_WINDOWS && auth[0]) {
+                unc = 1;
+                p = auth;
+            } else {
                 snprintf(err, errlen, "resource location \"%s\": remote host not supported", uri);
                 return -1;
             }
@@ -378,13 +393,11 @@ int fmic_uri_to_dir(const char *uri, char *out, size_t outlen, char *err, size_t
         snprintf(err, errlen, "resource location \"%s\": only file: URIs are supported", uri);
         return -1;
     }
-    if (p[0] != '/') {
-        snprintf(err, errlen, "resource location \"%s\" is not an absolute path", uri);
-        return -1;
-    }
-    while (p[0] == '/' && p[1] == '/') /* OMSimulator's file://// */
-        p++;
     size_t j = 0;
+    if (unc) {
+        out[j++] = '/';
+        out[j++] = '/';
+    }
     for (size_t i = 0; p[i]; i++) {
         int c = (unsigned char)p[i];
         if (c == '%' && hexval(p[i + 1]) >= 0 && hexval(p[i + 2]) >= 0) {
@@ -394,12 +407,28 @@ int fmic_uri_to_dir(const char *uri, char *out, size_t outlen, char *err, size_t
                 snprintf(err, errlen, "resource location \"%s\" contains %%00", uri);
                 return -1;
             }
+        } else if (c == '\\') {
+            c = '/'; /* Windows hosts write separators as backslashes */
         }
         if (j + 2 >= outlen) {
             snprintf(err, errlen, "resource location too long");
             return -1;
         }
         out[j++] = (char)c;
+    }
+    out[j] = '\0';
+    size_t skip = 0;
+    if (!unc) {
+        while (out[skip] == '/' && out[skip + 1] == '/') /* OMSimulator's file://// */
+            skip++;
+        if (out[skip] == '/' && is_drive(out + skip + 1)) /* /C:/x -> C:/x */
+            skip++;
+    }
+    memmove(out, out + skip, j - skip + 1);
+    j -= skip;
+    if (out[0] != '/' && !(is_drive(out) && out[2] == '/')) {
+        snprintf(err, errlen, "resource location \"%s\" is not an absolute path", uri);
+        return -1;
     }
     while (j > 1 && out[j - 1] == '/')
         j--;
@@ -411,14 +440,9 @@ int fmic_uri_to_dir(const char *uri, char *out, size_t outlen, char *err, size_t
 int fmic_default_resource_dir(const void *addr, char *out, size_t outlen, char *err,
                               size_t errlen)
 {
-    Dl_info info;
-    if (!dladdr(addr, &info) || !info.dli_fname || !info.dli_fname[0]) {
-        snprintf(err, errlen, "cannot find the shared object's own path (dladdr)");
-        return -1;
-    }
     char so[PATH_MAX];
-    if (!realpath(info.dli_fname, so)) {
-        snprintf(err, errlen, "cannot resolve the shared object path %s", info.dli_fname);
+    if (port_module_path(addr, so, sizeof so) != 0) {
+        snprintf(err, errlen, "cannot find the shared object's own path");
         return -1;
     }
     char *slash = strrchr(so, '/');
@@ -427,7 +451,7 @@ int fmic_default_resource_dir(const void *addr, char *out, size_t outlen, char *
     char guess[PATH_MAX + 32];
     snprintf(guess, sizeof guess, "%s/../../resources", so);
     char res[PATH_MAX];
-    if (!realpath(guess, res)) {
+    if (port_realpath(guess, res, sizeof res) != 0) {
         snprintf(err, errlen, "no resources directory at %s", guess);
         return -1;
     }

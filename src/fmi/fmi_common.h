@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "fmi2_api.h"
+#include "../port/port.h"
 
 /* ---- log categories (declared in <LogCategories> in this order) --------------------- */
 enum fmic_log_category {
@@ -113,10 +114,10 @@ int fmic_check_guid(fmic_base *b, fmi2String given, const char *expected);
 /* Logs a printf-style message if the category is enabled (errors and warnings always).
  * '%' in the formatted text is escaped, since hosts treat the message as a format. */
 void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
+    PORT_PRINTF(4, 5);
 
 /* Logs an error, moves the instance to FMIC_ERROR and returns fmi2Error. */
-fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) PORT_PRINTF(2, 3);
 
 /* fmi2SetDebugLogging for the standard categories (handle and state checked here). */
 fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,

@@ -9,7 +9,7 @@
 #include <string.h>
 
 static void ferr(char *err, size_t errlen, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
+    PORT_PRINTF(3, 4);
 static void ferr(char *err, size_t errlen, const char *fmt, ...)
 {
     va_list ap;

@@ -7,6 +7,7 @@
 
 #include "fmu_identity.h"
 #include "fmu_instance.h"
+#include "port.h"
 
 fmu_instance *fmu_of(fmi2Component c) { return (fmu_instance *)fmic_base_of(c); }
 
@@ -46,7 +47,7 @@ static int find_resources(fmu_instance *I, const char *uri)
     if (uri && uri[0]) {
         if (fmic_uri_to_dir(uri, I->resource_dir, sizeof I->resource_dir, err, sizeof err) == 0) {
             snprintf(path, sizeof path, "%s%s", I->resource_dir, fmu_default_coeffset);
-            FILE *f = fopen(path, "rb");
+            FILE *f = port_fopen(path, "rb");
             if (f) {
                 fclose(f);
                 return 0;

@@ -20,7 +20,7 @@ foreach(src ${AUV_FMU_TESTS})
                         auv_model Threads::Threads PkgConfig::MINIZIP)
   target_compile_definitions(fmutest_${short} PRIVATE
     AUV_FMU_ROOT="${AUV_FMU_ROOT}" AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources"
-    AUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    AUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" AUV_WIN64_FMUS=$<BOOL:${AUV_WIN64}>)
   add_dependencies(fmutest_${short} fmus)
   add_test(NAME fmu.${short} COMMAND fmutest_${short})
   set_tests_properties(fmu.${short} PROPERTIES TIMEOUT 120)
@@ -41,6 +41,11 @@ endif()
 add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE=${AUV_SANITIZE}
          -DPORTABLE=${_portable}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_elf.cmake)
+# fmu.pe: the same for each win64 DLL (exports, and imports only Windows system DLLs).
+find_program(AUV_MINGW_OBJDUMP x86_64-w64-mingw32-objdump)
+add_test(NAME fmu.pe COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DOBJDUMP=${AUV_MINGW_OBJDUMP}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pe.cmake)
+set_tests_properties(fmu.pe PROPERTIES SKIP_RETURN_CODE 77)
 
 # GUID: deterministic for the same inputs, different when the build flags or the set differ.
 add_test(NAME fmu.guid COMMAND ${CMAKE_COMMAND} -DMDGEN=$<TARGET_FILE:mdgen>

@@ -178,12 +178,15 @@ static void check_fmu(const char *id, char *guid_out)
     CHECK(z != NULL, "open %s", path);
     if (!z)
         return;
-    char so[256], set[256];
+    char so[256], set[256], dll[256];
     snprintf(so, sizeof so, "binaries/linux64/%s.so", id);
+    snprintf(dll, sizeof dll, "binaries/win64/%s.dll", id);
     snprintf(set, sizeof set, "resources/%s", is(id, "REMUS100") ? "remus100.xml" : "npsauv2.xml");
     const char *need[] = {"modelDescription.xml", so, set, "resources/coeffset.xsd",
-                          "documentation/index.html", "documentation/dependencies.txt"};
-    for (int i = 0; i < 6; i++)
+                          "documentation/index.html", "documentation/dependencies.txt", dll};
+    /* the win64 DLL beside the linux64 shared object when the build has mingw-w64 */
+    const int nneed = AUV_WIN64_FMUS ? 7 : 6;
+    for (int i = 0; i < nneed; i++)
         CHECK(unzLocateFile(z, need[i], 1) == UNZ_OK, "%s contains %s", path, need[i]);
     int n = 0, rc;
     for (rc = unzGoToFirstFile(z); rc == UNZ_OK; rc = unzGoToNextFile(z)) {
@@ -195,7 +198,7 @@ static void check_fmu(const char *id, char *guid_out)
         if (strncmp(name, "documentation/licenses/", 23) != 0)
             n++;
     }
-    CHECK(n == 6, "%s holds exactly the 6 files and the licences (%d)", path, n);
+    CHECK(n == nneed, "%s holds exactly the %d files and the licences (%d)", path, nneed, n);
     unzClose(z);
 }
 

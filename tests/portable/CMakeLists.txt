@@ -15,4 +15,22 @@ if(AUV_PORTABLE_GLIBC AND NOT AUV_SYSTEM_DEPS)
     add_dependencies(fmu_loadrun fmus)
   endif()
 endif()
-target_link_libraries(fmu_loadrun PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(fmu_loadrun PRIVATE auv_port)
+
+# portable.wine: the win64 DLLs of every .fmu run under Wine by the cross-built fmu_loadrun.exe
+# (fmu/win64), compared with the linux64 run; skipped where Wine or mingw-w64 is missing.
+add_executable(libm_ulps libm_ulps.c)
+target_link_libraries(libm_ulps PRIVATE auv_port m)
+set(_win64_bin "")
+if(AUV_WIN64)
+  set(_win64_bin ${AUV_WIN64_ROOT}/bin)
+endif()
+add_test(NAME portable.wine
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_wine.sh ${AUV_FMU_ROOT}
+                 $<TARGET_FILE:fmu_loadrun> $<TARGET_FILE:libm_ulps> "${_win64_bin}"
+                 ${CMAKE_CURRENT_BINARY_DIR}/wine)
+set_tests_properties(portable.wine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                     LABELS "portable;wine" RESOURCE_LOCK wine)
+if(TARGET fmus)
+  add_dependencies(fmu_loadrun fmus)
+endif()

@@ -7,15 +7,14 @@
  *
  * TREE is an unpacked FMU. Each NAME=VALUE sets a Real before initialisation; every bare NAME
  * is a Real printed, as %.17g, after each step (CSV on stdout). Exit 0 only if every call
- * succeeded. */
-#define _GNU_SOURCE
-#include <dlfcn.h>
+ * succeeded. Built for win64 as well (fmu/win64), where it loads binaries/win64/<id>.dll. */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fmi2_api.h"
+#include "port.h"
 
 #ifdef AUV_LOADRUN_OWN_START
 /* glibc 2.34 moved __libc_start_main to a new version, and the usual crt1.o refers to it;
@@ -39,7 +38,7 @@ typedef struct {
 /* Reads a whole file into a NUL-terminated buffer, or NULL. */
 static char *read_file(const char *path)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = port_fopen(path, "rb");
     if (!f)
         return NULL;
     char *buf = malloc(MAX_XML + 1);
@@ -97,7 +96,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String inst, fmi2Status st,
 
 #define RESOLVE(T, name)                                                                    \
     T##TYPE *name;                                                                          \
-    *(void **)(&name) = dlsym(so, #T); /* POSIX: dlsym results convert to functions */      \
+    *(void **)(&name) = port_dlsym(so, #T); /* POSIX: symbol addresses convert to functions */\
     if (!name) {                                                                            \
         fprintf(stderr, "fmu_loadrun: %s missing\n", #T);                                   \
         return 1;                                                                           \
@@ -105,6 +104,10 @@ static void logger(fmi2ComponentEnvironment env, fmi2String inst, fmi2Status st,
 
 int main(int argc, char **argv)
 {
+    if (port_utf8_args(&argc, &argv) != 0) {
+        fprintf(stderr, "fmu_loadrun: cannot read the command line\n");
+        return 2;
+    }
     if (argc < 5) {
         fprintf(stderr, "usage: %s TREE STOP STEP NAME=VALUE... NAME...\n", argv[0]);
         return 2;
@@ -141,10 +144,11 @@ int main(int argc, char **argv)
     }
     free(xml);
 
-    snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", tree, id);
-    void *so = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    snprintf(path, sizeof path, "%s/binaries/" PORT_FMI_PLATFORM "/%s" PORT_SHLIB_SUFFIX, tree, id);
+    char dlerr[600];
+    void *so = port_dlopen(path, dlerr, sizeof dlerr);
     if (!so) {
-        fprintf(stderr, "fmu_loadrun: dlopen: %s\n", dlerror());
+        fprintf(stderr, "fmu_loadrun: %s\n", dlerr);
         return 1;
     }
     RESOLVE(fmi2Instantiate, inst_fn)
@@ -158,7 +162,8 @@ int main(int argc, char **argv)
     RESOLVE(fmi2FreeInstance, free_fn)
 
     char uri[4200];
-    snprintf(uri, sizeof uri, "file://%s/resources", tree);
+    /* file:///C:/x on Windows (a tree given as C:\\x or C:/x), file:///x elsewhere */
+    snprintf(uri, sizeof uri, "file://%s%s/resources", tree[0] == '/' ? "" : "/", tree);
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     fmi2Component c = inst_fn("run", fmi2CoSimulation, guid, uri, &cb, fmi2False, fmi2False);
     if (!c) {

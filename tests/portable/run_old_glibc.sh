@@ -55,40 +55,11 @@ for id in REMUS100 NPSAUV2 Autopilot; do
   done
 done
 
-# One run per FMU: name, stop time, then the settings and outputs fmu_loadrun takes.
-vehicle_out="x y z phi theta psi u v w p q r U"
-runs=(
-  "REMUS100 60 trim_speed=1.54 delta_r=0.1 delta_s=0.05 $vehicle_out"
-  "NPSAUV2 60 trim_speed=1.5 delta_r=0.1 $vehicle_out"
-  "Autopilot 20 depth_cmd=8 heading_cmd=1 speed_cmd=1.5 z=2 psi=0 U=1.2 delta_r delta_s n theta_ref psi_ref"
-)
+. "$(dirname "$0")/runs.sh"
 # Tolerance: the two runs differ only in the C library's math functions (glibc 2.31 against
 # this machine's); 1e-9 relative (to max(|a|, 1)) is far above what last-bit differences
 # grow to over these runs and far below any physical difference.
 tol=1e-9
-status=0
-for r in "${runs[@]}"; do
-  set -- $r
-  id=$1 stop=$2; shift 2
-  if ! chroot "$root" /opt/auv/fmu_loadrun "/opt/auv/$id" "$stop" 0.05 "$@" > "$work/$id.old.csv" 2> "$work/$id.old.err"; then
-    echo "FAIL: $id does not run in the Debian 11 root:"; cat "$work/$id.old.err"; status=1; continue
-  fi
-  "$loadrun" "$work/host/$id" "$stop" 0.05 "$@" > "$work/$id.new.csv" 2> "$work/$id.new.err" ||
-    { echo "FAIL: $id does not run on the build machine:"; cat "$work/$id.new.err"; status=1; continue; }
-  rows=$(($(wc -l < "$work/$id.new.csv") - 1))
-  if cmp -s "$work/$id.old.csv" "$work/$id.new.csv"; then
-    echo "$id: $rows steps in Debian 11 (glibc $glibc), bit-identical to this machine"
-    continue
-  fi
-  if ! diff=$(paste -d, "$work/$id.old.csv" "$work/$id.new.csv" | awk -F, -v tol="$tol" '
-      NR == 1 { n = NF / 2; next }
-      { for (i = 1; i <= n; i++) { a = $i; b = $(i + n); d = a - b; if (d < 0) d = -d
-          s = (a < 0 ? -a : a); if (s < 1) s = 1; if (d / s > m) m = d / s } }
-      END { printf "%.3g", m; exit (m > tol) }'); then
-    echo "FAIL: $id differs between Debian 11 and this machine by $diff (relative), above $tol"
-    status=1
-  else
-    echo "$id: $rows steps in Debian 11 (glibc $glibc), largest relative difference $diff (<= $tol)"
-  fi
-done
-exit $status
+in_root() { local id=$1; shift; chroot "$root" /opt/auv/fmu_loadrun "/opt/auv/$id" "$@"; }
+on_host() { local id=$1; shift; "$loadrun" "$work/host/$id" "$@"; }
+compare_all "Debian 11 (glibc $glibc)" "$tol" in_root on_host

@@ -86,8 +86,9 @@ if(REL_ALLOC_TREE)
     # Our static libraries as files, so that auv_coeffs' own libxml2 is not linked in.
     target_link_libraries(rel_REMUS100_shared_libxml2 PRIVATE
       $<TARGET_FILE:auv_fmi_common> $<TARGET_FILE:auv_solver> $<TARGET_FILE:auv_coeffs>
+      $<TARGET_FILE:auv_port>
       $<TARGET_FILE:auv_model> sundials_static PkgConfig::REL_SYS_LIBXML2 Threads::Threads m)
-    add_dependencies(rel_REMUS100_shared_libxml2 auv_fmi_common auv_solver auv_coeffs auv_model REMUS100_fmu)
+    add_dependencies(rel_REMUS100_shared_libxml2 auv_fmi_common auv_solver auv_coeffs auv_port auv_model REMUS100_fmu)
     set_target_properties(rel_REMUS100_shared_libxml2 PROPERTIES PREFIX "" OUTPUT_NAME REMUS100
       C_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${_tree}/binaries/linux64)
     target_link_options(rel_REMUS100_shared_libxml2 PRIVATE

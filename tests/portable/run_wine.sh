@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# portable.wine: every shipped FMU (the .fmu files, unpacked into a folder whose name has a
+# space and non-ASCII letters) is run by the win64 fmu_loadrun.exe under Wine, which loads
+# binaries/win64/<id>.dll and hands it a file:///Z:/... resource URI, and by the linux64
+# fmu_loadrun with binaries/linux64/<id>.so; the outputs are compared.
+# First libm_ulps says how far the two C libraries' math functions are apart.
+#   run_wine.sh FMU_ROOT LOADRUN LIBM_ULPS WIN64_BIN WORKDIR
+# (WIN64_BIN: the win64 sub-build's bin/, with fmu_loadrun.exe and libm_ulps.exe)
+# Exit 77 (ctest: skipped, with the reason) where Wine or the win64 build is missing. In CI
+# (CI=true, which installs Wine) a missing Wine is a failure; a build without win64 binaries
+# (AUV_WIN64=OFF: CI's sanitizer builds) is skipped there too.
+set -euo pipefail
+fmu_root=$1 loadrun=$2 libm_ulps=$3 win64_bin=$4 work=$5
+exe=$win64_bin/fmu_loadrun.exe
+skip() { echo "SKIP: $*"; exit 77; }
+[ -n "$win64_bin" ] && [ -f "$exe" ] || skip "this build has no win64 binaries (AUV_WIN64 is OFF: no x86_64-w64-mingw32-gcc, or a sanitizer build)"
+wine=$(command -v wine64 || command -v wine || true)
+[ -n "$wine" ] || [ ! -x /usr/lib/wine/wine64 ] || wine=/usr/lib/wine/wine64
+if [ -z "$wine" ]; then
+  [ "${CI:-}" != "true" ] || { echo "FAIL (CI): Wine is not installed (.ci/deps --ci installs wine64)"; exit 1; }
+  skip "Wine is not installed (apt-get install wine64)"
+fi
+
+# A private, console-only Wine prefix in the build folder, made once (about 15 s).
+export WINEPREFIX=$work/prefix WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml="
+mkdir -p "$work"
+if [ ! -f "$WINEPREFIX/.auv-ready" ]; then
+  rm -rf "$WINEPREFIX"
+  "$wine" wineboot -i > "$work/wineboot.log" 2>&1 || { cat "$work/wineboot.log"; echo "FAIL: wineboot"; exit 1; }
+  touch "$WINEPREFIX/.auv-ready"
+fi
+
+# The FMUs as a user unpacks them, in a folder with a space and non-ASCII letters.
+trees="$work/FMUs (test ä ø)"
+rm -rf "$trees"
+for id in REMUS100 NPSAUV2 Autopilot; do
+  [ -f "$fmu_root/$id.fmu" ] || { echo "FAIL: $fmu_root/$id.fmu not built"; exit 1; }
+  mkdir -p "$trees/$id"
+  (cd "$trees/$id" && cmake -E tar xf "$fmu_root/$id.fmu")
+  for b in "binaries/linux64/$id.so" "binaries/win64/$id.dll"; do
+    [ -f "$trees/$id/$b" ] || { echo "FAIL: $id.fmu has no $b"; exit 1; }
+  done
+done
+
+# The math functions: msvcrt and mingw-w64's libm under Wine against glibc.
+wfile=$("$wine" winepath -w "$work/libm.win64" 2>/dev/null)
+if ! "$wine" "$win64_bin/libm_ulps.exe" write "$wfile" > "$work/libm.err" 2>&1; then
+  cat "$work/libm.err"; echo "FAIL: libm_ulps.exe under Wine"; exit 1
+fi
+echo "math functions, win64 against linux64 (ULP: unit in the last place):"
+"$libm_ulps" compare "$work/libm.win64" | sed 's/^/  /'
+
+. "$(dirname "$0")/runs.sh"
+# Tolerance: the two builds differ only in the C library's math functions (above). A
+# last-bit difference can change one of CVODE's step-size or order decisions, after which
+# both runs are solutions within the solver's error control, apart by up to about its
+# tolerance: rtol = 1e-6 relative (atol = 1e-8) by default. Measured: NPSAUV2 4.1e-7,
+# REMUS100 1.2e-10, Autopilot bit-identical; with rtol = 1e-8 NPSAUV2's gap shrinks to 4.8e-8,
+# so it is the solver's tolerance, not an error of either build. Anything above rtol fails.
+tol=1e-6
+under_wine() { local id=$1; shift; "$wine" "$exe" "$("$wine" winepath -w "$trees/$id")" "$@"; }
+on_linux() { local id=$1; shift; "$loadrun" "$trees/$id" "$@"; }
+compare_all "win64 under Wine" "$tol" under_wine on_linux
