@@ -70,6 +70,7 @@ function(auv_win64_subbuild)
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""
     BUILD_BYPRODUCTS ${_dlls} ${AUV_WIN64_ROOT}/bin/fmu_loadrun.exe ${AUV_WIN64_ROOT}/bin/libm_ulps.exe
+                     ${AUV_WIN64_ROOT}/bin/fmu_port_check.exe
     DEPENDS ${_ids}
     USES_TERMINAL_CONFIGURE OFF)
 endfunction()

@@ -41,3 +41,9 @@ target_link_options(fmu_loadrun PRIVATE ${AUV_WIN64_LINK_OPTIONS})
 add_executable(libm_ulps ${CMAKE_SOURCE_DIR}/tests/portable/libm_ulps.c)
 target_link_libraries(libm_ulps PRIVATE auv_port m)
 target_link_options(libm_ulps PRIVATE ${AUV_WIN64_LINK_OPTIONS})
+
+# The platform checks of the vehicle FMU (tests/portable/fmu_port_check.c), for Wine.
+add_executable(fmu_port_check ${CMAKE_SOURCE_DIR}/tests/portable/fmu_port_check.c)
+target_include_directories(fmu_port_check PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+target_link_libraries(fmu_port_check PRIVATE auv_fmi_common auv_port m)
+target_link_options(fmu_port_check PRIVATE ${AUV_WIN64_LINK_OPTIONS})

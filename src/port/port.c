@@ -69,6 +69,14 @@ FILE *port_fopen(const char *path, const char *mode)
     return f;
 }
 
+int port_mkdir(const char *path)
+{
+    wchar_t *wp = widen(path);
+    int ok = wp && (CreateDirectoryW(wp, NULL) || GetLastError() == ERROR_ALREADY_EXISTS);
+    free(wp);
+    return ok ? 0 : -1;
+}
+
 int port_module_path(const void *addr, char *out, size_t outlen)
 {
     HMODULE mod;
@@ -124,6 +132,8 @@ int port_dlclose(void *lib)
 
 #else /* POSIX */
 #include <dlfcn.h>
+#include <errno.h>
+#include <sys/stat.h>
 
 void port_once(port_once_t *once, void (*fn)(void))
 {
@@ -134,6 +144,11 @@ void port_once(port_once_t *once, void (*fn)(void))
 FILE *port_fopen(const char *path, const char *mode)
 {
     return fopen(path, mode);
+}
+
+int port_mkdir(const char *path)
+{
+    return mkdir(path, 0777) == 0 || errno == EEXIST ? 0 : -1;
 }
 
 int port_module_path(const void *addr, char *out, size_t outlen)

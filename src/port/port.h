@@ -47,6 +47,9 @@ void port_once(port_once_t *once, void (*fn)(void));
 /* fopen() with a UTF-8 path. */
 FILE *port_fopen(const char *path, const char *mode);
 
+/* Makes a directory by UTF-8 path; an existing one is fine. 0 or -1. */
+int port_mkdir(const char *path);
+
 /* Absolute path of the shared object (DLL) that contains addr, with '/' separators; 0 or -1. */
 int port_module_path(const void *addr, char *out, size_t outlen);
 
@@ -65,5 +68,9 @@ int port_dlclose(void *lib);
 /* Replaces main()'s argc/argv by the command line in UTF-8 (Windows hands main() the ANSI
  * code page); a no-op elsewhere. For programs only: it is not in the FMU binaries. 0 or -1. */
 int port_utf8_args(int *argc, char ***argv);
+
+/* Runs fn(args[i]) for i < n, each in a thread of its own, and waits for all; 0, or -1 when a
+ * thread could not be started (those started are still waited for). For programs only. */
+int port_run_threads(int n, void (*fn)(void *), void *const *args);
 
 #endif

@@ -34,3 +34,20 @@ set_tests_properties(portable.wine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
 if(TARGET fmus)
   add_dependencies(fmu_loadrun fmus)
 endif()
+
+# fmu.port_checks / portable.wine_fmu: resource-location spellings, CRLF files, FMU states,
+# bad input and threads, by the same program on linux64 and (under Wine) on win64.
+add_executable(fmu_port_check fmu_port_check.c)
+target_include_directories(fmu_port_check PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+target_link_libraries(fmu_port_check PRIVATE auv_fmi_common auv_port m)
+if(TARGET fmus)
+  add_dependencies(fmu_port_check fmus)
+endif()
+add_test(NAME fmu.port_checks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_port_check.sh ${AUV_FMU_ROOT}
+                 $<TARGET_FILE:fmu_port_check> "" ${CMAKE_CURRENT_BINARY_DIR}/port_linux64)
+add_test(NAME portable.wine_fmu
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_port_check.sh ${AUV_FMU_ROOT}
+                 "${_win64_bin}" wine ${CMAKE_CURRENT_BINARY_DIR}/port_win64)
+set_tests_properties(fmu.port_checks portable.wine_fmu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(portable.wine_fmu PROPERTIES LABELS "portable;wine" RESOURCE_LOCK wine)

@@ -14,33 +14,11 @@ fmu_root=$1 loadrun=$2 libm_ulps=$3 win64_bin=$4 work=$5
 exe=$win64_bin/fmu_loadrun.exe
 skip() { echo "SKIP: $*"; exit 77; }
 [ -n "$win64_bin" ] && [ -f "$exe" ] || skip "this build has no win64 binaries (AUV_WIN64 is OFF: no x86_64-w64-mingw32-gcc, or a sanitizer build)"
-wine=$(command -v wine64 || command -v wine || true)
-[ -n "$wine" ] || [ ! -x /usr/lib/wine/wine64 ] || wine=/usr/lib/wine/wine64
-if [ -z "$wine" ]; then
-  [ "${CI:-}" != "true" ] || { echo "FAIL (CI): Wine is not installed (.ci/deps --ci installs wine64)"; exit 1; }
-  skip "Wine is not installed (apt-get install wine64)"
-fi
-
-# A private, console-only Wine prefix in the build folder, made once (about 15 s).
-export WINEPREFIX=$work/prefix WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml="
-mkdir -p "$work"
-if [ ! -f "$WINEPREFIX/.auv-ready" ]; then
-  rm -rf "$WINEPREFIX"
-  "$wine" wineboot -i > "$work/wineboot.log" 2>&1 || { cat "$work/wineboot.log"; echo "FAIL: wineboot"; exit 1; }
-  touch "$WINEPREFIX/.auv-ready"
-fi
+. "$(dirname "$0")/wine.sh"
 
 # The FMUs as a user unpacks them, in a folder with a space and non-ASCII letters.
 trees="$work/FMUs (test ä ø)"
-rm -rf "$trees"
-for id in REMUS100 NPSAUV2 Autopilot; do
-  [ -f "$fmu_root/$id.fmu" ] || { echo "FAIL: $fmu_root/$id.fmu not built"; exit 1; }
-  mkdir -p "$trees/$id"
-  (cd "$trees/$id" && cmake -E tar xf "$fmu_root/$id.fmu")
-  for b in "binaries/linux64/$id.so" "binaries/win64/$id.dll"; do
-    [ -f "$trees/$id/$b" ] || { echo "FAIL: $id.fmu has no $b"; exit 1; }
-  done
-done
+unpack_fmus "$trees" REMUS100 NPSAUV2 Autopilot
 
 # The math functions: msvcrt and mingw-w64's libm under Wine against glibc.
 wfile=$("$wine" winepath -w "$work/libm.win64" 2>/dev/null)
