@@ -9,7 +9,8 @@
 #   -DAUV_WIN64=OFF   linux64 binaries only (default where x86_64-w64-mingw32-gcc is missing)
 find_program(AUV_MINGW_CC NAMES x86_64-w64-mingw32-gcc-posix x86_64-w64-mingw32-gcc)
 set(_win64_default OFF)
-if(AUV_MINGW_CC AND NOT AUV_SYSTEM_DEPS AND NOT AUV_SANITIZE AND NOT CMAKE_C_FLAGS MATCHES "-fsanitize")
+if(AUV_MINGW_CC AND NOT AUV_SYSTEM_DEPS AND NOT AUV_SANITIZE AND NOT AUV_FUZZ
+   AND NOT CMAKE_C_FLAGS MATCHES "-fsanitize")
   set(_win64_default ON)
 endif()
 option(AUV_WIN64 "Cross-build win64 DLLs into every FMU with mingw-w64 (gcc-mingw-w64-x86-64-posix)" ${_win64_default})
@@ -28,7 +29,7 @@ elseif(AUV_WIN64)
 elseif(NOT AUV_MINGW_CC)
   message(STATUS "win64: x86_64-w64-mingw32-gcc not found (Debian package gcc-mingw-w64-x86-64-posix); FMUs carry binaries/linux64 only")
 else()
-  message(STATUS "win64: off (AUV_WIN64=OFF, or a sanitizer / system-dependency build); FMUs carry binaries/linux64 only")
+  message(STATUS "win64: off (AUV_WIN64=OFF, or a sanitizer, fuzzing or system-dependency build); FMUs carry binaries/linux64 only")
 endif()
 
 # auv_win64_pack_deps(ID OUT): what packing ID.fmu waits for (nothing without AUV_WIN64).
