@@ -45,7 +45,7 @@ add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE
 find_program(AUV_MINGW_OBJDUMP x86_64-w64-mingw32-objdump)
 add_test(NAME fmu.pe COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DOBJDUMP=${AUV_MINGW_OBJDUMP}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pe.cmake)
-set_tests_properties(fmu.pe PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(fmu.pe PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
 
 # GUID: deterministic for the same inputs, different when the build flags or the set differ.
 add_test(NAME fmu.guid COMMAND ${CMAKE_COMMAND} -DMDGEN=$<TARGET_FILE:mdgen>

@@ -2,11 +2,12 @@
 # exports, and imports only Windows system DLLs: KERNEL32 and the C runtime msvcrt (SUNDIALS,
 # libxml2, libgcc and winpthreads are linked in statically).
 # Run as: cmake -DROOT=<build>/fmu [-DOBJDUMP=x86_64-w64-mingw32-objdump] -P check_pe.cmake
-# Exit 77 (skipped) without a win64 build.
+# Without a win64 build it prints "SKIP: <reason>", which ctest reports as skipped
+# (SKIP_REGULAR_EXPRESSION: cmake -P cannot choose its exit code before CMake 3.29).
 file(GLOB dlls ${ROOT}/*/binaries/win64/*.dll)
 if(NOT dlls OR NOT OBJDUMP)
   message("SKIP: no win64 DLLs under ${ROOT} (AUV_WIN64 is OFF: x86_64-w64-mingw32-gcc missing?)")
-  cmake_language(EXIT 77)
+  return()
 endif()
 find_program(NM nm REQUIRED)
 foreach(dll ${dlls})
