@@ -2,7 +2,7 @@
 # adapter is src/autopilot_fmu.
 add_library(auv_autopilot STATIC control.c guidance.c waypoints_csv.c autopilot.c manoeuvre.c)
 target_include_directories(auv_autopilot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(auv_autopilot PUBLIC m)
+target_link_libraries(auv_autopilot PUBLIC auv_port m)
 set_target_properties(auv_autopilot PROPERTIES C_VISIBILITY_PRESET hidden)
 
 # tests/unit/test_autopilot_*.c are built by tests/unit/CMakeLists.txt, which is processed

@@ -9,11 +9,10 @@
  *
  * Thread safety: no libxml2 global handler is touched; every error callback receives its
  * own context. xmlInitParser() and xmlSchemaInitTypes() are run once per process through
- * pthread_once (neither first run is safe against a concurrent one). The loader
+ * port_once (neither first run is safe against a concurrent one). The loader
  * never calls xmlCleanupParser(): the host process may be using libxml2 too. */
 #include <errno.h>
 #include <limits.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +23,7 @@
 #include <libxml/xmlschemas.h>
 
 #include "cs_xml.h"
+#include "port.h"
 
 /* libxml2 parser errors arrive here with the parser context as data. */
 static void parser_error_cb(void *data, xmlErrorPtr e)
@@ -65,7 +65,7 @@ static void xsd_error_cb(void *data, xmlErrorPtr e)
 
 /* ---- entry points ------------------------------------------------------------------------ */
 
-static pthread_once_t xml_once = PTHREAD_ONCE_INIT;
+static port_once_t xml_once = PORT_ONCE_INIT;
 /* libxml2 2.9 builds its XSD type library lazily in the first xmlSchemaParse, unguarded:
  * two first loads in two threads would both build it (one copy lost). Build it here, once. */
 static void xml_init_once(void)
@@ -98,7 +98,7 @@ static int read_file(cs_errs *x, const char *path, char **out, size_t *outlen)
 {
     *out = NULL;
     *outlen = 0;
-    FILE *f = fopen(path, "rb");
+    FILE *f = port_fopen(path, "rb");
     if (!f) return cs_reportf(x, 0, NULL, "none", "", "cannot open: %s", strerror(errno));
     size_t cap = 65536, len = 0;
     char *buf = malloc(cap);
@@ -200,7 +200,7 @@ static coeffset *load_memory(const char *buf, size_t len, const char *name,
 coeffset *coeffset_load_memory(const char *buf, size_t len, const char *name,
                                const char *xsd_path, char *err, size_t errlen)
 {
-    pthread_once(&xml_once, xml_init_once);
+    port_once(&xml_once, xml_init_once);
     /* libxml2 keeps the generic handler per thread: concurrent loads do not interfere */
     xmlGenericErrorFunc old_fn = xmlGenericError;
     void *old_ctx = xmlGenericErrorContext;
@@ -223,7 +223,7 @@ static coeffset *load_memory(const char *buf, size_t len, const char *name,
         cs_report(&x, 1, NULL, "none", "", "file larger than 16 MiB");
         return NULL;
     }
-    pthread_once(&xml_once, xml_init_once);
+    port_once(&xml_once, xml_init_once);
 
     coeffset *cs = NULL;
     char *xsd_alloc = NULL;

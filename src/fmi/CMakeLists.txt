@@ -4,6 +4,7 @@
 # fmi3_functions.c, fmi_model.h); and the modelDescription generator core (fmi_mdgen).
 add_library(auv_fmi_common STATIC fmi_common.c fmi_states.c)
 target_include_directories(auv_fmi_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(auv_fmi_common PUBLIC auv_port)
 set_target_properties(auv_fmi_common PROPERTIES C_VISIBILITY_PRESET hidden)
 # The FMI 2.0 entry points: compiled into each FMU's objects, which define the table.
 add_library(auv_fmi2_functions INTERFACE)

@@ -171,7 +171,11 @@ typedef fmi3Status fmi3DoStepTYPE(fmi3Instance, fmi3Float64, fmi3Float64, fmi3Bo
 typedef fmi3Status fmi3ActivateModelPartitionTYPE(fmi3Instance, fmi3ValueReference, fmi3Float64);
 
 /* ---- exported symbols (an FMU defines these; FMI3_EXPORT makes them visible) ---- */
+#ifdef _WIN32
+#define FMI3_EXPORT __declspec(dllexport)
+#else
 #define FMI3_EXPORT __attribute__((visibility("default")))
+#endif
 /* The X-macro of every fmi3 function name: an FMU defines them all, a host resolves them. */
 #define FMI3_FUNCTIONS(X)                                                                      \
     X(GetVersion) X(SetDebugLogging) X(InstantiateModelExchange) X(InstantiateCoSimulation)    \

@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include "fmi2_api.h"
 #include "fmi3_api.h"
+#include "../port/port.h"
 
 /* ---- log categories (declared in <LogCategories> in this order) --------------------- */
 enum fmic_log_category {
@@ -118,13 +119,13 @@ int fmic_check_guid(fmic_base *b, const char *fn, fmi2String given, const char *
 /* Logs a printf-style message if the category is enabled (errors and warnings always).
  * '%' in the formatted text is escaped, since hosts treat the message as a format. */
 void fmic_log(const fmic_base *b, fmi2Status status, int cat, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
+    PORT_PRINTF(4, 5);
 
 /* fmic_log with a va_list (the message is formatted only when it will be delivered). */
 void fmic_vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, va_list ap);
 
 /* Logs an error, moves the instance to FMIC_ERROR and returns fmi2Error. */
-fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) PORT_PRINTF(2, 3);
 
 /* fmi2SetDebugLogging for the standard categories (handle and state checked here). */
 fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,

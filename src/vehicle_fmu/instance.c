@@ -9,6 +9,7 @@
 #include "fmu_identity.h"
 #include "fmi_model.h"
 #include "fmu_instance.h"
+#include "port.h"
 
 /* The sim's messages: events to logEvents, the solver's to logSolver. */
 static void sim_log(void *user, int kind, const char *fmt, va_list ap)
@@ -40,7 +41,7 @@ static int find_resources(fmu_instance *I, const char *uri)
     if (uri && uri[0]) {
         if (fmic_uri_to_dir(uri, I->resource_dir, sizeof I->resource_dir, err, sizeof err) == 0) {
             snprintf(path, sizeof path, "%s%s", I->resource_dir, fmu_default_coeffset);
-            FILE *f = fopen(path, "rb");
+            FILE *f = port_fopen(path, "rb");
             if (f) {
                 fclose(f);
                 return 0;

@@ -15,4 +15,39 @@ if(AUV_PORTABLE_GLIBC AND NOT AUV_SYSTEM_DEPS)
     add_dependencies(fmu_loadrun fmus)
   endif()
 endif()
-target_link_libraries(fmu_loadrun PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(fmu_loadrun PRIVATE auv_port)
+
+# portable.wine: the win64 DLLs of every .fmu run under Wine by the cross-built fmu_loadrun.exe
+# (fmu/win64), compared with the linux64 run; skipped where Wine or mingw-w64 is missing.
+add_executable(libm_ulps libm_ulps.c)
+target_link_libraries(libm_ulps PRIVATE auv_port m)
+set(_win64_bin "")
+if(AUV_WIN64)
+  set(_win64_bin ${AUV_WIN64_ROOT}/bin)
+endif()
+add_test(NAME portable.wine
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_wine.sh ${AUV_FMU_ROOT}
+                 $<TARGET_FILE:fmu_loadrun> $<TARGET_FILE:libm_ulps> "${_win64_bin}"
+                 ${CMAKE_CURRENT_BINARY_DIR}/wine)
+set_tests_properties(portable.wine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                     LABELS "portable;wine" RESOURCE_LOCK wine)
+if(TARGET fmus)
+  add_dependencies(fmu_loadrun fmus)
+endif()
+
+# fmu.port_checks / portable.wine_fmu: resource-location spellings, CRLF files, FMU states,
+# bad input and threads, by the same program on linux64 and (under Wine) on win64.
+add_executable(fmu_port_check fmu_port_check.c)
+target_include_directories(fmu_port_check PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
+target_link_libraries(fmu_port_check PRIVATE auv_fmi_common auv_port m)
+if(TARGET fmus)
+  add_dependencies(fmu_port_check fmus)
+endif()
+add_test(NAME fmu.port_checks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_port_check.sh ${AUV_FMU_ROOT}
+                 $<TARGET_FILE:fmu_port_check> "" ${CMAKE_CURRENT_BINARY_DIR}/port_linux64)
+add_test(NAME portable.wine_fmu
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_port_check.sh ${AUV_FMU_ROOT}
+                 "${_win64_bin}" wine ${CMAKE_CURRENT_BINARY_DIR}/port_win64)
+set_tests_properties(fmu.port_checks portable.wine_fmu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(portable.wine_fmu PROPERTIES LABELS "portable;wine" RESOURCE_LOCK wine)
