@@ -1,9 +1,11 @@
 /* Vehicle FMU: co-simulation stepping and status functions.
  *
  * A step integrates from the last communication point (t, x) to t + h with the inputs held.
- * CVODE is re-initialised at (t, x) after a restored or captured FMU state, after a failed
- * step and when leaving initialization (restart_pending): the run from there depends only
- * on (t, x) and the calls that follow, which makes FMU-state replays bit-identical.
+ * CVODE is re-initialised at (t, x) after a failed step and when leaving initialization
+ * (restart_pending): the run from there depends only on (t, x) and the calls that follow.
+ * An FMU state carries CVODE's exact snapshot and this file's stepping state (fmu_state.c),
+ * so taking or restoring one changes nothing; only builds without exact snapshots restart
+ * at a restored or captured state.
  *
  * An input change makes the right-hand side jump at t. CVODE must be re-initialised at
  * (t, x) when

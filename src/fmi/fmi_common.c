@@ -541,17 +541,25 @@ uint64_t fmic_fnv1a64(const void *data, size_t len)
     return h;
 }
 
-void fmic_w_bytes(fmic_writer *w, const void *p, size_t n)
+unsigned char *fmic_w_space(fmic_writer *w, size_t n)
 {
+    unsigned char *p = NULL;
     if (w->buf) {
         if (w->len + n > w->cap || w->len + n < w->len) {
             w->overflow = 1;
-            return;
+            return NULL;
         }
-        if (n)
-            memcpy(w->buf + w->len, p, n);
+        p = w->buf + w->len;
     }
     w->len += n;
+    return p;
+}
+
+void fmic_w_bytes(fmic_writer *w, const void *p, size_t n)
+{
+    unsigned char *d = fmic_w_space(w, n);
+    if (d && n)
+        memcpy(d, p, n);
 }
 
 void fmic_w_u32(fmic_writer *w, uint32_t v) { fmic_w_bytes(w, &v, sizeof v); }
@@ -565,15 +573,24 @@ void fmic_w_str(fmic_writer *w, const char *s)
     fmic_w_bytes(w, s ? s : "", n);
 }
 
-void fmic_r_bytes(fmic_reader *r, void *p, size_t n)
+const unsigned char *fmic_r_span(fmic_reader *r, size_t n)
 {
     if (r->bad || n > r->len - r->pos) {
         r->bad = 1;
-        memset(p, 0, n);
-        return;
+        return NULL;
     }
-    memcpy(p, r->buf + r->pos, n);
+    const unsigned char *p = r->buf + r->pos;
     r->pos += n;
+    return p;
+}
+
+void fmic_r_bytes(fmic_reader *r, void *p, size_t n)
+{
+    const unsigned char *s = fmic_r_span(r, n);
+    if (s)
+        memcpy(p, s, n);
+    else
+        memset(p, 0, n);
 }
 
 uint32_t fmic_r_u32(fmic_reader *r) { uint32_t v; fmic_r_bytes(r, &v, sizeof v); return v; }

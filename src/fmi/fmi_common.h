@@ -236,6 +236,9 @@ void fmic_w_u32(fmic_writer *w, uint32_t v);
 void fmic_w_u64(fmic_writer *w, uint64_t v);
 void fmic_w_f64(fmic_writer *w, double v);   /* bit pattern, so NaN payloads survive */
 void fmic_w_str(fmic_writer *w, const char *s); /* u32 length + bytes (NULL = "") */
+/* Reserves n bytes for the caller to fill in place: their address, or NULL when only
+ * counting or out of room. */
+unsigned char *fmic_w_space(fmic_writer *w, size_t n);
 
 typedef struct {
     const unsigned char *buf;
@@ -246,6 +249,8 @@ void fmic_r_bytes(fmic_reader *r, void *p, size_t n);
 uint32_t fmic_r_u32(fmic_reader *r);
 uint64_t fmic_r_u64(fmic_reader *r);
 double fmic_r_f64(fmic_reader *r);
+/* The next n bytes in place (valid while the buffer is), or NULL when fewer are left. */
+const unsigned char *fmic_r_span(fmic_reader *r, size_t n);
 /* Reads a string written by fmic_w_str into dst (room for maxlen bytes + NUL); a longer or
  * NUL-containing string marks the reader bad. */
 void fmic_r_str(fmic_reader *r, char *dst, size_t maxlen);

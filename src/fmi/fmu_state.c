@@ -1,12 +1,15 @@
 /* Vehicle FMU: FMU states (the blob handling is fmi_states.c, shared with the autopilot).
  *
- * Replay bit-identity: the state holds the values and the state vector at the last
- * communication point, never CVODE's history. Restoring a state always re-initialises
- * CVODE there, and capturing one (fmi2GetFMUstate) also makes the instance re-initialise at
- * that point before its next step, so the original run and any replay from the state
- * continue from the same restart point with the same calls: bit-identical results. The sea
- * state is not stored: it is rebuilt from the wave parameters of the state, and building it
- * is deterministic. */
+ * Replay bit-identity: a co-simulation state holds, besides the values and the state vector
+ * at the last communication point, the integrator's exact snapshot (CVODE's whole history,
+ * src/solver/integ_snapshot.c) and the stepping state of cosim.c. Taking a state changes
+ * nothing, and a replay from it, in this instance, another one or another process,
+ * continues exactly as the original did. A build without exact snapshots (system SUNDIALS)
+ * holds none: restoring a state then re-initialises CVODE there, and capturing one also
+ * makes the instance re-initialise at that point before its next step, so the original and
+ * any replay still continue from the same restart point (bit-identical to each other, not
+ * to a run that takes no state). The sea state is not stored: it is rebuilt from the wave
+ * parameters of the state, and building it is deterministic. */
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -17,8 +20,9 @@
 #include "fmi_states.h"
 
 #define STATE_MAGIC "AUVFMUST"
-#define STATE_VERSION 3u /* 2: Integer parameters (wave_*) in the value table; 3: interface
-                            type (Model Exchange / co-simulation) */
+#define STATE_VERSION 4u /* 2: Integer parameters (wave_*) in the value table; 3: interface
+                            type (Model Exchange / co-simulation); 4: stepping state and the
+                            integrator's exact snapshot */
 #define BLOB_TAG 0x424f4c4253554d46ULL
 
 /* Everything a state restores, parsed and checked before anything is applied. */
@@ -36,7 +40,34 @@ typedef struct {
     double t, x[VEH_NSTATE], last_successful_time;
     int init_dirty;
     unsigned char clamped[CL_COUNT];
+    /* co-simulation stepping (cosim.c) and the integrator's snapshot (NULL: none), which
+       points into the image being parsed */
+    int restart_pending, inputs_dirty, steps_since_input, stop_steps;
+    vehicle_inputs in_step;
+    double clock_offset;
+    const unsigned char *snap;
+    size_t snap_len;
 } saved;
+
+/* The inputs of a step, written and read in one order. */
+#define FMU_STEP_INPUTS(X, in)                                                                   \
+    do {                                                                                          \
+        for (int k_ = 0; k_ < FIN_NCHAN; k_++)                                                    \
+            X((in).delta_cmd[k_]);                                                                \
+        X((in).n);                                                                                \
+        for (int k_ = 0; k_ < VEH_MAX_THRUSTERS; k_++)                                            \
+            X((in).thr_n[k_]);                                                                    \
+        for (int k_ = 0; k_ < 3; k_++)                                                            \
+            X((in).current_ned[k_]);                                                              \
+        X((in).t);                                                                                \
+    } while (0)
+
+/* 1 when the instance's state carries an integrator snapshot: a co-simulation run that
+ * continues without a restart. */
+static int has_snapshot(const fmu_instance *I)
+{
+    return !I->is_me && !I->restart_pending && integ_snapshot_size(I->integ) > 0;
+}
 
 static void write_state(const fmic_base *b, fmic_writer *w)
 {
@@ -74,6 +105,19 @@ static void write_state(const fmic_base *b, fmic_writer *w)
     fmic_w_f64(w, I->last_successful_time);
     fmic_w_u32(w, (uint32_t)I->init_dirty);
     fmic_w_bytes(w, I->clamped, CL_COUNT);
+    fmic_w_u32(w, (uint32_t)I->restart_pending);
+    fmic_w_u32(w, (uint32_t)I->inputs_dirty);
+    fmic_w_u32(w, (uint32_t)I->steps_since_input);
+    fmic_w_u32(w, (uint32_t)I->stop_steps);
+#define FMU_W_IN(v) fmic_w_f64(w, v)
+    FMU_STEP_INPUTS(FMU_W_IN, I->in_step);
+#undef FMU_W_IN
+    fmic_w_f64(w, I->clock_offset);
+    const size_t n = has_snapshot(I) ? integ_snapshot_size(I->integ) : 0;
+    fmic_w_u64(w, n);
+    unsigned char *p = fmic_w_space(w, n);
+    if (n > 0 && p && integ_snapshot_save(I->integ, p, n) != 0)
+        w->overflow = 1; /* cannot happen for a size the integrator gave */
 }
 
 static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
@@ -170,6 +214,20 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     s->last_successful_time = fmic_r_f64(&r);
     s->init_dirty = fmic_r_u32(&r) != 0;
     fmic_r_bytes(&r, s->clamped, CL_COUNT);
+    s->restart_pending = fmic_r_u32(&r) != 0;
+    s->inputs_dirty = fmic_r_u32(&r) != 0;
+    const uint32_t since = fmic_r_u32(&r), stop = fmic_r_u32(&r);
+    s->steps_since_input = since <= (uint32_t)INT_MAX ? (int)since : INT_MAX;
+    s->stop_steps = stop <= (uint32_t)INT_MAX ? (int)stop : INT_MAX;
+#define FMU_R_IN(v) (v) = fmic_r_f64(&r)
+    FMU_STEP_INPUTS(FMU_R_IN, s->in_step);
+#undef FMU_R_IN
+    s->clock_offset = fmic_r_f64(&r);
+    const uint64_t snap_len = fmic_r_u64(&r);
+    s->snap_len = snap_len <= r.len ? (size_t)snap_len : 0;
+    s->snap = snap_len > r.len ? NULL : s->snap_len ? fmic_r_span(&r, s->snap_len) : NULL;
+    if (snap_len > r.len)
+        r.bad = 1;
     if (r.bad || r.pos != r.len) {
         saved_free(s);
         snprintf(err, errlen, "serialized state is malformed");
@@ -179,6 +237,9 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     int finite = isfinite(s->t) && isfinite(s->t_start) && isfinite(s->last_successful_time);
     for (int i = 0; i < VEH_NSTATE; i++)
         finite &= isfinite(s->x[i]) != 0;
+#define FMU_FIN_IN(v) finite &= isfinite(v) != 0
+    FMU_STEP_INPUTS(FMU_FIN_IN, s->in_step);
+#undef FMU_FIN_IN
     if (!finite) {
         saved_free(s);
         snprintf(err, errlen, "serialized state holds non-finite time or state");
@@ -191,6 +252,13 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     if (!finite_vals) {
         saved_free(s);
         snprintf(err, errlen, "serialized state holds a non-finite input, parameter or coefficient");
+        return -1;
+    }
+    if (s->snap && (s->is_me || s->restart_pending ||
+                    integ_snapshot_check(I->integ, s->snap, s->snap_len, err, errlen) != 0)) {
+        if (s->is_me || s->restart_pending)
+            snprintf(err, errlen, "serialized state holds an integrator snapshot it cannot use");
+        saved_free(s);
         return -1;
     }
     return 0;
@@ -238,6 +306,19 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
             return -1;
         fmu_update_inputs(I);
         (void)fmu_compute_outputs(I);
+        if (s->snap) {
+            /* the run continues exactly where the state was taken */
+            if (integ_snapshot_restore(I->integ, s->snap, s->snap_len) != 0) {
+                snprintf(err, errlen, "%s", integ_error(I->integ));
+                return -1;
+            }
+            I->restart_pending = 0;
+            I->inputs_dirty = s->inputs_dirty;
+            I->steps_since_input = s->steps_since_input;
+            I->stop_steps = s->stop_steps;
+            I->in_step = s->in_step;
+            I->clock_offset = s->clock_offset;
+        }
     } else {
         I->init_dirty = 1;
     }
@@ -256,10 +337,13 @@ static int check_state(fmic_base *b, const void *buf, size_t len, char *err, siz
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
+    fmu_instance *I = fmu_of(c);
+    const int exact = I && has_snapshot(I);
     fmi2Status st = fmic_get_fmu_state(c, &codec, FMUstate);
-    /* the original continues from this point exactly as a replay from the state will */
-    if (st == fmi2OK)
-        fmu_of(c)->restart_pending = 1;
+    /* without a snapshot, the original continues from this point exactly as a replay from
+       the state will: with a restart */
+    if (st == fmi2OK && !exact)
+        I->restart_pending = 1;
     return st;
 }
 

@@ -1,5 +1,6 @@
 /* CVODE wrapper: see integrator.h for the stepping strategy. */
 #include "integrator.h"
+#include "integ_impl.h"
 
 #include <cvode/cvode.h>
 #include <math.h>
@@ -38,38 +39,6 @@
  * for the trials), up to ADAMS_RETRY_MAX. */
 #define INTEG_ADAMS_RETRY 2000L
 #define INTEG_ADAMS_RETRY_MAX (1L << 22)
-
-struct integrator {
-    size_t n;         /* states integrated: the leading n of the caller's n_max */
-    size_t n_max;
-    integ_rhs_fn rhs;
-    void *rhs_user;
-    integ_msg_fn msg;
-    void *msg_user;
-    SUNContext sunctx;
-    void *cvode;
-    N_Vector y;
-    SUNMatrix A;
-    SUNLinearSolver LS;
-    SUNNonlinearSolver NLS; /* fixed-point iteration of the Adams runs */
-    int lmm;          /* CV_ADAMS or CV_BDF: the method it->cvode was created for */
-    int stiff;        /* BDF from the next restart on */
-    long stiff_since; /* internal steps (all runs) when the current BDF episode began */
-    long retry_after; /* BDF steps before Adams is tried again */
-    long adams_since; /* internal steps when the current Adams trial began, -1: no trial */
-    double *x_t;      /* the state at t: where a failed Adams advance is retried with BDF */
-    int initialised;  /* CVodeInit done */
-    double rtol, atol, hmax, horizon;
-    double ewt_rtol, ewt_atol; /* the tolerances of the current CVODE run (ewt_adapter) */
-    double t;         /* last restart / output time */
-    int stop_at_output; /* the next advances stop at their output time */
-    int at_output;    /* CVODE's internal time is at t (not beyond it) */
-    double tstop;     /* stop time CVODE was last given; NAN = unknown (reached, so cleared
-                         by some SUNDIALS versions) */
-    /* counters of the CVODE runs before the last restart (CVodeReInit zeroes them) */
-    integ_stats acc;
-    char err[256];
-};
 
 static void set_err(integrator *it, const char *what, int flag)
 {
@@ -298,7 +267,7 @@ static void accumulate(integrator *it)
 }
 
 /* Starts a CVODE run at (t, x) with the method the stiffness flag asks for. 0 or -1. */
-static int cvode_start(integrator *it, double t, const double *x)
+int integ_start_run(integrator *it, double t, const double *x)
 {
     int flag;
     if (!isfinite(t)) {
@@ -322,7 +291,8 @@ static int cvode_start(integrator *it, double t, const double *x)
     if (x != it->x_t)
         memcpy(it->x_t, x, it->n * sizeof *x);
     accumulate(it);
-    if (!it->initialised) {
+    const int fresh = !it->initialised;
+    if (fresh) {
         flag = CVodeInit(it->cvode, rhs_adapter, t, it->y);
         if (flag != CV_SUCCESS) { set_err(it, "CVodeInit", flag); return -1; }
         flag = CVodeSetUserData(it->cvode, it);
@@ -357,6 +327,7 @@ static int cvode_start(integrator *it, double t, const double *x)
     flag = CVodeSetStopTime(it->cvode, tstop);
     if (flag != CV_SUCCESS) { set_err(it, "CVodeSetStopTime", flag); return -1; }
     it->tstop = tstop;
+    integ_snapshot_measure(it, fresh);
     it->t = t;
     it->stop_at_output = 0;
     it->at_output = 1;
@@ -366,7 +337,7 @@ static int cvode_start(integrator *it, double t, const double *x)
 
 int integ_restart(integrator *it, double t, const double *x)
 {
-    if (cvode_start(it, t, x) != 0)
+    if (integ_start_run(it, t, x) != 0)
         return -1;
     it->acc.nrestarts++;
     return 0;
@@ -393,7 +364,7 @@ static long total_steps(const integrator *it)
 static int method_restart(integrator *it, double t, const double *x)
 {
     const int stop = it->stop_at_output;
-    if (cvode_start(it, t, x) != 0)
+    if (integ_start_run(it, t, x) != 0)
         return -1;
     it->stop_at_output = stop;
     return 0;

@@ -130,4 +130,33 @@ const char *integ_error(const integrator *it);
 /* Counters for logging and benchmarks. */
 void integ_get_stats(const integrator *it, integ_stats *s);
 
+/* Exact snapshots (integ_snapshot.c): the integrator's whole state, CVODE's history and
+ * heuristics included, as bytes in caller-provided memory. Restoring one makes the next
+ * advances bit-identical to those of the integrator it was taken from, in any instance of
+ * this build. Only a build against SUNDIALS' own source tree can take them (they read
+ * CVODE's private structures); otherwise integ_snapshot_exact() is 0 and the caller must
+ * restart from (t, x) instead. */
+
+/* 1 when this build takes exact snapshots; 0 with the reason in why (may be NULL). */
+int integ_snapshot_exact(const char **why);
+
+/* Bytes integ_snapshot_save needs for the integrator as it is now: a function of the
+ * dimension and the method only; 0 when there is nothing to take (not started, or no exact
+ * snapshots in this build). */
+size_t integ_snapshot_size(const integrator *it);
+
+/* Writes the snapshot into buf (len = integ_snapshot_size); allocates nothing. 0 or -1. */
+int integ_snapshot_save(const integrator *it, void *buf, size_t len);
+
+/* Checks a snapshot without changing anything: 0, or -1 with err. */
+int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char *err,
+                         size_t errlen);
+
+/* Checks a snapshot (from any instance, or bytes from outside) and, if it fits, makes the
+ * integrator exactly what it was; the settings (tolerances, maximum step, horizon) come
+ * with it. 0, or -1 with integ_error() (the integrator is then unchanged, or, if the
+ * snapshot was refused only after CVODE's memory had to be re-created for its method,
+ * needs a restart). */
+int integ_snapshot_restore(integrator *it, const void *buf, size_t len);
+
 #endif

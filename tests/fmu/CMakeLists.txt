@@ -46,3 +46,7 @@ add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE
 add_test(NAME fmu.guid COMMAND ${CMAKE_COMMAND} -DMDGEN=$<TARGET_FILE:mdgen>
          -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/guid_test
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_guid.cmake)
+
+# Exact FMU states need a build with CVODE's internals (src/solver/CMakeLists.txt); the test
+# says why it skips otherwise.
+set_tests_properties(fmu.exact_state PROPERTIES SKIP_RETURN_CODE 77 LABELS "fmu;state")

@@ -1,0 +1,55 @@
+/* The integrator's private structure, shared by integrator.c and integ_snapshot.c (the
+ * one file that also knows CVODE's). */
+#ifndef AUV_INTEG_IMPL_H
+#define AUV_INTEG_IMPL_H
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nonlinearsolver.h>
+
+#include "integrator.h"
+
+struct integrator {
+    size_t n;         /* states integrated: the leading n of the caller's n_max */
+    size_t n_max;
+    integ_rhs_fn rhs;
+    void *rhs_user;
+    integ_msg_fn msg;
+    void *msg_user;
+    SUNContext sunctx;
+    void *cvode;
+    N_Vector y;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    SUNNonlinearSolver NLS; /* fixed-point iteration of the Adams runs */
+    int lmm;          /* CV_ADAMS or CV_BDF: the method it->cvode was created for */
+    int stiff;        /* BDF from the next restart on */
+    long stiff_since; /* internal steps (all runs) when the current BDF episode began */
+    long retry_after; /* BDF steps before Adams is tried again */
+    long adams_since; /* internal steps when the current Adams trial began, -1: no trial */
+    double *x_t;      /* the state at t: where a failed Adams advance is retried with BDF */
+    int initialised;  /* CVodeInit done */
+    double rtol, atol, hmax, horizon;
+    double ewt_rtol, ewt_atol; /* the tolerances of the current CVODE run (ewt_adapter) */
+    double t;         /* last restart / output time */
+    int stop_at_output; /* the next advances stop at their output time */
+    int at_output;    /* CVODE's internal time is at t (not beyond it) */
+    double tstop;     /* stop time CVODE was last given; NAN = unknown (reached, so cleared
+                         by some SUNDIALS versions) */
+    /* counters of the CVODE runs before the last restart (CVodeReInit zeroes them) */
+    integ_stats acc;
+    size_t snap_len;  /* bytes of an exact snapshot of the current run (integ_snapshot.c) */
+    char err[256];
+};
+
+/* Starts a CVODE run at (t, x) with the method the stiffness flag asks for (the work of
+ * integ_restart, uncounted and clearing stop-at-output). 0 or -1. */
+int integ_start_run(integrator *it, double t, const double *x);
+
+/* Sets snap_len for the current dimension and method and, for a CVODE memory just
+ * initialised (fresh), zeroes its work space (integ_snapshot.c). */
+void integ_snapshot_measure(integrator *it, int fresh);
+
+#endif

@@ -1,0 +1,762 @@
+/* Exact integrator snapshots: the one file that reads and writes CVODE's private structures
+ * (CVodeMemRec, CVLsMemRec, the dense linear solver's and the nonlinear solvers' contents).
+ *
+ * Why the coupling is worth it: CVODE's public API can only re-initialise, which throws away
+ * the Nordsieck history, the order and step size and the heuristics' counters. A host that
+ * takes an FMU state before every step (rollback, iterative masters) then restarts CVODE at
+ * every step: 8 times slower, and its trajectory is no longer the one of a host that takes
+ * no state. Copying the numbers instead makes a state that is never used change nothing,
+ * and costs a few kilobytes of memcpy. The price is that the layout of those structures
+ * must be exactly the one of the SUNDIALS release compiled in: this file refuses to build
+ * against any other release (the check below), and it is compiled with the internals only
+ * when the build has SUNDIALS' source tree (src/solver/CMakeLists.txt); otherwise it
+ * provides no snapshots and the callers restart CVODE as before.
+ *
+ * Only numbers are copied, never pointers: the vectors' contents, the scalars, the
+ * matrices, the pivots. A snapshot is checked completely (ranges of every integer that
+ * indexes memory, finiteness of every number) before anything of the live integrator
+ * changes, so bytes from outside cannot make CVODE read beyond its arrays. */
+#include "integ_impl.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#if defined(AUV_CVODE_INTERNALS)
+
+#include <cvode/cvode.h>
+#include <sundials/sundials_config.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include "cvode_impl.h"
+#include "cvode_ls_impl.h"
+
+/* The structures below are those of SUNDIALS 6.4.1 exactly; another release may have moved
+ * or added fields, and reading them would misread memory. */
+#if SUNDIALS_VERSION_MAJOR != 6 || SUNDIALS_VERSION_MINOR != 4 || SUNDIALS_VERSION_PATCH != 1
+#error "integ_snapshot.c reads CVODE 6.4.1's private structures: build against SUNDIALS 6.4.1 or update its field lists"
+#endif
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "snapshots are stored little-endian as the host's own numbers"
+#endif
+_Static_assert(sizeof(realtype) == 8 && sizeof(long) == 8 && sizeof(sunindextype) == 8,
+               "snapshot slots are 8 bytes");
+
+#define SNAP_MAGIC 0x50414e5356434e49ULL /* "INCVSNAP" */
+#define SNAP_LAYOUT 1u
+#define SNAP_VERSION (SNAP_LAYOUT * 1000000u + 60401u) /* layout, SUNDIALS 6.4.1 */
+#define SNAP_HEAD 4                                   /* magic, version, n, lmm */
+
+/* Passes, in this order: the reading passes store into their target from SNAP_SHADOW on. */
+enum { SNAP_COUNT, SNAP_SAVE, SNAP_VERIFY, SNAP_SHADOW, SNAP_LOAD };
+
+/* One pass over a snapshot: COUNT only measures it, SAVE writes the live values, VERIFY
+ * compares the structural values with the live ones, SHADOW reads into copies (vectors only
+ * checked), LOAD into the live integrator (structural values compared, not written). Every
+ * field is one 8-byte slot; a vector is n of them. */
+typedef struct {
+    unsigned char *p;
+    size_t len, pos;
+    int mode;
+    int bad;      /* too short, or a number that is not finite */
+    size_t n;     /* vector length */
+    int mismatch; /* VERIFY, LOAD: a structural value differs from the live one */
+    size_t xt_pos; /* where the state at t (the wrapper's x_t) is */
+} cur;
+
+/* The pass reads or writes the live integrator's vectors and matrices. */
+static int live(const cur *c) { return c->mode == SNAP_SAVE || c->mode == SNAP_LOAD; }
+
+static int slot(cur *c, void *v)
+{
+    if (c->mode == SNAP_COUNT) {
+        c->pos += 8;
+        return 0;
+    }
+    if (c->pos + 8 > c->len) {
+        c->bad = 1;
+        return 0;
+    }
+    if (c->mode == SNAP_SAVE)
+        memcpy(c->p + c->pos, v, 8);
+    else
+        memcpy(v, c->p + c->pos, 8);
+    c->pos += 8;
+    return 1;
+}
+
+static void x_real(cur *c, realtype *v)
+{
+    realtype t = *v;
+    if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
+        if (!isfinite(t))
+            c->bad = 1;
+        *v = t;
+    }
+}
+
+/* a real that may legitimately be NaN or infinite */
+static void x_real_any(cur *c, realtype *v)
+{
+    realtype t = *v;
+    if (slot(c, &t) && c->mode >= SNAP_SHADOW)
+        *v = t;
+}
+
+static void x_long(cur *c, long *v)
+{
+    int64_t t = *v;
+    if (slot(c, &t) && c->mode >= SNAP_SHADOW)
+        *v = (long)t;
+}
+
+static void x_int(cur *c, int *v)
+{
+    int64_t t = *v;
+    if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
+        if (t < INT32_MIN || t > INT32_MAX)
+            c->bad = 1;
+        else
+            *v = (int)t;
+    }
+}
+
+/* A value fixed by the structure (allocation, method, options): LOAD only compares it. */
+static void x_fixed(cur *c, int *v)
+{
+    int64_t t = *v;
+    if (!slot(c, &t) || c->mode == SNAP_SAVE)
+        return;
+    if (c->mode != SNAP_SHADOW)
+        c->mismatch |= t != *v;
+    else if (t < INT32_MIN || t > INT32_MAX)
+        c->bad = 1;
+    else
+        *v = (int)t;
+}
+
+static void x_reals(cur *c, realtype *v, size_t k)
+{
+    for (size_t i = 0; i < k; i++)
+        x_real(c, &v[i]);
+}
+
+/* c->n numbers: a vector's contents (NULL: zeros, as when the solver has none); finite:
+ * the history or the weights, which must be finite numbers (work space may hold anything). */
+static void x_data_as(cur *c, realtype *d, int finite)
+{
+    if (c->mode == SNAP_COUNT) {
+        c->pos += 8 * c->n;
+        return;
+    }
+    if (c->mode == SNAP_VERIFY) {
+        if (c->pos + 8 * c->n > c->len)
+            c->bad = 1;
+        else
+            c->pos += 8 * c->n;
+        return;
+    }
+    if (c->pos + 8 * c->n > c->len || c->pos + 8 * c->n < c->pos) {
+        c->bad = 1;
+        return;
+    }
+    unsigned char *s = c->p + c->pos;
+    if (c->mode == SNAP_SAVE) {
+        if (d)
+            memcpy(s, d, 8 * c->n);
+        else
+            memset(s, 0, 8 * c->n);
+    } else if (c->mode >= SNAP_SHADOW) {
+        for (size_t i = 0; i < c->n && finite; i++) {
+            realtype t;
+            memcpy(&t, s + 8 * i, 8);
+            if (!isfinite(t))
+                c->bad = 1;
+        }
+        if (c->mode == SNAP_LOAD && d && !c->bad)
+            memcpy(d, s, 8 * c->n);
+    }
+    c->pos += 8 * c->n;
+}
+
+static void x_data(cur *c, realtype *d) { x_data_as(c, d, 1); }
+
+/* A work vector. */
+static void x_vec(cur *c, N_Vector v)
+{
+    x_data_as(c, v && live(c) ? N_VGetArrayPointer(v) : NULL, 0);
+}
+
+/* A vector of the method's history or the error weights. */
+static void x_vec_finite(cur *c, N_Vector v)
+{
+    x_data_as(c, v && live(c) ? N_VGetArrayPointer(v) : NULL, 1);
+}
+
+/* A dense n x n matrix (n columns of n). */
+static void x_mat(cur *c, SUNMatrix A)
+{
+    for (size_t j = 0; j < c->n; j++)
+        x_data_as(c, A && live(c) ? SUNDenseMatrix_Column(A, (sunindextype)j) : NULL, 0);
+}
+
+/* The dense solver's pivots (each in 0..n-1). */
+static void x_pivots(cur *c, SUNLinearSolver LS)
+{
+    SUNLinearSolverContent_Dense d = LS && live(c) ? LS->content : NULL;
+    for (size_t i = 0; i < c->n; i++) {
+        int64_t t = d ? (int64_t)d->pivots[i] : 0;
+        if (!slot(c, &t) || c->mode < SNAP_SHADOW)
+            continue;
+        if (t < 0 || (uint64_t)t >= c->n)
+            c->bad = 1;
+        else if (d)
+            d->pivots[i] = (sunindextype)t;
+    }
+    int64_t lf = d ? (int64_t)d->last_flag : 0;
+    if (slot(c, &lf) && d && c->mode == SNAP_LOAD)
+        d->last_flag = (sunindextype)lf;
+}
+
+static void x_bool(cur *c, booleantype *v) { x_int(c, v); }
+
+/* The wrapper's own state: method switching, settings of the current run, counters. */
+static void x_wrapper(cur *c, integrator *it)
+{
+    x_int(c, &it->stiff);
+    x_long(c, &it->stiff_since);
+    x_long(c, &it->retry_after);
+    x_long(c, &it->adams_since);
+    x_fixed(c, &it->initialised);
+    x_real(c, &it->rtol);
+    x_real(c, &it->atol);
+    x_real(c, &it->hmax);
+    x_real(c, &it->horizon);
+    x_real(c, &it->ewt_rtol);
+    x_real(c, &it->ewt_atol);
+    x_real(c, &it->t);
+    x_int(c, &it->stop_at_output);
+    x_int(c, &it->at_output);
+    x_real_any(c, &it->tstop); /* NAN: unknown */
+    x_long(c, &it->acc.nsteps);
+    x_long(c, &it->acc.nrhs);
+    x_long(c, &it->acc.njac);
+    x_long(c, &it->acc.nerrfails);
+    x_long(c, &it->acc.nconvfails);
+    x_long(c, &it->acc.nrestarts);
+    x_long(c, &it->acc.nswitches);
+    x_real(c, &it->acc.last_h);
+    c->xt_pos = c->pos;
+    x_data(c, live(c) ? it->x_t : NULL);
+}
+
+/* CVODE's memory: every field that is not a pointer. */
+static void x_cvode(cur *c, CVodeMem cv)
+{
+    x_fixed(c, &cv->cv_lmm);
+    x_fixed(c, &cv->cv_itol);
+    x_real(c, &cv->cv_reltol);
+    x_real(c, &cv->cv_Sabstol);
+    x_bool(c, &cv->cv_atolmin0);
+    x_fixed(c, &cv->cv_user_efun);
+    x_fixed(c, &cv->cv_constraintsSet);
+    x_bool(c, &cv->cv_tstopset);
+    x_real(c, &cv->cv_tstop);
+    x_int(c, &cv->cv_q);
+    x_int(c, &cv->cv_qprime);
+    x_int(c, &cv->cv_next_q);
+    x_int(c, &cv->cv_qwait);
+    x_int(c, &cv->cv_L);
+    x_real(c, &cv->cv_hin);
+    x_real(c, &cv->cv_h);
+    x_real(c, &cv->cv_hprime);
+    x_real(c, &cv->cv_next_h);
+    x_real(c, &cv->cv_eta);
+    x_real(c, &cv->cv_hscale);
+    x_real(c, &cv->cv_tn);
+    x_real(c, &cv->cv_tretlast);
+    x_reals(c, cv->cv_tau, L_MAX + 1);
+    x_reals(c, cv->cv_tq, NUM_TESTS + 1);
+    x_reals(c, cv->cv_l, L_MAX);
+    x_real(c, &cv->cv_rl1);
+    x_real(c, &cv->cv_gamma);
+    x_real(c, &cv->cv_gammap);
+    x_real(c, &cv->cv_gamrat);
+    x_real(c, &cv->cv_crate);
+    x_real(c, &cv->cv_delp);
+    x_real(c, &cv->cv_acnrm);
+    x_bool(c, &cv->cv_acnrmcur);
+    x_real(c, &cv->cv_nlscoef);
+    x_fixed(c, &cv->cv_qmax);
+    x_long(c, &cv->cv_mxstep);
+    x_int(c, &cv->cv_mxhnil);
+    x_int(c, &cv->cv_maxnef);
+    x_int(c, &cv->cv_maxncf);
+    x_real(c, &cv->cv_hmin);
+    x_real(c, &cv->cv_hmax_inv);
+    x_real(c, &cv->cv_etamax);
+    x_real(c, &cv->cv_eta_min_fx);
+    x_real(c, &cv->cv_eta_max_fx);
+    x_real(c, &cv->cv_eta_max_fs);
+    x_real(c, &cv->cv_eta_max_es);
+    x_real(c, &cv->cv_eta_max_gs);
+    x_real(c, &cv->cv_eta_min);
+    x_real(c, &cv->cv_eta_min_ef);
+    x_real(c, &cv->cv_eta_max_ef);
+    x_real(c, &cv->cv_eta_cf);
+    x_long(c, &cv->cv_small_nst);
+    x_int(c, &cv->cv_small_nef);
+    x_long(c, &cv->cv_nst);
+    x_long(c, &cv->cv_nfe);
+    x_long(c, &cv->cv_ncfn);
+    x_long(c, &cv->cv_nni);
+    x_long(c, &cv->cv_nnf);
+    x_long(c, &cv->cv_netf);
+    x_long(c, &cv->cv_nsetups);
+    x_int(c, &cv->cv_nhnil);
+    x_real(c, &cv->cv_etaqm1);
+    x_real(c, &cv->cv_etaq);
+    x_real(c, &cv->cv_etaqp1);
+    x_fixed(c, &cv->ownNLS);
+    x_int(c, &cv->convfail);
+    x_long(c, &cv->cv_msbp);
+    x_real(c, &cv->cv_dgmax_lsetup);
+    x_int(c, &cv->cv_qu);
+    x_long(c, &cv->cv_nstlp);
+    x_real(c, &cv->cv_h0u);
+    x_real(c, &cv->cv_hu);
+    x_real(c, &cv->cv_saved_tq5);
+    x_bool(c, &cv->cv_jcur);
+    x_real(c, &cv->cv_tolsf);
+    x_fixed(c, &cv->cv_qmax_alloc);
+    x_int(c, &cv->cv_indx_acor);
+    x_fixed(c, &cv->cv_VabstolMallocDone);
+    x_fixed(c, &cv->cv_MallocDone);
+    x_fixed(c, &cv->cv_constraintsMallocDone);
+    x_long(c, &cv->cv_monitor_interval);
+    x_fixed(c, &cv->cv_sldeton);
+    x_reals(c, &cv->cv_ssdat[0][0], 6 * 4);
+    x_int(c, &cv->cv_nscon);
+    x_long(c, &cv->cv_nor);
+    x_fixed(c, &cv->cv_nrtfn);
+    x_real(c, &cv->cv_tlo);
+    x_real(c, &cv->cv_thi);
+    x_real(c, &cv->cv_trout);
+    x_real(c, &cv->cv_toutc);
+    x_real(c, &cv->cv_ttol);
+    x_int(c, &cv->cv_taskc);
+    x_int(c, &cv->cv_irfnd);
+    x_long(c, &cv->cv_nge);
+    x_int(c, &cv->cv_mxgnull);
+    x_fixed(c, &cv->proj_enabled);
+    x_bool(c, &cv->proj_applied);
+    x_fixed(c, &cv->cv_usefused);
+    /* the vectors: Nordsieck history zn[0..qmax_alloc], error weights, correction, work */
+    for (int j = 0; j <= cv->cv_qmax_alloc && j < L_MAX; j++) {
+        if (j <= cv->cv_q)
+            x_vec_finite(c, cv->cv_zn[j]);
+        else
+            x_vec(c, cv->cv_zn[j]);
+    }
+    x_vec_finite(c, cv->cv_ewt);
+    x_vec(c, cv->cv_acor);
+    x_vec(c, cv->cv_tempv);
+    x_vec(c, cv->cv_ftemp);
+    x_vec(c, cv->cv_vtemp1);
+    x_vec(c, cv->cv_vtemp2);
+    x_vec(c, cv->cv_vtemp3);
+}
+
+/* The linear solver interface of the BDF runs: Newton matrix, Jacobian, their ages. */
+static void x_ls(cur *c, CVLsMem ls)
+{
+    x_fixed(c, &ls->iterative);
+    x_fixed(c, &ls->matrixbased);
+    x_fixed(c, &ls->jacDQ);
+    x_bool(c, &ls->jbad);
+    x_real(c, &ls->dgmax_jbad);
+    x_bool(c, &ls->scalesol);
+    x_real(c, &ls->eplifac);
+    x_real(c, &ls->nrmfac);
+    x_long(c, &ls->msbj);
+    x_long(c, &ls->nje);
+    x_long(c, &ls->nfeDQ);
+    x_long(c, &ls->nstlj);
+    x_long(c, &ls->npe);
+    x_long(c, &ls->nli);
+    x_long(c, &ls->nps);
+    x_long(c, &ls->ncfl);
+    x_long(c, &ls->njtsetup);
+    x_long(c, &ls->njtimes);
+    x_fixed(c, &ls->jtimesDQ);
+    x_fixed(c, &ls->user_linsys);
+    x_int(c, &ls->last_flag);
+    x_vec(c, ls->ytemp);
+    x_vec(c, ls->x);
+    x_mat(c, ls->A);
+    x_mat(c, ls->savedJ);
+    x_pivots(c, ls->LS);
+}
+
+/* The nonlinear solver: Newton (BDF) or fixed-point iteration (Adams). */
+static void x_newton(cur *c, struct _SUNNonlinearSolverContent_Newton *nw)
+{
+    x_bool(c, &nw->jcur);
+    x_int(c, &nw->curiter);
+    x_int(c, &nw->maxiters);
+    x_long(c, &nw->niters);
+    x_long(c, &nw->nconvfails);
+    x_vec(c, nw->delta);
+}
+
+static void x_fixedpoint(cur *c, struct _SUNNonlinearSolverContent_FixedPoint *fp)
+{
+    x_fixed(c, &fp->m);
+    x_bool(c, &fp->damping);
+    x_real(c, &fp->beta);
+    x_int(c, &fp->curiter);
+    x_int(c, &fp->maxiters);
+    x_long(c, &fp->niters);
+    x_long(c, &fp->nconvfails);
+    x_vec(c, fp->yprev);
+    x_vec(c, fp->gy);
+    x_vec(c, fp->fold);
+    x_vec(c, fp->gold);
+    x_vec(c, fp->delta);
+}
+
+/* The highest order CVODE's memory is allocated for with each method (integrator.c). */
+static int qmax_of(int lmm) { return lmm == CV_BDF ? BDF_Q_MAX : INTEG_ADAMS_MAXORD; }
+
+/* Everything after the header, for the method lmm. */
+static void x_body(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls, int lmm)
+{
+    x_wrapper(c, it);
+    x_cvode(c, cv);
+    if (lmm == CV_BDF) {
+        x_ls(c, ls);
+        x_newton(c, nls);
+    } else {
+        x_fixedpoint(c, nls);
+    }
+}
+
+/* Bytes of a snapshot of dimension n with the method lmm. */
+static size_t snap_bytes(size_t n, int lmm)
+{
+    struct CVodeMemRec cv;
+    struct CVLsMemRec ls;
+    struct _SUNNonlinearSolverContent_Newton nw;
+    struct _SUNNonlinearSolverContent_FixedPoint fp;
+    integrator w;
+    memset(&cv, 0, sizeof cv);
+    memset(&ls, 0, sizeof ls);
+    memset(&nw, 0, sizeof nw);
+    memset(&fp, 0, sizeof fp);
+    memset(&w, 0, sizeof w);
+    cv.cv_qmax_alloc = qmax_of(lmm);
+    cur c = {NULL, 0, 8 * SNAP_HEAD, SNAP_COUNT, 0, n, 0, 0};
+    x_body(&c, &w, &cv, &ls, lmm == CV_BDF ? (void *)&nw : (void *)&fp, lmm);
+    return c.pos;
+}
+
+/* The nonlinear solver CVODE runs with, if it is the one the method should have. */
+static void *nls_content(CVodeMem cv, int lmm)
+{
+    if (!cv->NLS)
+        return NULL;
+    const SUNNonlinearSolver_Type want =
+        lmm == CV_BDF ? SUNNONLINEARSOLVER_ROOTFIND : SUNNONLINEARSOLVER_FIXEDPOINT;
+    return SUNNonlinSolGetType(cv->NLS) == want ? cv->NLS->content : NULL;
+}
+
+int integ_snapshot_exact(const char **why)
+{
+    if (why)
+        *why = "";
+    return 1;
+}
+
+static void zero_vec(N_Vector v)
+{
+    if (v)
+        N_VConst(0.0, v);
+}
+
+/* Zeroes CVODE's work space of a new run's memory, which is allocated uninitialised: a
+ * snapshot copies it, and must hold the same bytes in every run. */
+static void zero_work(integrator *it)
+{
+    CVodeMem cv = it->cvode;
+    for (int j = 1; j <= cv->cv_qmax_alloc && j < L_MAX; j++)
+        zero_vec(cv->cv_zn[j]);
+    zero_vec(cv->cv_ewt);
+    zero_vec(cv->cv_acor);
+    zero_vec(cv->cv_tempv);
+    zero_vec(cv->cv_ftemp);
+    zero_vec(cv->cv_vtemp1);
+    zero_vec(cv->cv_vtemp2);
+    zero_vec(cv->cv_vtemp3);
+    CVLsMem ls = cv->cv_lmem;
+    if (ls) {
+        zero_vec(ls->ytemp);
+        zero_vec(ls->x);
+        if (ls->A)
+            SUNMatZero(ls->A);
+        if (ls->savedJ)
+            SUNMatZero(ls->savedJ);
+        SUNLinearSolverContent_Dense d = ls->LS ? ls->LS->content : NULL;
+        if (d && d->pivots)
+            memset(d->pivots, 0, (size_t)d->N * sizeof *d->pivots);
+    }
+    void *nls = nls_content(cv, it->lmm);
+    if (nls && it->lmm == CV_BDF) {
+        zero_vec(((struct _SUNNonlinearSolverContent_Newton *)nls)->delta);
+    } else if (nls) {
+        struct _SUNNonlinearSolverContent_FixedPoint *fp = nls;
+        zero_vec(fp->yprev);
+        zero_vec(fp->gy);
+        zero_vec(fp->fold);
+        zero_vec(fp->gold);
+        zero_vec(fp->delta);
+    }
+}
+
+void integ_snapshot_measure(integrator *it, int fresh)
+{
+    it->snap_len = it->n > 0 ? snap_bytes(it->n, it->lmm) : 0;
+    if (fresh && it->cvode)
+        zero_work(it);
+}
+
+size_t integ_snapshot_size(const integrator *it)
+{
+    return it->initialised && it->cvode ? it->snap_len : 0;
+}
+
+int integ_snapshot_save(const integrator *it, void *buf, size_t len)
+{
+    if (!it->initialised || !it->cvode || len != it->snap_len || len == 0)
+        return -1;
+    CVodeMem cv = it->cvode;
+    void *nls = nls_content(cv, it->lmm);
+    if (!nls || (it->lmm == CV_BDF && !cv->cv_lmem))
+        return -1;
+    integrator *w = (integrator *)it; /* a SAVE pass only reads */
+    cur c = {buf, len, 0, SNAP_SAVE, 0, it->n, 0, 0};
+    uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, it->n, (uint64_t)it->lmm};
+    for (int i = 0; i < SNAP_HEAD; i++)
+        slot(&c, &head[i]);
+    x_body(&c, w, cv, cv->cv_lmem, nls, it->lmm);
+    return c.bad || c.pos != len ? -1 : 0;
+}
+
+/* What a SHADOW pass read must be for CVODE to run from it without reading beyond its
+ * arrays; NULL, or what is wrong. */
+static const char *shadow_wrong(const integrator *w, const struct CVodeMemRec *cv, int lmm,
+                                const struct _SUNNonlinearSolverContent_Newton *nw,
+                                const struct _SUNNonlinearSolverContent_FixedPoint *fp)
+{
+    const int qmax = qmax_of(lmm);
+    if (w->initialised != 1 || (w->stiff != 0 && w->stiff != 1) ||
+        (w->stop_at_output != 0 && w->stop_at_output != 1) ||
+        (w->at_output != 0 && w->at_output != 1))
+        return "integrator flags";
+    if (!(w->rtol > 0.0) || !(w->atol > 0.0) || !(w->hmax >= 0.0) || !(w->horizon > 0.0) ||
+        !(w->ewt_rtol > 0.0) || !(w->ewt_atol > 0.0))
+        return "integrator settings";
+    if (cv->cv_lmm != lmm || cv->cv_qmax != qmax || cv->cv_qmax_alloc != qmax)
+        return "method or order limit";
+    if (cv->cv_q < 1 || cv->cv_q > qmax || cv->cv_L != cv->cv_q + 1 || cv->cv_qprime < 0 ||
+        cv->cv_qprime > qmax || cv->cv_next_q < 0 || cv->cv_next_q > qmax || cv->cv_qu < 0 ||
+        cv->cv_qu > qmax || cv->cv_indx_acor < 0 || cv->cv_indx_acor > qmax ||
+        cv->cv_qwait < 0 || cv->cv_qwait > L_MAX + 1)
+        return "order";
+    if (cv->cv_nst < 0 || cv->cv_mxstep < 1 || cv->cv_nrtfn != 0 || cv->cv_sldeton ||
+        cv->proj_enabled || cv->cv_constraintsSet)
+        return "CVODE counters or options";
+    if (lmm == CV_BDF ? nw->curiter < 0 || nw->maxiters < 1
+                      : fp->curiter < 0 || fp->maxiters < 1 || fp->m != 0)
+        return "nonlinear solver";
+    return NULL;
+}
+
+/* What a checked snapshot says: its dimension, method, the wrapper's part and where its
+ * state at t is. */
+typedef struct {
+    size_t n;
+    int lmm;
+    integrator w;
+    size_t xt_pos;
+} snap_info;
+
+/* Reads a whole snapshot into copies and checks it; 0, or -1 with err. */
+static int snap_check(const integrator *it, const void *buf, size_t len, snap_info *si,
+                      char *err, size_t errlen)
+{
+    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_SHADOW, 0, 0, 0, 0};
+    uint64_t head[SNAP_HEAD] = {0};
+    for (int i = 0; i < SNAP_HEAD; i++)
+        slot(&c, &head[i]);
+    if (c.bad || head[0] != SNAP_MAGIC) {
+        snprintf(err, errlen, "not an integrator snapshot");
+        return -1;
+    }
+    if (head[1] != SNAP_VERSION) {
+        snprintf(err, errlen, "integrator snapshot of layout %llu, this build reads %u "
+                 "(CVODE 6.4.1)", (unsigned long long)head[1], SNAP_VERSION);
+        return -1;
+    }
+    const int lmm = head[3] == CV_BDF ? CV_BDF : CV_ADAMS;
+    if (head[2] < 1 || head[2] > it->n_max || head[3] != (uint64_t)lmm ||
+        len != snap_bytes((size_t)head[2], lmm)) {
+        snprintf(err, errlen, "integrator snapshot for %llu states, method %llu, %zu bytes: "
+                 "does not fit", (unsigned long long)head[2], (unsigned long long)head[3], len);
+        return -1;
+    }
+    si->n = c.n = (size_t)head[2];
+    si->lmm = lmm;
+    struct CVodeMemRec scv;
+    struct CVLsMemRec sls;
+    struct _SUNNonlinearSolverContent_Newton snw;
+    struct _SUNNonlinearSolverContent_FixedPoint sfp;
+    si->w = *it;
+    memset(&scv, 0, sizeof scv);
+    memset(&sls, 0, sizeof sls);
+    memset(&snw, 0, sizeof snw);
+    memset(&sfp, 0, sizeof sfp);
+    x_body(&c, &si->w, &scv, &sls, lmm == CV_BDF ? (void *)&snw : (void *)&sfp, lmm);
+    const char *wrong = c.bad || c.pos != len ? "malformed or non-finite number"
+                                              : shadow_wrong(&si->w, &scv, lmm, &snw, &sfp);
+    if (wrong) {
+        snprintf(err, errlen, "integrator snapshot refused: %s", wrong);
+        return -1;
+    }
+    si->xt_pos = c.xt_pos;
+    return 0;
+}
+
+int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char *err,
+                         size_t errlen)
+{
+    snap_info si;
+    return snap_check(it, buf, len, &si, err, errlen);
+}
+
+int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
+{
+    /* 1. everything read into copies and checked */
+    snap_info si;
+    if (snap_check(it, buf, len, &si, it->err, sizeof it->err) != 0)
+        return -1;
+    const size_t n = si.n;
+    const int lmm = si.lmm;
+    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_VERIFY, 0, n, 0, 0};
+    /* 2. CVODE's memory made for that dimension and method, set up as a first step would */
+    if (n != it->n && integ_set_dimension(it, n) != 0)
+        return -1;
+    CVodeMem cv = it->cvode;
+    int setup = 0;
+    if (!it->initialised || it->lmm != lmm || !cv) {
+        it->stiff = lmm == CV_BDF;
+        memcpy(it->x_t, (const unsigned char *)buf + si.xt_pos, n * sizeof *it->x_t);
+        if (integ_start_run(it, si.w.t, it->x_t) != 0)
+            return -1;
+        cv = it->cvode;
+        setup = 1;
+    } else {
+        setup = cv->cv_nst == 0;
+    }
+    if (setup) {
+        /* what CVode's first call does before stepping (cvInitialSetup): the snapshot may
+           continue a run that has stepped */
+        cv->cv_e_data = cv->cv_user_efun ? cv->cv_user_data : (void *)cv;
+        if (cv->cv_linit && cv->cv_linit(cv) != 0) {
+            snprintf(it->err, sizeof it->err, "integrator snapshot: linear solver setup failed");
+            return -1;
+        }
+        if (cvNlsInit(cv) != 0) {
+            snprintf(it->err, sizeof it->err, "integrator snapshot: nonlinear solver setup failed");
+            return -1;
+        }
+    }
+    void *nls = nls_content(cv, lmm);
+    if (!nls || (lmm == CV_BDF && !cv->cv_lmem)) {
+        snprintf(it->err, sizeof it->err, "integrator snapshot: CVODE has not the solvers of "
+                 "the snapshot's method");
+        return -1;
+    }
+    /* 3. the structure compared, then the numbers loaded */
+    c.pos = 8 * SNAP_HEAD;
+    c.mode = SNAP_VERIFY;
+    x_body(&c, it, cv, cv->cv_lmem, nls, lmm);
+    if (c.bad || c.mismatch) {
+        snprintf(it->err, sizeof it->err, "integrator snapshot does not fit CVODE's memory "
+                 "(options differ); a restart is needed");
+        return -1;
+    }
+    c.pos = 8 * SNAP_HEAD;
+    c.mode = SNAP_LOAD;
+    x_body(&c, it, cv, cv->cv_lmem, nls, lmm);
+    if (c.bad || c.mismatch) {
+        snprintf(it->err, sizeof it->err, "integrator snapshot: load failed; a restart is needed");
+        it->initialised = 0;
+        return -1;
+    }
+    it->err[0] = '\0';
+    return 0;
+}
+
+#else /* no CVODE internals in this build */
+
+int integ_snapshot_exact(const char **why)
+{
+    if (why)
+        *why = "built without SUNDIALS' source tree (-DAUV_SYSTEM_DEPS=ON): CVODE's private "
+               "structures are unknown, so an FMU state restarts CVODE";
+    return 0;
+}
+
+void integ_snapshot_measure(integrator *it, int fresh)
+{
+    (void)fresh;
+    it->snap_len = 0;
+}
+
+size_t integ_snapshot_size(const integrator *it)
+{
+    (void)it;
+    return 0;
+}
+
+int integ_snapshot_save(const integrator *it, void *buf, size_t len)
+{
+    (void)it;
+    (void)buf;
+    (void)len;
+    return -1;
+}
+
+int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char *err,
+                         size_t errlen)
+{
+    (void)it;
+    (void)buf;
+    (void)len;
+    snprintf(err, errlen, "this build takes no integrator snapshots");
+    return -1;
+}
+
+int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
+{
+    (void)buf;
+    (void)len;
+    snprintf(it->err, sizeof it->err, "this build takes no integrator snapshots");
+    return -1;
+}
+
+#endif
