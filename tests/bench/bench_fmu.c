@@ -31,6 +31,9 @@
 #define TARGET_IDLE_US 2.0      /* per idle fmi2DoStep */
 #define TARGET_INIT_MS 5.0      /* instantiate + initialise */
 #define TARGET_MEM_MIB 1.0      /* per instance */
+/* issue 15's target: a rollback host (an FMU state taken before every step) at this
+ * fraction of the plain host's speed or more */
+#define TARGET_ROLLBACK 0.9
 
 #define RTOL 1e-6
 #define REF_RTOL 1e-12          /* FMU reference run */
@@ -48,6 +51,7 @@ typedef struct {
     man_model model;            /* the RK4 twin */
     double ref[MAN_NOUT];       /* the twin's RK4 reference end point */
     int have_ref;
+    int rollback;               /* fly takes an FMU state (reused) before every DoStep */
     int failed;
 } bench;
 
@@ -130,9 +134,12 @@ static int fly(bench *b, fmi2Component c, fmu_run *r, int every_step)
     cmd[1] = trim[1];
     const long n = lround(b->t_end / MAN_DT);
     size_t k = 0;
+    fmi2FMUstate st = NULL;
     const double t0 = bench_now();
     for (long i = 0; i < n; i++) {
         const double t = (double)i * MAN_DT;
+        if (b->rollback && f->GetFMUstate(c, &st) != fmi2OK)
+            return -1;
         if (k < nev && fabs(ev[k].t - t) < 0.5 * MAN_DT) {
             cmd[0] = trim[0] + ev[k].dr;
             cmd[1] = trim[1] + ev[k].ds;
@@ -155,6 +162,8 @@ static int fly(bench *b, fmi2Component c, fmu_run *r, int every_step)
     r->secs = bench_now() - t0;
     r->dosteps = n;
     memcpy(r->out, out, sizeof out);
+    if (st)
+        f->FreeFMUstate(c, &st);
     return 0;
 }
 
@@ -183,6 +192,38 @@ static int fly_median(bench *b, int reps, int every_step, fmu_run *r)
         secs[k] = r->secs;
     }
     r->secs = bench_median(secs, (size_t)reps);
+    return 0;
+}
+
+/* ---- 1d. a rollback host: an FMU state before every step --------------------------------- */
+/* Speed of the rollback host over the plain one (median of runs, interleaved so that both
+ * see the same CPU); same_end: 1 when both end bit-identically. */
+static int bench_rollback(bench *b, double *ratio, int *same_end)
+{
+    const int reps = b->quick ? 1 : 5;
+    double plain[MAX_REPS], roll[MAX_REPS];
+    fmu_run rp, rr;
+    for (int k = 0; k < reps; k++) {
+        b->rollback = 0;
+        if (fly_fresh(b, RTOL, 0.0, &rp, 0) != 0)
+            return -1;
+        b->rollback = 1;
+        const int rc = fly_fresh(b, RTOL, 0.0, &rr, 0);
+        b->rollback = 0;
+        if (rc != 0)
+            return -1;
+        plain[k] = rp.secs;
+        roll[k] = rr.secs;
+    }
+    const double tp = bench_median(plain, (size_t)reps), tr = bench_median(roll, (size_t)reps);
+    *ratio = tp / tr;
+    *same_end = memcmp(rp.out, rr.out, sizeof rp.out) == 0;
+    printf("\n[1d] rollback host: fmi2GetFMUstate (into the same state) before every DoStep, "
+           "median of %d\n", reps);
+    printf("    plain %.4f s, rollback %.4f s: speed ratio %.3f; end point %s\n", tp, tr, *ratio,
+           *same_end ? "bit-identical" : "DIFFERENT");
+    if (!*same_end)
+        b->failed = 1;
     return 0;
 }
 
@@ -681,6 +722,9 @@ int main(int argc, char **argv)
     if (ok)
         bench_pinned(&b, &pinned);
     bench_closed_loop(&b, &cl_xrt, &cl_steps);
+    double rb_ratio = NAN;
+    int rb_same = 0;
+    bench_rollback(&b, &rb_ratio, &rb_same);
     bench_idle(&b, &idle_us);
     bench_instantiate(&b, &init_ms);
     bench_instances(&b, ninst, &inst);
@@ -709,6 +753,8 @@ int main(int argc, char **argv)
         }
     }
     bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE stops at each point");
+    bench_row("rollback host / plain host speed", rb_ratio, "", TARGET_ROLLBACK, 0);
+    bench_row_info("  rollback host ends bit-identically", rb_same, "", "must be 1");
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);

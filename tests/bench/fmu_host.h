@@ -31,6 +31,8 @@ typedef struct {
     fmi2GetRealTYPE *GetReal;
     fmi2SetRealTYPE *SetReal;
     fmi2DoStepTYPE *DoStep;
+    fmi2GetFMUstateTYPE *GetFMUstate;
+    fmi2FreeFMUstateTYPE *FreeFMUstate;
 } bh_fmu;
 
 /* Opens the unpacked FMU in dir (modelDescription.xml, binaries/, resources/); 0 or -1. */
