@@ -1,6 +1,7 @@
 /* FMU states as tagged byte images: see fmi_states.h. */
 #include "fmi_states.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +11,12 @@ typedef struct state_blob {
     struct state_blob *prev, *next;  /* the owner's live states */
     fmic_base *owner;
     size_t len;
+    /* raw blobs (fmic_get_fmu_state_raw): data is the FMU's raw form (cap bytes of room);
+       the image is made from it when a host first asks for it */
+    const fmic_state_raw_ops *raw;
+    size_t cap;
+    unsigned char *image;
+    size_t image_len;
     unsigned char data[];
 } state_blob;
 
@@ -34,6 +41,7 @@ static void blob_free(state_blob *s)
     if (s->next)
         s->next->prev = s->prev;
     s->tag = 0;
+    free(s->image);
     free(s);
 }
 
@@ -67,7 +75,44 @@ static state_blob *make_blob(const fmic_base *b, const fmic_state_codec *k)
     }
     s->tag = k->tag;
     s->len = m.len;
+    s->raw = NULL;
+    s->image = NULL;
     return s;
+}
+
+/* The image of a raw blob: envelope, GUID, the FMU's payload from the raw form. */
+static void write_raw_image(const state_blob *s, const fmic_state_codec *k, fmic_writer *w)
+{
+    fmic_seal_begin(w, k->magic, k->version);
+    fmic_w_str(w, k->guid);
+    s->raw->write(s->owner, s->data, s->len, w);
+    fmic_seal_finish(w);
+}
+
+/* The image of s (made and kept for a raw blob); NULL when out of memory. */
+static const unsigned char *image_of(state_blob *s, const fmic_state_codec *k, size_t *len)
+{
+    if (!s->raw) {
+        *len = s->len;
+        return s->data;
+    }
+    if (!s->image) {
+        fmic_writer m = {0};
+        write_raw_image(s, k, &m);
+        unsigned char *img = malloc(m.len ? m.len : 1);
+        if (!img)
+            return NULL;
+        fmic_writer w = {img, m.len, 0, 0};
+        write_raw_image(s, k, &w);
+        if (w.overflow || w.len != m.len) {
+            free(img);
+            return NULL;
+        }
+        s->image = img;
+        s->image_len = m.len;
+    }
+    *len = s->image_len;
+    return s->image;
 }
 
 int fmic_state_open(const fmic_state_codec *k, const void *buf, size_t len, fmic_reader *r,
@@ -95,16 +140,6 @@ static const state_blob *blob_of(fmic_base *b, const fmic_state_codec *k, fmi2FM
     return s;
 }
 
-const void *fmic_state_image(fmic_base *b, const fmic_state_codec *k, fmi2FMUstate st,
-                             const char *fn, size_t *len)
-{
-    const state_blob *s = blob_of(b, k, st, fn);
-    if (!s)
-        return NULL;
-    *len = s->len;
-    return s->data;
-}
-
 /* Hands s to the host in *st, freeing the state of ours it overwrites (the standard lets a
  * host pass a previous state to be reused). */
 static void hand_over(fmic_base *b, const fmic_state_codec *k, state_blob *s, fmi2FMUstate *st)
@@ -116,6 +151,62 @@ static void hand_over(fmic_base *b, const fmic_state_codec *k, state_blob *s, fm
             blob_free(old);
     }
     *st = s;
+}
+
+const void *fmic_state_image(fmic_base *b, const fmic_state_codec *k, fmi2FMUstate st,
+                             const char *fn, size_t *len)
+{
+    state_blob *s = (state_blob *)(uintptr_t)blob_of(b, k, st, fn);
+    if (!s)
+        return NULL;
+    const unsigned char *img = image_of(s, k, len);
+    if (!img)
+        fmic_error(b, "%s: out of memory", fn);
+    return img;
+}
+
+const void *fmic_state_raw(const fmic_state_codec *k, fmi2FMUstate st, size_t *len)
+{
+    const state_blob *s = st;
+    if (!s || s->tag != k->tag || !s->raw)
+        return NULL;
+    *len = s->len;
+    return s->data;
+}
+
+fmi2Status fmic_get_fmu_state_raw(fmi2Component c, const fmic_state_codec *k,
+                                  const fmic_state_raw_ops *ops, fmi2FMUstate *st)
+{
+    fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2GetFMUstate");
+    if (!b)
+        return fmi2Error;
+    if (!st)
+        return fmic_error(b, "fmi2GetFMUstate: FMUstate is NULL");
+    const size_t need = ops->size(b);
+    state_blob *s = *st;
+    if (s && s->tag == k->tag && s->owner == b && s->raw == ops && s->cap >= need) {
+        /* the standard's reuse form: the state is overwritten in place, nothing allocated */
+        free(s->image);
+        s->image = NULL;
+        s->len = need;
+        if (ops->take(b, s->data, need) != 0)
+            return fmic_error(b, "fmi2GetFMUstate: the state could not be taken");
+        return fmi2OK;
+    }
+    s = malloc(sizeof *s + (need ? need : 1));
+    if (!s)
+        return fmic_error(b, "fmi2GetFMUstate: out of memory");
+    s->tag = k->tag;
+    s->raw = ops;
+    s->cap = s->len = need;
+    s->image = NULL;
+    s->owner = b;
+    if (ops->take(b, s->data, need) != 0) {
+        free(s);
+        return fmic_error(b, "fmi2GetFMUstate: the state could not be taken");
+    }
+    hand_over(b, k, s, st);
+    return fmi2OK;
 }
 
 fmi2Status fmic_get_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate *st)
@@ -164,13 +255,9 @@ fmi2Status fmic_serialized_fmu_state_size(fmi2Component c, const fmic_state_code
     fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SerializedFMUstateSize");
     if (!b)
         return fmi2Error;
-    const state_blob *s = blob_of(b, k, st, "fmi2SerializedFMUstateSize");
-    if (!s)
-        return fmi2Error;
     if (!size)
         return fmic_error(b, "fmi2SerializedFMUstateSize: size is NULL");
-    *size = s->len;
-    return fmi2OK;
+    return fmic_state_image(b, k, st, "fmi2SerializedFMUstateSize", size) ? fmi2OK : fmi2Error;
 }
 
 fmi2Status fmic_serialize_fmu_state(fmi2Component c, const fmic_state_codec *k, fmi2FMUstate st,
@@ -179,13 +266,14 @@ fmi2Status fmic_serialize_fmu_state(fmi2Component c, const fmic_state_codec *k, 
     fmic_base *b = fmic_enter(c, FMIC_MASK_FMUstate, "fmi2SerializeFMUstate");
     if (!b)
         return fmi2Error;
-    const state_blob *s = blob_of(b, k, st, "fmi2SerializeFMUstate");
-    if (!s)
+    size_t len;
+    const void *img = fmic_state_image(b, k, st, "fmi2SerializeFMUstate", &len);
+    if (!img)
         return fmi2Error;
-    if (!buf || size < s->len)
+    if (!buf || size < len)
         return fmic_error(b, "fmi2SerializeFMUstate: buffer of %zu bytes, %zu needed",
-                          buf ? size : 0, s->len);
-    memcpy(buf, s->data, s->len);
+                          buf ? size : 0, len);
+    memcpy(buf, img, len);
     return fmi2OK;
 }
 
@@ -211,6 +299,8 @@ fmi2Status fmic_deserialize_fmu_state(fmi2Component c, const fmic_state_codec *k
     memcpy(s->data, buf, len);
     s->tag = k->tag;
     s->len = len;
+    s->raw = NULL;
+    s->image = NULL;
     hand_over(b, k, s, st);
     return fmi2OK;
 }

@@ -22,6 +22,27 @@ typedef struct {
     int (*check)(fmic_base *inst, const void *buf, size_t len, char *err, size_t errlen);
 } fmic_state_codec;
 
+/* A state kept in the FMU's own raw form, for hosts that take a state at every step: taking
+ * one is a copy, into the previous state when the host passes it back (no allocation); the
+ * image (the same as the codec's) is written from the raw form only when a host serializes
+ * it. */
+typedef struct {
+    /* Bytes of the raw form of the instance as it is now. */
+    size_t (*size)(const fmic_base *inst);
+    /* Copies the instance into raw (len = size(), 8-byte aligned); 0 or -1. */
+    int (*take)(const fmic_base *inst, void *raw, size_t len);
+    /* Writes the image payload after the GUID from a raw form; called twice like
+     * fmic_state_codec.write. */
+    void (*write)(const fmic_base *inst, const void *raw, size_t len, fmic_writer *w);
+} fmic_state_raw_ops;
+
+/* fmi2GetFMUstate with states in raw form (instead of fmic_get_fmu_state). */
+fmi2Status fmic_get_fmu_state_raw(fmi2Component c, const fmic_state_codec *k,
+                                  const fmic_state_raw_ops *ops, fmi2FMUstate *st);
+
+/* The raw form of st (NULL: st is an image, or not a state of this codec). */
+const void *fmic_state_raw(const fmic_state_codec *k, fmi2FMUstate st, size_t *len);
+
 /* Opens an image of this codec: envelope and GUID checked; r then reads the payload after
  * the GUID. 0, or -1 with err. */
 int fmic_state_open(const fmic_state_codec *k, const void *buf, size_t len, fmic_reader *r,

@@ -11,6 +11,8 @@
  * to a run that takes no state). The sea state is not stored: it is rebuilt from the wave
  * parameters of the state, and building it is deterministic. */
 #include <limits.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,7 +49,11 @@ typedef struct {
     double clock_offset;
     const unsigned char *snap;
     size_t snap_len;
+    const void *snap_raw; /* or its raw form (a raw state, fmic_state_raw_ops) */
+    size_t snap_raw_len;
 } saved;
+
+static void saved_free(saved *s);
 
 /* The inputs of a step, written and read in one order. */
 #define FMU_STEP_INPUTS(X, in)                                                                   \
@@ -69,61 +75,171 @@ static int has_snapshot(const fmu_instance *I)
     return !I->is_me && !I->restart_pending && integ_snapshot_size(I->integ) > 0;
 }
 
-static void write_state(const fmic_base *b, fmic_writer *w)
+/* The raw form of a state (fmic_state_raw_ops): the parsed form's fields (its pointers
+ * unused), then the coefficient overrides and the integrator's raw snapshot. Taking it is
+ * a few memcpy, so a host may take a state before every step. */
+typedef struct {
+    saved s;
+    size_t ncoef, nthr, integ_len;
+} raw_head;
+
+static size_t pad8(size_t n) { return (n + 7u) & ~(size_t)7u; }
+static unsigned char *raw_coef_set(const raw_head *h) { return (unsigned char *)(uintptr_t)(h + 1); }
+static double *raw_coef_val(const raw_head *h)
 {
-    const fmu_instance *I = (const fmu_instance *)b;
-    fmic_w_u32(w, (uint32_t)I->ncoef);
-    fmic_w_u32(w, (uint32_t)I->nthr);
-    fmic_w_u32(w, (uint32_t)I->base.state);
-    fmic_w_u32(w, (uint32_t)I->is_me);
-#define FMU_W_REAL(field) fmic_w_f64(w, I->vals.field);
-#define FMU_W_INTEGER(field) fmic_w_u32(w, (uint32_t)I->vals.field);
-#define FMU_W_BOOLEAN(field) fmic_w_u32(w, (uint32_t)I->vals.field);
-#define FMU_W_STRING(field) fmic_w_str(w, I->vals.field.s);
+    return (double *)(void *)(raw_coef_set(h) + pad8(h->ncoef));
+}
+static void *raw_integ(const raw_head *h) { return raw_coef_val(h) + h->ncoef; }
+
+/* The image payload of a state in parsed form (coefficient overrides and integrator raw
+ * snapshot given apart). */
+static void write_saved(const saved *s, size_t ncoef, size_t nthr, const unsigned char *coef_set,
+                        const double *coef_val, const void *integ, size_t integ_len,
+                        fmic_writer *w)
+{
+    fmic_w_u32(w, (uint32_t)ncoef);
+    fmic_w_u32(w, (uint32_t)nthr);
+    fmic_w_u32(w, (uint32_t)s->mode);
+    fmic_w_u32(w, (uint32_t)s->is_me);
+#define FMU_W_REAL(field) fmic_w_f64(w, s->vals.field);
+#define FMU_W_INTEGER(field) fmic_w_u32(w, (uint32_t)s->vals.field);
+#define FMU_W_BOOLEAN(field) fmic_w_u32(w, (uint32_t)s->vals.field);
+#define FMU_W_STRING(field) fmic_w_str(w, s->vals.field.s);
 #define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
     FMU_W_##type(field)
 #include "variables.def"
 #undef FMU_VAR
-    fmic_w_bytes(w, I->host_set, FMU_NTABLE);
+    fmic_w_bytes(w, s->host_set, FMU_NTABLE);
     fmic_w_u32(w, VF_COUNT);
     for (int f = 0; f < VF_COUNT; f++)
-        fmic_w_u32(w, (uint32_t)I->enable[f]);
-    for (size_t t = 0; t < I->nthr; t++)
-        fmic_w_f64(w, I->thr_n[t]);
-    fmic_w_bytes(w, I->coef_set, I->ncoef);
-    for (size_t i = 0; i < I->ncoef; i++)
-        fmic_w_f64(w, I->coef_val[i]);
-    fmic_w_f64(w, I->t_start);
-    fmic_w_f64(w, I->t_stop);
-    fmic_w_u32(w, (uint32_t)I->stop_defined);
-    fmic_w_f64(w, I->tolerance);
-    fmic_w_u32(w, (uint32_t)I->tolerance_defined);
-    fmic_w_f64(w, I->t);
+        fmic_w_u32(w, (uint32_t)s->enable[f]);
+    for (size_t t = 0; t < nthr; t++)
+        fmic_w_f64(w, s->thr_n[t]);
+    fmic_w_bytes(w, coef_set, ncoef);
+    for (size_t i = 0; i < ncoef; i++)
+        fmic_w_f64(w, coef_val[i]);
+    fmic_w_f64(w, s->t_start);
+    fmic_w_f64(w, s->t_stop);
+    fmic_w_u32(w, (uint32_t)s->stop_defined);
+    fmic_w_f64(w, s->tolerance);
+    fmic_w_u32(w, (uint32_t)s->tolerance_defined);
+    fmic_w_f64(w, s->t);
     fmic_w_u32(w, VEH_NSTATE);
     for (int i = 0; i < VEH_NSTATE; i++)
-        fmic_w_f64(w, I->x[i]);
-    fmic_w_f64(w, I->last_successful_time);
-    fmic_w_u32(w, (uint32_t)I->init_dirty);
-    fmic_w_bytes(w, I->clamped, CL_COUNT);
-    fmic_w_u32(w, (uint32_t)I->restart_pending);
-    fmic_w_u32(w, (uint32_t)I->inputs_dirty);
-    fmic_w_u32(w, (uint32_t)I->steps_since_input);
-    fmic_w_u32(w, (uint32_t)I->stop_steps);
+        fmic_w_f64(w, s->x[i]);
+    fmic_w_f64(w, s->last_successful_time);
+    fmic_w_u32(w, (uint32_t)s->init_dirty);
+    fmic_w_bytes(w, s->clamped, CL_COUNT);
+    fmic_w_u32(w, (uint32_t)s->restart_pending);
+    fmic_w_u32(w, (uint32_t)s->inputs_dirty);
+    fmic_w_u32(w, (uint32_t)s->steps_since_input);
+    fmic_w_u32(w, (uint32_t)s->stop_steps);
 #define FMU_W_IN(v) fmic_w_f64(w, v)
-    FMU_STEP_INPUTS(FMU_W_IN, I->in_step);
+    FMU_STEP_INPUTS(FMU_W_IN, s->in_step);
 #undef FMU_W_IN
-    fmic_w_f64(w, I->clock_offset);
-    const size_t n = has_snapshot(I) ? integ_snapshot_size(I->integ) : 0;
+    fmic_w_f64(w, s->clock_offset);
+    const size_t n = integ ? integ_snapshot_raw_bytes(integ, integ_len) : 0;
     fmic_w_u64(w, n);
     unsigned char *p = fmic_w_space(w, n);
-    if (n > 0 && p && integ_snapshot_save(I->integ, p, n) != 0)
-        w->overflow = 1; /* cannot happen for a size the integrator gave */
+    if (n > 0 && p && integ_snapshot_raw_serialize(integ, integ_len, p, n) != 0)
+        w->overflow = 1; /* cannot happen for a raw snapshot the integrator took */
+}
+
+static size_t raw_size(const fmic_base *b)
+{
+    const fmu_instance *I = (const fmu_instance *)b;
+    return sizeof(raw_head) + pad8(I->ncoef) + I->ncoef * sizeof(double) +
+           (has_snapshot(I) ? integ_snapshot_raw_size(I->integ) : 0);
+}
+
+static int raw_take(const fmic_base *b, void *raw, size_t len)
+{
+    const fmu_instance *I = (const fmu_instance *)b;
+    raw_head *h = raw;
+    saved *s = &h->s;
+    s->mode = I->base.state;
+    s->is_me = I->is_me;
+    /* the value table without the unused tails of its strings */
+#define FMU_CP_REAL(field) s->vals.field = I->vals.field;
+#define FMU_CP_INTEGER(field) s->vals.field = I->vals.field;
+#define FMU_CP_BOOLEAN(field) s->vals.field = I->vals.field;
+#define FMU_CP_STRING(field) memcpy(s->vals.field.s, I->vals.field.s, strlen(I->vals.field.s) + 1);
+#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_CP_##type(field)
+#include "variables.def"
+#undef FMU_VAR
+    memcpy(s->host_set, I->host_set, sizeof s->host_set);
+    memcpy(s->enable, I->enable, sizeof s->enable);
+    memcpy(s->thr_n, I->thr_n, sizeof s->thr_n);
+    s->coef_set = NULL;
+    s->coef_val = NULL;
+    s->t_start = I->t_start;
+    s->t_stop = I->t_stop;
+    s->tolerance = I->tolerance;
+    s->stop_defined = I->stop_defined;
+    s->tolerance_defined = I->tolerance_defined;
+    s->t = I->t;
+    memcpy(s->x, I->x, sizeof s->x);
+    s->last_successful_time = I->last_successful_time;
+    s->init_dirty = I->init_dirty;
+    memcpy(s->clamped, I->clamped, sizeof s->clamped);
+    s->restart_pending = I->restart_pending;
+    s->inputs_dirty = I->inputs_dirty;
+    s->steps_since_input = I->steps_since_input;
+    s->stop_steps = I->stop_steps;
+    s->in_step = I->in_step;
+    s->clock_offset = I->clock_offset;
+    s->snap = NULL;
+    s->snap_len = 0;
+    s->snap_raw = NULL;
+    s->snap_raw_len = 0;
+    h->ncoef = I->ncoef;
+    h->nthr = I->nthr;
+    memcpy(raw_coef_set(h), I->coef_set, I->ncoef);
+    memcpy(raw_coef_val(h), I->coef_val, I->ncoef * sizeof *I->coef_val);
+    h->integ_len = len - (size_t)((unsigned char *)raw_integ(h) - (unsigned char *)raw);
+    return h->integ_len > 0 ? integ_snapshot_take(I->integ, raw_integ(h), h->integ_len) : 0;
+}
+
+static void raw_write(const fmic_base *b, const void *raw, size_t len, fmic_writer *w)
+{
+    (void)b;
+    (void)len;
+    const raw_head *h = raw;
+    write_saved(&h->s, h->ncoef, h->nthr, raw_coef_set(h), raw_coef_val(h),
+                h->integ_len ? raw_integ(h) : NULL, h->integ_len, w);
+}
+
+static const fmic_state_raw_ops raw_ops = {raw_size, raw_take, raw_write};
+
+/* The parsed form of a raw state of this instance's FMU; 0, or -1 with err. */
+static int saved_of_raw(const fmu_instance *I, const raw_head *h, saved *s, char *err,
+                        size_t errlen)
+{
+    if (h->ncoef != I->ncoef || h->nthr != I->nthr || h->s.is_me != I->is_me) {
+        snprintf(err, errlen, "state of another kind of instance");
+        return -1;
+    }
+    *s = h->s;
+    s->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
+    s->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *s->coef_val);
+    if (!s->coef_set || !s->coef_val) {
+        saved_free(s);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    memcpy(s->coef_set, raw_coef_set(h), I->ncoef);
+    memcpy(s->coef_val, raw_coef_val(h), I->ncoef * sizeof *s->coef_val);
+    s->snap_raw = h->integ_len ? raw_integ(h) : NULL;
+    s->snap_raw_len = h->integ_len;
+    return 0;
 }
 
 static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
 
-static const fmic_state_codec codec = {STATE_MAGIC, STATE_VERSION, fmu_guid, BLOB_TAG,
-                                       write_state, check_state};
+/* (no writer from the instance: every state is taken in raw form, raw_ops) */
+static const fmic_state_codec codec = {STATE_MAGIC, STATE_VERSION, fmu_guid, BLOB_TAG, NULL,
+                                       check_state};
 
 /* A state an instance of this kind can be in (Model Exchange or co-simulation). */
 static int is_mode(uint32_t m, int is_me)
@@ -306,9 +422,12 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
             return -1;
         fmu_update_inputs(I);
         (void)fmu_compute_outputs(I);
-        if (s->snap) {
+        if (s->snap || s->snap_raw) {
             /* the run continues exactly where the state was taken */
-            if (integ_snapshot_restore(I->integ, s->snap, s->snap_len) != 0) {
+            const int rc = s->snap_raw
+                               ? integ_snapshot_restore_raw(I->integ, s->snap_raw, s->snap_raw_len)
+                               : integ_snapshot_restore(I->integ, s->snap, s->snap_len);
+            if (rc != 0) {
                 snprintf(err, errlen, "%s", integ_error(I->integ));
                 return -1;
             }
@@ -339,7 +458,7 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     fmu_instance *I = fmu_of(c);
     const int exact = I && has_snapshot(I);
-    fmi2Status st = fmic_get_fmu_state(c, &codec, FMUstate);
+    fmi2Status st = fmic_get_fmu_state_raw(c, &codec, &raw_ops, FMUstate);
     /* without a snapshot, the original continues from this point exactly as a replay from
        the state will: with a restart */
     if (st == fmi2OK && !exact)
@@ -353,13 +472,19 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
     if (!I)
         return fmi2Error;
     size_t len;
-    const void *buf = fmic_state_image(&I->base, &codec, FMUstate, "fmi2SetFMUstate", &len);
-    if (!buf)
-        return fmi2Error;
     saved s;
     char err[1024];
-    if (parse_state(I, buf, len, &s, err, sizeof err) != 0)
-        return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
+    const raw_head *h = fmic_state_raw(&codec, FMUstate, &len);
+    if (h) {
+        if (saved_of_raw(I, h, &s, err, sizeof err) != 0)
+            return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
+    } else {
+        const void *buf = fmic_state_image(&I->base, &codec, FMUstate, "fmi2SetFMUstate", &len);
+        if (!buf)
+            return fmi2Error;
+        if (parse_state(I, buf, len, &s, err, sizeof err) != 0)
+            return fmic_error(&I->base, "fmi2SetFMUstate: %s", err);
+    }
     int rc = apply_state(I, &s, err, sizeof err);
     saved_free(&s);
     if (rc != 0)

@@ -41,6 +41,9 @@ struct integrator {
     /* counters of the CVODE runs before the last restart (CVodeReInit zeroes them) */
     integ_stats acc;
     size_t snap_len;  /* bytes of an exact snapshot of the current run (integ_snapshot.c) */
+    size_t raw_len;   /* bytes of its raw form */
+    unsigned char *scratch; /* room for the largest snapshot (restoring a raw one) */
+    size_t scratch_len;
     char err[256];
 };
 
@@ -51,5 +54,8 @@ int integ_start_run(integrator *it, double t, const double *x);
 /* Sets snap_len for the current dimension and method and, for a CVODE memory just
  * initialised (fresh), zeroes its work space (integ_snapshot.c). */
 void integ_snapshot_measure(integrator *it, int fresh);
+
+/* Bytes of the largest snapshot of an integrator of n_max states (0: no snapshots). */
+size_t integ_snapshot_max_bytes(size_t n_max);
 
 #endif

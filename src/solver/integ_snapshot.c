@@ -52,9 +52,10 @@ _Static_assert(sizeof(realtype) == 8 && sizeof(long) == 8 && sizeof(sunindextype
 #define SNAP_HEAD 4                                   /* magic, version, n, lmm */
 
 /* Passes, in this order: the reading passes store into their target from SNAP_SHADOW on. */
-enum { SNAP_COUNT, SNAP_SAVE, SNAP_VERIFY, SNAP_SHADOW, SNAP_LOAD };
+enum { SNAP_COUNT, SNAP_TAKE, SNAP_SAVE, SNAP_VERIFY, SNAP_SHADOW, SNAP_LOAD };
 
-/* One pass over a snapshot: COUNT only measures it, SAVE writes the live values, VERIFY
+/* One pass over a snapshot: COUNT only measures it, TAKE copies only the vectors' contents
+ * into a raw snapshot (raw_snap, whose structures are copied whole), SAVE writes the live values, VERIFY
  * compares the structural values with the live ones, SHADOW reads into copies (vectors only
  * checked), LOAD into the live integrator (structural values compared, not written). Every
  * field is one 8-byte slot; a vector is n of them. */
@@ -66,14 +67,34 @@ typedef struct {
     size_t n;     /* vector length */
     int mismatch; /* VERIFY, LOAD: a structural value differs from the live one */
     size_t xt_pos; /* where the state at t (the wrapper's x_t) is */
+    unsigned char *raw; /* TAKE: written; SAVE: read instead of the vectors (raw_snap data) */
+    size_t rpos;        /* bytes of raw used */
+    long pivot_flag;    /* SAVE from raw: the dense solver's last flag */
 } cur;
 
 /* The pass reads or writes the live integrator's vectors and matrices. */
-static int live(const cur *c) { return c->mode == SNAP_SAVE || c->mode == SNAP_LOAD; }
+static int live(const cur *c)
+{
+    return (c->mode == SNAP_SAVE && !c->raw) || c->mode == SNAP_LOAD || c->mode == SNAP_TAKE;
+}
+
+/* TAKE: n bytes from src to the raw data; SAVE from raw: the next n bytes of it. */
+static const unsigned char *raw_span(cur *c, const void *src, size_t n)
+{
+    unsigned char *p = c->raw ? c->raw + c->rpos : NULL;
+    if (p && c->mode == SNAP_TAKE) {
+        if (src)
+            memcpy(p, src, n);
+        else
+            memset(p, 0, n);
+    }
+    c->rpos += n;
+    return p;
+}
 
 static int slot(cur *c, void *v)
 {
-    if (c->mode == SNAP_COUNT) {
+    if (c->mode == SNAP_COUNT || c->mode == SNAP_TAKE) {
         c->pos += 8;
         return 0;
     }
@@ -149,10 +170,25 @@ static void x_reals(cur *c, realtype *v, size_t k)
  * the history or the weights, which must be finite numbers (work space may hold anything). */
 static void x_data_as(cur *c, realtype *d, int finite)
 {
-    if (c->mode == SNAP_COUNT) {
-        c->pos += 8 * c->n;
+    if (c->mode == SNAP_TAKE) {
+        /* a plain loop: a few numbers each, where a memcpy call would cost more */
+        realtype *dst = (realtype *)(void *)(c->raw + c->rpos);
+        if (d)
+            for (size_t i = 0; i < c->n; i++)
+                dst[i] = d[i];
+        else
+            for (size_t i = 0; i < c->n; i++)
+                dst[i] = 0.0;
+        c->rpos += 8 * c->n;
         return;
     }
+    if (c->mode == SNAP_COUNT) {
+        c->pos += 8 * c->n;
+        raw_span(c, d, 8 * c->n);
+        return;
+    }
+    if (c->raw && c->mode == SNAP_SAVE)
+        d = (realtype *)(uintptr_t)raw_span(c, NULL, 8 * c->n);
     if (c->mode == SNAP_VERIFY) {
         if (c->pos + 8 * c->n > c->len)
             c->bad = 1;
@@ -188,13 +224,13 @@ static void x_data(cur *c, realtype *d) { x_data_as(c, d, 1); }
 /* A work vector. */
 static void x_vec(cur *c, N_Vector v)
 {
-    x_data_as(c, v && live(c) ? N_VGetArrayPointer(v) : NULL, 0);
+    x_data_as(c, v && live(c) ? NV_DATA_S(v) : NULL, 0);
 }
 
 /* A vector of the method's history or the error weights. */
 static void x_vec_finite(cur *c, N_Vector v)
 {
-    x_data_as(c, v && live(c) ? N_VGetArrayPointer(v) : NULL, 1);
+    x_data_as(c, v && live(c) ? NV_DATA_S(v) : NULL, 1);
 }
 
 /* A dense n x n matrix (n columns of n). */
@@ -208,8 +244,16 @@ static void x_mat(cur *c, SUNMatrix A)
 static void x_pivots(cur *c, SUNLinearSolver LS)
 {
     SUNLinearSolverContent_Dense d = LS && live(c) ? LS->content : NULL;
+    if (c->mode == SNAP_COUNT || c->mode == SNAP_TAKE) {
+        c->pos += 8 * (c->n + 1);
+        raw_span(c, d ? d->pivots : NULL, 8 * c->n);
+        return;
+    }
+    const unsigned char *rp = c->raw && c->mode == SNAP_SAVE ? raw_span(c, NULL, 8 * c->n) : NULL;
     for (size_t i = 0; i < c->n; i++) {
         int64_t t = d ? (int64_t)d->pivots[i] : 0;
+        if (rp)
+            memcpy(&t, rp + 8 * i, 8);
         if (!slot(c, &t) || c->mode < SNAP_SHADOW)
             continue;
         if (t < 0 || (uint64_t)t >= c->n)
@@ -217,7 +261,7 @@ static void x_pivots(cur *c, SUNLinearSolver LS)
         else if (d)
             d->pivots[i] = (sunindextype)t;
     }
-    int64_t lf = d ? (int64_t)d->last_flag : 0;
+    int64_t lf = d ? (int64_t)d->last_flag : c->raw ? c->pivot_flag : 0;
     if (slot(c, &lf) && d && c->mode == SNAP_LOAD)
         d->last_flag = (sunindextype)lf;
 }
@@ -250,8 +294,6 @@ static void x_wrapper(cur *c, integrator *it)
     x_long(c, &it->acc.nrestarts);
     x_long(c, &it->acc.nswitches);
     x_real(c, &it->acc.last_h);
-    c->xt_pos = c->pos;
-    x_data(c, live(c) ? it->x_t : NULL);
 }
 
 /* CVODE's memory: every field that is not a pointer. */
@@ -355,7 +397,15 @@ static void x_cvode(cur *c, CVodeMem cv)
     x_fixed(c, &cv->proj_enabled);
     x_bool(c, &cv->proj_applied);
     x_fixed(c, &cv->cv_usefused);
-    /* the vectors: Nordsieck history zn[0..qmax_alloc], error weights, correction, work */
+}
+
+/* The vectors, in one order: the wrapper's state at t; CVODE's Nordsieck history
+ * zn[0..qmax_alloc], error weights, correction and work space; the linear solver's work
+ * vectors, Newton matrix, Jacobian and pivots; the nonlinear solver's vectors. */
+static void x_vectors(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls, int lmm)
+{
+    c->xt_pos = c->pos;
+    x_data(c, live(c) ? it->x_t : NULL);
     for (int j = 0; j <= cv->cv_qmax_alloc && j < L_MAX; j++) {
         if (j <= cv->cv_q)
             x_vec_finite(c, cv->cv_zn[j]);
@@ -369,6 +419,21 @@ static void x_cvode(cur *c, CVodeMem cv)
     x_vec(c, cv->cv_vtemp1);
     x_vec(c, cv->cv_vtemp2);
     x_vec(c, cv->cv_vtemp3);
+    if (lmm == CV_BDF) {
+        x_vec(c, ls->ytemp);
+        x_vec(c, ls->x);
+        x_mat(c, ls->A);
+        x_mat(c, ls->savedJ);
+        x_pivots(c, ls->LS);
+        x_vec(c, ((struct _SUNNonlinearSolverContent_Newton *)nls)->delta);
+    } else {
+        struct _SUNNonlinearSolverContent_FixedPoint *fp = nls;
+        x_vec(c, fp->yprev);
+        x_vec(c, fp->gy);
+        x_vec(c, fp->fold);
+        x_vec(c, fp->gold);
+        x_vec(c, fp->delta);
+    }
 }
 
 /* The linear solver interface of the BDF runs: Newton matrix, Jacobian, their ages. */
@@ -395,11 +460,6 @@ static void x_ls(cur *c, CVLsMem ls)
     x_fixed(c, &ls->jtimesDQ);
     x_fixed(c, &ls->user_linsys);
     x_int(c, &ls->last_flag);
-    x_vec(c, ls->ytemp);
-    x_vec(c, ls->x);
-    x_mat(c, ls->A);
-    x_mat(c, ls->savedJ);
-    x_pivots(c, ls->LS);
 }
 
 /* The nonlinear solver: Newton (BDF) or fixed-point iteration (Adams). */
@@ -410,7 +470,6 @@ static void x_newton(cur *c, struct _SUNNonlinearSolverContent_Newton *nw)
     x_int(c, &nw->maxiters);
     x_long(c, &nw->niters);
     x_long(c, &nw->nconvfails);
-    x_vec(c, nw->delta);
 }
 
 static void x_fixedpoint(cur *c, struct _SUNNonlinearSolverContent_FixedPoint *fp)
@@ -422,17 +481,13 @@ static void x_fixedpoint(cur *c, struct _SUNNonlinearSolverContent_FixedPoint *f
     x_int(c, &fp->maxiters);
     x_long(c, &fp->niters);
     x_long(c, &fp->nconvfails);
-    x_vec(c, fp->yprev);
-    x_vec(c, fp->gy);
-    x_vec(c, fp->fold);
-    x_vec(c, fp->gold);
-    x_vec(c, fp->delta);
 }
 
 /* The highest order CVODE's memory is allocated for with each method (integrator.c). */
 static int qmax_of(int lmm) { return lmm == CV_BDF ? BDF_Q_MAX : INTEG_ADAMS_MAXORD; }
 
-/* Everything after the header, for the method lmm. */
+/* Everything after the header, for the method lmm: the numbers, then the vectors (which
+ * alone a TAKE pass visits). */
 static void x_body(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls, int lmm)
 {
     x_wrapper(c, it);
@@ -443,10 +498,12 @@ static void x_body(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls, i
     } else {
         x_fixedpoint(c, nls);
     }
+    x_vectors(c, it, cv, ls, nls, lmm);
 }
 
-/* Bytes of a snapshot of dimension n with the method lmm. */
-static size_t snap_bytes(size_t n, int lmm)
+/* Bytes of a snapshot of dimension n with the method lmm; *raw_data: bytes of the vectors'
+ * contents in a raw snapshot (may be NULL). */
+static size_t snap_measure(size_t n, int lmm, size_t *raw_data)
 {
     struct CVodeMemRec cv;
     struct CVLsMemRec ls;
@@ -459,10 +516,34 @@ static size_t snap_bytes(size_t n, int lmm)
     memset(&fp, 0, sizeof fp);
     memset(&w, 0, sizeof w);
     cv.cv_qmax_alloc = qmax_of(lmm);
-    cur c = {NULL, 0, 8 * SNAP_HEAD, SNAP_COUNT, 0, n, 0, 0};
+    cur c = {NULL, 0, 8 * SNAP_HEAD, SNAP_COUNT, 0, n, 0, 0, NULL, 0, 0};
     x_body(&c, &w, &cv, &ls, lmm == CV_BDF ? (void *)&nw : (void *)&fp, lmm);
+    if (raw_data)
+        *raw_data = c.rpos;
     return c.pos;
 }
+
+static size_t snap_bytes(size_t n, int lmm) { return snap_measure(n, lmm, NULL); }
+
+/* A raw snapshot: the structures copied whole (their pointers are never used), then the
+ * contents of the vectors, matrices and pivots in the order of x_body. Taking one is a few
+ * memcpy; it becomes a snapshot (bytes) only when it is serialized or restored. */
+typedef struct {
+    uint64_t magic;
+    size_t n, len;
+    int lmm;
+    long pivot_flag;
+    integrator w;
+    struct CVodeMemRec cv;
+    struct CVLsMemRec ls;
+    union {
+        struct _SUNNonlinearSolverContent_Newton nw;
+        struct _SUNNonlinearSolverContent_FixedPoint fp;
+    } nls;
+} raw_snap;
+
+/* Raw snapshots are laid out in caller memory aligned for raw_snap. */
+_Static_assert(sizeof(raw_snap) % 8 == 0, "raw data follows the structures at 8 bytes");
 
 /* The nonlinear solver CVODE runs with, if it is the one the method should have. */
 static void *nls_content(CVodeMem cv, int lmm)
@@ -528,7 +609,9 @@ static void zero_work(integrator *it)
 
 void integ_snapshot_measure(integrator *it, int fresh)
 {
-    it->snap_len = it->n > 0 ? snap_bytes(it->n, it->lmm) : 0;
+    size_t data = 0;
+    it->snap_len = it->n > 0 ? snap_measure(it->n, it->lmm, &data) : 0;
+    it->raw_len = it->n > 0 ? sizeof(raw_snap) + data : 0;
     if (fresh && it->cvode)
         zero_work(it);
 }
@@ -547,7 +630,7 @@ int integ_snapshot_save(const integrator *it, void *buf, size_t len)
     if (!nls || (it->lmm == CV_BDF && !cv->cv_lmem))
         return -1;
     integrator *w = (integrator *)it; /* a SAVE pass only reads */
-    cur c = {buf, len, 0, SNAP_SAVE, 0, it->n, 0, 0};
+    cur c = {buf, len, 0, SNAP_SAVE, 0, it->n, 0, 0, NULL, 0, 0};
     uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, it->n, (uint64_t)it->lmm};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
@@ -598,7 +681,7 @@ typedef struct {
 static int snap_check(const integrator *it, const void *buf, size_t len, snap_info *si,
                       char *err, size_t errlen)
 {
-    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_SHADOW, 0, 0, 0, 0};
+    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_SHADOW, 0, 0, 0, 0, NULL, 0, 0};
     uint64_t head[SNAP_HEAD] = {0};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
@@ -655,7 +738,7 @@ int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
         return -1;
     const size_t n = si.n;
     const int lmm = si.lmm;
-    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_VERIFY, 0, n, 0, 0};
+    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_VERIFY, 0, n, 0, 0, NULL, 0, 0};
     /* 2. CVODE's memory made for that dimension and method, set up as a first step would */
     if (n != it->n && integ_set_dimension(it, n) != 0)
         return -1;
@@ -711,6 +794,88 @@ int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
     return 0;
 }
 
+size_t integ_snapshot_raw_size(const integrator *it)
+{
+    return it->initialised && it->cvode ? it->raw_len : 0;
+}
+
+size_t integ_snapshot_max_bytes(size_t n_max)
+{
+    return n_max > 0 ? snap_bytes(n_max, CV_BDF) : 0;
+}
+
+int integ_snapshot_take(const integrator *it, void *raw, size_t len)
+{
+    if (!it->initialised || !it->cvode || len != it->raw_len || len == 0)
+        return -1;
+    CVodeMem cv = it->cvode;
+    void *nls = nls_content(cv, it->lmm);
+    CVLsMem ls = cv->cv_lmem;
+    if (!nls || (it->lmm == CV_BDF && !ls))
+        return -1;
+    raw_snap *r = raw;
+    r->magic = SNAP_MAGIC;
+    r->n = it->n;
+    r->len = len;
+    r->lmm = it->lmm;
+    r->w = *it;
+    r->cv = *cv;
+    if (it->lmm == CV_BDF) {
+        r->ls = *ls;
+        r->nls.nw = *(struct _SUNNonlinearSolverContent_Newton *)nls;
+        SUNLinearSolverContent_Dense d = ls->LS ? ls->LS->content : NULL;
+        r->pivot_flag = d ? (long)d->last_flag : 0;
+    } else {
+        r->nls.fp = *(struct _SUNNonlinearSolverContent_FixedPoint *)nls;
+        r->pivot_flag = 0;
+    }
+    cur c = {NULL, 0, 0, SNAP_TAKE, 0, it->n, 0, 0, (unsigned char *)raw + sizeof *r, 0, 0};
+    x_vectors(&c, (integrator *)(uintptr_t)it, cv, ls, nls, it->lmm);
+    return sizeof *r + c.rpos == len ? 0 : -1;
+}
+
+/* The raw snapshot raw of len bytes, if it is one. */
+static const raw_snap *raw_of(const void *raw, size_t len)
+{
+    const raw_snap *r = raw;
+    if (!raw || len < sizeof *r || r->magic != SNAP_MAGIC || r->len != len)
+        return NULL;
+    return r;
+}
+
+size_t integ_snapshot_raw_bytes(const void *raw, size_t len)
+{
+    const raw_snap *r = raw_of(raw, len);
+    return r ? snap_bytes(r->n, r->lmm) : 0;
+}
+
+int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t buflen)
+{
+    const raw_snap *r = raw_of(raw, len);
+    if (!r || buflen != snap_bytes(r->n, r->lmm))
+        return -1;
+    /* a SAVE pass over the copied structures; the vectors come from the raw data */
+    raw_snap *m = (raw_snap *)(uintptr_t)r;
+    cur c = {buf, buflen, 0, SNAP_SAVE, 0, r->n, 0, 0,
+             (unsigned char *)(uintptr_t)raw + sizeof *r, 0, r->pivot_flag};
+    uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, r->n, (uint64_t)r->lmm};
+    for (int i = 0; i < SNAP_HEAD; i++)
+        slot(&c, &head[i]);
+    x_body(&c, &m->w, &m->cv, &m->ls, &m->nls, r->lmm);
+    return c.bad || c.pos != buflen || sizeof *r + c.rpos != len ? -1 : 0;
+}
+
+int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len)
+{
+    const size_t n = integ_snapshot_raw_bytes(raw, len);
+    if (n == 0 || n > it->scratch_len || !it->scratch ||
+        integ_snapshot_raw_serialize(raw, len, it->scratch, n) != 0) {
+        snprintf(it->err, sizeof it->err, "not a raw integrator snapshot of this build");
+        return -1;
+    }
+    return integ_snapshot_restore(it, it->scratch, n);
+}
+
 #else /* no CVODE internals in this build */
 
 int integ_snapshot_exact(const char **why)
@@ -725,6 +890,7 @@ void integ_snapshot_measure(integrator *it, int fresh)
 {
     (void)fresh;
     it->snap_len = 0;
+    it->raw_len = 0;
 }
 
 size_t integ_snapshot_size(const integrator *it)
@@ -754,6 +920,50 @@ int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char
 int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
 {
     (void)buf;
+    (void)len;
+    snprintf(it->err, sizeof it->err, "this build takes no integrator snapshots");
+    return -1;
+}
+
+size_t integ_snapshot_raw_size(const integrator *it)
+{
+    (void)it;
+    return 0;
+}
+
+size_t integ_snapshot_max_bytes(size_t n_max)
+{
+    (void)n_max;
+    return 0;
+}
+
+int integ_snapshot_take(const integrator *it, void *raw, size_t len)
+{
+    (void)it;
+    (void)raw;
+    (void)len;
+    return -1;
+}
+
+size_t integ_snapshot_raw_bytes(const void *raw, size_t len)
+{
+    (void)raw;
+    (void)len;
+    return 0;
+}
+
+int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t buflen)
+{
+    (void)raw;
+    (void)len;
+    (void)buf;
+    (void)buflen;
+    return -1;
+}
+
+int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len)
+{
+    (void)raw;
     (void)len;
     snprintf(it->err, sizeof it->err, "this build takes no integrator snapshots");
     return -1;

@@ -183,6 +183,10 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
     what = solver_alloc(it, n);
     if (what)
         goto fail;
+    it->scratch_len = integ_snapshot_max_bytes(n);
+    what = "calloc";
+    if (it->scratch_len > 0 && !(it->scratch = calloc(1, it->scratch_len)))
+        goto fail;
     what = "CVodeCreate";
     if (cvode_create(it, CV_ADAMS) != 0)
         goto fail;
@@ -199,6 +203,7 @@ void integ_free(integrator *it)
         return;
     solver_free(it);
     free(it->x_t);
+    free(it->scratch);
     if (it->sunctx)
         SUNContext_Free(&it->sunctx);
     free(it);

@@ -148,6 +148,26 @@ size_t integ_snapshot_size(const integrator *it);
 /* Writes the snapshot into buf (len = integ_snapshot_size); allocates nothing. 0 or -1. */
 int integ_snapshot_save(const integrator *it, void *buf, size_t len);
 
+/* Raw snapshots: the same state, taken with a few memcpy (the structures whole, the
+ * vectors' contents) for a host that takes a state at every step; they become snapshot
+ * bytes only when serialized or restored. Bytes integ_snapshot_take needs now (0 as for
+ * integ_snapshot_size). */
+size_t integ_snapshot_raw_size(const integrator *it);
+
+/* Copies the integrator's state into raw (len = integ_snapshot_raw_size, 8-byte aligned);
+ * allocates nothing. 0 or -1. */
+int integ_snapshot_take(const integrator *it, void *raw, size_t len);
+
+/* Bytes of the snapshot a raw snapshot of len bytes serializes to (0: not a raw snapshot). */
+size_t integ_snapshot_raw_bytes(const void *raw, size_t len);
+
+/* Writes the snapshot of a raw one into buf (buflen = integ_snapshot_raw_bytes). 0 or -1. */
+int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t buflen);
+
+/* integ_snapshot_restore from a raw snapshot (through the integrator's own scratch room:
+ * no allocation). 0, or -1 with integ_error(). */
+int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len);
+
 /* Checks a snapshot without changing anything: 0, or -1 with err. */
 int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char *err,
                          size_t errlen);

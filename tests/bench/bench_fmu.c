@@ -683,7 +683,7 @@ int main(int argc, char **argv)
             profile = argv[++i];
         else {
             fprintf(stderr, "usage: %s [--fmu DIR] [--quick] [--instances N] "
-                    "[--profile manoeuvre|closed-loop|idle]\n", argv[0]);
+                    "[--profile manoeuvre|closed-loop|rollback|idle]\n", argv[0]);
             return 2;
         }
     }
@@ -698,6 +698,7 @@ int main(int argc, char **argv)
     if (profile) {
         fmu_run r;
         double us;
+        b.rollback = strcmp(profile, "rollback") == 0;
         int rc = strcmp(profile, "idle") == 0 ? bench_idle(&b, &us)
                  : fly_fresh(&b, RTOL, 0.0, &r, strcmp(profile, "closed-loop") == 0);
         if (rc == 0 && strcmp(profile, "idle") != 0)
