@@ -381,16 +381,51 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
 }
 
 /* Applies a parsed state. On failure the instance goes to the error state. */
+/* A mode in which the instance's prepared parameters are built from its values. */
+static int is_built_mode(int m)
+{
+    return m == FMIC_STEP_COMPLETE || m == FMIC_STEP_FAILED || m == FMIC_EVENT_MODE ||
+           m == FMIC_CT_MODE || m == FMIC_TERMINATED || m == FMIC_ERROR;
+}
+
+/* 1 when s has the parameters the instance runs with (coefficient overrides, switches, every
+ * parameter value; none can change after initialization): its working coefficient set and
+ * prepared parameters then stay, and restoring costs about what a step does. */
+static int same_parameters(const fmu_instance *I, const saved *s)
+{
+    if (!is_built_mode(s->mode) || !is_built_mode(I->base.state) || I->init_dirty ||
+        s->init_dirty || memcmp(I->coef_set, s->coef_set, I->ncoef) != 0 ||
+        memcmp(I->coef_val, s->coef_val, I->ncoef * sizeof *I->coef_val) != 0 ||
+        memcmp(I->enable, s->enable, sizeof I->enable) != 0 ||
+        memcmp(I->host_set, s->host_set, sizeof I->host_set) != 0)
+        return 0;
+    int same = 1;
+#define FMU_EQ_REAL(f) same &= memcmp(&I->vals.f, &s->vals.f, sizeof I->vals.f) == 0;
+#define FMU_EQ_INTEGER(f) same &= I->vals.f == s->vals.f;
+#define FMU_EQ_BOOLEAN(f) same &= I->vals.f == s->vals.f;
+#define FMU_EQ_STRING(f) same &= strcmp(I->vals.f.s, s->vals.f.s) == 0;
+#define FMU_EQ_PARAMETER(type, f) FMU_EQ_##type(f)
+#define FMU_EQ_CALCULATED_PARAMETER(type, f)
+#define FMU_EQ_INPUT(type, f)
+#define FMU_EQ_OUTPUT(type, f)
+#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_EQ_##caus(type, field)
+#include "variables.def"
+#undef FMU_VAR
+    return same;
+}
+
 static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
 {
     const int file_changed = strcmp(s->vals.coefficient_file.s, I->vals.coefficient_file.s) != 0;
+    const int same = same_parameters(I, s);
     unsigned char *old_set = I->coef_set;
     double *old_val = I->coef_val;
     I->coef_set = s->coef_set;
     I->coef_val = s->coef_val;
     coeffset *base = file_changed ? fmu_load_coeffset(I, s->vals.coefficient_file.s, err, errlen)
                                   : I->cs_base;
-    if (!base || fmu_adopt_coeffset(I, base, err, errlen) != 0) {
+    if (!same && (!base || fmu_adopt_coeffset(I, base, err, errlen) != 0)) {
         I->coef_set = old_set;
         I->coef_val = old_val;
         return -1;
@@ -415,10 +450,9 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     I->inputs_dirty = 0;
     I->outputs_stale = 0;
     I->renorm_pending = 0;
-    if (s->mode == FMIC_STEP_COMPLETE || s->mode == FMIC_STEP_FAILED ||
-        s->mode == FMIC_EVENT_MODE || s->mode == FMIC_CT_MODE ||
-        s->mode == FMIC_TERMINATED || s->mode == FMIC_ERROR) {
-        if (fmu_build_params(I, err, errlen) != 0 || fmu_configure_solver(I, err, errlen) != 0)
+    if (is_built_mode(s->mode)) {
+        if ((!same && fmu_build_params(I, err, errlen) != 0) ||
+            fmu_configure_solver(I, err, errlen) != 0)
             return -1;
         fmu_update_inputs(I);
         (void)fmu_compute_outputs(I);

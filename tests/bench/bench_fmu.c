@@ -197,8 +197,9 @@ static int fly_median(bench *b, int reps, int every_step, fmu_run *r)
 
 /* ---- 1d. a rollback host: an FMU state before every step --------------------------------- */
 /* Speed of the rollback host over the plain one (median of runs, interleaved so that both
- * see the same CPU); same_end: 1 when both end bit-identically. */
-static int bench_rollback(bench *b, double *ratio, int *same_end)
+ * see the same CPU); same_end: 1 when both end bit-identically; set_ratio: fmi2SetFMUstate
+ * + the same step of 0.05 s (at t = 10 s, repeated) over the plain host's mean step. */
+static int bench_rollback(bench *b, double *ratio, int *same_end, double *set_ratio)
 {
     const int reps = b->quick ? 1 : 5;
     double plain[MAX_REPS], roll[MAX_REPS];
@@ -217,11 +218,31 @@ static int bench_rollback(bench *b, double *ratio, int *same_end)
     }
     const double tp = bench_median(plain, (size_t)reps), tr = bench_median(roll, (size_t)reps);
     *ratio = tp / tr;
+    /* fmi2SetFMUstate followed by the same step, against the plain host's mean step */
+    bh_log log = {0};
+    const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
+    fmi2Component c = start(b, &cb, "repeat", RTOL, 0.0, b->t_end, 0);
+    fmi2FMUstate st = NULL;
+    const int nrep = b->quick ? 200 : 5000;
+    double t_rep = NAN;
+    if (c && b->f.DoStep(c, 0.0, 10.0, fmi2True) == fmi2OK && b->f.GetFMUstate(c, &st) == fmi2OK) {
+        const double t0 = bench_now();
+        int ok = 1;
+        for (int k = 0; k < nrep && ok; k++)
+            ok = b->f.SetFMUstate(c, st) == fmi2OK && b->f.DoStep(c, 10.0, MAN_DT, fmi2True) == fmi2OK;
+        t_rep = ok ? (bench_now() - t0) / nrep : NAN;
+        b->f.FreeFMUstate(c, &st);
+    }
+    if (c)
+        b->f.FreeInstance(c);
+    *set_ratio = t_rep / (tp / (double)rp.dosteps);
     *same_end = memcmp(rp.out, rr.out, sizeof rp.out) == 0;
     printf("\n[1d] rollback host: fmi2GetFMUstate (into the same state) before every DoStep, "
            "median of %d\n", reps);
     printf("    plain %.4f s, rollback %.4f s: speed ratio %.3f; end point %s\n", tp, tr, *ratio,
            *same_end ? "bit-identical" : "DIFFERENT");
+    printf("    fmi2SetFMUstate + the same step: %.3f us, %.2f x the plain host's mean step\n",
+           1e6 * t_rep, *set_ratio);
     if (!*same_end)
         b->failed = 1;
     return 0;
@@ -723,9 +744,9 @@ int main(int argc, char **argv)
     if (ok)
         bench_pinned(&b, &pinned);
     bench_closed_loop(&b, &cl_xrt, &cl_steps);
-    double rb_ratio = NAN;
+    double rb_ratio = NAN, rb_set = NAN;
     int rb_same = 0;
-    bench_rollback(&b, &rb_ratio, &rb_same);
+    bench_rollback(&b, &rb_ratio, &rb_same, &rb_set);
     bench_idle(&b, &idle_us);
     bench_instantiate(&b, &init_ms);
     bench_instances(&b, ninst, &inst);
@@ -756,6 +777,7 @@ int main(int argc, char **argv)
     bench_row_info("x real time, inputs set every step", cl_xrt, "x", "CVODE stops at each point");
     bench_row("rollback host / plain host speed", rb_ratio, "", TARGET_ROLLBACK, 0);
     bench_row_info("  rollback host ends bit-identically", rb_same, "", "must be 1");
+    bench_row_info("  SetFMUstate + step / plain step", rb_set, "", "issue 15: <= 1");
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);

@@ -99,6 +99,7 @@ int bh_open(bh_fmu *f, const char *dir, char *err, size_t errlen)
         {"fmi2SetReal", (void **)&f->SetReal},
         {"fmi2DoStep", (void **)&f->DoStep},
         {"fmi2GetFMUstate", (void **)&f->GetFMUstate},
+        {"fmi2SetFMUstate", (void **)&f->SetFMUstate},
         {"fmi2FreeFMUstate", (void **)&f->FreeFMUstate},
     };
     for (size_t i = 0; i < sizeof fns / sizeof fns[0]; i++) {

@@ -32,6 +32,7 @@ typedef struct {
     fmi2SetRealTYPE *SetReal;
     fmi2DoStepTYPE *DoStep;
     fmi2GetFMUstateTYPE *GetFMUstate;
+    fmi2SetFMUstateTYPE *SetFMUstate;
     fmi2FreeFMUstateTYPE *FreeFMUstate;
 } bh_fmu;
 

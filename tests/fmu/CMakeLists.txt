@@ -50,3 +50,15 @@ add_test(NAME fmu.guid COMMAND ${CMAKE_COMMAND} -DMDGEN=$<TARGET_FILE:mdgen>
 # Exact FMU states need a build with CVODE's internals (src/solver/CMakeLists.txt); the test
 # says why it skips otherwise.
 set_tests_properties(fmu.exact_state PROPERTIES SKIP_RETURN_CODE 77 LABELS "fmu;state")
+
+# The same under valgrind memcheck (the snapshot copies CVODE's memory: no read of an
+# uninitialised or freed byte, no leak).
+find_program(AUV_VALGRIND valgrind)
+if(AUV_VALGRIND AND TARGET fmutest_exact_state AND NOT AUV_SANITIZE)
+  add_test(NAME fmu.valgrind_exact_state
+           COMMAND ${AUV_VALGRIND} --error-exitcode=1 --leak-check=full
+                   --errors-for-leak-kinds=definite,indirect --track-origins=yes
+                   $<TARGET_FILE:fmutest_exact_state>)
+  set_tests_properties(fmu.valgrind_exact_state PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+                       LABELS "fmu;state;valgrind;slow")
+endif()

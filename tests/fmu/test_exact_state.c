@@ -1,14 +1,15 @@
 /* FMU states that change nothing: a run that takes states at random points (and a rollback
  * host that restores the state it just took before every step) is bit-identical to a run
  * that takes none; a replay from any of those states is bit-identical to the original
- * continuation in the same instance, in a second instance, and after serialization into a
- * fresh one. Twice: the Adams path with a controller's small commands at every point, and
+ * continuation in the same instance, in a second instance, after serialization into a
+ * fresh one, and in another process (this program run again with --replay). Twice: the Adams path with a controller's small commands at every point, and
  * a stiff fin actuator that sends the integrator to BDF with Newton iteration (Jacobian,
  * Newton matrix and their ages in the state). The reference is the run without states:
  * every output compared byte for byte. Needs exact snapshots (a build with SUNDIALS' source
  * tree); otherwise it is skipped with the reason. */
 #include <math.h>
 #include <stdint.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,6 +73,65 @@ static int same_from(const double *ref, const double *rec, int k0)
     return memcmp(ref + off, rec + off, ((size_t)NSTEP * NOUT - off) * sizeof *ref) == 0;
 }
 
+/* Child process: deserializes the state in file into a fresh instance, runs from step k
+ * and writes the outputs of all steps (zeros before k) to out. */
+static int replay_child(const char *file, int k, const char *out)
+{
+    FILE *f = fopen(file, "rb");
+    if (!f)
+        return 1;
+    static fmi2Byte buf[1 << 20];
+    const size_t n = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    const size_t bytes = (size_t)NSTEP * NOUT * sizeof(double);
+    double *rec = calloc(1, bytes);
+    fmud_log log = {0};
+    fmi2CallbackFunctions cb = FMUD_CALLBACKS(&log);
+    fmi2Component c = fmud_instantiate(&F, "child", &cb, 0);
+    fmi2FMUstate d = NULL;
+    int ok = rec && c && F.DeSerializeFMUstate(c, buf, n, &d) == fmi2OK &&
+             F.SetFMUstate(c, d) == fmi2OK && run(c, k, rec);
+    FILE *o = ok ? fopen(out, "wb") : NULL;
+    ok = o && fwrite(rec, 1, bytes, o) == bytes;
+    if (o)
+        ok &= fclose(o) == 0;
+    if (!ok)
+        fprintf(stderr, "replay child: %s\n", log.text);
+    F.FreeFMUstate(c, &d);
+    F.FreeInstance(c);
+    free(rec);
+    return ok ? 0 : 1;
+}
+
+/* Replays the serialized state buf (taken before step k) in another process; 1 if its
+ * outputs are ref's. */
+static int replay_elsewhere(const fmi2Byte *buf, size_t sz, int k, const double *ref)
+{
+    char self[1024], in[64], out[64], cmd[1400];
+    const ssize_t m = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (m <= 0)
+        return 0;
+    self[m] = '\0';
+    snprintf(in, sizeof in, "exact_state_%ld_in.bin", (long)getpid());
+    snprintf(out, sizeof out, "exact_state_%ld_out.bin", (long)getpid());
+    FILE *f = fopen(in, "wb");
+    int ok = f && fwrite(buf, 1, sz, f) == sz;
+    if (f)
+        ok &= fclose(f) == 0;
+    snprintf(cmd, sizeof cmd, "'%s' --replay %s %d %s", self, in, k, out);
+    ok = ok && system(cmd) == 0;
+    const size_t bytes = (size_t)NSTEP * NOUT * sizeof(double);
+    double *rec = malloc(bytes);
+    f = ok && rec ? fopen(out, "rb") : NULL;
+    ok = f && fread(rec, 1, bytes, f) == bytes && same_from(ref, rec, k);
+    if (f)
+        fclose(f);
+    free(rec);
+    remove(in);
+    remove(out);
+    return ok;
+}
+
 static void scenario(int stiff)
 {
     const char *what = stiff ? "stiff (BDF)" : "Adams";
@@ -132,6 +192,9 @@ static void scenario(int stiff)
         CHECK(d && F.SetFMUstate(c3, d) == fmi2OK && run(c3, k, rec) && same_from(ref, rec, k),
               "%s: replay from step %d after serialization is bit-identical: %s", what, k,
               log.text);
+        if (i == 0)
+            CHECK(buf && replay_elsewhere(buf, sz, k, ref),
+                  "%s: replay from step %d in another process is bit-identical", what, k);
         F.FreeFMUstate(c3, &d);
         free(buf);
     }
@@ -145,7 +208,7 @@ static void scenario(int stiff)
     free(rec);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     const char *why = "";
     if (!integ_snapshot_exact(&why)) {
@@ -161,6 +224,8 @@ int main(void)
     for (size_t i = 0; i < F.nvars; i++)
         if (strcmp(F.vars[i].causality, "output") == 0)
             OUT[NOUT++] = F.vars[i].vr;
+    if (argc == 5 && strcmp(argv[1], "--replay") == 0)
+        return replay_child(argv[2], atoi(argv[3]), argv[4]);
     scenario(0);
     scenario(1);
     fmud_close(&F);
