@@ -55,6 +55,29 @@ typedef struct {
 
 static void saved_free(saved *s);
 
+/* What a state holds of the instance's run, copied between instance and parsed form as
+ * FMU_RUN_FIELDS(FMU_COPY, to, from); the stepping state (cosim.c) applies only with an
+ * integrator snapshot. */
+#define FMU_COPY(to, from, f)                                                                    \
+    do {                                                                                          \
+        _Static_assert(sizeof (to)->f == sizeof (from)->f, "same field in both: " #f);          \
+        memcpy(&(to)->f, &(from)->f, sizeof (to)->f);                                             \
+    } while (0)
+#define FMU_RUN_FIELDS(X, to, from)                                                             \
+    do {                                                                                          \
+        X(to, from, host_set); X(to, from, enable); X(to, from, thr_n);                          \
+        X(to, from, t_start); X(to, from, t_stop); X(to, from, stop_defined);                    \
+        X(to, from, tolerance); X(to, from, tolerance_defined); X(to, from, t);                  \
+        X(to, from, x); X(to, from, last_successful_time); X(to, from, clamped);                 \
+        X(to, from, init_dirty);                                                                  \
+    } while (0)
+#define FMU_STEP_FIELDS(X, to, from)                                                            \
+    do {                                                                                          \
+        X(to, from, restart_pending); X(to, from, inputs_dirty);                                 \
+        X(to, from, steps_since_input); X(to, from, stop_steps); X(to, from, in_step);           \
+        X(to, from, clock_offset);                                                                \
+    } while (0)
+
 /* The inputs of a step, written and read in one order. */
 #define FMU_STEP_INPUTS(X, in)                                                                   \
     do {                                                                                          \
@@ -168,27 +191,10 @@ static int raw_take(const fmic_base *b, void *raw, size_t len)
     FMU_CP_##type(field)
 #include "variables.def"
 #undef FMU_VAR
-    memcpy(s->host_set, I->host_set, sizeof s->host_set);
-    memcpy(s->enable, I->enable, sizeof s->enable);
-    memcpy(s->thr_n, I->thr_n, sizeof s->thr_n);
+    FMU_RUN_FIELDS(FMU_COPY, s, I);
+    FMU_STEP_FIELDS(FMU_COPY, s, I);
     s->coef_set = NULL;
     s->coef_val = NULL;
-    s->t_start = I->t_start;
-    s->t_stop = I->t_stop;
-    s->tolerance = I->tolerance;
-    s->stop_defined = I->stop_defined;
-    s->tolerance_defined = I->tolerance_defined;
-    s->t = I->t;
-    memcpy(s->x, I->x, sizeof s->x);
-    s->last_successful_time = I->last_successful_time;
-    s->init_dirty = I->init_dirty;
-    memcpy(s->clamped, I->clamped, sizeof s->clamped);
-    s->restart_pending = I->restart_pending;
-    s->inputs_dirty = I->inputs_dirty;
-    s->steps_since_input = I->steps_since_input;
-    s->stop_steps = I->stop_steps;
-    s->in_step = I->in_step;
-    s->clock_offset = I->clock_offset;
     s->snap = NULL;
     s->snap_len = 0;
     s->snap_raw = NULL;
@@ -212,6 +218,19 @@ static void raw_write(const fmic_base *b, const void *raw, size_t len, fmic_writ
 
 static const fmic_state_raw_ops raw_ops = {raw_size, raw_take, raw_write};
 
+/* Room for the coefficient overrides in s; 0, or -1 with err (s then freed). */
+static int saved_alloc_coefs(const fmu_instance *I, saved *s, char *err, size_t errlen)
+{
+    s->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
+    s->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *s->coef_val);
+    if (!s->coef_set || !s->coef_val) {
+        saved_free(s);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
 /* The parsed form of a raw state of this instance's FMU; 0, or -1 with err. */
 static int saved_of_raw(const fmu_instance *I, const raw_head *h, saved *s, char *err,
                         size_t errlen)
@@ -221,13 +240,8 @@ static int saved_of_raw(const fmu_instance *I, const raw_head *h, saved *s, char
         return -1;
     }
     *s = h->s;
-    s->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
-    s->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *s->coef_val);
-    if (!s->coef_set || !s->coef_val) {
-        saved_free(s);
-        snprintf(err, errlen, "out of memory");
+    if (saved_alloc_coefs(I, s, err, errlen) != 0)
         return -1;
-    }
     memcpy(s->coef_set, raw_coef_set(h), I->ncoef);
     memcpy(s->coef_val, raw_coef_val(h), I->ncoef * sizeof *s->coef_val);
     s->snap_raw = h->integ_len ? raw_integ(h) : NULL;
@@ -307,13 +321,8 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
         s->enable[f] = fmic_r_u32(&r) != 0;
     for (size_t t = 0; t < I->nthr; t++)
         s->thr_n[t] = fmic_r_f64(&r);
-    s->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
-    s->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *s->coef_val);
-    if (!s->coef_set || !s->coef_val) {
-        saved_free(s);
-        snprintf(err, errlen, "out of memory");
+    if (saved_alloc_coefs(I, s, err, errlen) != 0)
         return -1;
-    }
     fmic_r_bytes(&r, s->coef_set, I->ncoef);
     for (size_t i = 0; i < I->ncoef; i++)
         s->coef_val[i] = fmic_r_f64(&r);
@@ -433,19 +442,7 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     s->coef_set = old_set;  /* freed with s */
     s->coef_val = old_val;
     I->vals = s->vals;
-    memcpy(I->host_set, s->host_set, sizeof I->host_set);
-    memcpy(I->enable, s->enable, sizeof I->enable);
-    memcpy(I->thr_n, s->thr_n, sizeof I->thr_n);
-    I->t_start = s->t_start;
-    I->t_stop = s->t_stop;
-    I->stop_defined = s->stop_defined;
-    I->tolerance = s->tolerance;
-    I->tolerance_defined = s->tolerance_defined;
-    I->t = s->t;
-    memcpy(I->x, s->x, sizeof I->x);
-    I->last_successful_time = s->last_successful_time;
-    memcpy(I->clamped, s->clamped, sizeof I->clamped);
-    I->init_dirty = s->init_dirty;
+    FMU_RUN_FIELDS(FMU_COPY, I, s);
     I->restart_pending = 1;
     I->inputs_dirty = 0;
     I->outputs_stale = 0;
@@ -465,12 +462,7 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
                 snprintf(err, errlen, "%s", integ_error(I->integ));
                 return -1;
             }
-            I->restart_pending = 0;
-            I->inputs_dirty = s->inputs_dirty;
-            I->steps_since_input = s->steps_since_input;
-            I->stop_steps = s->stop_steps;
-            I->in_step = s->in_step;
-            I->clock_offset = s->clock_offset;
+            FMU_STEP_FIELDS(FMU_COPY, I, s); /* restart_pending is 0 with a snapshot */
         }
     } else {
         I->init_dirty = 1;
