@@ -41,6 +41,38 @@ if(AUV_SYSTEM_DEPS)
   set(AUV_DEPS_FMU_SOURCES "")
   set(AUV_DEPS_LICENSES "")
   set(AUV_DEPS_IDENTITY "system libraries: libxml2 ${AUV_SYS_LIBXML2_VERSION}, SUNDIALS (libsundials-dev)")
+  # CVODE's private headers, for exact FMU states (src/solver/integ_snapshot.c): those of the
+  # Debian source package of exactly the installed libsundials-dev (downloaded like the
+  # sources above, or from -DAUV_DEPS_SOURCES), unpacked only. Without them FMU states
+  # restart CVODE.
+  set(AUV_SUNDIALS_SOURCE_DIR "" CACHE INTERNAL "")
+  execute_process(COMMAND dpkg-query -W "-f=\${Version}" libsundials-dev
+                  OUTPUT_VARIABLE _sysver RESULT_VARIABLE _rc ERROR_QUIET)
+  set(_dl ${_deps_dir}/download)
+  if(AUV_DEPS_SOURCES)
+    set(_dl ${AUV_DEPS_SOURCES})
+  endif()
+  set(_dsc ${_dl}/sundials_${_sysver}.dsc)
+  if(_rc EQUAL 0 AND NOT EXISTS ${_dsc} AND NOT AUV_DEPS_SOURCES)
+    execute_process(COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/apt-source.sh ${_dl} sundials
+                    RESULT_VARIABLE _dl_rc OUTPUT_QUIET ERROR_QUIET)
+  endif()
+  find_program(AUV_DPKG_SOURCE dpkg-source)
+  if(_rc EQUAL 0 AND EXISTS ${_dsc} AND AUV_DPKG_SOURCE)
+    set(_src ${_deps_dir}/src/sundials)
+    if(NOT EXISTS ${_src}/src/cvode/cvode_impl.h)
+      file(REMOVE_RECURSE ${_src})
+      file(MAKE_DIRECTORY ${_deps_dir}/src)
+      execute_process(COMMAND ${AUV_DPKG_SOURCE} --no-check -x ${_dsc} ${_src}
+                      RESULT_VARIABLE _x_rc OUTPUT_QUIET ERROR_QUIET)
+    endif()
+    if(EXISTS ${_src}/src/cvode/cvode_impl.h)
+      set(AUV_SUNDIALS_SOURCE_DIR ${_src} CACHE INTERNAL "")
+    endif()
+  else()
+    message(STATUS "deps: no source package sundials ${_sysver} (the installed libsundials-dev) "
+      "for CVODE's private headers")
+  endif()
   return()
 endif()
 

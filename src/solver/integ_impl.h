@@ -44,7 +44,9 @@ struct integrator {
     size_t raw_len;   /* bytes of its raw form */
     unsigned char *scratch; /* room for the largest snapshot (restoring a raw one) */
     size_t scratch_len;
-    char err[256];
+    const void **snap_src;  /* where a raw snapshot copies each vector from, in its order */
+    size_t snap_nsrc;
+    char err[256];    /* last: a raw snapshot copies what comes before it */
 };
 
 /* Starts a CVODE run at (t, x) with the method the stiffness flag asks for (the work of
@@ -55,7 +57,9 @@ int integ_start_run(integrator *it, double t, const double *x);
  * initialised (fresh), zeroes its work space (integ_snapshot.c). */
 void integ_snapshot_measure(integrator *it, int fresh);
 
-/* Bytes of the largest snapshot of an integrator of n_max states (0: no snapshots). */
+/* Bytes of the largest snapshot of an integrator of n_max states (0: no snapshots), and
+ * the most vectors a raw one copies. */
 size_t integ_snapshot_max_bytes(size_t n_max);
+size_t integ_snapshot_max_vectors(size_t n_max);
 
 #endif

@@ -9,8 +9,9 @@
  * and costs a few kilobytes of memcpy. The price is that the layout of those structures
  * must be exactly the one of the SUNDIALS release compiled in: this file refuses to build
  * against any other release (the check below), and it is compiled with the internals only
- * when the build has SUNDIALS' source tree (src/solver/CMakeLists.txt); otherwise it
- * provides no snapshots and the callers restart CVODE as before.
+ * when the build has SUNDIALS' source tree (src/solver/CMakeLists.txt: the one built from
+ * source, or the source package of the system's library); otherwise it provides no
+ * snapshots and the callers restart CVODE as before.
  *
  * Only numbers are copied, never pointers: the vectors' contents, the scalars, the
  * matrices, the pivots. A snapshot is checked completely (ranges of every integer that
@@ -19,6 +20,7 @@
 #include "integ_impl.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -54,8 +56,8 @@ _Static_assert(sizeof(realtype) == 8 && sizeof(long) == 8 && sizeof(sunindextype
 /* Passes, in this order: the reading passes store into their target from SNAP_SHADOW on. */
 enum { SNAP_COUNT, SNAP_TAKE, SNAP_SAVE, SNAP_VERIFY, SNAP_SHADOW, SNAP_LOAD };
 
-/* One pass over a snapshot: COUNT only measures it, TAKE copies only the vectors' contents
- * into a raw snapshot (raw_snap, whose structures are copied whole), SAVE writes the live values, VERIFY
+/* One pass over a snapshot: COUNT only measures it, TAKE lists where the vectors' contents
+ * are (a raw snapshot copies them after its structures, raw_snap), SAVE writes the live values, VERIFY
  * compares the structural values with the live ones, SHADOW reads into copies (vectors only
  * checked), LOAD into the live integrator (structural values compared, not written). Every
  * field is one 8-byte slot; a vector is n of them. */
@@ -70,6 +72,8 @@ typedef struct {
     unsigned char *raw; /* TAKE: written; SAVE: read instead of the vectors (raw_snap data) */
     size_t rpos;        /* bytes of raw used */
     long pivot_flag;    /* SAVE from raw: the dense solver's last flag */
+    const void **list;  /* TAKE: where the n numbers of each vector are, in order */
+    size_t nlist;
 } cur;
 
 /* The pass reads or writes the live integrator's vectors and matrices. */
@@ -77,6 +81,9 @@ static int live(const cur *c)
 {
     return (c->mode == SNAP_SAVE && !c->raw) || c->mode == SNAP_LOAD || c->mode == SNAP_TAKE;
 }
+
+/* TAKE: how many vectors (of n numbers) a raw snapshot copies at most. */
+#define SNAP_MAX_VECTORS(n_max) (2 * L_MAX + 16 + 2 * (n_max))
 
 /* TAKE: n bytes from src to the raw data; SAVE from raw: the next n bytes of it. */
 static const unsigned char *raw_span(cur *c, const void *src, size_t n)
@@ -171,15 +178,9 @@ static void x_reals(cur *c, realtype *v, size_t k)
 static void x_data_as(cur *c, realtype *d, int finite)
 {
     if (c->mode == SNAP_TAKE) {
-        /* a plain loop: a few numbers each, where a memcpy call would cost more */
-        realtype *dst = (realtype *)(void *)(c->raw + c->rpos);
-        if (d)
-            for (size_t i = 0; i < c->n; i++)
-                dst[i] = d[i];
-        else
-            for (size_t i = 0; i < c->n; i++)
-                dst[i] = 0.0;
-        c->rpos += 8 * c->n;
+        if (c->nlist < c->len) /* len: the list's room */
+            c->list[c->nlist] = d; /* the vector a raw snapshot copies, in this order */
+        c->nlist++;
         return;
     }
     if (c->mode == SNAP_COUNT) {
@@ -244,9 +245,15 @@ static void x_mat(cur *c, SUNMatrix A)
 static void x_pivots(cur *c, SUNLinearSolver LS)
 {
     SUNLinearSolverContent_Dense d = LS && live(c) ? LS->content : NULL;
-    if (c->mode == SNAP_COUNT || c->mode == SNAP_TAKE) {
+    if (c->mode == SNAP_TAKE) {
+        if (c->nlist < c->len)
+            c->list[c->nlist] = d ? d->pivots : NULL;
+        c->nlist++;
+        return;
+    }
+    if (c->mode == SNAP_COUNT) {
         c->pos += 8 * (c->n + 1);
-        raw_span(c, d ? d->pivots : NULL, 8 * c->n);
+        raw_span(c, NULL, 8 * c->n);
         return;
     }
     const unsigned char *rp = c->raw && c->mode == SNAP_SAVE ? raw_span(c, NULL, 8 * c->n) : NULL;
@@ -516,7 +523,7 @@ static size_t snap_measure(size_t n, int lmm, size_t *raw_data)
     memset(&fp, 0, sizeof fp);
     memset(&w, 0, sizeof w);
     cv.cv_qmax_alloc = qmax_of(lmm);
-    cur c = {NULL, 0, 8 * SNAP_HEAD, SNAP_COUNT, 0, n, 0, 0, NULL, 0, 0};
+    cur c = {NULL, 0, 8 * SNAP_HEAD, SNAP_COUNT, 0, n, 0, 0, NULL, 0, 0, NULL, 0};
     x_body(&c, &w, &cv, &ls, lmm == CV_BDF ? (void *)&nw : (void *)&fp, lmm);
     if (raw_data)
         *raw_data = c.rpos;
@@ -612,6 +619,16 @@ void integ_snapshot_measure(integrator *it, int fresh)
     size_t data = 0;
     it->snap_len = it->n > 0 ? snap_measure(it->n, it->lmm, &data) : 0;
     it->raw_len = it->n > 0 ? sizeof(raw_snap) + data : 0;
+    /* where a raw snapshot copies the vectors from: fixed for this CVODE memory */
+    it->snap_nsrc = 0;
+    CVodeMem cv = it->cvode;
+    void *nls = cv ? nls_content(cv, it->lmm) : NULL;
+    if (cv && nls && it->snap_src && (it->lmm != CV_BDF || cv->cv_lmem)) {
+        cur c = {NULL, SNAP_MAX_VECTORS(it->n_max), 0, SNAP_TAKE, 0, it->n, 0, 0, NULL, 0, 0,
+                 it->snap_src, 0};
+        x_vectors(&c, it, cv, cv->cv_lmem, nls, it->lmm);
+        it->snap_nsrc = c.nlist <= c.len && 8 * it->n * c.nlist == data ? c.nlist : 0;
+    }
     if (fresh && it->cvode)
         zero_work(it);
 }
@@ -630,7 +647,7 @@ int integ_snapshot_save(const integrator *it, void *buf, size_t len)
     if (!nls || (it->lmm == CV_BDF && !cv->cv_lmem))
         return -1;
     integrator *w = (integrator *)it; /* a SAVE pass only reads */
-    cur c = {buf, len, 0, SNAP_SAVE, 0, it->n, 0, 0, NULL, 0, 0};
+    cur c = {buf, len, 0, SNAP_SAVE, 0, it->n, 0, 0, NULL, 0, 0, NULL, 0};
     uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, it->n, (uint64_t)it->lmm};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
@@ -681,7 +698,7 @@ typedef struct {
 static int snap_check(const integrator *it, const void *buf, size_t len, snap_info *si,
                       char *err, size_t errlen)
 {
-    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_SHADOW, 0, 0, 0, 0, NULL, 0, 0};
+    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_SHADOW, 0, 0, 0, 0, NULL, 0, 0, NULL, 0};
     uint64_t head[SNAP_HEAD] = {0};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
@@ -738,7 +755,7 @@ int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
         return -1;
     const size_t n = si.n;
     const int lmm = si.lmm;
-    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_VERIFY, 0, n, 0, 0, NULL, 0, 0};
+    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_VERIFY, 0, n, 0, 0, NULL, 0, 0, NULL, 0};
     /* 2. CVODE's memory made for that dimension and method, set up as a first step would */
     if (n != it->n && integ_set_dimension(it, n) != 0)
         return -1;
@@ -804,6 +821,8 @@ size_t integ_snapshot_max_bytes(size_t n_max)
     return n_max > 0 ? snap_bytes(n_max, CV_BDF) : 0;
 }
 
+size_t integ_snapshot_max_vectors(size_t n_max) { return SNAP_MAX_VECTORS(n_max); }
+
 int integ_snapshot_take(const integrator *it, void *raw, size_t len)
 {
     if (!it->initialised || !it->cvode || len != it->raw_len || len == 0)
@@ -818,7 +837,8 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len)
     r->n = it->n;
     r->len = len;
     r->lmm = it->lmm;
-    r->w = *it;
+    memcpy(&r->w, it, offsetof(integrator, err)); /* the message is not state */
+    r->w.err[0] = '\0';
     r->cv = *cv;
     if (it->lmm == CV_BDF) {
         r->ls = *ls;
@@ -829,9 +849,22 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len)
         r->nls.fp = *(struct _SUNNonlinearSolverContent_FixedPoint *)nls;
         r->pivot_flag = 0;
     }
-    cur c = {NULL, 0, 0, SNAP_TAKE, 0, it->n, 0, 0, (unsigned char *)raw + sizeof *r, 0, 0};
-    x_vectors(&c, (integrator *)(uintptr_t)it, cv, ls, nls, it->lmm);
-    return sizeof *r + c.rpos == len ? 0 : -1;
+    /* the vectors listed by integ_snapshot_measure, n numbers each, as plain words */
+    unsigned char *dst = (unsigned char *)raw + sizeof *r;
+    const size_t n = it->n;
+    for (size_t v = 0; v < it->snap_nsrc; v++, dst += 8 * n) {
+        const unsigned char *src = it->snap_src[v];
+        if (!src) {
+            memset(dst, 0, 8 * n);
+            continue;
+        }
+        for (size_t i = 0; i < n; i++) {
+            uint64_t w;
+            memcpy(&w, src + 8 * i, 8);
+            memcpy(dst + 8 * i, &w, 8);
+        }
+    }
+    return sizeof *r + 8 * n * it->snap_nsrc == len ? 0 : -1;
 }
 
 /* The raw snapshot raw of len bytes, if it is one. */
@@ -857,7 +890,7 @@ int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t 
     /* a SAVE pass over the copied structures; the vectors come from the raw data */
     raw_snap *m = (raw_snap *)(uintptr_t)r;
     cur c = {buf, buflen, 0, SNAP_SAVE, 0, r->n, 0, 0,
-             (unsigned char *)(uintptr_t)raw + sizeof *r, 0, r->pivot_flag};
+             (unsigned char *)(uintptr_t)raw + sizeof *r, 0, r->pivot_flag, NULL, 0};
     uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, r->n, (uint64_t)r->lmm};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
@@ -881,8 +914,8 @@ int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len)
 int integ_snapshot_exact(const char **why)
 {
     if (why)
-        *why = "built without SUNDIALS' source tree (-DAUV_SYSTEM_DEPS=ON): CVODE's private "
-               "structures are unknown, so an FMU state restarts CVODE";
+        *why = "built without CVODE's private headers (no SUNDIALS source tree): its "
+               "structures are unknown here, so an FMU state restarts CVODE";
     return 0;
 }
 
@@ -932,6 +965,12 @@ size_t integ_snapshot_raw_size(const integrator *it)
 }
 
 size_t integ_snapshot_max_bytes(size_t n_max)
+{
+    (void)n_max;
+    return 0;
+}
+
+size_t integ_snapshot_max_vectors(size_t n_max)
 {
     (void)n_max;
     return 0;

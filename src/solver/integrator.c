@@ -187,6 +187,9 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
     what = "calloc";
     if (it->scratch_len > 0 && !(it->scratch = calloc(1, it->scratch_len)))
         goto fail;
+    if (it->scratch_len > 0 &&
+        !(it->snap_src = calloc(integ_snapshot_max_vectors(n), sizeof *it->snap_src)))
+        goto fail;
     what = "CVodeCreate";
     if (cvode_create(it, CV_ADAMS) != 0)
         goto fail;
@@ -204,6 +207,7 @@ void integ_free(integrator *it)
     solver_free(it);
     free(it->x_t);
     free(it->scratch);
+    free(it->snap_src);
     if (it->sunctx)
         SUNContext_Free(&it->sunctx);
     free(it);

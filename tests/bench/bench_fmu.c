@@ -225,9 +225,14 @@ static int bench_rollback(bench *b, double *ratio, int *same_end, double *set_ra
     fmi2FMUstate st = NULL;
     const int nrep = b->quick ? 200 : 5000;
     double t_rep = NAN;
+    double t_get = NAN;
     if (c && b->f.DoStep(c, 0.0, 10.0, fmi2True) == fmi2OK && b->f.GetFMUstate(c, &st) == fmi2OK) {
-        const double t0 = bench_now();
+        double t0 = bench_now();
         int ok = 1;
+        for (int k = 0; k < nrep && ok; k++)
+            ok = b->f.GetFMUstate(c, &st) == fmi2OK;
+        t_get = ok ? (bench_now() - t0) / nrep : NAN;
+        t0 = bench_now();
         for (int k = 0; k < nrep && ok; k++)
             ok = b->f.SetFMUstate(c, st) == fmi2OK && b->f.DoStep(c, 10.0, MAN_DT, fmi2True) == fmi2OK;
         t_rep = ok ? (bench_now() - t0) / nrep : NAN;
@@ -241,8 +246,9 @@ static int bench_rollback(bench *b, double *ratio, int *same_end, double *set_ra
            "median of %d\n", reps);
     printf("    plain %.4f s, rollback %.4f s: speed ratio %.3f; end point %s\n", tp, tr, *ratio,
            *same_end ? "bit-identical" : "DIFFERENT");
-    printf("    fmi2SetFMUstate + the same step: %.3f us, %.2f x the plain host's mean step\n",
-           1e6 * t_rep, *set_ratio);
+    printf("    fmi2GetFMUstate into the same state alone: %.3f us; fmi2SetFMUstate + the same "
+           "step: %.3f us, %.2f x the plain host's mean step (%.3f us)\n", 1e6 * t_get,
+           1e6 * t_rep, *set_ratio, 1e6 * tp / (double)rp.dosteps);
     if (!*same_end)
         b->failed = 1;
     return 0;
