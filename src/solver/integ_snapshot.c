@@ -849,11 +849,15 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len)
         r->nls.fp = *(struct _SUNNonlinearSolverContent_FixedPoint *)nls;
         r->pivot_flag = 0;
     }
-    /* the vectors listed by integ_snapshot_measure, n numbers each, as plain words */
+    /* the vectors listed by integ_snapshot_measure, n numbers each, as plain words. The
+       history columns zn[q+1..qmax-1] are dead: CVODE writes each before it reads it (an
+       order increase sets the new column from zero or from the correction saved in
+       zn[qmax]), so they are stored as zeros */
     unsigned char *dst = (unsigned char *)raw + sizeof *r;
     const size_t n = it->n;
+    const size_t dead0 = 1 + (size_t)cv->cv_q + 1, dead1 = 1 + (size_t)cv->cv_qmax_alloc;
     for (size_t v = 0; v < it->snap_nsrc; v++, dst += 8 * n) {
-        const unsigned char *src = it->snap_src[v];
+        const unsigned char *src = v >= dead0 && v < dead1 ? NULL : it->snap_src[v];
         if (!src) {
             memset(dst, 0, 8 * n);
             continue;
