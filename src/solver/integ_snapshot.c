@@ -421,26 +421,23 @@ static void x_vectors(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls
     }
     x_vec_finite(c, cv->cv_ewt);
     x_vec(c, cv->cv_acor);
-    x_vec(c, cv->cv_tempv);
-    x_vec(c, cv->cv_ftemp);
-    x_vec(c, cv->cv_vtemp1);
-    x_vec(c, cv->cv_vtemp2);
-    x_vec(c, cv->cv_vtemp3);
+    /* work space that every step writes before it reads it (the nonlinear solvers' iterates,
+       the linear solver's right-hand side and solution, CVODE's temporaries): its place is
+       kept, its contents are not state */
+    for (int k = 0; k < 5; k++)
+        x_data_as(c, NULL, 0);
     if (lmm == CV_BDF) {
-        x_vec(c, ls->ytemp);
-        x_vec(c, ls->x);
+        x_data_as(c, NULL, 0); /* ls->ytemp */
+        x_data_as(c, NULL, 0); /* ls->x */
         x_mat(c, ls->A);
         x_mat(c, ls->savedJ);
         x_pivots(c, ls->LS);
-        x_vec(c, ((struct _SUNNonlinearSolverContent_Newton *)nls)->delta);
+        x_data_as(c, NULL, 0); /* the Newton update */
     } else {
-        struct _SUNNonlinearSolverContent_FixedPoint *fp = nls;
-        x_vec(c, fp->yprev);
-        x_vec(c, fp->gy);
-        x_vec(c, fp->fold);
-        x_vec(c, fp->gold);
-        x_vec(c, fp->delta);
+        for (int k = 0; k < 5; k++) /* the fixed-point iterates (no acceleration: m = 0) */
+            x_data_as(c, NULL, 0);
     }
+    (void)nls;
 }
 
 /* The linear solver interface of the BDF runs: Newton matrix, Jacobian, their ages. */
