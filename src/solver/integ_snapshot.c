@@ -14,7 +14,8 @@
  * snapshots and the callers restart CVODE as before.
  *
  * Only numbers are copied, never pointers: the vectors' contents, the scalars, the
- * matrices, the pivots. A snapshot is checked completely (ranges of every integer that
+ * matrices, the pivots; of the work space that every step writes before it reads it, only
+ * its place (as zeros). A snapshot is checked completely (ranges of every integer that
  * indexes memory, finiteness of every number) before anything of the live integrator
  * changes, so bytes from outside cannot make CVODE read beyond its arrays. */
 #include "integ_impl.h"
@@ -635,23 +636,6 @@ size_t integ_snapshot_size(const integrator *it)
     return it->initialised && it->cvode ? it->snap_len : 0;
 }
 
-int integ_snapshot_save(const integrator *it, void *buf, size_t len)
-{
-    if (!it->initialised || !it->cvode || len != it->snap_len || len == 0)
-        return -1;
-    CVodeMem cv = it->cvode;
-    void *nls = nls_content(cv, it->lmm);
-    if (!nls || (it->lmm == CV_BDF && !cv->cv_lmem))
-        return -1;
-    integrator *w = (integrator *)it; /* a SAVE pass only reads */
-    cur c = {buf, len, 0, SNAP_SAVE, 0, it->n, 0, 0, NULL, 0, 0, NULL, 0};
-    uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, it->n, (uint64_t)it->lmm};
-    for (int i = 0; i < SNAP_HEAD; i++)
-        slot(&c, &head[i]);
-    x_body(&c, w, cv, cv->cv_lmem, nls, it->lmm);
-    return c.bad || c.pos != len ? -1 : 0;
-}
-
 /* What a SHADOW pass read must be for CVODE to run from it without reading beyond its
  * arrays; NULL, or what is wrong. */
 static const char *shadow_wrong(const integrator *w, const struct CVodeMemRec *cv, int lmm,
@@ -931,14 +915,6 @@ size_t integ_snapshot_size(const integrator *it)
 {
     (void)it;
     return 0;
-}
-
-int integ_snapshot_save(const integrator *it, void *buf, size_t len)
-{
-    (void)it;
-    (void)buf;
-    (void)len;
-    return -1;
 }
 
 int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char *err,

@@ -140,13 +140,10 @@ void integ_get_stats(const integrator *it, integ_stats *s);
 /* 1 when this build takes exact snapshots; 0 with the reason in why (may be NULL). */
 int integ_snapshot_exact(const char **why);
 
-/* Bytes integ_snapshot_save needs for the integrator as it is now: a function of the
- * dimension and the method only; 0 when there is nothing to take (not started, or no exact
- * snapshots in this build). */
+/* Bytes of a snapshot of the integrator as it is now (what integ_snapshot_raw_serialize
+ * writes): a function of the dimension and the method only; 0 when there is nothing to take
+ * (not started, or no exact snapshots in this build). */
 size_t integ_snapshot_size(const integrator *it);
-
-/* Writes the snapshot into buf (len = integ_snapshot_size); allocates nothing. 0 or -1. */
-int integ_snapshot_save(const integrator *it, void *buf, size_t len);
 
 /* Raw snapshots: the same state, taken with a few memcpy (the structures whole, the
  * vectors' contents) for a host that takes a state at every step; they become snapshot

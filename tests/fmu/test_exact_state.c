@@ -192,9 +192,21 @@ static void scenario(int stiff)
         CHECK(d && F.SetFMUstate(c3, d) == fmi2OK && run(c3, k, rec) && same_from(ref, rec, k),
               "%s: replay from step %d after serialization is bit-identical: %s", what, k,
               log.text);
-        if (i == 0)
+        if (i == 0) {
             CHECK(buf && replay_elsewhere(buf, sz, k, ref),
                   "%s: replay from step %d in another process is bit-identical", what, k);
+            /* a state of the previous format (version 3, which restarted CVODE) is refused
+               with a message naming both versions */
+            fmi2FMUstate old = NULL;
+            uint32_t v3 = 3;
+            fmud_log_clear(&log);
+            if (buf && sz > 12) {
+                memcpy(buf + 8, &v3, sizeof v3);
+                CHECK(F.DeSerializeFMUstate(c3, buf, sz, &old) == fmi2Error && !old &&
+                          strstr(log.text, "version 3, this FMU reads version 4"),
+                      "%s: a version-3 state is refused by version: %s", what, log.text);
+            }
+        }
         F.FreeFMUstate(c3, &d);
         free(buf);
     }
