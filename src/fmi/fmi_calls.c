@@ -253,7 +253,8 @@ fmi2Status fmic_call_get_fmu_state(fmi2Component c, const char *fn, const char *
 {
     if (!M->codec)
         return fmic_call_absent(c, fn, absent);
-    fmi2Status s = fmic_get_fmu_state(c, fn, M->codec, st);
+    fmi2Status s = M->raw_ops ? fmic_get_fmu_state_raw(c, fn, M->codec, M->raw_ops, st)
+                              : fmic_get_fmu_state(c, fn, M->codec, st);
     if (s == fmi2OK && M->state_captured)
         M->state_captured(fmic_base_of(c));
     return s;
@@ -268,12 +269,18 @@ fmi2Status fmic_call_set_fmu_state(fmi2Component c, const char *fn, const char *
     if (!b)
         return fmi2Error;
     size_t len;
-    const void *buf = fmic_state_image(b, M->codec, st, fn, &len);
-    if (!buf)
-        return fmi2Error;
     char err[1024];
-    if (M->set_state(b, buf, len, err, sizeof err) != 0)
-        return fmic_error(b, "%s: %s", fn, err);
+    const void *raw = M->raw_ops ? fmic_state_raw(M->codec, st, &len) : NULL;
+    if (raw) {
+        if (M->set_state_raw(b, raw, len, err, sizeof err) != 0)
+            return fmic_error(b, "%s: %s", fn, err);
+    } else {
+        const void *buf = fmic_state_image(b, M->codec, st, fn, &len);
+        if (!buf)
+            return fmi2Error;
+        if (M->set_state(b, buf, len, err, sizeof err) != 0)
+            return fmic_error(b, "%s: %s", fn, err);
+    }
     fmic_log(b, fmi2OK, FMIC_LOG_EVENTS, "FMU state restored at t = %.17g (%s)", M->time(b),
              fmic_state_name(b->state));
     return fmi2OK;

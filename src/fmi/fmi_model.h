@@ -83,6 +83,11 @@ typedef struct {
     int (*set_state)(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
     /* A state was captured at this point (may be NULL). */
     void (*state_captured)(fmic_base *b);
+    /* States in the FMU's raw form (fmi_states.h; NULL: images written by the codec): taken
+     * with raw_ops, and a raw state is applied by set_state_raw (0, or -1 with err); images
+     * (deserialized states) still go to set_state. */
+    const fmic_state_raw_ops *raw_ops;
+    int (*set_state_raw)(fmic_base *b, const void *raw, size_t len, char *err, size_t errlen);
 } fmic_model;
 
 /* The one table of the FMU being linked: each FMU's adapter defines it. */

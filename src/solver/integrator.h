@@ -124,4 +124,50 @@ const char *integ_error(const integrator *it);
 /* Counters for logging and benchmarks. */
 void integ_get_stats(const integrator *it, integ_stats *s);
 
+/* Exact snapshots (integ_snapshot.c): the integrator's whole state, CVODE's history and
+ * heuristics included, as bytes in caller-provided memory. Restoring one makes the next
+ * advances bit-identical to those of the integrator it was taken from, in any instance of
+ * this build. Only a build against SUNDIALS' own source tree can take them (they read
+ * CVODE's private structures); otherwise integ_snapshot_exact() is 0 and the caller must
+ * restart from (t, x) instead. */
+
+/* 1 when this build takes exact snapshots; 0 with the reason in why (may be NULL). */
+int integ_snapshot_exact(const char **why);
+
+/* Bytes of a snapshot of the integrator as it is now (what integ_snapshot_raw_serialize
+ * writes): a function of the dimension and the method only; 0 when there is nothing to take
+ * (not started, or no exact snapshots in this build). */
+size_t integ_snapshot_size(const integrator *it);
+
+/* Raw snapshots: the same state, taken with a few memcpy (the structures whole, the
+ * vectors' contents) for a host that takes a state at every step; they become snapshot
+ * bytes only when serialized or restored. Bytes integ_snapshot_take needs now (0 as for
+ * integ_snapshot_size). */
+size_t integ_snapshot_raw_size(const integrator *it);
+
+/* Copies the integrator's state into raw (len = integ_snapshot_raw_size, 8-byte aligned);
+ * allocates nothing. 0 or -1. */
+int integ_snapshot_take(const integrator *it, void *raw, size_t len);
+
+/* Bytes of the snapshot a raw snapshot of len bytes serializes to (0: not a raw snapshot). */
+size_t integ_snapshot_raw_bytes(const void *raw, size_t len);
+
+/* Writes the snapshot of a raw one into buf (buflen = integ_snapshot_raw_bytes). 0 or -1. */
+int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t buflen);
+
+/* integ_snapshot_restore from a raw snapshot (through the integrator's own scratch room:
+ * no allocation). 0, or -1 with integ_error(). */
+int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len);
+
+/* Checks a snapshot without changing anything: 0, or -1 with err. */
+int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char *err,
+                         size_t errlen);
+
+/* Checks a snapshot (from any instance, or bytes from outside) and, if it fits, makes the
+ * integrator exactly what it was; the settings (tolerances, maximum step, horizon) come
+ * with it. 0, or -1 with integ_error() (the integrator is then unchanged, or, if the
+ * snapshot was refused only after CVODE's memory had to be re-created for its method,
+ * needs a restart). */
+int integ_snapshot_restore(integrator *it, const void *buf, size_t len);
+
 #endif

@@ -32,6 +32,9 @@
 #define TARGET_IDLE_US 2.0      /* per idle fmi2DoStep */
 #define TARGET_INIT_MS 5.0      /* instantiate + initialise */
 #define TARGET_MEM_MIB 1.0      /* per instance */
+/* issue 15's target: a rollback host (an FMU state taken before every step) at this
+ * fraction of the plain host's speed or more */
+#define TARGET_ROLLBACK 0.9
 
 #define RTOL 1e-6
 #define REF_RTOL 1e-12          /* FMU reference run */
@@ -49,6 +52,7 @@ typedef struct {
     man_model model;            /* the RK4 twin */
     double ref[MAN_NOUT];       /* the twin's RK4 reference end point */
     int have_ref;
+    int rollback;               /* fly takes an FMU state (reused) before every DoStep */
     int failed;
 } bench;
 
@@ -134,9 +138,12 @@ static int fly(bench *b, fmi2Component c, fmu_run *r, int every_step)
     cmd[1] = trim[1];
     const long n = lround(b->t_end / MAN_DT);
     size_t k = 0;
+    fmi2FMUstate st = NULL;
     const double t0 = bench_now();
     for (long i = 0; i < n; i++) {
         const double t = (double)i * MAN_DT;
+        if (b->rollback && f->GetFMUstate(c, &st) != fmi2OK)
+            return -1;
         if (k < nev && fabs(ev[k].t - t) < 0.5 * MAN_DT) {
             cmd[0] = trim[0] + ev[k].dr;
             cmd[1] = trim[1] + ev[k].ds;
@@ -159,6 +166,8 @@ static int fly(bench *b, fmi2Component c, fmu_run *r, int every_step)
     r->secs = bench_now() - t0;
     r->dosteps = n;
     memcpy(r->out, out, sizeof out);
+    if (st)
+        f->FreeFMUstate(c, &st);
     return 0;
 }
 
@@ -187,6 +196,65 @@ static int fly_median(bench *b, int reps, int every_step, fmu_run *r)
         secs[k] = r->secs;
     }
     r->secs = bench_median(secs, (size_t)reps);
+    return 0;
+}
+
+/* ---- 1d. a rollback host: an FMU state before every step --------------------------------- */
+/* Speed of the rollback host over the plain one (median of runs, interleaved so that both
+ * see the same CPU); same_end: 1 when both end bit-identically; set_ratio: fmi2SetFMUstate
+ * + the same step of 0.05 s (at t = 10 s, repeated) over the plain host's mean step. */
+static int bench_rollback(bench *b, double *ratio, int *same_end, double *set_ratio)
+{
+    const int reps = b->quick ? 1 : 5;
+    double plain[MAX_REPS], roll[MAX_REPS];
+    fmu_run rp, rr;
+    for (int k = 0; k < reps; k++) {
+        b->rollback = 0;
+        if (fly_fresh(b, RTOL, 0.0, &rp, 0) != 0)
+            return -1;
+        b->rollback = 1;
+        const int rc = fly_fresh(b, RTOL, 0.0, &rr, 0);
+        b->rollback = 0;
+        if (rc != 0)
+            return -1;
+        plain[k] = rp.secs;
+        roll[k] = rr.secs;
+    }
+    const double tp = bench_median(plain, (size_t)reps), tr = bench_median(roll, (size_t)reps);
+    *ratio = tp / tr;
+    /* fmi2SetFMUstate followed by the same step, against the plain host's mean step */
+    bh_log log = {0};
+    const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
+    fmi2Component c = start(b, &cb, "repeat", RTOL, 0.0, b->t_end, 0);
+    fmi2FMUstate st = NULL;
+    const int nrep = b->quick ? 200 : 5000;
+    double t_rep = NAN;
+    double t_get = NAN;
+    if (c && b->f.DoStep(c, 0.0, 10.0, fmi2True) == fmi2OK && b->f.GetFMUstate(c, &st) == fmi2OK) {
+        double t0 = bench_now();
+        int ok = 1;
+        for (int k = 0; k < nrep && ok; k++)
+            ok = b->f.GetFMUstate(c, &st) == fmi2OK;
+        t_get = ok ? (bench_now() - t0) / nrep : NAN;
+        t0 = bench_now();
+        for (int k = 0; k < nrep && ok; k++)
+            ok = b->f.SetFMUstate(c, st) == fmi2OK && b->f.DoStep(c, 10.0, MAN_DT, fmi2True) == fmi2OK;
+        t_rep = ok ? (bench_now() - t0) / nrep : NAN;
+        b->f.FreeFMUstate(c, &st);
+    }
+    if (c)
+        b->f.FreeInstance(c);
+    *set_ratio = t_rep / (tp / (double)rp.dosteps);
+    *same_end = memcmp(rp.out, rr.out, sizeof rp.out) == 0;
+    printf("\n[1d] rollback host: fmi2GetFMUstate (into the same state) before every DoStep, "
+           "median of %d\n", reps);
+    printf("    plain %.4f s, rollback %.4f s: speed ratio %.3f; end point %s\n", tp, tr, *ratio,
+           *same_end ? "bit-identical" : "DIFFERENT");
+    printf("    fmi2GetFMUstate into the same state alone: %.3f us; fmi2SetFMUstate + the same "
+           "step: %.3f us, %.2f x the plain host's mean step (%.3f us)\n", 1e6 * t_get,
+           1e6 * t_rep, *set_ratio, 1e6 * tp / (double)rp.dosteps);
+    if (!*same_end)
+        b->failed = 1;
     return 0;
 }
 
@@ -647,7 +715,7 @@ int main(int argc, char **argv)
             profile = argv[++i];
         else {
             fprintf(stderr, "usage: %s [--fmu DIR] [--quick] [--instances N] "
-                    "[--profile manoeuvre|closed-loop|idle]\n", argv[0]);
+                    "[--profile manoeuvre|closed-loop|rollback|idle]\n", argv[0]);
             return 2;
         }
     }
@@ -662,6 +730,7 @@ int main(int argc, char **argv)
     if (profile) {
         fmu_run r;
         double us;
+        b.rollback = strcmp(profile, "rollback") == 0;
         int rc = strcmp(profile, "idle") == 0 ? bench_idle(&b, &us)
                  : fly_fresh(&b, RTOL, 0.0, &r, strcmp(profile, "closed-loop") == 0);
         if (rc == 0 && strcmp(profile, "idle") != 0)
@@ -686,6 +755,9 @@ int main(int argc, char **argv)
     if (ok)
         bench_pinned(&b, &pinned);
     bench_closed_loop(&b, &cl_xrt, &cl_steps);
+    double rb_ratio = NAN, rb_set = NAN;
+    int rb_same = 0;
+    bench_rollback(&b, &rb_ratio, &rb_same, &rb_set);
     bench_idle(&b, &idle_us);
     bench_instantiate(&b, &init_ms);
     bench_instances(&b, ninst, &inst);
@@ -714,6 +786,9 @@ int main(int argc, char **argv)
         }
     }
     bench_row("x real time, inputs set every step", cl_xrt, "x", TARGET_CL_XRT, 0);
+    bench_row("rollback host / plain host speed", rb_ratio, "", TARGET_ROLLBACK, 0);
+    bench_row_info("  rollback host ends bit-identically", rb_same, "", "must be 1");
+    bench_row_info("  SetFMUstate + step / plain step", rb_set, "", "issue 15: <= 1");
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);
