@@ -1,9 +1,11 @@
 /* One vehicle in time (vehicle_sim.h).
  *
  * A step integrates from the last communication point (t, x) to t + h with the inputs held.
- * CVODE is re-initialised at (t, x) whenever restart_pending is set (after a restored or
- * captured state, a failed step, leaving initialization): the run from there depends only
- * on (t, x) and the calls that follow, which makes replays bit-identical.
+ * CVODE is re-initialised at (t, x) whenever restart_pending is set (after a failed step,
+ * leaving initialization): the run from there depends only on (t, x) and the calls that
+ * follow. An FMU state carries CVODE's exact snapshot and this object's stepping state
+ * (src/vehicle_fmu/fmu_state.c), so taking or restoring one changes nothing; only builds
+ * without exact snapshots restart at a restored or captured state.
  *
  * An input change makes the right-hand side jump at t. CVODE must be re-initialised at
  * (t, x) when

@@ -114,7 +114,12 @@ int fmu_dirder(fmic_base *b, const fmi2ValueReference unknown[], size_t nu,
 extern const fmic_state_codec fmu_state_codec;
 /* fmu_state.c: checks and applies an image; 0, or -1 with err. */
 int fmu_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
-/* fmu_state.c: a state was captured here: restart the integrator at this point. */
+/* fmu_state.c: states in raw form (an integrator snapshot, a few memcpy to take). */
+extern const fmic_state_raw_ops fmu_state_raw_ops;
+/* fmu_state.c: applies a raw state; 0, or -1 with err. */
+int fmu_set_state_raw(fmic_base *b, const void *raw, size_t len, char *err, size_t errlen);
+/* fmu_state.c: a state was captured here: without an integrator snapshot in it, restart the
+ * integrator at this point. */
 void fmu_state_captured(fmic_base *b);
 
 /* instance.c ------------------------------------------------------------------------ */

@@ -1,13 +1,18 @@
 /* Vehicle FMU: FMU states (the blob handling is fmi_states.c, shared with the autopilot).
  *
- * Replay bit-identity: the state holds the values and the state vector at the last
- * communication point, never CVODE's history. Restoring a state always re-initialises
- * CVODE there, and capturing one (fmi2GetFMUstate) also makes the instance re-initialise at
- * that point before its next step, so the original run and any replay from the state
- * continue from the same restart point with the same calls: bit-identical results. The sea
- * state is not stored: it is rebuilt from the wave parameters of the state, and building it
- * is deterministic. */
+ * Replay bit-identity: a co-simulation state holds, besides the values and the state vector
+ * at the last communication point, the integrator's exact snapshot (CVODE's whole history,
+ * src/solver/integ_snapshot.c) and the stepping state of the sim (vsim_step) and of cosim.c. Taking a state changes
+ * nothing, and a replay from it, in this instance, another one or another process,
+ * continues exactly as the original did. A build without exact snapshots (system SUNDIALS)
+ * holds none: restoring a state then re-initialises CVODE there, and capturing one also
+ * makes the instance re-initialise at that point before its next step, so the original and
+ * any replay still continue from the same restart point (bit-identical to each other, not
+ * to a run that takes no state). The sea state is not stored: it is rebuilt from the wave
+ * parameters of the state, and building it is deterministic. */
 #include <limits.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,8 +22,9 @@
 #include "fmi_states.h"
 
 #define STATE_MAGIC "AUVFMUST"
-#define STATE_VERSION 3u /* 2: Integer parameters (wave_*) in the value table; 3: interface
-                            type (Model Exchange / co-simulation) */
+#define STATE_VERSION 4u /* 2: Integer parameters (wave_*) in the value table; 3: interface
+                            type (Model Exchange / co-simulation); 4: stepping state and the
+                            integrator's exact snapshot */
 #define BLOB_TAG 0x424f4c4253554d46ULL
 
 /* Everything a state restores, parsed and checked before anything is applied. */
@@ -36,50 +42,227 @@ typedef struct {
     double t, x[VEH_NSTATE], last_successful_time;
     int init_dirty;
     unsigned char clamped[CL_COUNT];
+    /* co-simulation stepping (cosim.c) and the integrator's snapshot (NULL: none), which
+       points into the image being parsed */
+    int restart_pending, inputs_dirty, steps_since_input, stop_steps;
+    vehicle_inputs in_step;
+    double clock_offset;
+    const unsigned char *snap;
+    size_t snap_len;
+    const void *snap_raw; /* or its raw form (a raw state, fmic_state_raw_ops) */
+    size_t snap_raw_len;
 } saved;
 
-static void write_state(const fmic_base *b, fmic_writer *w)
+static void saved_free(saved *s);
+
+/* What a state holds of the instance's run, copied between instance and parsed form as
+ * FMU_RUN_FIELDS(FMU_COPY, to, from); the stepping state (cosim.c) applies only with an
+ * integrator snapshot. */
+#define FMU_COPY(to, from, f)                                                                    \
+    do {                                                                                          \
+        _Static_assert(sizeof (to)->f == sizeof (from)->f, "same field in both: " #f);          \
+        memcpy(&(to)->f, &(from)->f, sizeof (to)->f);                                             \
+    } while (0)
+#define FMU_RUN_FIELDS(X, to, from)                                                             \
+    do {                                                                                          \
+        X(to, from, host_set); X(to, from, enable); X(to, from, thr_n);                          \
+        X(to, from, t_start); X(to, from, t_stop); X(to, from, stop_defined);                    \
+        X(to, from, tolerance); X(to, from, tolerance_defined); X(to, from, init_dirty);         \
+    } while (0)
+/* ... and of the sim's (vehicle_sim), copied as FMU_SIM_RUN_FIELDS(FMU_COPY, to, &I->sim) */
+#define FMU_SIM_RUN_FIELDS(X, to, from)                                                         \
+    do {                                                                                          \
+        X(to, from, t); X(to, from, x); X(to, from, last_successful_time);                       \
+        X(to, from, clamped);                                                                     \
+    } while (0)
+#define FMU_STEP_FIELDS(X, to, from)                                                            \
+    do {                                                                                          \
+        X(to, from, inputs_dirty); X(to, from, clock_offset);                                    \
+    } while (0)
+#define FMU_SIM_STEP_FIELDS(X, to, from)                                                        \
+    do {                                                                                          \
+        X(to, from, restart_pending); X(to, from, steps_since_input);                            \
+        X(to, from, stop_steps); X(to, from, in_step);                                           \
+    } while (0)
+
+/* The inputs of a step, written and read in one order. */
+#define FMU_STEP_INPUTS(X, in)                                                                   \
+    do {                                                                                          \
+        for (int k_ = 0; k_ < FIN_NCHAN; k_++)                                                    \
+            X((in).delta_cmd[k_]);                                                                \
+        X((in).n);                                                                                \
+        for (int k_ = 0; k_ < VEH_MAX_THRUSTERS; k_++)                                            \
+            X((in).thr_n[k_]);                                                                    \
+        for (int k_ = 0; k_ < 3; k_++)                                                            \
+            X((in).current_ned[k_]);                                                              \
+        X((in).t);                                                                                \
+    } while (0)
+
+/* 1 when the instance's state carries an integrator snapshot: a co-simulation run that
+ * continues without a restart. */
+static int has_snapshot(const fmu_instance *I)
 {
-    const fmu_instance *I = (const fmu_instance *)b;
-    fmic_w_u32(w, (uint32_t)I->ncoef);
-    fmic_w_u32(w, (uint32_t)I->nthr);
-    fmic_w_u32(w, (uint32_t)I->base.state);
-    fmic_w_u32(w, (uint32_t)I->base.is_me);
-#define FMU_W_REAL(field) fmic_w_f64(w, I->vals.field);
-#define FMU_W_INTEGER(field) fmic_w_u32(w, (uint32_t)I->vals.field);
-#define FMU_W_BOOLEAN(field) fmic_w_u32(w, (uint32_t)I->vals.field);
-#define FMU_W_STRING(field) fmic_w_str(w, I->vals.field.s);
+    return !I->base.is_me && !I->sim.restart_pending && integ_snapshot_size(I->sim.integ) > 0;
+}
+
+/* The raw form of a state (fmic_state_raw_ops): the parsed form's fields (its pointers
+ * unused), then the coefficient overrides and the integrator's raw snapshot. Taking it is
+ * a few memcpy, so a host may take a state before every step. */
+typedef struct {
+    saved s;
+    size_t ncoef, nthr, integ_len;
+} raw_head;
+
+static size_t pad8(size_t n) { return (n + 7u) & ~(size_t)7u; }
+static unsigned char *raw_coef_set(const raw_head *h) { return (unsigned char *)(uintptr_t)(h + 1); }
+static double *raw_coef_val(const raw_head *h)
+{
+    return (double *)(void *)(raw_coef_set(h) + pad8(h->ncoef));
+}
+static void *raw_integ(const raw_head *h) { return raw_coef_val(h) + h->ncoef; }
+
+/* The image payload of a state in parsed form (coefficient overrides and integrator raw
+ * snapshot given apart). */
+static void write_saved(const saved *s, size_t ncoef, size_t nthr, const unsigned char *coef_set,
+                        const double *coef_val, const void *integ, size_t integ_len,
+                        fmic_writer *w)
+{
+    fmic_w_u32(w, (uint32_t)ncoef);
+    fmic_w_u32(w, (uint32_t)nthr);
+    fmic_w_u32(w, (uint32_t)s->mode);
+    fmic_w_u32(w, (uint32_t)s->is_me);
+#define FMU_W_REAL(field) fmic_w_f64(w, s->vals.field);
+#define FMU_W_INTEGER(field) fmic_w_u32(w, (uint32_t)s->vals.field);
+#define FMU_W_BOOLEAN(field) fmic_w_u32(w, (uint32_t)s->vals.field);
+#define FMU_W_STRING(field) fmic_w_str(w, s->vals.field.s);
 #define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
     FMU_W_##type(field)
 #include "variables.def"
 #undef FMU_VAR
-    fmic_w_bytes(w, I->host_set, FMU_NTABLE);
+    fmic_w_bytes(w, s->host_set, FMU_NTABLE);
     fmic_w_u32(w, VF_COUNT);
     for (int f = 0; f < VF_COUNT; f++)
-        fmic_w_u32(w, (uint32_t)I->enable[f]);
-    for (size_t t = 0; t < I->nthr; t++)
-        fmic_w_f64(w, I->thr_n[t]);
-    fmic_w_bytes(w, I->coef_set, I->ncoef);
-    for (size_t i = 0; i < I->ncoef; i++)
-        fmic_w_f64(w, I->coef_val[i]);
-    fmic_w_f64(w, I->t_start);
-    fmic_w_f64(w, I->t_stop);
-    fmic_w_u32(w, (uint32_t)I->stop_defined);
-    fmic_w_f64(w, I->tolerance);
-    fmic_w_u32(w, (uint32_t)I->tolerance_defined);
-    fmic_w_f64(w, I->sim.t);
+        fmic_w_u32(w, (uint32_t)s->enable[f]);
+    for (size_t t = 0; t < nthr; t++)
+        fmic_w_f64(w, s->thr_n[t]);
+    fmic_w_bytes(w, coef_set, ncoef);
+    for (size_t i = 0; i < ncoef; i++)
+        fmic_w_f64(w, coef_val[i]);
+    fmic_w_f64(w, s->t_start);
+    fmic_w_f64(w, s->t_stop);
+    fmic_w_u32(w, (uint32_t)s->stop_defined);
+    fmic_w_f64(w, s->tolerance);
+    fmic_w_u32(w, (uint32_t)s->tolerance_defined);
+    fmic_w_f64(w, s->t);
     fmic_w_u32(w, VEH_NSTATE);
     for (int i = 0; i < VEH_NSTATE; i++)
-        fmic_w_f64(w, I->sim.x[i]);
-    fmic_w_f64(w, I->sim.last_successful_time);
-    fmic_w_u32(w, (uint32_t)I->init_dirty);
-    fmic_w_bytes(w, I->sim.clamped, CL_COUNT);
+        fmic_w_f64(w, s->x[i]);
+    fmic_w_f64(w, s->last_successful_time);
+    fmic_w_u32(w, (uint32_t)s->init_dirty);
+    fmic_w_bytes(w, s->clamped, CL_COUNT);
+    fmic_w_u32(w, (uint32_t)s->restart_pending);
+    fmic_w_u32(w, (uint32_t)s->inputs_dirty);
+    fmic_w_u32(w, (uint32_t)s->steps_since_input);
+    fmic_w_u32(w, (uint32_t)s->stop_steps);
+#define FMU_W_IN(v) fmic_w_f64(w, v)
+    FMU_STEP_INPUTS(FMU_W_IN, s->in_step);
+#undef FMU_W_IN
+    fmic_w_f64(w, s->clock_offset);
+    const size_t n = integ ? integ_snapshot_raw_bytes(integ, integ_len) : 0;
+    fmic_w_u64(w, n);
+    unsigned char *p = fmic_w_space(w, n);
+    if (n > 0 && p && integ_snapshot_raw_serialize(integ, integ_len, p, n) != 0)
+        w->overflow = 1; /* cannot happen for a raw snapshot the integrator took */
+}
+
+static size_t raw_size(const fmic_base *b)
+{
+    const fmu_instance *I = (const fmu_instance *)b;
+    return sizeof(raw_head) + pad8(I->ncoef) + I->ncoef * sizeof(double) +
+           (has_snapshot(I) ? integ_snapshot_raw_size(I->sim.integ) : 0);
+}
+
+static int raw_take(const fmic_base *b, void *raw, size_t len)
+{
+    const fmu_instance *I = (const fmu_instance *)b;
+    raw_head *h = raw;
+    saved *s = &h->s;
+    s->mode = I->base.state;
+    s->is_me = I->base.is_me;
+    /* the value table without the unused tails of its strings */
+#define FMU_CP_REAL(field) s->vals.field = I->vals.field;
+#define FMU_CP_INTEGER(field) s->vals.field = I->vals.field;
+#define FMU_CP_BOOLEAN(field) s->vals.field = I->vals.field;
+#define FMU_CP_STRING(field) memcpy(s->vals.field.s, I->vals.field.s, strlen(I->vals.field.s) + 1);
+#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_CP_##type(field)
+#include "variables.def"
+#undef FMU_VAR
+    FMU_RUN_FIELDS(FMU_COPY, s, I);
+    FMU_SIM_RUN_FIELDS(FMU_COPY, s, &I->sim);
+    FMU_STEP_FIELDS(FMU_COPY, s, I);
+    FMU_SIM_STEP_FIELDS(FMU_COPY, s, &I->sim);
+    s->coef_set = NULL;
+    s->coef_val = NULL;
+    s->snap = NULL;
+    s->snap_len = 0;
+    s->snap_raw = NULL;
+    s->snap_raw_len = 0;
+    h->ncoef = I->ncoef;
+    h->nthr = I->nthr;
+    memcpy(raw_coef_set(h), I->coef_set, I->ncoef);
+    memcpy(raw_coef_val(h), I->coef_val, I->ncoef * sizeof *I->coef_val);
+    h->integ_len = len - (size_t)((unsigned char *)raw_integ(h) - (unsigned char *)raw);
+    return h->integ_len > 0 ? integ_snapshot_take(I->sim.integ, raw_integ(h), h->integ_len) : 0;
+}
+
+static void raw_write(const fmic_base *b, const void *raw, size_t len, fmic_writer *w)
+{
+    (void)b;
+    (void)len;
+    const raw_head *h = raw;
+    write_saved(&h->s, h->ncoef, h->nthr, raw_coef_set(h), raw_coef_val(h),
+                h->integ_len ? raw_integ(h) : NULL, h->integ_len, w);
+}
+
+const fmic_state_raw_ops fmu_state_raw_ops = {raw_size, raw_take, raw_write};
+
+/* Room for the coefficient overrides in s; 0, or -1 with err (s then freed). */
+static int saved_alloc_coefs(const fmu_instance *I, saved *s, char *err, size_t errlen)
+{
+    s->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
+    s->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *s->coef_val);
+    if (!s->coef_set || !s->coef_val) {
+        saved_free(s);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+/* The parsed form of a raw state of this instance's FMU; 0, or -1 with err. */
+static int saved_of_raw(const fmu_instance *I, const raw_head *h, saved *s, char *err,
+                        size_t errlen)
+{
+    if (h->ncoef != I->ncoef || h->nthr != I->nthr || h->s.is_me != I->base.is_me) {
+        snprintf(err, errlen, "state of another kind of instance");
+        return -1;
+    }
+    *s = h->s;
+    if (saved_alloc_coefs(I, s, err, errlen) != 0)
+        return -1;
+    memcpy(s->coef_set, raw_coef_set(h), I->ncoef);
+    memcpy(s->coef_val, raw_coef_val(h), I->ncoef * sizeof *s->coef_val);
+    s->snap_raw = h->integ_len ? raw_integ(h) : NULL;
+    s->snap_raw_len = h->integ_len;
+    return 0;
 }
 
 static int check_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen);
 
-const fmic_state_codec fmu_state_codec = {STATE_MAGIC, STATE_VERSION, fmu_guid, BLOB_TAG,
-                                       write_state, check_state};
+/* (no writer from the instance: every state is taken in raw form, fmu_state_raw_ops) */
+const fmic_state_codec fmu_state_codec = {STATE_MAGIC, STATE_VERSION, fmu_guid, BLOB_TAG, NULL,
+                                          check_state};
 
 /* A state an instance of this kind can be in (Model Exchange or co-simulation). */
 static int is_mode(uint32_t m, int is_me)
@@ -147,13 +330,8 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
         s->enable[f] = fmic_r_u32(&r) != 0;
     for (size_t t = 0; t < I->nthr; t++)
         s->thr_n[t] = fmic_r_f64(&r);
-    s->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
-    s->coef_val = calloc(I->ncoef ? I->ncoef : 1, sizeof *s->coef_val);
-    if (!s->coef_set || !s->coef_val) {
-        saved_free(s);
-        snprintf(err, errlen, "out of memory");
+    if (saved_alloc_coefs(I, s, err, errlen) != 0)
         return -1;
-    }
     fmic_r_bytes(&r, s->coef_set, I->ncoef);
     for (size_t i = 0; i < I->ncoef; i++)
         s->coef_val[i] = fmic_r_f64(&r);
@@ -170,6 +348,20 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     s->last_successful_time = fmic_r_f64(&r);
     s->init_dirty = fmic_r_u32(&r) != 0;
     fmic_r_bytes(&r, s->clamped, CL_COUNT);
+    s->restart_pending = fmic_r_u32(&r) != 0;
+    s->inputs_dirty = fmic_r_u32(&r) != 0;
+    const uint32_t since = fmic_r_u32(&r), stop = fmic_r_u32(&r);
+    s->steps_since_input = since <= (uint32_t)INT_MAX ? (int)since : INT_MAX;
+    s->stop_steps = stop <= (uint32_t)INT_MAX ? (int)stop : INT_MAX;
+#define FMU_R_IN(v) (v) = fmic_r_f64(&r)
+    FMU_STEP_INPUTS(FMU_R_IN, s->in_step);
+#undef FMU_R_IN
+    s->clock_offset = fmic_r_f64(&r);
+    const uint64_t snap_len = fmic_r_u64(&r);
+    s->snap_len = snap_len <= r.len ? (size_t)snap_len : 0;
+    s->snap = snap_len > r.len ? NULL : s->snap_len ? fmic_r_span(&r, s->snap_len) : NULL;
+    if (snap_len > r.len)
+        r.bad = 1;
     if (r.bad || r.pos != r.len) {
         saved_free(s);
         snprintf(err, errlen, "serialized state is malformed");
@@ -179,6 +371,9 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
     int finite = isfinite(s->t) && isfinite(s->t_start) && isfinite(s->last_successful_time);
     for (int i = 0; i < VEH_NSTATE; i++)
         finite &= isfinite(s->x[i]) != 0;
+#define FMU_FIN_IN(v) finite &= isfinite(v) != 0
+    FMU_STEP_INPUTS(FMU_FIN_IN, s->in_step);
+#undef FMU_FIN_IN
     if (!finite) {
         saved_free(s);
         snprintf(err, errlen, "serialized state holds non-finite time or state");
@@ -193,20 +388,62 @@ static int parse_state(const fmu_instance *I, const void *buf, size_t len, saved
         snprintf(err, errlen, "serialized state holds a non-finite input, parameter or coefficient");
         return -1;
     }
+    if (s->snap && (s->is_me || s->restart_pending ||
+                    integ_snapshot_check(I->sim.integ, s->snap, s->snap_len, err, errlen) != 0)) {
+        if (s->is_me || s->restart_pending)
+            snprintf(err, errlen, "serialized state holds an integrator snapshot it cannot use");
+        saved_free(s);
+        return -1;
+    }
     return 0;
 }
 
 /* Applies a parsed state. On failure the instance goes to the error state. */
+/* A mode in which the instance's prepared parameters are built from its values. */
+static int is_built_mode(int m)
+{
+    return m == FMIC_STEP_COMPLETE || m == FMIC_STEP_FAILED || m == FMIC_EVENT_MODE ||
+           m == FMIC_CT_MODE || m == FMIC_TERMINATED || m == FMIC_ERROR;
+}
+
+/* 1 when s has the parameters the instance runs with (coefficient overrides, switches, every
+ * parameter value; none can change after initialization): its working coefficient set and
+ * prepared parameters then stay, and restoring costs about what a step does. */
+static int same_parameters(const fmu_instance *I, const saved *s)
+{
+    if (!is_built_mode(s->mode) || !is_built_mode(I->base.state) || I->init_dirty ||
+        s->init_dirty || memcmp(I->coef_set, s->coef_set, I->ncoef) != 0 ||
+        memcmp(I->coef_val, s->coef_val, I->ncoef * sizeof *I->coef_val) != 0 ||
+        memcmp(I->enable, s->enable, sizeof I->enable) != 0 ||
+        memcmp(I->host_set, s->host_set, sizeof I->host_set) != 0)
+        return 0;
+    int same = 1;
+#define FMU_EQ_REAL(f) same &= memcmp(&I->vals.f, &s->vals.f, sizeof I->vals.f) == 0;
+#define FMU_EQ_INTEGER(f) same &= I->vals.f == s->vals.f;
+#define FMU_EQ_BOOLEAN(f) same &= I->vals.f == s->vals.f;
+#define FMU_EQ_STRING(f) same &= strcmp(I->vals.f.s, s->vals.f.s) == 0;
+#define FMU_EQ_PARAMETER(type, f) FMU_EQ_##type(f)
+#define FMU_EQ_CALCULATED_PARAMETER(type, f)
+#define FMU_EQ_INPUT(type, f)
+#define FMU_EQ_OUTPUT(type, f)
+#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_EQ_##caus(type, field)
+#include "variables.def"
+#undef FMU_VAR
+    return same;
+}
+
 static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
 {
     const int file_changed = strcmp(s->vals.coefficient_file.s, I->vals.coefficient_file.s) != 0;
+    const int same = same_parameters(I, s);
     unsigned char *old_set = I->coef_set;
     double *old_val = I->coef_val;
     I->coef_set = s->coef_set;
     I->coef_val = s->coef_val;
     coeffset *base = file_changed ? fmu_load_coeffset(I, s->vals.coefficient_file.s, err, errlen)
                                   : I->cs_base;
-    if (!base || fmu_adopt_coeffset(I, base, err, errlen) != 0) {
+    if (!same && (!base || fmu_adopt_coeffset(I, base, err, errlen) != 0)) {
         I->coef_set = old_set;
         I->coef_val = old_val;
         return -1;
@@ -214,30 +451,32 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     s->coef_set = old_set;  /* freed with s */
     s->coef_val = old_val;
     I->vals = s->vals;
-    memcpy(I->host_set, s->host_set, sizeof I->host_set);
-    memcpy(I->enable, s->enable, sizeof I->enable);
-    memcpy(I->thr_n, s->thr_n, sizeof I->thr_n);
-    I->t_start = s->t_start;
-    I->t_stop = s->t_stop;
-    I->stop_defined = s->stop_defined;
-    I->tolerance = s->tolerance;
-    I->tolerance_defined = s->tolerance_defined;
-    I->sim.t = s->t;
-    memcpy(I->sim.x, s->x, sizeof I->sim.x);
-    I->sim.last_successful_time = s->last_successful_time;
-    memcpy(I->sim.clamped, s->clamped, sizeof I->sim.clamped);
-    I->init_dirty = s->init_dirty;
+    FMU_RUN_FIELDS(FMU_COPY, I, s);
+    FMU_SIM_RUN_FIELDS(FMU_COPY, &I->sim, s);
     I->sim.restart_pending = 1;
     I->inputs_dirty = 0;
     I->outputs_stale = 0;
     I->renorm_pending = 0;
-    if (s->mode == FMIC_STEP_COMPLETE || s->mode == FMIC_STEP_FAILED ||
-        s->mode == FMIC_EVENT_MODE || s->mode == FMIC_CT_MODE ||
-        s->mode == FMIC_TERMINATED || s->mode == FMIC_ERROR) {
-        if (fmu_build_params(I, err, errlen) != 0 || fmu_configure_solver(I, err, errlen) != 0)
+    if (is_built_mode(s->mode)) {
+        if ((!same && fmu_build_params(I, err, errlen) != 0) ||
+            fmu_configure_solver(I, err, errlen) != 0)
             return -1;
         fmu_update_inputs(I);
         (void)fmu_compute_outputs(I);
+        if (s->snap || s->snap_raw) {
+            /* the run continues exactly where the state was taken */
+            const int rc = s->snap_raw
+                               ? integ_snapshot_restore_raw(I->sim.integ, s->snap_raw, s->snap_raw_len)
+                               : integ_snapshot_restore(I->sim.integ, s->snap, s->snap_len);
+            if (rc != 0) {
+                snprintf(err, errlen, "%s", integ_error(I->sim.integ));
+                return -1;
+            }
+            /* the states CVODE carries are those of the snapshot (vsim_rhs) */
+            I->sim.n_active = (int)integ_dimension(I->sim.integ);
+            FMU_STEP_FIELDS(FMU_COPY, I, s);
+            FMU_SIM_STEP_FIELDS(FMU_COPY, &I->sim, s); /* restart_pending is 0 with a snapshot */
+        }
     } else {
         I->init_dirty = 1;
     }
@@ -256,8 +495,12 @@ static int check_state(fmic_base *b, const void *buf, size_t len, char *err, siz
 
 void fmu_state_captured(fmic_base *b)
 {
-    /* the original continues from this point exactly as a replay from the state will */
-    ((fmu_instance *)b)->sim.restart_pending = 1;
+    /* without a snapshot, the original continues from this point exactly as a replay from
+       the state will: with a restart (taking the state changed nothing, so has_snapshot
+       says what the state holds) */
+    fmu_instance *I = (fmu_instance *)b;
+    if (!has_snapshot(I))
+        I->sim.restart_pending = 1;
 }
 
 int fmu_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t errlen)
@@ -265,6 +508,18 @@ int fmu_set_state(fmic_base *b, const void *buf, size_t len, char *err, size_t e
     fmu_instance *I = (fmu_instance *)b;
     saved s;
     if (parse_state(I, buf, len, &s, err, errlen) != 0)
+        return -1;
+    int rc = apply_state(I, &s, err, errlen);
+    saved_free(&s);
+    return rc;
+}
+
+int fmu_set_state_raw(fmic_base *b, const void *raw, size_t len, char *err, size_t errlen)
+{
+    (void)len;
+    fmu_instance *I = (fmu_instance *)b;
+    saved s;
+    if (saved_of_raw(I, raw, &s, err, errlen) != 0)
         return -1;
     int rc = apply_state(I, &s, err, errlen);
     saved_free(&s);

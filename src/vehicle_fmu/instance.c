@@ -519,4 +519,6 @@ const fmic_model fmic_this_model = {
     .codec = &fmu_state_codec,
     .set_state = fmu_set_state,
     .state_captured = fmu_state_captured,
+    .raw_ops = &fmu_state_raw_ops,
+    .set_state_raw = fmu_set_state_raw,
 };
