@@ -22,6 +22,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <limits.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -46,8 +47,8 @@
 #if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
 #error "snapshots are stored little-endian as the host's own numbers"
 #endif
-_Static_assert(sizeof(realtype) == 8 && sizeof(long) == 8 && sizeof(sunindextype) == 8,
-               "snapshot slots are 8 bytes");
+_Static_assert(sizeof(realtype) == 8 && sizeof(sunindextype) == 8, "snapshot slots are 8 bytes");
+_Static_assert(sizeof(long) <= 8, "a long fits its 8-byte slot");
 
 #define SNAP_MAGIC 0x50414e5356434e49ULL /* "INCVSNAP" */
 #define SNAP_LAYOUT 1u
@@ -136,11 +137,16 @@ static void x_real_any(cur *c, realtype *v)
         *v = t;
 }
 
+/* a long in an 8-byte slot (long is 4 bytes on win64: a larger count is refused there) */
 static void x_long(cur *c, long *v)
 {
     int64_t t = *v;
-    if (slot(c, &t) && c->mode >= SNAP_SHADOW)
-        *v = (long)t;
+    if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
+        if (t < LONG_MIN || t > LONG_MAX)
+            c->bad = 1;
+        else
+            *v = (long)t;
+    }
 }
 
 static void x_int(cur *c, int *v)
