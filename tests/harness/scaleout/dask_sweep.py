@@ -89,19 +89,43 @@ def sweep(client, args, fmurun_args):
         fmu = f.read()
     n_rows = sweep_merge.table_rows(args.table)
     ranges = parts_of(n_rows, args.rows_per_task)
+    from concurrent.futures import CancelledError
+    from dask.distributed import as_completed
+
     table_f, fmu_f = client.scatter([table, fmu], broadcast=True)
-    futures = {client.submit(run_part, a, b, table_f, fmu_f, os.path.basename(args.fmu), args.fmurun,
-                             fmurun_args, args.jobs, args.scratch, key='rows_%d-%d' % (a, b), pure=False): (a, b)
-               for a, b in ranges}
+
+    def submit(a, b, attempt):
+        # First with the table and the FMU scattered to every worker. A task whose scattered
+        # inputs were lost with a dying worker is cancelled, not retried, by the scheduler: it
+        # is submitted again here carrying the inputs itself (a KilledWorker is not: that is
+        # the scheduler's own allowed-failures decision).
+        key = 'rows_%d-%d' % (a, b) + ('' if attempt == 0 else '_again%d' % attempt)
+        t, f = (table_f, fmu_f) if attempt == 0 else (table, fmu)
+        return client.submit(run_part, a, b, t, f, os.path.basename(args.fmu), args.fmurun,
+                             fmurun_args, args.jobs, args.scratch, key=key, pure=False)
+
+    futures = {submit(a, b, 0): (a, b, 0) for a, b in ranges}
     parts_dir = os.path.join(args.output_dir, '.parts')
     shutil.rmtree(parts_dir, ignore_errors=True)
     os.makedirs(parts_dir)
     parts, why = {}, {}
-    from dask.distributed import as_completed
-    for fut in as_completed(list(futures)):
-        a, b = futures[fut]
+    pending = as_completed(list(futures))
+    for fut in pending:
+        a, b, attempt = futures[fut]
         try:
             res = fut.result()
+        except CancelledError as e:
+            if attempt < 3:
+                print('dask_sweep: rows %d-%d: cancelled (inputs lost with a worker); submitted '
+                      'again' % (a, b), file=sys.stderr)
+                again = submit(a, b, attempt + 1)
+                futures[again] = (a, b, attempt + 1)
+                pending.add(again)
+                continue
+            msg = 'rows %d-%d: task failed: %s: %s' % (a, b, type(e).__name__, e)
+            print('dask_sweep: %s' % msg, file=sys.stderr)
+            why.update({r: msg for r in range(a, b + 1)})
+            continue
         except Exception as e:  # the task's error, or KilledWorker: the part is reported
             first_line = (str(e).strip().splitlines() or [''])[0]
             msg = 'rows %d-%d: task failed: %s: %s' % (a, b, type(e).__name__, first_line)
