@@ -1,4 +1,4 @@
-/* The waves family (docs/model.md 'Surface waves', waves.h wiring recipe 3): the loads of the
+/* The waves family (docs/model.md 'Surface waves'; waves.h, how the sea acts): the loads of the
  * undisturbed wave pressure and of the fluid's acceleration on the added mass. The wave
  * velocity itself acts through nu_r in the other families; the kinematics were evaluated
  * once per RHS call by kin_context() (aw_b, aw_st: material accelerations, body axes).

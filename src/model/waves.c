@@ -1,5 +1,5 @@
 /* Surface waves: seeded sea-state construction, dispersion relation, Airy kinematics and
- * the wave loads (see waves.h for conventions, discretisation and the wiring recipe). */
+ * the wave loads (see waves.h for conventions, discretisation and how the sea acts). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

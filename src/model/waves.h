@@ -1,4 +1,4 @@
-/* Surface waves (MODEL.md 'Surface waves'): a linear (Airy) sea state as a sum of N
+/* Surface waves (docs/model.md, 'Surface waves'): a linear (Airy) sea state as a sum of N
  * components, its elevation and orbital kinematics, and the wave loads on the vehicle.
  * Self-contained: vehicle.c calls it through wave_forces.c and kin_context (VF_WAVES).
  *
@@ -154,7 +154,7 @@ typedef struct {
 void waves_point_eval(const veh_sea *s, const double R[3][3], const double pos[3],
                       const double rB[3], double t, waves_point *w);
 
-/* Which fluid acceleration drives the loads. FIXED_POINT is MODEL.md's dv/dt at a fixed
+/* Which fluid acceleration drives the loads. FIXED_POINT is the plain dv/dt at a fixed
  * point (first-order consistent). MATERIAL adds (v.grad)v, i.e. the Bernoulli |v|^2/2
  * pressure of the same linear field: a neutrally buoyant body then follows the water
  * particles exactly, whereas with FIXED_POINT it drifts relative to them at second order
