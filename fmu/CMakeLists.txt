@@ -35,12 +35,12 @@ file(GLOB_RECURSE AUV_FMU_HASHED CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/fmu/deps/*.c ${CMAKE_SOURCE_DIR}/fmu/deps/*.h ${CMAKE_SOURCE_DIR}/fmu/deps/*.cmake)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 # ... and the machine code that goes in with them: compiler, flags and the dependency builds.
-set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC} deps: ${AUV_DEPS_IDENTITY} ${AUV_WIN64_IDENTITY}")
+set(AUV_FMU_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_GLIBC_PINNED} deps: ${AUV_DEPS_IDENTITY} ${AUV_WIN64_IDENTITY}")
 # documentation/dependencies.txt of every FMU: what is built into its binaries.
 set(AUV_FMU_DEPS_DOC ${CMAKE_CURRENT_BINARY_DIR}/dependencies.txt)
 file(CONFIGURE OUTPUT ${AUV_FMU_DEPS_DOC} CONTENT "Built into the binaries of this FMU (auv_fmu ${PROJECT_VERSION}):
 @AUV_DEPS_IDENTITY@
-Compiler: ${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}; linux64 glibc symbols pinned to GLIBC_2.28: ${AUV_PORTABLE_GLIBC}.
+Compiler: ${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}; linux64 glibc symbols pinned to GLIBC_2.28: ${AUV_GLIBC_PINNED}.
 ${AUV_WIN64_IDENTITY}
 Their licences are in licenses/.
 " @ONLY)

@@ -40,6 +40,7 @@ if(AUV_SYSTEM_DEPS)
   target_link_libraries(sundials_static INTERFACE ${_libs} m)
   set(AUV_DEPS_FMU_SOURCES "")
   set(AUV_DEPS_LICENSES "")
+  set(AUV_FMUS_PORTABLE OFF) # the FMUs need the system's libraries
   set(AUV_DEPS_IDENTITY "system libraries: libxml2 ${AUV_SYS_LIBXML2_VERSION}, SUNDIALS (libsundials-dev)")
   # CVODE's private headers, for exact FMU states (src/solver/integ_snapshot.c): those of the
   # Debian source package of exactly the installed libsundials-dev (downloaded like the
@@ -234,6 +235,9 @@ add_library(auv_libxml2 INTERFACE)
 target_include_directories(auv_libxml2 SYSTEM BEFORE INTERFACE ${_prefix}/include/libxml2)
 target_link_libraries(auv_libxml2 INTERFACE ${_prefix}/lib/libxml2.a Threads::Threads m)
 target_compile_definitions(auv_libxml2 INTERFACE LIBXML_STATIC)
+
+# The FMUs carry their dependencies; with the glibc pinning they load on glibc >= 2.28.
+set(AUV_FMUS_PORTABLE ${AUV_GLIBC_PINNED})
 
 # Linked into every FMU that carries libxml2: releases it when the FMU is unloaded.
 set(AUV_DEPS_FMU_SOURCES ${CMAKE_CURRENT_LIST_DIR}/private_libxml2.c)

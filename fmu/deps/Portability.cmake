@@ -3,6 +3,7 @@
 # C file of the build and passed to the dependency builds.
 option(AUV_PORTABLE_GLIBC "Pin glibc symbol versions to GLIBC_2.28 (linux64 FMUs that load on older distributions)" ON)
 set(AUV_PORTABLE_C_FLAGS "")
+set(AUV_GLIBC_PINNED OFF) # the pinning in effect (the option, on x86_64 Linux, not sanitized)
 set(AUV_PORTABLE_SOURCES "")
 set(AUV_PORTABLE_LINK_OPTIONS "")
 if(AUV_SANITIZE OR CMAKE_C_FLAGS MATCHES "-fsanitize")
@@ -10,6 +11,7 @@ if(AUV_SANITIZE OR CMAKE_C_FLAGS MATCHES "-fsanitize")
   set(AUV_PORTABLE_GLIBC OFF)
 endif()
 if(AUV_PORTABLE_GLIBC AND CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(AUV_GLIBC_PINNED ON)
   set(AUV_PORTABLE_C_FLAGS "-include ${CMAKE_CURRENT_LIST_DIR}/glibc_2_28.h")
   add_compile_options(-include ${CMAKE_CURRENT_LIST_DIR}/glibc_2_28.h)
   # Linked into each FMU: stat64 for glibc < 2.33.

@@ -75,7 +75,7 @@ list(APPEND AP_HASHED ${AP_TEMPLATE} ${AP_TEMPLATE3} ${AP_MAP})
 string(REPLACE ";" "\n" _ap_hash_content "${AP_HASHED}")
 file(CONFIGURE OUTPUT ${AP_GEN}/hash_inputs.txt CONTENT "${_ap_hash_content}\n")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _ap_bt)
-set(AP_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_ap_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_PORTABLE_GLIBC} ${AUV_WIN64_IDENTITY}")
+set(AP_FLAGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_ap_bt}} sanitize=${AUV_SANITIZE} glibc-pin=${AUV_GLIBC_PINNED} ${AUV_WIN64_IDENTITY}")
 
 add_custom_command(
   OUTPUT ${AP_TREE}/modelDescription.xml ${AP_TREE3}/modelDescription.xml

@@ -33,13 +33,8 @@ if(TARGET fmutest_varlist)
   target_link_libraries(fmutest_varlist PRIVATE auv_fmi_mdgen)
 endif()
 
-if(AUV_PORTABLE_GLIBC AND NOT AUV_SYSTEM_DEPS)
-  set(_portable ON)
-else()
-  set(_portable OFF)
-endif()
 add_test(NAME fmu.elf COMMAND ${CMAKE_COMMAND} -DROOT=${AUV_FMU_ROOT} -DSANITIZE=${AUV_SANITIZE}
-         -DPORTABLE=${_portable}
+         -DPORTABLE=${AUV_FMUS_PORTABLE}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_elf.cmake)
 # fmu.pe: the same for each win64 DLL (exports, and imports only Windows system DLLs).
 find_program(AUV_MINGW_OBJDUMP x86_64-w64-mingw32-objdump)

@@ -2,7 +2,7 @@
 # are loaded and run in a bare Debian 11 root (portable.debian11, root and debootstrap needed).
 add_executable(fmu_loadrun fmu_loadrun.c)
 target_include_directories(fmu_loadrun PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)
-if(AUV_PORTABLE_GLIBC AND NOT AUV_SYSTEM_DEPS)
+if(AUV_FMUS_PORTABLE)
   # Its own program entry: the usual crt1.o asks for __libc_start_main@GLIBC_2.34.
   target_compile_definitions(fmu_loadrun PRIVATE AUV_LOADRUN_OWN_START)
   target_link_options(fmu_loadrun PRIVATE -nostartfiles ${AUV_PORTABLE_LINK_OPTIONS})
@@ -11,9 +11,6 @@ if(AUV_PORTABLE_GLIBC AND NOT AUV_SYSTEM_DEPS)
                    $<TARGET_FILE:fmu_loadrun> ${CMAKE_CURRENT_BINARY_DIR}/debian11)
   set_tests_properties(portable.debian11 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
                        LABELS "slow;portable" RUN_SERIAL TRUE)
-  if(TARGET fmus)
-    add_dependencies(fmu_loadrun fmus)
-  endif()
 endif()
 target_link_libraries(fmu_loadrun PRIVATE auv_port)
 
