@@ -9,7 +9,7 @@ add_library(fmurun_lib STATIC
   lib/fr_linelog.c lib/fr_table.c lib/fr_sweep.c)
 find_package(Threads REQUIRED)
 target_include_directories(fmurun_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(fmurun_lib PUBLIC auv_libxml2 PkgConfig::MINIZIP ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS} m)
+target_link_libraries(fmurun_lib PUBLIC auv_port auv_libxml2 PkgConfig::MINIZIP ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS} m)
 
 add_executable(fmurun fmurun.c)
 target_link_libraries(fmurun PRIVATE fmurun_lib)

@@ -21,15 +21,17 @@ typedef pthread_once_t port_once_t;
 #define PORT_ONCE_INIT PTHREAD_ONCE_INIT
 #endif
 
-/* The FMI platform folder and shared-library suffix of this build; PORT_WINDOWS is 1 on
+/* The FMI 2.0 and FMI 3.0 platform folders and the shared-library suffix of this build; PORT_WINDOWS is 1 on
  * Windows, for the few rules (UNC shares) that exist only there. */
 #ifdef _WIN32
 #define PORT_WINDOWS 1
 #define PORT_FMI_PLATFORM "win64"
+#define PORT_FMI3_PLATFORM "x86_64-windows"
 #define PORT_SHLIB_SUFFIX ".dll"
 #else
 #define PORT_WINDOWS 0
 #define PORT_FMI_PLATFORM "linux64"
+#define PORT_FMI3_PLATFORM "x86_64-linux"
 #define PORT_SHLIB_SUFFIX ".so"
 #endif
 

@@ -2,7 +2,6 @@
 #include "fr_loader.h"
 
 #include <dirent.h>
-#include <dlfcn.h>
 #include <errno.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -10,7 +9,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "port.h"
+
 _Static_assert(sizeof(void *) == sizeof(void (*)(void)), "dlsym results are stored as function pointers");
+
+#define BIN_DIR "binaries/" PORT_FMI_PLATFORM "/"
 
 typedef enum { REQ_ALWAYS, REQ_CS, REQ_STATE, REQ_SERIALIZE, REQ_DIRDER, REQ_INTERP, REQ_OUTDER, REQ_ASYNC, REQ_ME } requirement;
 
@@ -85,7 +88,7 @@ char *fr_file_uri(const char *abs_path, bool dir)
     return out;
 }
 
-/* Lists the platform folders an FMU does ship, for the "no linux64 binary" message. */
+/* Lists the platform folders an FMU does ship, for the "no binary for this platform" message. */
 static void list_platforms(const char *root, char *buf, size_t size)
 {
     buf[0] = '\0';
@@ -113,35 +116,35 @@ static void list_platforms(const char *root, char *buf, size_t size)
 int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, fr_error *err)
 {
     memset(fmu, 0, sizeof *fmu);
-    size_t n = strlen(root) + strlen(md->model_identifier) + sizeof "/binaries/linux64/.so";
+    const char *id = md->model_identifier;
+    size_t n = strlen(root) + strlen(id) + sizeof "/" BIN_DIR PORT_SHLIB_SUFFIX;
     fmu->binary_path = malloc(n);
     if (!fmu->binary_path) {
         fr_error_set(err, "out of memory");
         return -1;
     }
-    snprintf(fmu->binary_path, n, "%s/binaries/linux64/%s.so", root, md->model_identifier);
+    snprintf(fmu->binary_path, n, "%s/" BIN_DIR "%s" PORT_SHLIB_SUFFIX, root, id);
     struct stat st;
     if (stat(fmu->binary_path, &st) != 0 || !S_ISREG(st.st_mode)) {
         char platforms[256];
         list_platforms(root, platforms, sizeof platforms);
-        fr_error_set(err, "the FMU has no Linux binary binaries/linux64/%s.so (%s)", md->model_identifier, platforms);
+        fr_error_set(err, "the FMU has no binary for this platform, " BIN_DIR "%s" PORT_SHLIB_SUFFIX " (%s)", id,
+                     platforms);
         fr_fmu_unload(fmu);
         return -1;
     }
-    dlerror();
-    fmu->handle = dlopen(fmu->binary_path, RTLD_LOCAL | RTLD_NOW);
+    char why_not[512];
+    fmu->handle = port_dlopen(fmu->binary_path, why_not, sizeof why_not);
     if (!fmu->handle) {
-        const char *e = dlerror();
-        fr_error_set(err, "cannot load binaries/linux64/%s.so: %s", md->model_identifier, e ? e : "dlopen failed");
+        fr_error_set(err, "cannot load " BIN_DIR "%s" PORT_SHLIB_SUFFIX ": %s", id, why_not);
         fr_fmu_unload(fmu);
         return -1;
     }
     for (size_t i = 0; i < sizeof SYMBOLS / sizeof SYMBOLS[0]; i++) {
-        dlerror();
-        void *sym = dlsym(fmu->handle, SYMBOLS[i].name);
+        void *sym = port_dlsym(fmu->handle, SYMBOLS[i].name);
         const char *why;
         if (!sym && required(SYMBOLS[i].req, md, &why)) {
-            fr_error_set(err, "binaries/linux64/%s.so does not export %s (required for %s)", md->model_identifier,
+            fr_error_set(err, BIN_DIR "%s" PORT_SHLIB_SUFFIX " does not export %s (required for %s)", id,
                          SYMBOLS[i].name, why);
             fr_fmu_unload(fmu);
             return -1;
@@ -182,7 +185,7 @@ int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, f
 void fr_fmu_unload(fr_fmu *fmu)
 {
     if (!fmu) return;
-    if (fmu->handle) dlclose(fmu->handle);
+    if (fmu->handle) port_dlclose(fmu->handle);
     free(fmu->binary_path);
     free(fmu->resource_uri);
     memset(fmu, 0, sizeof *fmu);

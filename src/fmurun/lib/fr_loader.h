@@ -1,4 +1,4 @@
-/* Loading an FMU's shared object: binaries/linux64/<modelIdentifier>.so is opened with
+/* Loading an FMU's shared object: binaries/<platform>/<modelIdentifier>.<so/dll> is opened with
  * RTLD_LOCAL|RTLD_NOW (so two FMUs never see each other's symbols), every fmi2 function is
  * resolved, and the version and types platform are checked. */
 #ifndef FR_LOADER_H
@@ -67,7 +67,7 @@ typedef struct fr_fmu {
     fr_fmi2_api api;
 } fr_fmu;
 
-/* Loads root/binaries/linux64/<md->model_identifier>.so and checks it. fmu is zeroed first. */
+/* Loads root/binaries/<this platform>/<md->model_identifier><suffix> and checks it. fmu is zeroed first. */
 int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, fr_error *err);
 
 /* dlcloses and frees; safe on a zeroed struct. Free every instance first. */

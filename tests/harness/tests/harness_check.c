@@ -724,7 +724,7 @@ static void t_zip_missing_binary(void)
     char *z = work_path("bad.fmu");
     zw *w = base_zip(z, NULL, 1, 0);
     CHECK(w && zw_close(w) == 0, "craft");
-    cu_expect_fail(RUN(z), 3, "has no Linux binary binaries/linux64/Oscillator.so (it has no binaries/ folder)");
+    cu_expect_fail(RUN(z), 3, "has no binary for this platform, binaries/linux64/Oscillator.so (it has no binaries/ folder)");
     w = base_zip(z, NULL, 1, 0);
     zw_add_bytes(w, "binaries/win64/Oscillator.dll", "MZ", 2, ZW_MODE_FILE);
     CHECK(zw_close(w) == 0, "close");
