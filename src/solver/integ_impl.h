@@ -25,6 +25,8 @@ struct integrator {
     SUNLinearSolver LS;
     SUNNonlinearSolver NLS; /* fixed-point iteration of the Adams runs */
     int lmm;          /* CV_ADAMS or CV_BDF: the method it->cvode was created for */
+    unsigned long mem_gen; /* counts CVODE memories created: a raw snapshot of this one
+                              can be copied back field by field (integ_snapshot.c) */
     int stiff;        /* BDF from the next restart on */
     long stiff_since; /* internal steps (all runs) when the current BDF episode began */
     long retry_after; /* BDF steps before Adams is tried again */

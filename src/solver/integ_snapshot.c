@@ -55,8 +55,18 @@ _Static_assert(sizeof(long) <= 8, "a long fits its 8-byte slot");
 #define SNAP_VERSION (SNAP_LAYOUT * 1000000u + 60401u) /* layout, SUNDIALS 6.4.1 */
 #define SNAP_HEAD 4                                   /* magic, version, n, lmm */
 
-/* Passes, in this order: the reading passes store into their target from SNAP_SHADOW on. */
-enum { SNAP_COUNT, SNAP_TAKE, SNAP_SAVE, SNAP_VERIFY, SNAP_SHADOW, SNAP_LOAD };
+/* Passes, in this order: the reading passes store into their target from SNAP_SHADOW on.
+ * SNAP_COPY is apart: it copies a raw snapshot back into the CVODE memory it was taken
+ * from, field by field from the copied structures (every x_ function handles it first). */
+enum { SNAP_COUNT, SNAP_TAKE, SNAP_SAVE, SNAP_VERIFY, SNAP_SHADOW, SNAP_LOAD, SNAP_COPY };
+
+/* COPY: a live structure and the raw snapshot's copy of it. */
+typedef struct {
+    unsigned char *dst;
+    const unsigned char *src;
+    size_t size;
+} copy_span;
+#define COPY_SPANS 4
 
 /* One pass over a snapshot: COUNT only measures it, TAKE lists where the vectors' contents
  * are (a raw snapshot copies them after its structures, raw_snap), SAVE writes the live values, VERIFY
@@ -76,12 +86,52 @@ typedef struct {
     long pivot_flag;    /* SAVE from raw: the dense solver's last flag */
     const void **list;  /* TAKE: where the n numbers of each vector are, in order */
     size_t nlist;
+    copy_span span[COPY_SPANS]; /* COPY: where each field comes from */
+    int span_hit;               /* COPY: the span of the last field */
 } cur;
+
+/* A pass of mode over the len bytes at p from pos on, for vectors of n numbers. */
+static cur cur_make(const void *p, size_t len, size_t pos, int mode, size_t n)
+{
+    cur c;
+    memset(&c, 0, sizeof c);
+    c.p = (unsigned char *)(uintptr_t)p;
+    c.len = len;
+    c.pos = pos;
+    c.mode = mode;
+    c.n = n;
+    return c;
+}
 
 /* The pass reads or writes the live integrator's vectors and matrices. */
 static int live(const cur *c)
 {
-    return (c->mode == SNAP_SAVE && !c->raw) || c->mode == SNAP_LOAD || c->mode == SNAP_TAKE;
+    return (c->mode == SNAP_SAVE && !c->raw) || c->mode == SNAP_LOAD || c->mode == SNAP_TAKE ||
+           c->mode == SNAP_COPY;
+}
+
+/* COPY: the raw snapshot's copy of the live field v (w bytes), or NULL (c->bad set). */
+static const void *copy_src(cur *c, const void *v, size_t w)
+{
+    const unsigned char *a = v;
+    for (int i = 0; i < COPY_SPANS; i++) {
+        const int k = (c->span_hit + i) % COPY_SPANS; /* fields come in runs of one span */
+        const copy_span *s = &c->span[k];
+        if (s->dst && a >= s->dst && a + w <= s->dst + s->size) {
+            c->span_hit = k;
+            return s->src + (a - s->dst);
+        }
+    }
+    c->bad = 1;
+    return NULL;
+}
+
+/* COPY: the live field v of w bytes takes the snapshot's value. */
+static void copy_field(cur *c, void *v, size_t w)
+{
+    const void *src = copy_src(c, v, w);
+    if (src)
+        memcpy(v, src, w);
 }
 
 /* TAKE: how many vectors (of n numbers) a raw snapshot copies at most. */
@@ -121,6 +171,10 @@ static int slot(cur *c, void *v)
 
 static void x_real(cur *c, realtype *v)
 {
+    if (c->mode == SNAP_COPY) {
+        copy_field(c, v, sizeof *v);
+        return;
+    }
     realtype t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
         if (!isfinite(t))
@@ -132,6 +186,10 @@ static void x_real(cur *c, realtype *v)
 /* a real that may legitimately be NaN or infinite */
 static void x_real_any(cur *c, realtype *v)
 {
+    if (c->mode == SNAP_COPY) {
+        copy_field(c, v, sizeof *v);
+        return;
+    }
     realtype t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW)
         *v = t;
@@ -140,6 +198,10 @@ static void x_real_any(cur *c, realtype *v)
 /* a long in an 8-byte slot (long is 4 bytes on win64: a larger count is refused there) */
 static void x_long(cur *c, long *v)
 {
+    if (c->mode == SNAP_COPY) {
+        copy_field(c, v, sizeof *v);
+        return;
+    }
     int64_t t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
         if (t < LONG_MIN || t > LONG_MAX)
@@ -151,6 +213,10 @@ static void x_long(cur *c, long *v)
 
 static void x_int(cur *c, int *v)
 {
+    if (c->mode == SNAP_COPY) {
+        copy_field(c, v, sizeof *v);
+        return;
+    }
     int64_t t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
         if (t < INT32_MIN || t > INT32_MAX)
@@ -163,6 +229,11 @@ static void x_int(cur *c, int *v)
 /* A value fixed by the structure (allocation, method, options): LOAD only compares it. */
 static void x_fixed(cur *c, int *v)
 {
+    if (c->mode == SNAP_COPY) {
+        const void *src = copy_src(c, v, sizeof *v);
+        c->mismatch |= src && memcmp(src, v, sizeof *v) != 0;
+        return;
+    }
     int64_t t = *v;
     if (!slot(c, &t) || c->mode == SNAP_SAVE)
         return;
@@ -184,6 +255,12 @@ static void x_reals(cur *c, realtype *v, size_t k)
  * the history or the weights, which must be finite numbers (work space may hold anything). */
 static void x_data_as(cur *c, realtype *d, int finite)
 {
+    if (c->mode == SNAP_COPY) {
+        const unsigned char *s = raw_span(c, NULL, 8 * c->n);
+        if (d)
+            memcpy(d, s, 8 * c->n);
+        return;
+    }
     if (c->mode == SNAP_TAKE) {
         if (c->nlist < c->len) /* len: the list's room */
             c->list[c->nlist] = d; /* the vector a raw snapshot copies, in this order */
@@ -229,6 +306,23 @@ static void x_data_as(cur *c, realtype *d, int finite)
 
 static void x_data(cur *c, realtype *d) { x_data_as(c, d, 1); }
 
+/* Work space that every step writes before it reads it (the nonlinear solvers' iterates,
+ * the linear solver's right-hand side and solution, CVODE's temporaries): a snapshot keeps
+ * its place as zeros, a raw one keeps nothing of it. */
+static void x_work(cur *c)
+{
+    if (c->mode == SNAP_TAKE || c->mode == SNAP_COPY)
+        return;
+    const size_t k = 8 * c->n;
+    if (c->mode != SNAP_COUNT && (c->pos + k > c->len || c->pos + k < c->pos)) {
+        c->bad = 1;
+        return;
+    }
+    if (c->mode == SNAP_SAVE)
+        memset(c->p + c->pos, 0, k);
+    c->pos += k;
+}
+
 /* A work vector. */
 static void x_vec(cur *c, N_Vector v)
 {
@@ -239,6 +333,26 @@ static void x_vec(cur *c, N_Vector v)
 static void x_vec_finite(cur *c, N_Vector v)
 {
     x_data_as(c, v && live(c) ? NV_DATA_S(v) : NULL, 1);
+}
+
+/* A history column above the current order: CVODE writes it before it reads it (an order
+ * increase sets the new column from zero or from the correction saved in zn[qmax]), so a
+ * raw snapshot copies nothing of it and a snapshot holds zeros there. */
+static void x_vec_dead(cur *c, N_Vector v)
+{
+    if (c->mode != SNAP_SAVE && c->mode != SNAP_COPY) {
+        x_vec(c, v);
+        return;
+    }
+    raw_span(c, NULL, 8 * c->n); /* its place in the raw data, never written */
+    if (c->mode == SNAP_COPY)
+        return;
+    if (c->pos + 8 * c->n > c->len) {
+        c->bad = 1;
+        return;
+    }
+    memset(c->p + c->pos, 0, 8 * c->n);
+    c->pos += 8 * c->n;
 }
 
 /* A dense n x n matrix (n columns of n). */
@@ -252,6 +366,17 @@ static void x_mat(cur *c, SUNMatrix A)
 static void x_pivots(cur *c, SUNLinearSolver LS)
 {
     SUNLinearSolverContent_Dense d = LS && live(c) ? LS->content : NULL;
+    if (c->mode == SNAP_COPY) {
+        const unsigned char *s = raw_span(c, NULL, 8 * c->n);
+        for (size_t i = 0; i < c->n && d; i++) {
+            int64_t t;
+            memcpy(&t, s + 8 * i, 8);
+            d->pivots[i] = (sunindextype)t;
+        }
+        if (d)
+            d->last_flag = (sunindextype)c->pivot_flag;
+        return;
+    }
     if (c->mode == SNAP_TAKE) {
         if (c->nlist < c->len)
             c->list[c->nlist] = d ? d->pivots : NULL;
@@ -423,26 +548,25 @@ static void x_vectors(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls
     for (int j = 0; j <= cv->cv_qmax_alloc && j < L_MAX; j++) {
         if (j <= cv->cv_q)
             x_vec_finite(c, cv->cv_zn[j]);
+        else if (j < cv->cv_qmax_alloc)
+            x_vec_dead(c, cv->cv_zn[j]);
         else
-            x_vec(c, cv->cv_zn[j]);
+            x_vec(c, cv->cv_zn[j]); /* zn[qmax]: the correction an order increase uses */
     }
     x_vec_finite(c, cv->cv_ewt);
     x_vec(c, cv->cv_acor);
-    /* work space that every step writes before it reads it (the nonlinear solvers' iterates,
-       the linear solver's right-hand side and solution, CVODE's temporaries): its place is
-       kept, its contents are not state */
-    for (int k = 0; k < 5; k++)
-        x_data_as(c, NULL, 0);
+    for (int k = 0; k < 5; k++) /* tempv, ftemp, vtemp1..3 */
+        x_work(c);
     if (lmm == CV_BDF) {
-        x_data_as(c, NULL, 0); /* ls->ytemp */
-        x_data_as(c, NULL, 0); /* ls->x */
+        x_work(c); /* ls->ytemp */
+        x_work(c); /* ls->x */
         x_mat(c, ls->A);
         x_mat(c, ls->savedJ);
         x_pivots(c, ls->LS);
-        x_data_as(c, NULL, 0); /* the Newton update */
+        x_work(c); /* the Newton update */
     } else {
         for (int k = 0; k < 5; k++) /* the fixed-point iterates (no acceleration: m = 0) */
-            x_data_as(c, NULL, 0);
+            x_work(c);
     }
     (void)nls;
 }
@@ -527,7 +651,7 @@ static size_t snap_measure(size_t n, int lmm, size_t *raw_data)
     memset(&fp, 0, sizeof fp);
     memset(&w, 0, sizeof w);
     cv.cv_qmax_alloc = qmax_of(lmm);
-    cur c = {NULL, 0, 8 * SNAP_HEAD, SNAP_COUNT, 0, n, 0, 0, NULL, 0, 0, NULL, 0};
+    cur c = cur_make(NULL, 0, 8 * SNAP_HEAD, SNAP_COUNT, n);
     x_body(&c, &w, &cv, &ls, lmm == CV_BDF ? (void *)&nw : (void *)&fp, lmm);
     if (raw_data)
         *raw_data = c.rpos;
@@ -544,6 +668,9 @@ typedef struct {
     size_t n, len;
     int lmm;
     long pivot_flag;
+    const integrator *owner; /* the integrator, CVODE memory and memory generation it was */
+    const void *mem;         /* taken from: there it can be copied back field by field */
+    unsigned long mem_gen;
     integrator w;
     struct CVodeMemRec cv;
     struct CVLsMemRec ls;
@@ -628,8 +755,8 @@ void integ_snapshot_measure(integrator *it, int fresh)
     CVodeMem cv = it->cvode;
     void *nls = cv ? nls_content(cv, it->lmm) : NULL;
     if (cv && nls && it->snap_src && (it->lmm != CV_BDF || cv->cv_lmem)) {
-        cur c = {NULL, SNAP_MAX_VECTORS(it->n_max), 0, SNAP_TAKE, 0, it->n, 0, 0, NULL, 0, 0,
-                 it->snap_src, 0};
+        cur c = cur_make(NULL, SNAP_MAX_VECTORS(it->n_max), 0, SNAP_TAKE, it->n);
+        c.list = it->snap_src;
         x_vectors(&c, it, cv, cv->cv_lmem, nls, it->lmm);
         it->snap_nsrc = c.nlist <= c.len && 8 * it->n * c.nlist == data ? c.nlist : 0;
     }
@@ -685,7 +812,7 @@ typedef struct {
 static int snap_check(const integrator *it, const void *buf, size_t len, snap_info *si,
                       char *err, size_t errlen)
 {
-    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_SHADOW, 0, 0, 0, 0, NULL, 0, 0, NULL, 0};
+    cur c = cur_make(buf, len, 0, SNAP_SHADOW, 0);
     uint64_t head[SNAP_HEAD] = {0};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
@@ -734,6 +861,23 @@ int integ_snapshot_check(const integrator *it, const void *buf, size_t len, char
     return snap_check(it, buf, len, &si, err, errlen);
 }
 
+/* What CVode's first call does before stepping (cvInitialSetup), for a CVODE memory that
+ * has not stepped since its restart: the snapshot may continue a run that has. 0 or -1. */
+static int first_step_setup(integrator *it)
+{
+    CVodeMem cv = it->cvode;
+    cv->cv_e_data = cv->cv_user_efun ? cv->cv_user_data : (void *)cv;
+    if (cv->cv_linit && cv->cv_linit(cv) != 0) {
+        snprintf(it->err, sizeof it->err, "integrator snapshot: linear solver setup failed");
+        return -1;
+    }
+    if (cvNlsInit(cv) != 0) {
+        snprintf(it->err, sizeof it->err, "integrator snapshot: nonlinear solver setup failed");
+        return -1;
+    }
+    return 0;
+}
+
 int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
 {
     /* 1. everything read into copies and checked */
@@ -742,7 +886,7 @@ int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
         return -1;
     const size_t n = si.n;
     const int lmm = si.lmm;
-    cur c = {(unsigned char *)(uintptr_t)buf, len, 0, SNAP_VERIFY, 0, n, 0, 0, NULL, 0, 0, NULL, 0};
+    cur c = cur_make(buf, len, 0, SNAP_VERIFY, n);
     /* 2. CVODE's memory made for that dimension and method, set up as a first step would */
     if (n != it->n && integ_set_dimension(it, n) != 0)
         return -1;
@@ -758,19 +902,8 @@ int integ_snapshot_restore(integrator *it, const void *buf, size_t len)
     } else {
         setup = cv->cv_nst == 0;
     }
-    if (setup) {
-        /* what CVode's first call does before stepping (cvInitialSetup): the snapshot may
-           continue a run that has stepped */
-        cv->cv_e_data = cv->cv_user_efun ? cv->cv_user_data : (void *)cv;
-        if (cv->cv_linit && cv->cv_linit(cv) != 0) {
-            snprintf(it->err, sizeof it->err, "integrator snapshot: linear solver setup failed");
-            return -1;
-        }
-        if (cvNlsInit(cv) != 0) {
-            snprintf(it->err, sizeof it->err, "integrator snapshot: nonlinear solver setup failed");
-            return -1;
-        }
-    }
+    if (setup && first_step_setup(it) != 0)
+        return -1;
     void *nls = nls_content(cv, lmm);
     if (!nls || (lmm == CV_BDF && !cv->cv_lmem)) {
         snprintf(it->err, sizeof it->err, "integrator snapshot: CVODE has not the solvers of "
@@ -824,6 +957,9 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len)
     r->n = it->n;
     r->len = len;
     r->lmm = it->lmm;
+    r->owner = it;
+    r->mem = it->cvode;
+    r->mem_gen = it->mem_gen;
     memcpy(&r->w, it, offsetof(integrator, err)); /* the message is not state */
     r->w.err[0] = '\0';
     r->cv = *cv;
@@ -836,24 +972,19 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len)
         r->nls.fp = *(struct _SUNNonlinearSolverContent_FixedPoint *)nls;
         r->pivot_flag = 0;
     }
-    /* the vectors listed by integ_snapshot_measure, n numbers each, as plain words. The
-       history columns zn[q+1..qmax-1] are dead: CVODE writes each before it reads it (an
-       order increase sets the new column from zero or from the correction saved in
-       zn[qmax]), so they are stored as zeros */
+    /* the vectors listed by integ_snapshot_measure, n numbers each, but for the dead
+       history columns zn[q+1..qmax-1] (x_vec_dead) */
     unsigned char *dst = (unsigned char *)raw + sizeof *r;
     const size_t n = it->n;
     const size_t dead0 = 1 + (size_t)cv->cv_q + 1, dead1 = 1 + (size_t)cv->cv_qmax_alloc;
     for (size_t v = 0; v < it->snap_nsrc; v++, dst += 8 * n) {
-        const unsigned char *src = v >= dead0 && v < dead1 ? NULL : it->snap_src[v];
-        if (!src) {
-            memset(dst, 0, 8 * n);
+        const void *src = it->snap_src[v];
+        if (v >= dead0 && v < dead1)
             continue;
-        }
-        for (size_t i = 0; i < n; i++) {
-            uint64_t w;
-            memcpy(&w, src + 8 * i, 8);
-            memcpy(dst + 8 * i, &w, 8);
-        }
+        if (src)
+            memcpy(dst, src, 8 * n);
+        else
+            memset(dst, 0, 8 * n);
     }
     return sizeof *r + 8 * n * it->snap_nsrc == len ? 0 : -1;
 }
@@ -880,8 +1011,9 @@ int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t 
         return -1;
     /* a SAVE pass over the copied structures; the vectors come from the raw data */
     raw_snap *m = (raw_snap *)(uintptr_t)r;
-    cur c = {buf, buflen, 0, SNAP_SAVE, 0, r->n, 0, 0,
-             (unsigned char *)(uintptr_t)raw + sizeof *r, 0, r->pivot_flag, NULL, 0};
+    cur c = cur_make(buf, buflen, 0, SNAP_SAVE, r->n);
+    c.raw = (unsigned char *)(uintptr_t)raw + sizeof *r;
+    c.pivot_flag = r->pivot_flag;
     uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, r->n, (uint64_t)r->lmm};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
@@ -889,8 +1021,43 @@ int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t 
     return c.bad || c.pos != buflen || sizeof *r + c.rpos != len ? -1 : 0;
 }
 
+/* A raw snapshot taken from this integrator's current CVODE memory, copied back field by
+ * field: the numbers a serialize-and-restore would load, without writing and checking the
+ * bytes in between (the snapshot is this build's own copy of this memory). 0, or -1 when
+ * the memory does not fit it after all (then the full restore decides). */
+static int copy_back(integrator *it, const raw_snap *r)
+{
+    CVodeMem cv = it->cvode;
+    void *nls = nls_content(cv, it->lmm);
+    CVLsMem ls = cv->cv_lmem;
+    if (!nls || (it->lmm == CV_BDF && !ls))
+        return -1;
+    if (cv->cv_nst == 0 && first_step_setup(it) != 0)
+        return -1;
+    cur c = cur_make(NULL, 0, 0, SNAP_COPY, r->n);
+    c.raw = (unsigned char *)(uintptr_t)(r + 1);
+    c.pivot_flag = r->pivot_flag;
+    c.span[0] = (copy_span){(unsigned char *)it, (const unsigned char *)&r->w, offsetof(integrator, err)};
+    c.span[1] = (copy_span){(unsigned char *)cv, (const unsigned char *)&r->cv, sizeof r->cv};
+    if (it->lmm == CV_BDF) {
+        c.span[2] = (copy_span){(unsigned char *)ls, (const unsigned char *)&r->ls, sizeof r->ls};
+        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.nw, sizeof r->nls.nw};
+    } else {
+        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.fp, sizeof r->nls.fp};
+    }
+    x_body(&c, it, cv, ls, nls, it->lmm);
+    return c.bad || c.mismatch || sizeof *r + c.rpos != r->len ? -1 : 0;
+}
+
 int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len)
 {
+    const raw_snap *r = raw_of(raw, len);
+    if (r && r->owner == it && it->cvode && r->mem == it->cvode && r->mem_gen == it->mem_gen &&
+        it->initialised && r->lmm == it->lmm && r->n == it->n && len == it->raw_len &&
+        copy_back(it, r) == 0) {
+        it->err[0] = '\0';
+        return 0;
+    }
     const size_t n = integ_snapshot_raw_bytes(raw, len);
     if (n == 0 || n > it->scratch_len || !it->scratch ||
         integ_snapshot_raw_serialize(raw, len, it->scratch, n) != 0) {

@@ -102,6 +102,7 @@ static int cvode_create(integrator *it, int lmm)
         return -1;
     }
     it->lmm = lmm;
+    it->mem_gen++;
     int flag = CVodeSetErrHandlerFn(it->cvode, err_handler, it);
     if (flag != CV_SUCCESS) {
         set_err(it, "CVodeSetErrHandlerFn", flag);

@@ -35,8 +35,8 @@ typedef struct {
     unsigned char host_set[FMU_NTABLE];
     int enable[VF_COUNT];
     double thr_n[VEH_MAX_THRUSTERS];
-    unsigned char *coef_set;
-    double *coef_val;
+    unsigned char *coef_set; /* the coefficient overrides; NULL (a raw state only): the */
+    double *coef_val;        /* instance's own, which are the same */
     double t_start, t_stop, tolerance;
     int stop_defined, tolerance_defined;
     double t, x[VEH_NSTATE], last_successful_time;
@@ -182,6 +182,28 @@ static size_t raw_size(const fmic_base *b)
            (has_snapshot(I) ? integ_snapshot_raw_size(I->sim.integ) : 0);
 }
 
+/* The value table without the unused tails of its strings (most of its bytes). */
+static void values_copy(fmu_values *to, const fmu_values *from)
+{
+#define FMU_CP_REAL(field) to->field = from->field;
+#define FMU_CP_INTEGER(field) to->field = from->field;
+#define FMU_CP_BOOLEAN(field) to->field = from->field;
+#define FMU_CP_STRING(field) memcpy(to->field.s, from->field.s, strlen(from->field.s) + 1);
+#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_CP_##type(field)
+#include "variables.def"
+#undef FMU_VAR
+}
+
+/* *to = *from, the value table as values_copy does. */
+static void saved_copy(saved *to, const saved *from)
+{
+    const size_t v0 = offsetof(saved, vals), v1 = v0 + sizeof to->vals;
+    memcpy(to, from, v0);
+    memcpy((unsigned char *)to + v1, (const unsigned char *)from + v1, sizeof *to - v1);
+    values_copy(&to->vals, &from->vals);
+}
+
 static int raw_take(const fmic_base *b, void *raw, size_t len)
 {
     const fmu_instance *I = (const fmu_instance *)b;
@@ -189,15 +211,7 @@ static int raw_take(const fmic_base *b, void *raw, size_t len)
     saved *s = &h->s;
     s->mode = I->base.state;
     s->is_me = I->base.is_me;
-    /* the value table without the unused tails of its strings */
-#define FMU_CP_REAL(field) s->vals.field = I->vals.field;
-#define FMU_CP_INTEGER(field) s->vals.field = I->vals.field;
-#define FMU_CP_BOOLEAN(field) s->vals.field = I->vals.field;
-#define FMU_CP_STRING(field) memcpy(s->vals.field.s, I->vals.field.s, strlen(I->vals.field.s) + 1);
-#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
-    FMU_CP_##type(field)
-#include "variables.def"
-#undef FMU_VAR
+    values_copy(&s->vals, &I->vals);
     FMU_RUN_FIELDS(FMU_COPY, s, I);
     FMU_SIM_RUN_FIELDS(FMU_COPY, s, &I->sim);
     FMU_STEP_FIELDS(FMU_COPY, s, I);
@@ -248,7 +262,15 @@ static int saved_of_raw(const fmu_instance *I, const raw_head *h, saved *s, char
         snprintf(err, errlen, "state of another kind of instance");
         return -1;
     }
-    *s = h->s;
+    saved_copy(s, &h->s);
+    s->coef_set = NULL; /* the instance's own, when the state has the same overrides */
+    s->coef_val = NULL;
+    if (memcmp(raw_coef_set(h), I->coef_set, I->ncoef) == 0 &&
+        memcmp(raw_coef_val(h), I->coef_val, I->ncoef * sizeof *I->coef_val) == 0) {
+        s->snap_raw = h->integ_len ? raw_integ(h) : NULL;
+        s->snap_raw_len = h->integ_len;
+        return 0;
+    }
     if (saved_alloc_coefs(I, s, err, errlen) != 0)
         return -1;
     memcpy(s->coef_set, raw_coef_set(h), I->ncoef);
@@ -412,8 +434,9 @@ static int is_built_mode(int m)
 static int same_parameters(const fmu_instance *I, const saved *s)
 {
     if (!is_built_mode(s->mode) || !is_built_mode(I->base.state) || I->init_dirty ||
-        s->init_dirty || memcmp(I->coef_set, s->coef_set, I->ncoef) != 0 ||
-        memcmp(I->coef_val, s->coef_val, I->ncoef * sizeof *I->coef_val) != 0 ||
+        s->init_dirty ||
+        (s->coef_set && (memcmp(I->coef_set, s->coef_set, I->ncoef) != 0 ||
+                         memcmp(I->coef_val, s->coef_val, I->ncoef * sizeof *I->coef_val) != 0)) ||
         memcmp(I->enable, s->enable, sizeof I->enable) != 0 ||
         memcmp(I->host_set, s->host_set, sizeof I->host_set) != 0)
         return 0;
@@ -439,8 +462,10 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     const int same = same_parameters(I, s);
     unsigned char *old_set = I->coef_set;
     double *old_val = I->coef_val;
-    I->coef_set = s->coef_set;
-    I->coef_val = s->coef_val;
+    if (s->coef_set) { /* else the state has the instance's own overrides */
+        I->coef_set = s->coef_set;
+        I->coef_val = s->coef_val;
+    }
     coeffset *base = file_changed ? fmu_load_coeffset(I, s->vals.coefficient_file.s, err, errlen)
                                   : I->cs_base;
     if (!same && (!base || fmu_adopt_coeffset(I, base, err, errlen) != 0)) {
@@ -448,9 +473,11 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
         I->coef_val = old_val;
         return -1;
     }
-    s->coef_set = old_set;  /* freed with s */
-    s->coef_val = old_val;
-    I->vals = s->vals;
+    if (s->coef_set) {
+        s->coef_set = old_set; /* freed with s */
+        s->coef_val = old_val;
+    }
+    values_copy(&I->vals, &s->vals);
     FMU_RUN_FIELDS(FMU_COPY, I, s);
     FMU_SIM_RUN_FIELDS(FMU_COPY, &I->sim, s);
     I->sim.restart_pending = 1;
@@ -462,7 +489,9 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
             fmu_configure_solver(I, err, errlen) != 0)
             return -1;
         fmu_update_inputs(I);
-        (void)fmu_compute_outputs(I);
+        /* the outputs follow from what was restored; computed when first read (fmi2GetReal)
+           or by the next step, so that a rollback's restore and step compute them once */
+        I->outputs_stale = 1;
         if (s->snap || s->snap_raw) {
             /* the run continues exactly where the state was taken */
             const int rc = s->snap_raw

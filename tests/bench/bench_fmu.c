@@ -6,7 +6,7 @@
  * fixed-step RK4 over the same RHS (linked from the model library) at equal end-point
  * accuracy against a tight reference.
  *
- * Usage: bench_fmu [--fmu DIR] [--quick] [--instances N] [--profile manoeuvre|closed-loop|idle]
+ * Usage: bench_fmu [--fmu DIR] [--quick] [--instances N] [--profile manoeuvre|closed-loop|rollback|set-state|idle]
  *   DIR       unpacked FMU (default: this build's fmu/REMUS100)
  *   --quick   a tiny run that proves everything works (numbers are not meaningful)
  *   --profile only the named part, once, for valgrind --tool=callgrind or perf
@@ -199,6 +199,30 @@ static int fly_median(bench *b, int reps, int every_step, fmu_run *r)
     return 0;
 }
 
+/* At t = 10 s of the manoeuvre: the mean time of fmi2GetFMUstate into the same state
+ * (t_get) and of fmi2SetFMUstate followed by the same 0.05 s step (t_rep), nrep of each. */
+static int set_state_repeat(bench *b, int nrep, double *t_get, double *t_rep)
+{
+    bh_log log = {0};
+    const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
+    fmi2Component c = start(b, &cb, "repeat", RTOL, 0.0, b->t_end, 0);
+    fmi2FMUstate st = NULL;
+    int ok = c && b->f.DoStep(c, 0.0, 10.0, fmi2True) == fmi2OK && b->f.GetFMUstate(c, &st) == fmi2OK;
+    double t0 = bench_now();
+    for (int k = 0; k < nrep && ok; k++)
+        ok = b->f.GetFMUstate(c, &st) == fmi2OK;
+    *t_get = ok ? (bench_now() - t0) / nrep : NAN;
+    t0 = bench_now();
+    for (int k = 0; k < nrep && ok; k++)
+        ok = b->f.SetFMUstate(c, st) == fmi2OK && b->f.DoStep(c, 10.0, MAN_DT, fmi2True) == fmi2OK;
+    *t_rep = ok ? (bench_now() - t0) / nrep : NAN;
+    if (st)
+        b->f.FreeFMUstate(c, &st);
+    if (c)
+        b->f.FreeInstance(c);
+    return ok ? 0 : -1;
+}
+
 /* ---- 1d. a rollback host: an FMU state before every step --------------------------------- */
 /* Speed of the rollback host over the plain one (median of runs, interleaved so that both
  * see the same CPU); same_end: 1 when both end bit-identically; set_ratio: fmi2SetFMUstate
@@ -223,27 +247,8 @@ static int bench_rollback(bench *b, double *ratio, int *same_end, double *set_ra
     const double tp = bench_median(plain, (size_t)reps), tr = bench_median(roll, (size_t)reps);
     *ratio = tp / tr;
     /* fmi2SetFMUstate followed by the same step, against the plain host's mean step */
-    bh_log log = {0};
-    const fmi2CallbackFunctions cb = {bh_logger, calloc, free, NULL, &log};
-    fmi2Component c = start(b, &cb, "repeat", RTOL, 0.0, b->t_end, 0);
-    fmi2FMUstate st = NULL;
-    const int nrep = b->quick ? 200 : 5000;
-    double t_rep = NAN;
-    double t_get = NAN;
-    if (c && b->f.DoStep(c, 0.0, 10.0, fmi2True) == fmi2OK && b->f.GetFMUstate(c, &st) == fmi2OK) {
-        double t0 = bench_now();
-        int ok = 1;
-        for (int k = 0; k < nrep && ok; k++)
-            ok = b->f.GetFMUstate(c, &st) == fmi2OK;
-        t_get = ok ? (bench_now() - t0) / nrep : NAN;
-        t0 = bench_now();
-        for (int k = 0; k < nrep && ok; k++)
-            ok = b->f.SetFMUstate(c, st) == fmi2OK && b->f.DoStep(c, 10.0, MAN_DT, fmi2True) == fmi2OK;
-        t_rep = ok ? (bench_now() - t0) / nrep : NAN;
-        b->f.FreeFMUstate(c, &st);
-    }
-    if (c)
-        b->f.FreeInstance(c);
+    double t_get = NAN, t_rep = NAN;
+    set_state_repeat(b, b->quick ? 200 : 5000, &t_get, &t_rep);
     *set_ratio = t_rep / (tp / (double)rp.dosteps);
     *same_end = memcmp(rp.out, rr.out, sizeof rp.out) == 0;
     printf("\n[1d] rollback host: fmi2GetFMUstate (into the same state) before every DoStep, "
@@ -715,7 +720,7 @@ int main(int argc, char **argv)
             profile = argv[++i];
         else {
             fprintf(stderr, "usage: %s [--fmu DIR] [--quick] [--instances N] "
-                    "[--profile manoeuvre|closed-loop|rollback|idle]\n", argv[0]);
+                    "[--profile manoeuvre|closed-loop|rollback|set-state|idle]\n", argv[0]);
             return 2;
         }
     }
@@ -731,9 +736,15 @@ int main(int argc, char **argv)
         fmu_run r;
         double us;
         b.rollback = strcmp(profile, "rollback") == 0;
+        double t_get, t_rep;
+        const int set_state = strcmp(profile, "set-state") == 0;
         int rc = strcmp(profile, "idle") == 0 ? bench_idle(&b, &us)
+                 : set_state ? set_state_repeat(&b, 12000, &t_get, &t_rep)
                  : fly_fresh(&b, RTOL, 0.0, &r, strcmp(profile, "closed-loop") == 0);
-        if (rc == 0 && strcmp(profile, "idle") != 0)
+        if (rc == 0 && set_state)
+            printf("profile: 12000 x fmi2GetFMUstate (%.3f us each), then 12000 x (fmi2SetFMUstate + "
+                   "the same step) (%.3f us each)\n", 1e6 * t_get, 1e6 * t_rep);
+        else if (rc == 0 && strcmp(profile, "idle") != 0)
             printf("profile: manoeuvre %.0f s in %.4f s\n", b.t_end, r.secs);
         man_model_free(&b.model);
         fmud_close(&b.f);
