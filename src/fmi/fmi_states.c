@@ -189,7 +189,7 @@ fmi2Status fmic_get_fmu_state_raw(fmi2Component c, const char *fn, const fmic_st
         free(s->image);
         s->image = NULL;
         s->len = need;
-        if (ops->take(b, s->data, need) != 0)
+        if (ops->take(b, s->data, need, 1) != 0)
             return fmic_error(b, "%s: the state could not be taken", fn);
         return fmi2OK;
     }
@@ -201,7 +201,7 @@ fmi2Status fmic_get_fmu_state_raw(fmi2Component c, const char *fn, const fmic_st
     s->cap = s->len = need;
     s->image = NULL;
     s->owner = b;
-    if (ops->take(b, s->data, need) != 0) {
+    if (ops->take(b, s->data, need, 0) != 0) {
         free(s);
         return fmic_error(b, "%s: the state could not be taken", fn);
     }

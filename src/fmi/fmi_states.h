@@ -29,8 +29,9 @@ typedef struct {
 typedef struct {
     /* Bytes of the raw form of the instance as it is now. */
     size_t (*size)(const fmic_base *inst);
-    /* Copies the instance into raw (len = size(), 8-byte aligned); 0 or -1. */
-    int (*take)(const fmic_base *inst, void *raw, size_t len);
+    /* Copies the instance into raw (len = size(), 8-byte aligned); reused: raw holds this
+     * instance's previous take (the reuse form), whose unchanged parts may stay. 0 or -1. */
+    int (*take)(const fmic_base *inst, void *raw, size_t len, int reused);
     /* Writes the image payload after the GUID from a raw form; called twice like
      * fmic_state_codec.write. */
     void (*write)(const fmic_base *inst, const void *raw, size_t len, fmic_writer *w);

@@ -29,6 +29,8 @@ typedef struct {
     long *thr_map;                   /* pkg thruster -> work thruster, -1 if absent */
     unsigned char *coef_set;         /* host override flag per pkg entry */
     double *coef_val;                /* host override value per pkg entry */
+    unsigned long coef_gen;          /* counts changes of coef_set/coef_val: a reused raw
+                                        state keeps its copy of them while it is the same */
     vehicle_params pkg_params;       /* packaged set's parameters (for defaults) */
     fmu_varlist vars;
     /* variable values */

@@ -89,6 +89,7 @@ int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
     memset(I->thr_n, 0, sizeof I->thr_n);
     memset(&I->sim.forces, 0, sizeof I->sim.forces);
     memset(I->coef_set, 0, I->ncoef ? I->ncoef : 1);
+    I->coef_gen++;
     memset(I->sim.clamped, 0, sizeof I->sim.clamped);
     memset(I->sim.x, 0, sizeof I->sim.x);
     I->t_start = I->sim.t = I->sim.last_successful_time = 0.0;

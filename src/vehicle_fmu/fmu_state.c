@@ -111,6 +111,8 @@ static int has_snapshot(const fmu_instance *I)
 typedef struct {
     saved s;
     size_t ncoef, nthr, integ_len;
+    const fmu_instance *coef_owner; /* whose coefficient overrides, at which coef_gen */
+    unsigned long coef_gen;
 } raw_head;
 
 static size_t pad8(size_t n) { return (n + 7u) & ~(size_t)7u; }
@@ -204,7 +206,7 @@ static void saved_copy(saved *to, const saved *from)
     values_copy(&to->vals, &from->vals);
 }
 
-static int raw_take(const fmic_base *b, void *raw, size_t len)
+static int raw_take(const fmic_base *b, void *raw, size_t len, int reused)
 {
     const fmu_instance *I = (const fmu_instance *)b;
     raw_head *h = raw;
@@ -222,10 +224,16 @@ static int raw_take(const fmic_base *b, void *raw, size_t len)
     s->snap_len = 0;
     s->snap_raw = NULL;
     s->snap_raw_len = 0;
-    h->ncoef = I->ncoef;
+    /* the overrides change only before initialization: a host that takes a state at every
+       step into the same state copies them once */
+    if (!reused || h->coef_owner != I || h->coef_gen != I->coef_gen || h->ncoef != I->ncoef) {
+        h->ncoef = I->ncoef;
+        memcpy(raw_coef_set(h), I->coef_set, I->ncoef);
+        memcpy(raw_coef_val(h), I->coef_val, I->ncoef * sizeof *I->coef_val);
+        h->coef_owner = I;
+        h->coef_gen = I->coef_gen;
+    }
     h->nthr = I->nthr;
-    memcpy(raw_coef_set(h), I->coef_set, I->ncoef);
-    memcpy(raw_coef_val(h), I->coef_val, I->ncoef * sizeof *I->coef_val);
     h->integ_len = len - (size_t)((unsigned char *)raw_integ(h) - (unsigned char *)raw);
     return h->integ_len > 0 ? integ_snapshot_take(I->sim.integ, raw_integ(h), h->integ_len) : 0;
 }
@@ -476,6 +484,7 @@ static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
     if (s->coef_set) {
         s->coef_set = old_set; /* freed with s */
         s->coef_val = old_val;
+        I->coef_gen++;
     }
     values_copy(&I->vals, &s->vals);
     FMU_RUN_FIELDS(FMU_COPY, I, s);

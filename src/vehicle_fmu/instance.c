@@ -394,6 +394,7 @@ static fmi2Status set_real(fmu_instance *I, const fmi2ValueReference vr[], size_
             size_t i = vr[k] - FMU_VR_COEFF;
             I->coef_set[i] = 1;
             I->coef_val[i] = value[k];
+            I->coef_gen++;
             note_set(I, 1);
         } else if (vr[k] >= FMU_VR_THRUSTER) {
             double *t = &I->thr_n[vr[k] - FMU_VR_THRUSTER];

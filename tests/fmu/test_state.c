@@ -180,6 +180,33 @@ int main(void)
         CHECK(x == NULL, "no state object from rejected buffers");
     }
 
+    /* a state taken again into the same object (the reuse form) after a coefficient
+       override changed holds the new override, not the one of its previous take */
+    {
+        fmud_log log4 = {0};
+        fmi2CallbackFunctions cb4 = FMUD_CALLBACKS(&log4);
+        fmi2Component c4 = F.Instantiate("reuse", fmi2CoSimulation, F.guid, F.resource_uri, &cb4,
+                                         fmi2False, fmi2False);
+        CHECK(c4 != NULL && F.SetupExperiment(c4, fmi2True, 1e-6, 0, fmi2False, 0) == fmi2OK &&
+                  F.EnterInitializationMode(c4) == fmi2OK,
+              "instantiate, enter initialization mode");
+        fmi2FMUstate r = NULL;
+        CHECK(fmud_set(&F, c4, "W", 300.0) == fmi2OK && F.GetFMUstate(c4, &r) == fmi2OK,
+              "override W, take a state");
+        CHECK(fmud_set(&F, c4, "W", 301.0) == fmi2OK && F.GetFMUstate(c4, &r) == fmi2OK,
+              "override W again, take it into the same state");
+        CHECK(fmud_set(&F, c4, "W", 302.0) == fmi2OK && F.SetFMUstate(c4, r) == fmi2OK,
+              "override W a third time, restore");
+        const double w_restored = fmud_get(&F, c4, "W");
+        CHECK(w_restored == 301.0, "the reused state holds W = 301 (has %.17g): %s", w_restored, log4.text);
+        CHECK(F.ExitInitializationMode(c4) == fmi2OK, "initialise: %s", log4.text);
+        CHECK(F.GetFMUstate(c4, &r) == fmi2OK && F.SetFMUstate(c4, r) == fmi2OK &&
+                  fmud_get(&F, c4, "W") == 301.0,
+              "after initialization, a state taken into the same object still holds W = 301");
+        F.FreeFMUstate(c4, &r);
+        F.FreeInstance(c4);
+    }
+
     /* reset then rerun the same sequence: identical results */
     {
         F.FreeFMUstate(c, &s);
