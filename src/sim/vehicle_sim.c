@@ -280,18 +280,26 @@ void vsim_derivatives(const vehicle_sim *S, double t, const double x[VEH_NSTATE]
     vehicle_derivatives(&S->params, x, &in, dx);
 }
 
-int vsim_update_outputs(vehicle_sim *S)
+int vsim_update_motion(vehicle_sim *S)
 {
-    vehicle_inputs in = S->in;
-    in.t = S->t;
     vehicle_state_euler(S->x, &S->euler[0], &S->euler[1], &S->euler[2]);
-    vehicle_evaluate(&S->params, S->x, &in, &S->forces, &S->out);
+    S->eval_fresh = 0;
     int finite = 1;
     for (int i = 0; i < VEH_NSTATE; i++)
         finite &= isfinite(S->x[i]) != 0;
     for (int i = 0; i < 3; i++)
         finite &= isfinite(S->euler[i]) != 0;
-    finite &= isfinite(S->out.U) && isfinite(S->out.n) && isfinite(S->out.zeta) &&
+    return finite ? 0 : -1;
+}
+
+/* S->out and S->forces at (S->t, S->x); 0, or -1 when one of them is not finite. */
+static int evaluate(vehicle_sim *S)
+{
+    vehicle_inputs in = S->in;
+    in.t = S->t;
+    vehicle_evaluate(&S->params, S->x, &in, &S->forces, &S->out);
+    S->eval_fresh = 1;
+    int finite = isfinite(S->out.U) && isfinite(S->out.n) && isfinite(S->out.zeta) &&
               isfinite(S->out.wet) && isfinite(S->out.draft);
     for (int ch = 0; ch < FIN_NCHAN; ch++)
         finite &= isfinite(S->out.delta[ch]) != 0;
@@ -303,6 +311,24 @@ int vsim_update_outputs(vehicle_sim *S)
     for (int d = 0; d < 6; d++)
         finite &= isfinite(S->forces.total[d]) != 0;
     return finite ? 0 : -1;
+}
+
+int vsim_update_outputs(vehicle_sim *S)
+{
+    const int motion = vsim_update_motion(S);
+    return evaluate(S) == 0 && motion == 0 ? 0 : -1;
+}
+
+int vsim_refresh_evaluation(vehicle_sim *S)
+{
+    return S->eval_fresh ? 0 : evaluate(S);
+}
+
+/* The outputs at the end of a step: the whole evaluation, or the motion alone when no one
+ * has asked for the rest (S->eval_at_step). 0, or -1 when one is not finite. */
+static int step_outputs(vehicle_sim *S)
+{
+    return S->eval_at_step ? vsim_update_outputs(S) : vsim_update_motion(S);
 }
 
 int vsim_rhs(double t, const double *x, double *dx, void *user)
@@ -365,7 +391,7 @@ int vsim_step(vehicle_sim *S, double h, double tol, int inputs_changed)
         if (tend - S->t <= tol) {
             /* below the solver's time resolution: the state cannot change measurably */
             S->t = S->last_successful_time = tend;
-            (void)vsim_update_outputs(S);
+            (void)step_outputs(S);
             return VSIM_OK;
         }
         /* ideal fins: their states never change, and CVODE need not carry them */
@@ -401,13 +427,13 @@ int vsim_step(vehicle_sim *S, double h, double tol, int inputs_changed)
     memcpy(x_prev, S->x, sizeof x_prev);
     memcpy(S->x, xn, sizeof xn);
     S->t = tend;
-    if (vsim_update_outputs(S) != 0) {
+    if (step_outputs(S) != 0) {
         /* CVODE followed a solution that left every physical range (a restored state or
            coefficients far out: velocities of 1e170 within a millisecond); its outputs
            overflow, so the step has failed like any other */
         memcpy(S->x, x_prev, sizeof x_prev);
         S->t = t_prev;
-        (void)vsim_update_outputs(S);
+        (void)step_outputs(S);
         S->restart_pending = 1;
         return VSIM_NOT_FINITE;
     }

@@ -50,6 +50,10 @@ typedef struct {
     double euler[3];                 /* phi, theta, psi at (t, x) */
     vehicle_output_values out;       /* outputs at (t, x) (vsim_update_outputs) */
     vehicle_forces forces;           /* force breakdown at (t, x) */
+    int eval_fresh;                  /* out and forces are those of (t, x) */
+    int eval_at_step;                /* a step ends with the whole evaluation (and refuses
+                                        an end where it is not finite); 0: with the motion
+                                        only, the evaluation made when it is asked for */
     vsim_log_fn log;
     void *log_user;
     char err[1024];                  /* the last solver message */
@@ -84,6 +88,11 @@ void vsim_derivatives(const vehicle_sim *S, double t, const double x[VEH_NSTATE]
 /* Recomputes S->euler, S->out and S->forces at (S->t, S->x); 0, or -1 when one of them is
  * not finite (a state far outside any physical range). */
 int vsim_update_outputs(vehicle_sim *S);
+/* Recomputes S->euler only (S->out and S->forces are then stale); 0, or -1 when the state
+ * or an angle is not finite. */
+int vsim_update_motion(vehicle_sim *S);
+/* S->out and S->forces at (S->t, S->x) if they are stale; 0, or -1 when one is not finite. */
+int vsim_refresh_evaluation(vehicle_sim *S);
 
 /* Outcome of vsim_step. */
 enum { VSIM_OK, VSIM_RESTART_FAILED, VSIM_FAILED, VSIM_NOT_FINITE };

@@ -88,6 +88,7 @@ int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
     memcpy(I->enable, I->enable_default, sizeof I->enable);
     memset(I->thr_n, 0, sizeof I->thr_n);
     memset(&I->sim.forces, 0, sizeof I->sim.forces);
+    I->sim.eval_at_step = 0; /* until a host reads an output of the force evaluation */
     memset(I->coef_set, 0, I->ncoef ? I->ncoef : 1);
     I->coef_gen++;
     memset(I->sim.clamped, 0, sizeof I->sim.clamped);
@@ -395,7 +396,7 @@ int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
         double dot = 0.0;
         for (int i = 0; i < 3; i++)
             dot += vrel[i] * (dx[S_U + i] + cr[i]);
-        *value = v->U > 0.0 ? dot / v->U : 0.0;
+        *value = o.U > 0.0 ? dot / o.U : 0.0;
         return 0;
     }
     case VR_delta_r_actual: case VR_delta_s_actual: case VR_delta_b_actual: {

@@ -2,6 +2,8 @@
  * (variables.def) and the generated variables (fmu_vars.h), as callbacks of the framework
  * (fmi_model.h), which owns the entry points and the state machine. */
 #include <math.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -237,6 +239,21 @@ static double real_value(const fmu_instance *I, fmi2ValueReference vr)
     return NAN;
 }
 
+/* The motion outputs are the table's x .. r, in this order: copied from the state and its
+ * angles, never from the force evaluation. */
+_Static_assert(offsetof(fmu_values, r) - offsetof(fmu_values, x) == 11 * sizeof(double),
+               "x, y, z, phi, theta, psi, u, v, w, p, q, r lie in one run");
+
+/* 1 when the output d (value reference vr) comes from the force evaluation at the current
+ * point (every output but the motion ones). */
+static int from_evaluation(fmu_instance *I, const fmic_var *d, fmi2ValueReference vr)
+{
+    if (d->causality != FMIC_OUTPUT)
+        return 0;
+    const uintptr_t p = (uintptr_t)table_real(I, vr);
+    return !(p >= (uintptr_t)&I->vals.x && p <= (uintptr_t)&I->vals.r);
+}
+
 /* Value of a state derivative der(...) at the current point, computing dx once per call. */
 static double derivative_value(const fmu_instance *I, fmi2ValueReference vr, double dx[VEH_NSTATE],
                                int *have)
@@ -283,6 +300,12 @@ static fmi2Status get_real(fmu_instance *I, const fmi2ValueReference vr[], size_
             if (I->base.is_me)
                 I->inputs_dirty = 0; /* no solver restart to signal in Model Exchange */
             have_dx = 0;
+        } else if (!I->sim.eval_fresh && from_evaluation(I, d, vr[k])) {
+            /* the step ended with the motion only: evaluate now, and at the end of every
+               later step, as a host that reads these values expects */
+            (void)vsim_refresh_evaluation(&I->sim); /* not finite: reported as it is */
+            fmu_copy_outputs(I);
+            I->sim.eval_at_step = 1;
         }
         value[k] = d->derivative ? derivative_value(I, vr[k], dx, &have_dx) : real_value(I, vr[k]);
     }

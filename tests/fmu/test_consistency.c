@@ -203,6 +203,56 @@ int main(void)
         F.FreeInstance(c);
         F.FreeInstance(c2);
     }
+    /* (6) outputs of the force evaluation made only when asked for: a host that reads the
+       motion alone for a while, then everything, reads what a host reading everything at
+       every step reads, bit for bit, at every point and through a rudder step */
+    {
+        fmi2ValueReference all[1024];
+        size_t nall = 0;
+        for (size_t i = 0; i < F.nvars && nall < 1024; i++)
+            if (strcmp(F.vars[i].type, "Real") == 0 && strcmp(F.vars[i].causality, "output") == 0)
+                all[nall++] = F.vars[i].vr;
+        const char *mn[] = {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"};
+        fmi2ValueReference motion[12];
+        size_t at[12] = {0}; /* where each motion output is in all[] */
+        for (int i = 0; i < 12; i++) {
+            motion[i] = fmud_vr(&F, mn[i]);
+            for (size_t j = 0; j < nall; j++)
+                if (all[j] == motion[i])
+                    at[i] = j;
+        }
+        CHECK(nall > 40, "the FMU has its %zu Real outputs", nall);
+        fmi2Component every = start(&cb, 1e-8), lazy = start(&cb, 1e-8);
+        CHECK(every && lazy, "start");
+        double *ya = malloc(nall * sizeof *ya), *yb = malloc(nall * sizeof *yb);
+        const fmi2ValueReference rudder = fmud_vr(&F, "delta_r");
+        int same = 1, read_all = 0;
+        double t = 0.0;
+        for (int k = 0; k < 200 && every && lazy; k++, t += 0.05) {
+            if (k == 60) {
+                const double dr = 0.1;
+                F.SetReal(every, &rudder, 1, &dr);
+                F.SetReal(lazy, &rudder, 1, &dr);
+            }
+            CHECK(F.DoStep(every, t, 0.05, fmi2True) == fmi2OK &&
+                      F.DoStep(lazy, t, 0.05, fmi2True) == fmi2OK, "step at %g", t);
+            F.GetReal(every, all, nall, ya);
+            const int now_all = k == 25 || k >= 120; /* motion only before, in between */
+            F.GetReal(lazy, now_all ? all : motion, now_all ? nall : 12, yb);
+            if (now_all) {
+                same &= memcmp(ya, yb, nall * sizeof *ya) == 0;
+                read_all++;
+            } else {
+                for (int i = 0; i < 12; i++)
+                    same &= memcmp(&ya[at[i]], &yb[i], sizeof *ya) == 0;
+            }
+        }
+        CHECK(read_all == 81 && same, "all outputs bit-identical where both read them");
+        free(ya);
+        free(yb);
+        F.FreeInstance(every);
+        F.FreeInstance(lazy);
+    }
     fmud_close(&F);
     return tu_finish("fmu.consistency");
 }
