@@ -1,9 +1,10 @@
-# The FMI 2.0 host: libfmurun (lib/) and the fmurun command. It knows FMI from the host side
+# The FMI 2.0 and 3.0 host: libfmurun (lib/) and the fmurun command. It knows FMI from the host side
 # only and never links the vehicle model; its tests are tests/harness.
 include(GNUInstallDirs)
 
 add_library(fmurun_lib STATIC
   lib/fr_error.c lib/fr_archive.c lib/fr_md.c lib/fr_loader.c lib/fr_instance.c
+  lib/fr_backend_fmi2.c lib/fr_backend_fmi3.c
   lib/fr_values.c lib/fr_csv.c lib/fr_input.c lib/fr_output.c lib/fr_model.c lib/fr_run.c
   lib/fr_ssd.c lib/fr_ssp.c lib/fr_system.c
   lib/fr_linelog.c lib/fr_table.c lib/fr_sweep.c)

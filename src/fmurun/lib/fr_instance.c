@@ -1,20 +1,12 @@
-/* Instance lifecycle, logger and call wrappers (see fr_instance.h). */
+/* Instance lifecycle, logger and call wrappers over the version backends (see fr_instance.h,
+ * fr_backend.h). */
 #include "fr_instance.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
-struct fr_instance {
-    fmi2CallbackFunctions callbacks; /* must stay valid while the FMU lives: it may keep the pointer */
-    const fr_fmu *fmu;
-    const fr_model_description *md;
-    fmi2Component c;
-    char *name;
-    bool log_calls;
-    bool fatal;
-    FILE *log;
-};
+#include "fr_backend.h"
 
 const char *fr_status_name(fmi2Status s)
 {
@@ -29,42 +21,29 @@ const char *fr_status_name(fmi2Status s)
     return "(invalid status)";
 }
 
+const char *fr_instance_status_name(const fr_instance *i, fmi2Status s)
+{
+    return s >= fmi2OK && s <= fmi2Pending ? i->be->status_names[s] : "(invalid status)";
+}
+
+const char *fr_instance_fn_name(const fr_instance *i, fr_fn fn) { return i->be->fn_name(fn); }
+
+/* "OK", "Warning", ... for the message logger (the same words in both versions). */
 static const char *short_status(fmi2Status s)
 {
     const char *n = fr_status_name(s);
     return strncmp(n, "fmi2", 4) == 0 ? n + 4 : n;
 }
 
-/* The logger: the message is a printf format with the variadic arguments (FMI 2.0,
- * section 2.1.5); the environment is our instance, but a careless FMU may pass NULL. */
-static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
-                   fmi2String message, ...)
+void fr_instance_log_message(const fr_instance *i, const char *instance, fmi2Status status, const char *category,
+                             const char *message)
 {
-    FILE *out = env ? ((fr_instance *)env)->log : stderr;
-    char small[512];
-    char *msg = small;
-    if (message) {
-        va_list ap, ap2;
-        va_start(ap, message);
-        va_copy(ap2, ap);
-        int n = vsnprintf(small, sizeof small, message, ap);
-        if (n >= (int)sizeof small && (msg = malloc((size_t)n + 1)) != NULL)
-            vsnprintf(msg, (size_t)n + 1, message, ap2);
-        else if (n >= (int)sizeof small)
-            msg = small;
-        else if (n < 0)
-            snprintf(small, sizeof small, "%s", message);
-        va_end(ap2);
-        va_end(ap);
-    } else {
-        small[0] = '\0';
-    }
-    size_t len = strlen(msg);
-    while (len > 0 && (msg[len - 1] == '\n' || msg[len - 1] == '\r')) len--;
+    FILE *out = i ? i->log : stderr;
+    size_t len = strlen(message);
+    while (len > 0 && (message[len - 1] == '\n' || message[len - 1] == '\r')) len--;
     fprintf(out, "[%s] %s %s: %.*s\n", instance ? instance : "?", short_status(status), category ? category : "",
-            (int)len, msg);
+            (int)len, message);
     fflush(out);
-    if (msg != small) free(msg);
 }
 
 /* ---- a small growable string for the call log ---- */
@@ -115,10 +94,12 @@ static void sb_ints(sbuf *b, const char *label, const int v[], size_t n)
     sb_printf(b, "]");
 }
 
-static void sb_bools(sbuf *b, const fmi2Boolean v[], size_t n)
+static const char *tf(const fr_instance *i, fmi2Boolean x) { return x ? i->be->true_name : i->be->false_name; }
+
+static void sb_bools(const fr_instance *i, sbuf *b, const fmi2Boolean v[], size_t n)
 {
     sb_printf(b, ", value=[");
-    for (size_t k = 0; v && k < n; k++) sb_printf(b, "%s%s", k ? ", " : "", v[k] ? "fmi2True" : "fmi2False");
+    for (size_t k = 0; v && k < n; k++) sb_printf(b, "%s%s", k ? ", " : "", tf(i, v[k]));
     sb_printf(b, "]");
 }
 
@@ -134,11 +115,13 @@ static void sb_strings(sbuf *b, const fmi2String v[], size_t n)
     sb_printf(b, "]");
 }
 
-static const char *tf(fmi2Boolean x) { return x ? "fmi2True" : "fmi2False"; }
+/* What --log-fmi-calls prints for a call that reached the FMU. */
+static bool logging(const fr_instance *i, fr_fn fn) { return i->log_calls && !i->be->quiet(fn); }
 
-static void log_call(fr_instance *i, const char *fn, sbuf *args, fmi2Status s)
+static void log_call(fr_instance *i, fr_fn fn, sbuf *args, fmi2Status s)
 {
-    fprintf(i->log, "%s(%s) -> %s\n", fn, args && args->p ? args->p : "", fr_status_name(s));
+    fprintf(i->log, "%s(%s) -> %s\n", i->be->fn_name(fn), args && args->p ? args->p : "",
+            fr_instance_status_name(i, s));
     fflush(i->log);
     if (args) free(args->p);
 }
@@ -149,21 +132,25 @@ static fmi2Status track(fr_instance *i, fmi2Status s)
     return s;
 }
 
-/* False (and a log line) if the call must not reach the FMU. */
-static bool ready(fr_instance *i, bool present, const char *fn)
+/* False (and a log line) if the call must not reach the FMU; has_op: the version has the call. */
+static bool ready(fr_instance *i, fr_fn fn, bool has_op)
 {
+    const char *name = i->be->fn_name(fn);
     if (i->fatal) {
-        fprintf(i->log, "fmurun: not calling %s: the instance returned fmi2Fatal before\n", fn);
+        fprintf(i->log, "fmurun: not calling %s: the instance returned %s before\n", name,
+                fr_instance_status_name(i, fmi2Fatal));
         return false;
     }
-    if (!present) {
-        fprintf(i->log, "fmurun: the FMU does not export %s\n", fn);
+    if (!has_op) {
+        fprintf(i->log, "fmurun: %s has no counterpart in FMI %d.0\n", name, i->be->fmi_major);
+        return false;
+    }
+    if (!i->be->present(i->fmu, fn)) {
+        fprintf(i->log, "fmurun: the FMU does not export %s\n", name);
         return false;
     }
     return true;
 }
-
-#define PRESENT(f) (i->fmu->api.f != NULL)
 
 fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, const fr_instance_options *opt,
                              fr_error *err)
@@ -178,8 +165,7 @@ fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, 
         fr_error_set(err, "out of memory");
         return NULL;
     }
-    const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, i};
-    memcpy(&i->callbacks, &cb, sizeof cb);
+    i->be = fmu->fmi_major == 3 ? &fr_backend_fmi3 : &fr_backend_fmi2;
     i->fmu = fmu;
     i->md = md;
     i->log = opt && opt->log ? opt->log : stderr;
@@ -190,21 +176,13 @@ fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, 
         fr_error_set(err, "out of memory");
         return NULL;
     }
-    fmi2Boolean visible = opt && opt->visible, logging = opt && opt->logging_on;
+    const bool visible = opt && opt->visible, logging_on = opt && opt->logging_on;
     const bool me = opt && opt->model_exchange;
-
-    i->c = fmu->api.Instantiate(i->name, me ? fmi2ModelExchange : fmi2CoSimulation, md->guid, fmu->resource_uri,
-                                &i->callbacks, visible, logging);
-    if (i->log_calls) {
-        fprintf(i->log,
-                "fmi2Instantiate(instanceName=\"%s\", fmuType=%s, fmuGUID=\"%s\", "
-                "fmuResourceLocation=\"%s\", functions=%p, visible=%s, loggingOn=%s) -> %p\n",
-                i->name, me ? "fmi2ModelExchange" : "fmi2CoSimulation", md->guid, fmu->resource_uri,
-                (const void *)&i->callbacks, tf(visible), tf(logging), i->c);
-        fflush(i->log);
-    }
+    i->c = i->be->instantiate(i, me, visible, logging_on);
     if (!i->c) {
-        fr_error_set(err, "fmi2Instantiate(\"%s\") failed (returned NULL)", i->name);
+        fr_error_set(err, "%s(\"%s\") failed (returned NULL)",
+                     me && fmu->fmi_major == 3 ? "fmi3InstantiateModelExchange" : i->be->fn_name(FR_FN_INSTANTIATE),
+                     i->name);
         free(i->name);
         free(i);
         return NULL;
@@ -216,9 +194,9 @@ void fr_instance_free(fr_instance *i)
 {
     if (!i) return;
     if (i->c && !i->fatal) {
-        i->fmu->api.FreeInstance(i->c);
+        i->be->free_instance(i);
         if (i->log_calls) {
-            fprintf(i->log, "fmi2FreeInstance()\n");
+            fprintf(i->log, "%s()\n", i->be->fn_name(FR_FN_FREE_INSTANCE));
             fflush(i->log);
         }
     }
@@ -228,18 +206,19 @@ void fr_instance_free(fr_instance *i)
 
 const char *fr_instance_name(const fr_instance *i) { return i->name; }
 fmi2Component fr_instance_component(const fr_instance *i) { return i->c; }
-const fr_fmi2_api *fr_instance_api(const fr_instance *i) { return &i->fmu->api; }
+const fr_fmi2_api *fr_instance_api(const fr_instance *i) { return i->fmu->fmi_major == 2 ? &i->fmu->api : NULL; }
 bool fr_instance_fatal(const fr_instance *i) { return i->fatal; }
+int fr_instance_fmi_major(const fr_instance *i) { return i->be->fmi_major; }
 
 fmi2Status fr_set_debug_logging(fr_instance *i, fmi2Boolean on, size_t n, const fmi2String cats[])
 {
-    if (!ready(i, PRESENT(SetDebugLogging), "fmi2SetDebugLogging")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetDebugLogging(i->c, on, n, cats);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_DEBUG_LOGGING, i->be->set_debug_logging != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_debug_logging(i, on, n, cats);
+    if (logging(i, FR_FN_SET_DEBUG_LOGGING)) {
         sbuf b = {0};
-        sb_printf(&b, "loggingOn=%s, nCategories=%zu", tf(on), n);
+        sb_printf(&b, "loggingOn=%s, nCategories=%zu", tf(i, on), n);
         sb_strings(&b, cats, n);
-        log_call(i, "fmi2SetDebugLogging", &b, s);
+        log_call(i, FR_FN_SET_DEBUG_LOGGING, &b, s);
     }
     return track(i, s);
 }
@@ -247,132 +226,148 @@ fmi2Status fr_set_debug_logging(fr_instance *i, fmi2Boolean on, size_t n, const 
 fmi2Status fr_setup_experiment(fr_instance *i, fmi2Boolean tol_defined, fmi2Real tol, fmi2Real start,
                                fmi2Boolean stop_defined, fmi2Real stop)
 {
-    if (!ready(i, PRESENT(SetupExperiment), "fmi2SetupExperiment")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetupExperiment(i->c, tol_defined, tol, start, stop_defined, stop);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SETUP_EXPERIMENT, i->be->setup_experiment != NULL)) return fmi2Error;
+    fmi2Status s = i->be->setup_experiment(i, tol_defined, tol, start, stop_defined, stop);
+    if (logging(i, FR_FN_SETUP_EXPERIMENT)) {
         sbuf b = {0};
         sb_printf(&b, "toleranceDefined=%s, tolerance=%.17g, startTime=%.17g, stopTimeDefined=%s, stopTime=%.17g",
-                  tf(tol_defined), tol, start, tf(stop_defined), stop);
-        log_call(i, "fmi2SetupExperiment", &b, s);
+                  tf(i, tol_defined), tol, start, tf(i, stop_defined), stop);
+        log_call(i, FR_FN_SETUP_EXPERIMENT, &b, s);
     }
     return track(i, s);
 }
 
-#define SIMPLE_CALL(wrapper, field, fname)                                 \
+#define SIMPLE_CALL(wrapper, op, fn)                                       \
     fmi2Status wrapper(fr_instance *i)                                     \
     {                                                                      \
-        if (!ready(i, PRESENT(field), fname)) return fmi2Error;            \
-        fmi2Status s = i->fmu->api.field(i->c);                            \
-        if (i->log_calls) log_call(i, fname, NULL, s);                     \
+        if (!ready(i, fn, i->be->op != NULL)) return fmi2Error;            \
+        fmi2Status s = i->be->op(i);                                       \
+        if (logging(i, fn)) log_call(i, fn, NULL, s);                      \
         return track(i, s);                                                \
     }
-SIMPLE_CALL(fr_enter_initialization_mode, EnterInitializationMode, "fmi2EnterInitializationMode")
-SIMPLE_CALL(fr_exit_initialization_mode, ExitInitializationMode, "fmi2ExitInitializationMode")
-SIMPLE_CALL(fr_terminate, Terminate, "fmi2Terminate")
-SIMPLE_CALL(fr_reset, Reset, "fmi2Reset")
-SIMPLE_CALL(fr_cancel_step, CancelStep, "fmi2CancelStep")
+/* FMI 3.0 passes the experiment here: the log shows what it got */
+fmi2Status fr_enter_initialization_mode(fr_instance *i)
+{
+    const fr_fn fn = FR_FN_ENTER_INITIALIZATION_MODE;
+    if (!ready(i, fn, i->be->enter_initialization_mode != NULL)) return fmi2Error;
+    fmi2Status s = i->be->enter_initialization_mode(i);
+    if (logging(i, fn)) {
+        sbuf b = {0};
+        if (i->be->fmi_major == 3)
+            sb_printf(&b, "toleranceDefined=%s, tolerance=%.17g, startTime=%.17g, stopTimeDefined=%s, stopTime=%.17g",
+                      tf(i, i->v3.tolerance_defined), i->v3.tolerance, i->v3.start, tf(i, i->v3.stop_defined),
+                      i->v3.stop);
+        log_call(i, fn, &b, s);
+    }
+    return track(i, s);
+}
+
+SIMPLE_CALL(fr_exit_initialization_mode, exit_initialization_mode, FR_FN_EXIT_INITIALIZATION_MODE)
+SIMPLE_CALL(fr_terminate, terminate, FR_FN_TERMINATE)
+SIMPLE_CALL(fr_reset, reset, FR_FN_RESET)
+SIMPLE_CALL(fr_cancel_step, cancel_step, FR_FN_CANCEL_STEP)
 #undef SIMPLE_CALL
 
 fmi2Status fr_get_real(fr_instance *i, const fmi2ValueReference vr[], size_t n, fmi2Real v[])
 {
-    if (!ready(i, PRESENT(GetReal), "fmi2GetReal")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetReal(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_REAL, i->be->get_real != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_real(i, vr, n, v);
+    if (logging(i, FR_FN_GET_REAL)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_reals(&b, "value", s <= fmi2Warning ? v : NULL, n);
-        log_call(i, "fmi2GetReal", &b, s);
+        log_call(i, FR_FN_GET_REAL, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_integer(fr_instance *i, const fmi2ValueReference vr[], size_t n, fmi2Integer v[])
 {
-    if (!ready(i, PRESENT(GetInteger), "fmi2GetInteger")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetInteger(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_INTEGER, i->be->get_integer != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_integer(i, vr, n, v);
+    if (logging(i, FR_FN_GET_INTEGER)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_ints(&b, "value", s <= fmi2Warning ? v : NULL, n);
-        log_call(i, "fmi2GetInteger", &b, s);
+        log_call(i, FR_FN_GET_INTEGER, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_boolean(fr_instance *i, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[])
 {
-    if (!ready(i, PRESENT(GetBoolean), "fmi2GetBoolean")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetBoolean(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_BOOLEAN, i->be->get_boolean != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_boolean(i, vr, n, v);
+    if (logging(i, FR_FN_GET_BOOLEAN)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
-        sb_bools(&b, s <= fmi2Warning ? v : NULL, n);
-        log_call(i, "fmi2GetBoolean", &b, s);
+        sb_bools(i, &b, s <= fmi2Warning ? v : NULL, n);
+        log_call(i, FR_FN_GET_BOOLEAN, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_string(fr_instance *i, const fmi2ValueReference vr[], size_t n, fmi2String v[])
 {
-    if (!ready(i, PRESENT(GetString), "fmi2GetString")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetString(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_STRING, i->be->get_string != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_string(i, vr, n, v);
+    if (logging(i, FR_FN_GET_STRING)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_strings(&b, s <= fmi2Warning ? v : NULL, n);
-        log_call(i, "fmi2GetString", &b, s);
+        log_call(i, FR_FN_GET_STRING, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_set_real(fr_instance *i, const fmi2ValueReference vr[], size_t n, const fmi2Real v[])
 {
-    if (!ready(i, PRESENT(SetReal), "fmi2SetReal")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetReal(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_REAL, i->be->set_real != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_real(i, vr, n, v);
+    if (logging(i, FR_FN_SET_REAL)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_reals(&b, "value", v, n);
-        log_call(i, "fmi2SetReal", &b, s);
+        log_call(i, FR_FN_SET_REAL, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_set_integer(fr_instance *i, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[])
 {
-    if (!ready(i, PRESENT(SetInteger), "fmi2SetInteger")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetInteger(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_INTEGER, i->be->set_integer != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_integer(i, vr, n, v);
+    if (logging(i, FR_FN_SET_INTEGER)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_ints(&b, "value", v, n);
-        log_call(i, "fmi2SetInteger", &b, s);
+        log_call(i, FR_FN_SET_INTEGER, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_set_boolean(fr_instance *i, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[])
 {
-    if (!ready(i, PRESENT(SetBoolean), "fmi2SetBoolean")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetBoolean(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_BOOLEAN, i->be->set_boolean != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_boolean(i, vr, n, v);
+    if (logging(i, FR_FN_SET_BOOLEAN)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
-        sb_bools(&b, v, n);
-        log_call(i, "fmi2SetBoolean", &b, s);
+        sb_bools(i, &b, v, n);
+        log_call(i, FR_FN_SET_BOOLEAN, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_set_string(fr_instance *i, const fmi2ValueReference vr[], size_t n, const fmi2String v[])
 {
-    if (!ready(i, PRESENT(SetString), "fmi2SetString")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetString(i->c, vr, n, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_STRING, i->be->set_string != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_string(i, vr, n, v);
+    if (logging(i, FR_FN_SET_STRING)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_strings(&b, v, n);
-        log_call(i, "fmi2SetString", &b, s);
+        log_call(i, FR_FN_SET_STRING, &b, s);
     }
     return track(i, s);
 }
@@ -380,14 +375,14 @@ fmi2Status fr_set_string(fr_instance *i, const fmi2ValueReference vr[], size_t n
 fmi2Status fr_set_real_input_derivatives(fr_instance *i, const fmi2ValueReference vr[], size_t n,
                                          const fmi2Integer order[], const fmi2Real v[])
 {
-    if (!ready(i, PRESENT(SetRealInputDerivatives), "fmi2SetRealInputDerivatives")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetRealInputDerivatives(i->c, vr, n, order, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_REAL_INPUT_DERIVATIVES, i->be->set_real_input_derivatives != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_real_input_derivatives(i, vr, n, order, v);
+    if (logging(i, FR_FN_SET_REAL_INPUT_DERIVATIVES)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_ints(&b, "order", order, n);
         sb_reals(&b, "value", v, n);
-        log_call(i, "fmi2SetRealInputDerivatives", &b, s);
+        log_call(i, FR_FN_SET_REAL_INPUT_DERIVATIVES, &b, s);
     }
     return track(i, s);
 }
@@ -395,27 +390,27 @@ fmi2Status fr_set_real_input_derivatives(fr_instance *i, const fmi2ValueReferenc
 fmi2Status fr_get_real_output_derivatives(fr_instance *i, const fmi2ValueReference vr[], size_t n,
                                           const fmi2Integer order[], fmi2Real v[])
 {
-    if (!ready(i, PRESENT(GetRealOutputDerivatives), "fmi2GetRealOutputDerivatives")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetRealOutputDerivatives(i->c, vr, n, order, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_REAL_OUTPUT_DERIVATIVES, i->be->get_real_output_derivatives != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_real_output_derivatives(i, vr, n, order, v);
+    if (logging(i, FR_FN_GET_REAL_OUTPUT_DERIVATIVES)) {
         sbuf b = {0};
         sb_vrs(&b, vr, n);
         sb_ints(&b, "order", order, n);
         sb_reals(&b, "value", s <= fmi2Warning ? v : NULL, n);
-        log_call(i, "fmi2GetRealOutputDerivatives", &b, s);
+        log_call(i, FR_FN_GET_REAL_OUTPUT_DERIVATIVES, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_do_step(fr_instance *i, fmi2Real t, fmi2Real h, fmi2Boolean no_set_prior)
 {
-    if (!ready(i, PRESENT(DoStep), "fmi2DoStep")) return fmi2Error;
-    fmi2Status s = i->fmu->api.DoStep(i->c, t, h, no_set_prior);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_DO_STEP, i->be->do_step != NULL)) return fmi2Error;
+    fmi2Status s = i->be->do_step(i, t, h, no_set_prior);
+    if (logging(i, FR_FN_DO_STEP)) {
         sbuf b = {0};
         sb_printf(&b, "currentCommunicationPoint=%.17g, communicationStepSize=%.17g, noSetFMUStatePriorToCurrentPoint=%s",
-                  t, h, tf(no_set_prior));
-        log_call(i, "fmi2DoStep", &b, s);
+                  t, h, tf(i, no_set_prior));
+        log_call(i, FR_FN_DO_STEP, &b, s);
     }
     return track(i, s);
 }
@@ -433,134 +428,134 @@ static const char *kind_name(fmi2StatusKind k)
 
 fmi2Status fr_get_status(fr_instance *i, fmi2StatusKind k, fmi2Status *v)
 {
-    if (!ready(i, PRESENT(GetStatus), "fmi2GetStatus")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetStatus(i->c, k, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_STATUS, i->be->get_status != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_status(i, k, v);
+    if (logging(i, FR_FN_GET_STATUS)) {
         sbuf b = {0};
-        sb_printf(&b, "s=%s, value=%s", kind_name(k), s <= fmi2Warning ? fr_status_name(*v) : "?");
-        log_call(i, "fmi2GetStatus", &b, s);
+        sb_printf(&b, "s=%s, value=%s", kind_name(k), s <= fmi2Warning ? fr_instance_status_name(i, *v) : "?");
+        log_call(i, FR_FN_GET_STATUS, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_real_status(fr_instance *i, fmi2StatusKind k, fmi2Real *v)
 {
-    if (!ready(i, PRESENT(GetRealStatus), "fmi2GetRealStatus")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetRealStatus(i->c, k, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_REAL_STATUS, i->be->get_real_status != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_real_status(i, k, v);
+    if (logging(i, FR_FN_GET_REAL_STATUS)) {
         sbuf b = {0};
         sb_printf(&b, "s=%s, value=%.17g", kind_name(k), s <= fmi2Warning ? *v : 0.0);
-        log_call(i, "fmi2GetRealStatus", &b, s);
+        log_call(i, FR_FN_GET_REAL_STATUS, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_integer_status(fr_instance *i, fmi2StatusKind k, fmi2Integer *v)
 {
-    if (!ready(i, PRESENT(GetIntegerStatus), "fmi2GetIntegerStatus")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetIntegerStatus(i->c, k, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_INTEGER_STATUS, i->be->get_integer_status != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_integer_status(i, k, v);
+    if (logging(i, FR_FN_GET_INTEGER_STATUS)) {
         sbuf b = {0};
         sb_printf(&b, "s=%s, value=%d", kind_name(k), s <= fmi2Warning ? *v : 0);
-        log_call(i, "fmi2GetIntegerStatus", &b, s);
+        log_call(i, FR_FN_GET_INTEGER_STATUS, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_boolean_status(fr_instance *i, fmi2StatusKind k, fmi2Boolean *v)
 {
-    if (!ready(i, PRESENT(GetBooleanStatus), "fmi2GetBooleanStatus")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetBooleanStatus(i->c, k, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_BOOLEAN_STATUS, i->be->get_boolean_status != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_boolean_status(i, k, v);
+    if (logging(i, FR_FN_GET_BOOLEAN_STATUS)) {
         sbuf b = {0};
-        sb_printf(&b, "s=%s, value=%s", kind_name(k), s <= fmi2Warning ? tf(*v) : "?");
-        log_call(i, "fmi2GetBooleanStatus", &b, s);
+        sb_printf(&b, "s=%s, value=%s", kind_name(k), s <= fmi2Warning ? tf(i, *v) : "?");
+        log_call(i, FR_FN_GET_BOOLEAN_STATUS, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_string_status(fr_instance *i, fmi2StatusKind k, fmi2String *v)
 {
-    if (!ready(i, PRESENT(GetStringStatus), "fmi2GetStringStatus")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetStringStatus(i->c, k, v);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_STRING_STATUS, i->be->get_string_status != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_string_status(i, k, v);
+    if (logging(i, FR_FN_GET_STRING_STATUS)) {
         sbuf b = {0};
         sb_printf(&b, "s=%s, value=\"%s\"", kind_name(k), s <= fmi2Warning && *v ? *v : "");
-        log_call(i, "fmi2GetStringStatus", &b, s);
+        log_call(i, FR_FN_GET_STRING_STATUS, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_get_fmu_state(fr_instance *i, fmi2FMUstate *st)
 {
-    if (!ready(i, PRESENT(GetFMUstate), "fmi2GetFMUstate")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetFMUstate(i->c, st);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_FMU_STATE, i->be->get_fmu_state != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_fmu_state(i, st);
+    if (logging(i, FR_FN_GET_FMU_STATE)) {
         sbuf b = {0};
         sb_printf(&b, "FMUstate=%p", s <= fmi2Warning ? *st : NULL);
-        log_call(i, "fmi2GetFMUstate", &b, s);
+        log_call(i, FR_FN_GET_FMU_STATE, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_set_fmu_state(fr_instance *i, fmi2FMUstate st)
 {
-    if (!ready(i, PRESENT(SetFMUstate), "fmi2SetFMUstate")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetFMUstate(i->c, st);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_FMU_STATE, i->be->set_fmu_state != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_fmu_state(i, st);
+    if (logging(i, FR_FN_SET_FMU_STATE)) {
         sbuf b = {0};
         sb_printf(&b, "FMUstate=%p", st);
-        log_call(i, "fmi2SetFMUstate", &b, s);
+        log_call(i, FR_FN_SET_FMU_STATE, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_free_fmu_state(fr_instance *i, fmi2FMUstate *st)
 {
-    if (!ready(i, PRESENT(FreeFMUstate), "fmi2FreeFMUstate")) return fmi2Error;
+    if (!ready(i, FR_FN_FREE_FMU_STATE, i->be->free_fmu_state != NULL)) return fmi2Error;
     void *before = *st;
-    fmi2Status s = i->fmu->api.FreeFMUstate(i->c, st);
-    if (i->log_calls) {
+    fmi2Status s = i->be->free_fmu_state(i, st);
+    if (logging(i, FR_FN_FREE_FMU_STATE)) {
         sbuf b = {0};
         sb_printf(&b, "FMUstate=%p", before);
-        log_call(i, "fmi2FreeFMUstate", &b, s);
+        log_call(i, FR_FN_FREE_FMU_STATE, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_serialized_fmu_state_size(fr_instance *i, fmi2FMUstate st, size_t *size)
 {
-    if (!ready(i, PRESENT(SerializedFMUstateSize), "fmi2SerializedFMUstateSize")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SerializedFMUstateSize(i->c, st, size);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SERIALIZED_FMU_STATE_SIZE, i->be->serialized_fmu_state_size != NULL)) return fmi2Error;
+    fmi2Status s = i->be->serialized_fmu_state_size(i, st, size);
+    if (logging(i, FR_FN_SERIALIZED_FMU_STATE_SIZE)) {
         sbuf b = {0};
         sb_printf(&b, "FMUstate=%p, size=%zu", st, s <= fmi2Warning ? *size : (size_t)0);
-        log_call(i, "fmi2SerializedFMUstateSize", &b, s);
+        log_call(i, FR_FN_SERIALIZED_FMU_STATE_SIZE, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_serialize_fmu_state(fr_instance *i, fmi2FMUstate st, fmi2Byte buf[], size_t size)
 {
-    if (!ready(i, PRESENT(SerializeFMUstate), "fmi2SerializeFMUstate")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SerializeFMUstate(i->c, st, buf, size);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SERIALIZE_FMU_STATE, i->be->serialize_fmu_state != NULL)) return fmi2Error;
+    fmi2Status s = i->be->serialize_fmu_state(i, st, buf, size);
+    if (logging(i, FR_FN_SERIALIZE_FMU_STATE)) {
         sbuf b = {0};
         sb_printf(&b, "FMUstate=%p, serializedState=%p, size=%zu", st, (void *)buf, size);
-        log_call(i, "fmi2SerializeFMUstate", &b, s);
+        log_call(i, FR_FN_SERIALIZE_FMU_STATE, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_deserialize_fmu_state(fr_instance *i, const fmi2Byte buf[], size_t size, fmi2FMUstate *st)
 {
-    if (!ready(i, PRESENT(DeSerializeFMUstate), "fmi2DeSerializeFMUstate")) return fmi2Error;
-    fmi2Status s = i->fmu->api.DeSerializeFMUstate(i->c, buf, size, st);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_DESERIALIZE_FMU_STATE, i->be->deserialize_fmu_state != NULL)) return fmi2Error;
+    fmi2Status s = i->be->deserialize_fmu_state(i, buf, size, st);
+    if (logging(i, FR_FN_DESERIALIZE_FMU_STATE)) {
         sbuf b = {0};
         sb_printf(&b, "serializedState=%p, size=%zu, FMUstate=%p", (const void *)buf, size,
                   s <= fmi2Warning ? *st : NULL);
-        log_call(i, "fmi2DeSerializeFMUstate", &b, s);
+        log_call(i, FR_FN_DESERIALIZE_FMU_STATE, &b, s);
     }
     return track(i, s);
 }
@@ -569,9 +564,9 @@ fmi2Status fr_get_directional_derivative(fr_instance *i, const fmi2ValueReferenc
                                          const fmi2ValueReference known[], size_t nk, const fmi2Real dv_known[],
                                          fmi2Real dv_unknown[])
 {
-    if (!ready(i, PRESENT(GetDirectionalDerivative), "fmi2GetDirectionalDerivative")) return fmi2Error;
-    fmi2Status s = i->fmu->api.GetDirectionalDerivative(i->c, unknown, nu, known, nk, dv_known, dv_unknown);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_GET_DIRECTIONAL_DERIVATIVE, i->be->get_directional_derivative != NULL)) return fmi2Error;
+    fmi2Status s = i->be->get_directional_derivative(i, unknown, nu, known, nk, dv_known, dv_unknown);
+    if (logging(i, FR_FN_GET_DIRECTIONAL_DERIVATIVE)) {
         sbuf b = {0};
         sb_printf(&b, "vUnknown_ref=");
         sb_vrs(&b, unknown, nu);
@@ -579,7 +574,7 @@ fmi2Status fr_get_directional_derivative(fr_instance *i, const fmi2ValueReferenc
         sb_vrs(&b, known, nk);
         sb_reals(&b, "dvKnown", dv_known, nk);
         sb_reals(&b, "dvUnknown", s <= fmi2Warning ? dv_unknown : NULL, nu);
-        log_call(i, "fmi2GetDirectionalDerivative", &b, s);
+        log_call(i, FR_FN_GET_DIRECTIONAL_DERIVATIVE, &b, s);
     }
     return track(i, s);
 }
@@ -588,33 +583,33 @@ fmi2Status fr_get_directional_derivative(fr_instance *i, const fmi2ValueReferenc
 
 fmi2Status fr_enter_event_mode(fr_instance *i)
 {
-    if (!ready(i, PRESENT(EnterEventMode), "fmi2EnterEventMode")) return fmi2Error;
-    fmi2Status s = i->fmu->api.EnterEventMode(i->c);
-    if (i->log_calls) log_call(i, "fmi2EnterEventMode", NULL, s);
+    if (!ready(i, FR_FN_ENTER_EVENT_MODE, i->be->enter_event_mode != NULL)) return fmi2Error;
+    fmi2Status s = i->be->enter_event_mode(i);
+    if (logging(i, FR_FN_ENTER_EVENT_MODE)) log_call(i, FR_FN_ENTER_EVENT_MODE, NULL, s);
     return track(i, s);
 }
 
 fmi2Status fr_enter_continuous_time_mode(fr_instance *i)
 {
-    if (!ready(i, PRESENT(EnterContinuousTimeMode), "fmi2EnterContinuousTimeMode")) return fmi2Error;
-    fmi2Status s = i->fmu->api.EnterContinuousTimeMode(i->c);
-    if (i->log_calls) log_call(i, "fmi2EnterContinuousTimeMode", NULL, s);
+    if (!ready(i, FR_FN_ENTER_CONTINUOUS_TIME_MODE, i->be->enter_continuous_time_mode != NULL)) return fmi2Error;
+    fmi2Status s = i->be->enter_continuous_time_mode(i);
+    if (logging(i, FR_FN_ENTER_CONTINUOUS_TIME_MODE)) log_call(i, FR_FN_ENTER_CONTINUOUS_TIME_MODE, NULL, s);
     return track(i, s);
 }
 
 fmi2Status fr_new_discrete_states(fr_instance *i, fmi2EventInfo *e)
 {
-    if (!ready(i, PRESENT(NewDiscreteStates), "fmi2NewDiscreteStates")) return fmi2Error;
-    fmi2Status s = i->fmu->api.NewDiscreteStates(i->c, e);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_NEW_DISCRETE_STATES, i->be->new_discrete_states != NULL)) return fmi2Error;
+    fmi2Status s = i->be->new_discrete_states(i, e);
+    if (logging(i, FR_FN_NEW_DISCRETE_STATES)) {
         sbuf b = {0};
         if (s <= fmi2Warning)
             sb_printf(&b, "newDiscreteStatesNeeded=%s, terminateSimulation=%s, nominalsOfContinuousStatesChanged=%s, "
                       "valuesOfContinuousStatesChanged=%s, nextEventTimeDefined=%s, nextEventTime=%.17g",
-                      tf(e->newDiscreteStatesNeeded), tf(e->terminateSimulation),
-                      tf(e->nominalsOfContinuousStatesChanged), tf(e->valuesOfContinuousStatesChanged),
-                      tf(e->nextEventTimeDefined), e->nextEventTime);
-        log_call(i, "fmi2NewDiscreteStates", &b, s);
+                      tf(i, e->newDiscreteStatesNeeded), tf(i, e->terminateSimulation),
+                      tf(i, e->nominalsOfContinuousStatesChanged), tf(i, e->valuesOfContinuousStatesChanged),
+                      tf(i, e->nextEventTimeDefined), e->nextEventTime);
+        log_call(i, FR_FN_NEW_DISCRETE_STATES, &b, s);
     }
     return track(i, s);
 }
@@ -622,37 +617,37 @@ fmi2Status fr_new_discrete_states(fr_instance *i, fmi2EventInfo *e)
 fmi2Status fr_completed_integrator_step(fr_instance *i, fmi2Boolean no_set_prior, fmi2Boolean *enter_event,
                                         fmi2Boolean *terminate)
 {
-    if (!ready(i, PRESENT(CompletedIntegratorStep), "fmi2CompletedIntegratorStep")) return fmi2Error;
-    fmi2Status s = i->fmu->api.CompletedIntegratorStep(i->c, no_set_prior, enter_event, terminate);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_COMPLETED_INTEGRATOR_STEP, i->be->completed_integrator_step != NULL)) return fmi2Error;
+    fmi2Status s = i->be->completed_integrator_step(i, no_set_prior, enter_event, terminate);
+    if (logging(i, FR_FN_COMPLETED_INTEGRATOR_STEP)) {
         sbuf b = {0};
         sb_printf(&b, "noSetFMUStatePriorToCurrentPoint=%s, enterEventMode=%s, terminateSimulation=%s",
-                  tf(no_set_prior), s <= fmi2Warning ? tf(*enter_event) : "?",
-                  s <= fmi2Warning ? tf(*terminate) : "?");
-        log_call(i, "fmi2CompletedIntegratorStep", &b, s);
+                  tf(i, no_set_prior), s <= fmi2Warning ? tf(i, *enter_event) : "?",
+                  s <= fmi2Warning ? tf(i, *terminate) : "?");
+        log_call(i, FR_FN_COMPLETED_INTEGRATOR_STEP, &b, s);
     }
     return track(i, s);
 }
 
 fmi2Status fr_set_time(fr_instance *i, fmi2Real t)
 {
-    if (!ready(i, PRESENT(SetTime), "fmi2SetTime")) return fmi2Error;
-    fmi2Status s = i->fmu->api.SetTime(i->c, t);
-    if (i->log_calls) {
+    if (!ready(i, FR_FN_SET_TIME, i->be->set_time != NULL)) return fmi2Error;
+    fmi2Status s = i->be->set_time(i, t);
+    if (logging(i, FR_FN_SET_TIME)) {
         sbuf b = {0};
         sb_printf(&b, "time=%.17g", t);
-        log_call(i, "fmi2SetTime", &b, s);
+        log_call(i, FR_FN_SET_TIME, &b, s);
     }
     return track(i, s);
 }
 
 /* The calls with a Real array and its length, logged the same way. */
-#define ARRAY_CALL(wrapper, field, fname, label, out)                                   \
+#define ARRAY_CALL(wrapper, op, fname, label, out)                                      \
     fmi2Status wrapper(fr_instance *i, ARRAY_CALL_T_##out x[], size_t n)                \
     {                                                                                   \
-        if (!ready(i, PRESENT(field), fname)) return fmi2Error;                         \
-        fmi2Status s = i->fmu->api.field(i->c, x, n);                                   \
-        if (i->log_calls) {                                                             \
+        if (!ready(i, fname, i->be->op != NULL)) return fmi2Error;                      \
+        fmi2Status s = i->be->op(i, x, n);                                              \
+        if (logging(i, fname)) {                                                        \
             sbuf b = {0};                                                               \
             sb_printf(&b, "n=%zu", n);                                                  \
             sb_reals(&b, label, (out) && s > fmi2Warning ? NULL : x, n);                \
@@ -662,10 +657,10 @@ fmi2Status fr_set_time(fr_instance *i, fmi2Real t)
     }
 #define ARRAY_CALL_T_0 const fmi2Real
 #define ARRAY_CALL_T_1 fmi2Real
-ARRAY_CALL(fr_set_continuous_states, SetContinuousStates, "fmi2SetContinuousStates", "x", 0)
-ARRAY_CALL(fr_get_derivatives, GetDerivatives, "fmi2GetDerivatives", "derivatives", 1)
-ARRAY_CALL(fr_get_event_indicators, GetEventIndicators, "fmi2GetEventIndicators", "eventIndicators", 1)
-ARRAY_CALL(fr_get_continuous_states, GetContinuousStates, "fmi2GetContinuousStates", "x", 1)
+ARRAY_CALL(fr_set_continuous_states, set_continuous_states, FR_FN_SET_CONTINUOUS_STATES, "x", 0)
+ARRAY_CALL(fr_get_derivatives, get_derivatives, FR_FN_GET_DERIVATIVES, "derivatives", 1)
+ARRAY_CALL(fr_get_event_indicators, get_event_indicators, FR_FN_GET_EVENT_INDICATORS, "eventIndicators", 1)
+ARRAY_CALL(fr_get_continuous_states, get_continuous_states, FR_FN_GET_CONTINUOUS_STATES, "x", 1)
 #undef ARRAY_CALL
 #undef ARRAY_CALL_T_0
 #undef ARRAY_CALL_T_1

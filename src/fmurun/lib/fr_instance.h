@@ -1,7 +1,15 @@
-/* One FMU instance seen from the host: fmi2Instantiate with our callbacks (a logger that
- * prints "[instance] status category: message"), and a wrapper per fmi2 function that
- * can print the call, its arguments and its status (--log-fmi-calls). After fmi2Fatal no
- * further call reaches the FMU, not even fmi2FreeInstance, as the standard requires. */
+/* One FMU instance seen from the host, whatever the FMU's FMI version: instantiation with
+ * our logger (it prints "[instance] status category: message"), and a wrapper per call that
+ * can print the call, its arguments and its status (--log-fmi-calls). After a Fatal status no
+ * further call reaches the FMU, not even FreeInstance, as both standards require.
+ *
+ * The interface has FMI 2.0's shape and types (fmi2Status, fmi2Real = fmi3Float64, fmi2Integer
+ * = fmi3Int32, ...): the FMI 2.0 backend passes the calls through, the FMI 3.0 one
+ * (fr_backend_fmi3.c) translates them: fmi2SetupExperiment's values go to
+ * fmi3EnterInitializationMode, fmi2NewDiscreteStates is fmi3UpdateDiscreteStates,
+ * fmi2Get*Status(LastSuccessfulTime/Terminated) answer what the last fmi3DoStep returned. A
+ * call that has no FMI 3.0 counterpart (input derivatives, asynchronous steps) fails with
+ * fmi2Error. The call log and fr_instance_fn_name name the version's own functions. */
 #ifndef FR_INSTANCE_H
 #define FR_INSTANCE_H
 
@@ -14,6 +22,52 @@
 #include "fr_md.h"
 
 typedef struct fr_instance fr_instance;
+
+/* The calls of the interface, to name them in messages (fr_instance_fn_name). */
+typedef enum {
+    FR_FN_INSTANTIATE,
+    FR_FN_FREE_INSTANCE,
+    FR_FN_SET_DEBUG_LOGGING,
+    FR_FN_SETUP_EXPERIMENT,
+    FR_FN_ENTER_INITIALIZATION_MODE,
+    FR_FN_EXIT_INITIALIZATION_MODE,
+    FR_FN_TERMINATE,
+    FR_FN_RESET,
+    FR_FN_GET_REAL,
+    FR_FN_GET_INTEGER,
+    FR_FN_GET_BOOLEAN,
+    FR_FN_GET_STRING,
+    FR_FN_SET_REAL,
+    FR_FN_SET_INTEGER,
+    FR_FN_SET_BOOLEAN,
+    FR_FN_SET_STRING,
+    FR_FN_SET_REAL_INPUT_DERIVATIVES,
+    FR_FN_GET_REAL_OUTPUT_DERIVATIVES,
+    FR_FN_DO_STEP,
+    FR_FN_CANCEL_STEP,
+    FR_FN_GET_STATUS,
+    FR_FN_GET_REAL_STATUS,
+    FR_FN_GET_INTEGER_STATUS,
+    FR_FN_GET_BOOLEAN_STATUS,
+    FR_FN_GET_STRING_STATUS,
+    FR_FN_GET_FMU_STATE,
+    FR_FN_SET_FMU_STATE,
+    FR_FN_FREE_FMU_STATE,
+    FR_FN_SERIALIZED_FMU_STATE_SIZE,
+    FR_FN_SERIALIZE_FMU_STATE,
+    FR_FN_DESERIALIZE_FMU_STATE,
+    FR_FN_GET_DIRECTIONAL_DERIVATIVE,
+    FR_FN_ENTER_EVENT_MODE,
+    FR_FN_NEW_DISCRETE_STATES,
+    FR_FN_ENTER_CONTINUOUS_TIME_MODE,
+    FR_FN_COMPLETED_INTEGRATOR_STEP,
+    FR_FN_SET_TIME,
+    FR_FN_SET_CONTINUOUS_STATES,
+    FR_FN_GET_DERIVATIVES,
+    FR_FN_GET_EVENT_INDICATORS,
+    FR_FN_GET_CONTINUOUS_STATES,
+    FR_FN_COUNT
+} fr_fn;
 
 typedef struct fr_instance_options {
     const char *name; /* instanceName; NULL means the modelIdentifier */
@@ -33,14 +87,22 @@ fr_instance *fr_instance_new(const fr_fmu *fmu, const fr_model_description *md, 
 void fr_instance_free(fr_instance *inst);
 
 const char *fr_instance_name(const fr_instance *inst);
-/* The raw component and functions, for calls the wrappers do not cover. */
+/* The raw component (fmi2Component or fmi3Instance), for calls the wrappers do not cover. */
 fmi2Component fr_instance_component(const fr_instance *inst);
+/* The FMI 2.0 functions; NULL for an FMI 3.0 FMU (its are fr_fmu's api3). */
 const fr_fmi2_api *fr_instance_api(const fr_instance *inst);
 /* True once any call returned fmi2Fatal. */
 bool fr_instance_fatal(const fr_instance *inst);
+/* 2 or 3: the FMI version of the instance's FMU. */
+int fr_instance_fmi_major(const fr_instance *inst);
 
 /* "fmi2OK", "fmi2Warning", ... */
 const char *fr_status_name(fmi2Status s);
+/* The same in the instance's version: "fmi3OK" for an FMI 3.0 FMU. */
+const char *fr_instance_status_name(const fr_instance *inst, fmi2Status s);
+/* The function of the FMU that the call reaches, e.g. "fmi2DoStep" or "fmi3DoStep";
+ * FR_FN_SETUP_EXPERIMENT of an FMI 3.0 FMU is "fmi3EnterInitializationMode". */
+const char *fr_instance_fn_name(const fr_instance *inst, fr_fn fn);
 
 /* Wrappers: same arguments and result as the fmi2 function of the same name. */
 fmi2Status fr_set_debug_logging(fr_instance *i, fmi2Boolean on, size_t n, const fmi2String cats[]);

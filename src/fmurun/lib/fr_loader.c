@@ -13,9 +13,18 @@
 
 _Static_assert(sizeof(void *) == sizeof(void (*)(void)), "dlsym results are stored as function pointers");
 
-#define BIN_DIR "binaries/" PORT_FMI_PLATFORM "/"
-
-typedef enum { REQ_ALWAYS, REQ_CS, REQ_STATE, REQ_SERIALIZE, REQ_DIRDER, REQ_INTERP, REQ_OUTDER, REQ_ASYNC, REQ_ME } requirement;
+typedef enum {
+    REQ_NONE,
+    REQ_ALWAYS,
+    REQ_CS,
+    REQ_STATE,
+    REQ_SERIALIZE,
+    REQ_DIRDER,
+    REQ_INTERP,
+    REQ_OUTDER,
+    REQ_ASYNC,
+    REQ_ME
+} requirement;
 
 typedef struct sym_entry {
     const char *name;
@@ -43,6 +52,40 @@ static const sym_entry SYMBOLS[] = {
 };
 #undef SYM
 
+/* Every fmi3 function is looked up; those fmurun calls are required as in FMI3_REQUIRED. */
+#define SYM3(n) {"fmi3" #n, offsetof(fr_fmi3_api, n), REQ_NONE},
+static const sym_entry SYMBOLS3[] = {FMI3_FUNCTIONS(SYM3)};
+#undef SYM3
+
+typedef struct req_entry {
+    const char *name;
+    requirement req;
+} req_entry;
+
+static const req_entry FMI3_REQUIRED[] = {
+    {"fmi3GetVersion", REQ_ALWAYS}, {"fmi3SetDebugLogging", REQ_ALWAYS}, {"fmi3FreeInstance", REQ_ALWAYS},
+    {"fmi3EnterInitializationMode", REQ_ALWAYS}, {"fmi3ExitInitializationMode", REQ_ALWAYS},
+    {"fmi3Terminate", REQ_ALWAYS}, {"fmi3Reset", REQ_ALWAYS}, {"fmi3GetFloat64", REQ_ALWAYS},
+    {"fmi3GetInt32", REQ_ALWAYS}, {"fmi3GetBoolean", REQ_ALWAYS}, {"fmi3GetString", REQ_ALWAYS},
+    {"fmi3SetFloat64", REQ_ALWAYS}, {"fmi3SetInt32", REQ_ALWAYS}, {"fmi3SetBoolean", REQ_ALWAYS},
+    {"fmi3SetString", REQ_ALWAYS}, {"fmi3InstantiateCoSimulation", REQ_CS}, {"fmi3DoStep", REQ_CS},
+    {"fmi3InstantiateModelExchange", REQ_ME}, {"fmi3EnterEventMode", REQ_ME}, {"fmi3UpdateDiscreteStates", REQ_ME},
+    {"fmi3EnterContinuousTimeMode", REQ_ME}, {"fmi3CompletedIntegratorStep", REQ_ME}, {"fmi3SetTime", REQ_ME},
+    {"fmi3SetContinuousStates", REQ_ME}, {"fmi3GetContinuousStateDerivatives", REQ_ME},
+    {"fmi3GetEventIndicators", REQ_ME}, {"fmi3GetContinuousStates", REQ_ME},
+    {"fmi3GetNominalsOfContinuousStates", REQ_ME}, {"fmi3GetFMUState", REQ_STATE}, {"fmi3SetFMUState", REQ_STATE},
+    {"fmi3FreeFMUState", REQ_STATE}, {"fmi3SerializedFMUStateSize", REQ_SERIALIZE},
+    {"fmi3SerializeFMUState", REQ_SERIALIZE}, {"fmi3DeserializeFMUState", REQ_SERIALIZE},
+    {"fmi3GetDirectionalDerivative", REQ_DIRDER}, {"fmi3GetOutputDerivatives", REQ_OUTDER},
+};
+
+static requirement requirement3(const char *name)
+{
+    for (size_t i = 0; i < sizeof FMI3_REQUIRED / sizeof FMI3_REQUIRED[0]; i++)
+        if (strcmp(FMI3_REQUIRED[i].name, name) == 0) return FMI3_REQUIRED[i].req;
+    return REQ_NONE;
+}
+
 static bool required(requirement r, const fr_model_description *md, const char **why)
 {
     const fr_cs_capabilities *cs = &md->cs;
@@ -50,6 +93,7 @@ static bool required(requirement r, const fr_model_description *md, const char *
     case REQ_ME: /* in the same binary only when both interfaces share the modelIdentifier */
         *why = "<ModelExchange> with the same modelIdentifier";
         return md->me.present && strcmp(md->me.model_identifier, md->model_identifier) == 0;
+    case REQ_NONE: *why = ""; return false;
     case REQ_ALWAYS: *why = "every FMU"; return true;
     case REQ_CS: *why = "every co-simulation FMU"; return cs->present;
     case REQ_STATE: *why = "canGetAndSetFMUstate=\"true\""; return cs->can_get_and_set_fmu_state;
@@ -113,22 +157,70 @@ static void list_platforms(const char *root, char *buf, size_t size)
     if (count == 0) snprintf(buf, size, "its binaries/ folder is empty");
 }
 
+/* Resolves the symbols of table into api; -1 (err set) when a required one is missing. */
+static int resolve(fr_fmu *fmu, const sym_entry *table, size_t n, bool fmi3, void *api, const fr_model_description *md,
+                   const char *bin_dir, fr_error *err)
+{
+    for (size_t i = 0; i < n; i++) {
+        void *sym = port_dlsym(fmu->handle, table[i].name);
+        const char *why;
+        if (!sym && required(fmi3 ? requirement3(table[i].name) : table[i].req, md, &why)) {
+            fr_error_set(err, "%s%s" PORT_SHLIB_SUFFIX " does not export %s (required for %s)", bin_dir,
+                         md->model_identifier, table[i].name, why);
+            return -1;
+        }
+        memcpy((char *)api + table[i].offset, &sym, sizeof sym);
+    }
+    return 0;
+}
+
+/* FMI 3.0 has no types platform; fmi3GetVersion says "3.0" (a patch release may add ".N"). */
+static int check_version3(const fr_fmu *fmu, fr_error *err)
+{
+    const char *version = fmu->api3.GetVersion();
+    size_t n = strlen(fmi3Version);
+    if (!version || strncmp(version, fmi3Version, n) != 0 || (version[n] != '\0' && version[n] != '.')) {
+        fr_error_set(err, "fmi3GetVersion() returned \"%s\", expected \"%s\"", version ? version : "(null)", fmi3Version);
+        return -1;
+    }
+    return 0;
+}
+
+static int check_version2(const fr_fmu *fmu, fr_error *err)
+{
+    const char *version = fmu->api.GetVersion();
+    if (!version || strcmp(version, fmi2Version) != 0) {
+        fr_error_set(err, "fmi2GetVersion() returned \"%s\", expected \"%s\"", version ? version : "(null)", fmi2Version);
+        return -1;
+    }
+    const char *platform = fmu->api.GetTypesPlatform();
+    if (!platform || strcmp(platform, fmi2TypesPlatform) != 0) {
+        fr_error_set(err, "fmi2GetTypesPlatform() returned \"%s\", expected \"%s\"", platform ? platform : "(null)",
+                     fmi2TypesPlatform);
+        return -1;
+    }
+    return 0;
+}
+
 int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, fr_error *err)
 {
     memset(fmu, 0, sizeof *fmu);
+    const bool fmi3 = md->fmi_major == 3;
+    fmu->fmi_major = fmi3 ? 3 : 2;
+    const char *bin_dir = fmi3 ? "binaries/" PORT_FMI3_PLATFORM "/" : "binaries/" PORT_FMI_PLATFORM "/";
     const char *id = md->model_identifier;
-    size_t n = strlen(root) + strlen(id) + sizeof "/" BIN_DIR PORT_SHLIB_SUFFIX;
+    size_t n = strlen(root) + strlen(bin_dir) + strlen(id) + sizeof "/" PORT_SHLIB_SUFFIX;
     fmu->binary_path = malloc(n);
     if (!fmu->binary_path) {
         fr_error_set(err, "out of memory");
         return -1;
     }
-    snprintf(fmu->binary_path, n, "%s/" BIN_DIR "%s" PORT_SHLIB_SUFFIX, root, id);
+    snprintf(fmu->binary_path, n, "%s/%s%s" PORT_SHLIB_SUFFIX, root, bin_dir, id);
     struct stat st;
     if (stat(fmu->binary_path, &st) != 0 || !S_ISREG(st.st_mode)) {
         char platforms[256];
         list_platforms(root, platforms, sizeof platforms);
-        fr_error_set(err, "the FMU has no binary for this platform, " BIN_DIR "%s" PORT_SHLIB_SUFFIX " (%s)", id,
+        fr_error_set(err, "the FMU has no binary for this platform, %s%s" PORT_SHLIB_SUFFIX " (%s)", bin_dir, id,
                      platforms);
         fr_fmu_unload(fmu);
         return -1;
@@ -136,35 +228,18 @@ int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, f
     char why_not[512];
     fmu->handle = port_dlopen(fmu->binary_path, why_not, sizeof why_not);
     if (!fmu->handle) {
-        fr_error_set(err, "cannot load " BIN_DIR "%s" PORT_SHLIB_SUFFIX ": %s", id, why_not);
+        fr_error_set(err, "cannot load %s%s" PORT_SHLIB_SUFFIX ": %s", bin_dir, id, why_not);
         fr_fmu_unload(fmu);
         return -1;
     }
-    for (size_t i = 0; i < sizeof SYMBOLS / sizeof SYMBOLS[0]; i++) {
-        void *sym = port_dlsym(fmu->handle, SYMBOLS[i].name);
-        const char *why;
-        if (!sym && required(SYMBOLS[i].req, md, &why)) {
-            fr_error_set(err, BIN_DIR "%s" PORT_SHLIB_SUFFIX " does not export %s (required for %s)", id,
-                         SYMBOLS[i].name, why);
-            fr_fmu_unload(fmu);
-            return -1;
-        }
-        memcpy((char *)&fmu->api + SYMBOLS[i].offset, &sym, sizeof sym);
-    }
-    const char *version = fmu->api.GetVersion();
-    if (!version || strcmp(version, fmi2Version) != 0) {
-        fr_error_set(err, "fmi2GetVersion() returned \"%s\", expected \"%s\"", version ? version : "(null)", fmi2Version);
+    int rc = fmi3 ? resolve(fmu, SYMBOLS3, sizeof SYMBOLS3 / sizeof SYMBOLS3[0], true, &fmu->api3, md, bin_dir, err)
+                  : resolve(fmu, SYMBOLS, sizeof SYMBOLS / sizeof SYMBOLS[0], false, &fmu->api, md, bin_dir, err);
+    if (rc == 0) rc = fmi3 ? check_version3(fmu, err) : check_version2(fmu, err);
+    if (rc != 0) {
         fr_fmu_unload(fmu);
         return -1;
     }
-    const char *platform = fmu->api.GetTypesPlatform();
-    if (!platform || strcmp(platform, fmi2TypesPlatform) != 0) {
-        fr_error_set(err, "fmi2GetTypesPlatform() returned \"%s\", expected \"%s\"", platform ? platform : "(null)",
-                     fmi2TypesPlatform);
-        fr_fmu_unload(fmu);
-        return -1;
-    }
-    n = strlen(root) + sizeof "/resources";
+    n = strlen(root) + sizeof "/resources/";
     char *res = malloc(n);
     if (!res) {
         fr_error_set(err, "out of memory");
@@ -173,7 +248,8 @@ int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, f
     }
     snprintf(res, n, "%s/resources", root);
     fmu->resource_uri = fr_file_uri(res, true);
-    free(res);
+    strcat(res, "/"); /* FMI 3.0: a path with a trailing separator */
+    fmu->resource_path = res;
     if (!fmu->resource_uri) {
         fr_error_set(err, "out of memory");
         fr_fmu_unload(fmu);
@@ -188,5 +264,6 @@ void fr_fmu_unload(fr_fmu *fmu)
     if (fmu->handle) port_dlclose(fmu->handle);
     free(fmu->binary_path);
     free(fmu->resource_uri);
+    free(fmu->resource_path);
     memset(fmu, 0, sizeof *fmu);
 }

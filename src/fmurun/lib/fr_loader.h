@@ -1,12 +1,15 @@
 /* Loading an FMU's shared object: binaries/<platform>/<modelIdentifier>.<so/dll> is opened with
- * RTLD_LOCAL|RTLD_NOW (so two FMUs never see each other's symbols), every fmi2 function is
- * resolved, and the version and types platform are checked. */
+ * RTLD_LOCAL|RTLD_NOW (so two FMUs never see each other's symbols), every function of the
+ * FMU's FMI version is resolved, and the version (and for 2.0 the types platform) is checked.
+ * The platform folder is the version's: linux64/win64 for FMI 2.0, x86_64-linux/x86_64-windows
+ * for FMI 3.0. */
 #ifndef FR_LOADER_H
 #define FR_LOADER_H
 
 #include <stdbool.h>
 
 #include "fmi/fmi2_api.h"
+#include "fmi/fmi3_api.h"
 #include "fr_error.h"
 #include "fr_md.h"
 
@@ -60,14 +63,26 @@ typedef struct fr_fmi2_api {
     fmi2GetNominalsOfContinuousStatesTYPE *GetNominalsOfContinuousStates;
 } fr_fmi2_api;
 
+/* Every FMI 3.0 function, by its name without "fmi3"; NULL where the binary lacks it and no
+ * interface or capability flag of the modelDescription requires it. */
+typedef struct fr_fmi3_api {
+#define FR_FMI3_FIELD(name) fmi3##name##TYPE *name;
+    FMI3_FUNCTIONS(FR_FMI3_FIELD)
+#undef FR_FMI3_FIELD
+} fr_fmi3_api;
+
 typedef struct fr_fmu {
     void *handle;
-    char *binary_path;  /* absolute path of the .so */
-    char *resource_uri; /* file:///abs/root/resources/ (percent-encoded) */
+    int fmi_major;       /* md->fmi_major: which of api and api3 is filled */
+    char *binary_path;   /* absolute path of the .so */
+    char *resource_uri;  /* file:///abs/root/resources/ (percent-encoded), FMI 2.0's fmuResourceLocation */
+    char *resource_path; /* /abs/root/resources/, FMI 3.0's resourcePath */
     fr_fmi2_api api;
+    fr_fmi3_api api3;
 } fr_fmu;
 
-/* Loads root/binaries/<this platform>/<md->model_identifier><suffix> and checks it. fmu is zeroed first. */
+/* Loads root/binaries/<this platform for md's version>/<md->model_identifier><suffix> and checks it. fmu is
+ * zeroed first. */
 int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, fr_error *err);
 
 /* dlcloses and frees; safe on a zeroed struct. Free every instance first. */

@@ -36,6 +36,25 @@ typedef struct parse_ctx {
 } parse_ctx;
 
 static const char *const TYPE_NAMES[] = {"Real", "Integer", "Boolean", "String", "Enumeration"};
+/* FMI 3.0's variable elements for the types above (no Enumeration: 3.0 gives it Int64 values) */
+static const char *const TYPE_NAMES3[] = {"Float64", "Int32", "Boolean", "String"};
+/* FMI 3.0's other variable elements: valid, but without a type of this host */
+static const char *const UNSUPPORTED3[] = {"Float32", "Int8",   "UInt8",  "Int16",  "UInt16",     "UInt32",
+                                           "Int64",   "UInt64", "Binary", "Clock",  "Enumeration"};
+#define UNSUPPORTED3_TEXT "fmurun runs FMI 3.0 FMUs with Float64, Int32, Boolean and String variables"
+
+static bool v3(const parse_ctx *c) { return c->md->fmi_major == 3; }
+
+/* The index of name in the FMI 3.0 element names (with suffix, e.g. "Type"), or -1. */
+static int index3(const char *const *names, size_t count, const char *name, const char *suffix)
+{
+    size_t ns = strlen(suffix), n = strlen(name);
+    for (size_t i = 0; i < count; i++) {
+        size_t k = strlen(names[i]);
+        if (k + ns == n && strncmp(name, names[i], k) == 0 && strcmp(name + k, suffix) == 0) return (int)i;
+    }
+    return -1;
+}
 static const char *const CAUS_NAMES[] = {"parameter", "calculatedParameter", "input", "output", "local", "independent"};
 static const char *const VAR_NAMES[] = {"constant", "fixed", "tunable", "discrete", "continuous"};
 static const char *const INIT_NAMES[] = {"(none)", "exact", "approx", "calculated"};
@@ -255,6 +274,11 @@ static int parse_units(parse_ctx *c, const xmlNode *defs)
             if (required_str(c, d, "name", &du->name) != 0) return -1;
             if (opt_double(c, d, "factor", &du->factor, NULL) != 0) return -1;
             if (opt_double(c, d, "offset", &du->offset, NULL) != 0) return -1;
+            bool inverse = false;
+            if (opt_bool(c, d, "inverse", &inverse) != 0) return -1;
+            if (inverse)
+                return fail(c, d, "display unit \"%s\" of unit \"%s\" is inverse=\"true\", which fmurun does not support",
+                            du->name, unit->name);
             if (du->factor == 0.0 || !isfinite(du->factor) || !isfinite(du->offset))
                 return fail(c, d, "display unit \"%s\" of unit \"%s\" has an unusable factor/offset", du->name, unit->name);
             for (size_t i = 0; i + 1 < unit->n_display; i++)
@@ -302,14 +326,24 @@ static int parse_types(parse_ctx *c, const xmlNode *defs)
     if (!c->types) return fail(c, NULL, "out of memory");
     for (const xmlNode *t = defs->children; t; t = t->next) {
         if (t->type != XML_ELEMENT_NODE) continue;
-        if (!is_elem(t, "SimpleType")) return fail(c, t, "unexpected <%s> in <TypeDefinitions>", (const char *)t->name);
         simple_type *st = &c->types[c->n_types++];
         st->line = line_of(c, t);
+        const xmlNode *e = t;
+        if (v3(c)) {
+            /* FMI 3.0: <Float64Type name=... unit=...> itself */
+            const char *en = (const char *)t->name;
+            int k = index3(TYPE_NAMES3, 4, en, "Type");
+            if (k < 0 && index3(UNSUPPORTED3, sizeof UNSUPPORTED3 / sizeof UNSUPPORTED3[0], en, "Type") >= 0)
+                return fail(c, t, "type definition <%s>: " UNSUPPORTED3_TEXT, en);
+            if (k < 0) return fail(c, t, "unexpected <%s> in <TypeDefinitions>", en);
+            st->type = (fr_type)k;
+        } else if (!is_elem(t, "SimpleType")) {
+            return fail(c, t, "unexpected <%s> in <TypeDefinitions>", (const char *)t->name);
+        }
         if (required_str(c, t, "name", &st->name) != 0) return -1;
         for (size_t i = 0; i + 1 < c->n_types; i++)
             if (strcmp(c->types[i].name, st->name) == 0) return fail(c, t, "type \"%s\" is defined twice", st->name);
-        const xmlNode *e;
-        if (type_of_element(c, t, &e, &st->type) != 0) return -1;
+        if (!v3(c) && type_of_element(c, t, &e, &st->type) != 0) return -1;
         if (st->type == FR_REAL) {
             st->unit = attr(e, "unit");
             st->display_unit = attr(e, "displayUnit");
@@ -329,7 +363,7 @@ static const simple_type *find_type(const parse_ctx *c, const char *name)
 
 /* FMI 2.0 section 2.2.7: which causality/variability pairs exist, and the initial values
  * each allows (bit 1<<fr_initial) with its default. */
-static int combination(fr_causality ca, fr_variability va, unsigned *allowed, fr_initial *def)
+static int combination(fr_causality ca, fr_variability va, int fmi_major, unsigned *allowed, fr_initial *def)
 {
     const unsigned E = 1u << FR_INIT_EXACT, A = 1u << FR_INIT_APPROX, C = 1u << FR_INIT_CALCULATED;
     switch (ca) {
@@ -343,7 +377,7 @@ static int combination(fr_causality ca, fr_variability va, unsigned *allowed, fr
         return 0;
     case FR_CAUS_INPUT:
         if (va != FR_VAR_DISCRETE && va != FR_VAR_CONTINUOUS) return -1;
-        *allowed = 0, *def = FR_INIT_NONE;
+        *allowed = fmi_major == 3 ? E : 0, *def = FR_INIT_NONE; /* 3.0: an input may say initial="exact" */
         return 0;
     case FR_CAUS_OUTPUT:
         if (va == FR_VAR_CONSTANT) *allowed = E, *def = FR_INIT_EXACT;
@@ -387,6 +421,47 @@ static int parse_start(parse_ctx *c, const xmlNode *e, fr_variable *v, const cha
     return 0;
 }
 
+/* FMI 3.0: the variable's type is its element's name; arrays and aliases are refused. */
+static int variable3(parse_ctx *c, const xmlNode *sv, fr_variable *v)
+{
+    const char *en = (const char *)sv->name;
+    int k = index3(TYPE_NAMES3, 4, en, "");
+    if (k < 0) return fail(c, sv, "variable \"%s\" is a <%s>: " UNSUPPORTED3_TEXT, v->name, en);
+    v->type = (fr_type)k;
+    for (const xmlNode *n = sv->children; n; n = n->next) {
+        if (is_elem(n, "Dimension"))
+            return fail(c, n, "variable \"%s\" is an array (<Dimension>): fmurun runs scalar variables only", v->name);
+        if (is_elem(n, "Alias"))
+            return fail(c, n, "variable \"%s\" has an <Alias>, which fmurun does not support", v->name);
+        if (n->type == XML_ELEMENT_NODE && !is_elem(n, "Start") && !is_elem(n, "Annotations"))
+            return fail(c, n, "unexpected <%s> in <%s>", (const char *)n->name, en);
+    }
+    return 0;
+}
+
+static char START3_FAILED[1];
+
+/* FMI 3.0 String start: <Start value="..."/> (a malloc'd copy), NULL if none,
+ * START3_FAILED (err set) if malformed. */
+static char *start3(parse_ctx *c, const xmlNode *sv, const fr_variable *v)
+{
+    char *found = NULL;
+    for (const xmlNode *n = sv->children; n; n = n->next) {
+        if (!is_elem(n, "Start")) continue;
+        if (found) {
+            free(found);
+            fail(c, n, "variable \"%s\" has more than one <Start> (it is not an array)", v->name);
+            return START3_FAILED;
+        }
+        found = attr(n, "value");
+        if (!found) {
+            fail(c, n, "variable \"%s\": <Start> has no value attribute", v->name);
+            return START3_FAILED;
+        }
+    }
+    return found;
+}
+
 static int parse_variable(parse_ctx *c, const xmlNode *sv, fr_variable *v)
 {
     v->line = line_of(c, sv);
@@ -406,11 +481,20 @@ static int parse_variable(parse_ctx *c, const xmlNode *sv, fr_variable *v)
     v->vr = (fmi2ValueReference)vr;
     v->description = attr(sv, "description");
 
-    const xmlNode *e;
-    if (type_of_element(c, sv, &e, &v->type) != 0) return -1;
+    const xmlNode *e = sv;
+    if (v3(c)) {
+        if (variable3(c, sv, v) != 0) return -1;
+    } else if (type_of_element(c, sv, &e, &v->type) != 0) {
+        return -1;
+    }
 
     int k = FR_CAUS_LOCAL;
     if ((s = attr(sv, "causality"))) {
+        if (v3(c) && strcmp(s, "structuralParameter") == 0) {
+            free(s);
+            return fail(c, sv, "variable \"%s\" is a structural parameter (causality=\"structuralParameter\"), "
+                               "which fmurun does not support", v->name);
+        }
         int r = lookup(c, sv, "causality", s, CAUS_NAMES, 6, &k);
         free(s);
         if (r) return -1;
@@ -428,9 +512,10 @@ static int parse_variable(parse_ctx *c, const xmlNode *sv, fr_variable *v)
                     fr_type_name(v->type));
     unsigned allowed;
     fr_initial def;
-    if (combination(v->causality, v->variability, &allowed, &def) != 0)
-        return fail(c, sv, "variable \"%s\": causality=\"%s\" with variability=\"%s\" is not allowed by FMI 2.0",
-                    v->name, fr_causality_name(v->causality), fr_variability_name(v->variability));
+    if (combination(v->causality, v->variability, c->md->fmi_major, &allowed, &def) != 0)
+        return fail(c, sv, "variable \"%s\": causality=\"%s\" with variability=\"%s\" is not allowed by FMI %s",
+                    v->name, fr_causality_name(v->causality), fr_variability_name(v->variability),
+                    v3(c) ? "3.0" : "2.0");
     if (v->causality == FR_CAUS_INDEPENDENT && v->type != FR_REAL)
         return fail(c, sv, "variable \"%s\": the independent variable must be Real", v->name);
     v->initial = def;
@@ -460,6 +545,10 @@ static int parse_variable(parse_ctx *c, const xmlNode *sv, fr_variable *v)
     }
 
     char *start = attr(e, "start");
+    if (!start && v3(c) && v->type == FR_STRING && (s = start3(c, sv, v)) != NULL) {
+        if (s == START3_FAILED) return -1;
+        start = s;
+    }
     v->has_start = start != NULL;
     if (start) {
         int r = parse_start(c, e, v, start);
@@ -610,7 +699,8 @@ static int parse_variables(parse_ctx *c, const xmlNode *mv)
     if (!md->vars || !c->need_start) return fail(c, NULL, "out of memory");
     for (const xmlNode *s = mv->children; s; s = s->next) {
         if (s->type != XML_ELEMENT_NODE) continue;
-        if (!is_elem(s, "ScalarVariable")) return fail(c, s, "unexpected <%s> in <ModelVariables>", (const char *)s->name);
+        if (!v3(c) && !is_elem(s, "ScalarVariable"))
+            return fail(c, s, "unexpected <%s> in <ModelVariables>", (const char *)s->name);
         if (parse_variable(c, s, &md->vars[md->n_vars++]) != 0) return -1;
     }
     return check_uniqueness(c);
@@ -632,10 +722,17 @@ static int parse_cosim(parse_ctx *c, const xmlNode *cs)
         opt_bool(c, cs, "canRunAsynchronuously", &k->can_run_asynchronuously) ||
         opt_bool(c, cs, "canBeInstantiatedOnlyOncePerProcess", &k->can_be_instantiated_only_once_per_process) ||
         opt_bool(c, cs, "canNotUseMemoryManagementFunctions", &k->can_not_use_memory_management_functions) ||
-        opt_bool(c, cs, "canGetAndSetFMUstate", &k->can_get_and_set_fmu_state) ||
-        opt_bool(c, cs, "canSerializeFMUstate", &k->can_serialize_fmu_state) ||
-        opt_bool(c, cs, "providesDirectionalDerivative", &k->provides_directional_derivative))
+        opt_bool(c, cs, v3(c) ? "canGetAndSetFMUState" : "canGetAndSetFMUstate", &k->can_get_and_set_fmu_state) ||
+        opt_bool(c, cs, v3(c) ? "canSerializeFMUState" : "canSerializeFMUstate", &k->can_serialize_fmu_state) ||
+        opt_bool(c, cs, v3(c) ? "providesDirectionalDerivatives" : "providesDirectionalDerivative",
+                 &k->provides_directional_derivative))
         return -1;
+    if (v3(c)) {
+        /* FMI 3.0 has no input derivatives and no asynchronous steps: the 2.0 attributes mean nothing */
+        k->can_interpolate_inputs = false;
+        k->can_run_asynchronuously = false;
+        k->can_not_use_memory_management_functions = false;
+    }
     char *s = attr(cs, "maxOutputDerivativeOrder");
     if (s) {
         int r = parse_int_str(s, &k->max_output_derivative_order);
@@ -654,6 +751,16 @@ static int parse_me(parse_ctx *c, const xmlNode *me)
     if (required_str(c, me, "modelIdentifier", &k->model_identifier) != 0) return -1;
     if (!valid_identifier(k->model_identifier))
         return fail(c, me, "modelIdentifier \"%s\" is not a valid C identifier", k->model_identifier);
+    if (v3(c)) {
+        bool needs = false; /* FMI 3.0 says the opposite, false by default */
+        if (opt_bool(c, me, "needsExecutionTool", &k->needs_execution_tool) ||
+            opt_bool(c, me, "needsCompletedIntegratorStep", &needs) ||
+            opt_bool(c, me, "canGetAndSetFMUState", &k->can_get_and_set_fmu_state) ||
+            opt_bool(c, me, "providesDirectionalDerivatives", &k->provides_directional_derivative))
+            return -1;
+        k->completed_integrator_step_not_needed = !needs;
+        return 0;
+    }
     return opt_bool(c, me, "needsExecutionTool", &k->needs_execution_tool) ||
                    opt_bool(c, me, "completedIntegratorStepNotNeeded", &k->completed_integrator_step_not_needed) ||
                    opt_bool(c, me, "canGetAndSetFMUstate", &k->can_get_and_set_fmu_state) ||
@@ -662,11 +769,16 @@ static int parse_me(parse_ctx *c, const xmlNode *me)
                : 0;
 }
 
-/* The number of continuous states: the <Derivatives> entries of <ModelStructure>. */
+/* The number of continuous states: the <Derivatives> entries of <ModelStructure>; in FMI 3.0
+ * its <ContinuousStateDerivative> elements, and <EventIndicator> the event indicators. */
 static void count_states(parse_ctx *c, const xmlNode *ms)
 {
+    for (const xmlNode *n = ms->children; n; n = n->next) {
+        if (v3(c) && is_elem(n, "ContinuousStateDerivative")) c->md->n_states++;
+        if (v3(c) && is_elem(n, "EventIndicator")) c->md->n_event_indicators++;
+    }
     for (const xmlNode *n = ms->children; n; n = n->next)
-        if (is_elem(n, "Derivatives"))
+        if (!v3(c) && is_elem(n, "Derivatives"))
             for (const xmlNode *u = n->children; u; u = u->next)
                 if (is_elem(u, "Unknown")) c->md->n_states++;
 }
@@ -696,14 +808,23 @@ static int parse_root(parse_ctx *c, const xmlNode *root)
         return fail(c, root, "the root element is <%s>, not <fmiModelDescription>", root ? (const char *)root->name : "");
     md->fmi_version = attr(root, "fmiVersion");
     if (!md->fmi_version) return fail(c, root, "<fmiModelDescription> has no fmiVersion attribute");
-    if (strcmp(md->fmi_version, "2.0") != 0)
-        return fail(c, root, "fmiVersion is \"%s\"; this host runs FMI 2.0 (fmiVersion=\"2.0\") only", md->fmi_version);
-    if (required_str(c, root, "modelName", &md->model_name) || required_str(c, root, "guid", &md->guid)) return -1;
+    /* 3.0 with a patch number ("3.0.1") is still 3.0; a later minor version may add what this host ignores */
+    if (strcmp(md->fmi_version, "2.0") == 0)
+        md->fmi_major = 2;
+    else if (strncmp(md->fmi_version, "3.0", 3) == 0 && (md->fmi_version[3] == '\0' || md->fmi_version[3] == '.'))
+        md->fmi_major = 3;
+    else
+        return fail(c, root, "fmiVersion is \"%s\"; fmurun runs FMI 2.0 (fmiVersion=\"2.0\") and FMI 3.0 "
+                             "(fmiVersion=\"3.0\") FMUs", md->fmi_version);
+    if (required_str(c, root, "modelName", &md->model_name) ||
+        required_str(c, root, v3(c) ? "instantiationToken" : "guid", &md->guid))
+        return -1;
     md->generation_tool = attr(root, "generationTool");
-    static const char *const known[] = {"UnitDefinitions", "TypeDefinitions", "LogCategories", "DefaultExperiment",
-                                        "VendorAnnotations", "ModelVariables", "ModelStructure",
-                                        "CoSimulation", "ModelExchange"};
-    const size_t nk = sizeof known / sizeof known[0];
+    /* the same slots for both versions; FMI 3.0 renamed VendorAnnotations and added ScheduledExecution */
+    const char *const known[] = {"UnitDefinitions", "TypeDefinitions", "LogCategories", "DefaultExperiment",
+                                 v3(c) ? "Annotations" : "VendorAnnotations", "ModelVariables", "ModelStructure",
+                                 "CoSimulation", "ModelExchange", "ScheduledExecution"};
+    const size_t nk = sizeof known / sizeof known[0] - (v3(c) ? 0 : 1);
     const xmlNode *found[sizeof known / sizeof known[0]] = {0};
     for (const xmlNode *n = root->children; n; n = n->next) {
         if (n->type != XML_ELEMENT_NODE) continue;
@@ -714,7 +835,9 @@ static int parse_root(parse_ctx *c, const xmlNode *root)
         found[i] = n;
     }
     if (!found[7] && !found[8])
-        return fail(c, root, "neither <CoSimulation> nor <ModelExchange>: the FMU offers no interface");
+        return fail(c, root, found[9] ? "only <ScheduledExecution>, which fmurun does not run: it needs "
+                                        "<CoSimulation> or <ModelExchange>"
+                                      : "neither <CoSimulation> nor <ModelExchange>: the FMU offers no interface");
     if (!found[5]) return fail(c, root, "no <ModelVariables> element");
     if (found[0] && parse_units(c, found[0])) return -1;
     if (found[1] && parse_types(c, found[1])) return -1;
@@ -726,7 +849,7 @@ static int parse_root(parse_ctx *c, const xmlNode *root)
         if (!md->model_identifier) return fail(c, root, "out of memory");
     }
     if (found[6]) count_states(c, found[6]);
-    char *nev = attr(root, "numberOfEventIndicators");
+    char *nev = v3(c) ? NULL : attr(root, "numberOfEventIndicators");
     if (nev) {
         int n = 0;
         int r = parse_int_str(nev, &n);

@@ -1,7 +1,9 @@
-/* modelDescription.xml of an FMI 2.0 co-simulation FMU, read with libxml2 and checked
- * against the rules a host relies on (enumerations, causality/variability/initial
- * combinations, start values, unique names, value references, units). Messages name the
- * file and line. */
+/* modelDescription.xml of an FMI 2.0 or FMI 3.0 FMU, read with libxml2 and checked against
+ * the rules a host relies on (enumerations, causality/variability/initial combinations,
+ * start values, unique names, value references, units). Messages name the file and line.
+ * Both versions land in one description: an FMI 3.0 Float64 is a Real, Int32 an Integer
+ * (the host's value types are those of FMI 2.0, which the 3.0 scalars match); the 3.0
+ * types without a 2.0 counterpart, arrays and structural parameters are refused by name. */
 #ifndef FR_MD_H
 #define FR_MD_H
 
@@ -88,14 +90,15 @@ typedef struct fr_default_experiment {
 typedef struct fr_model_description {
     char *path; /* for messages */
     char *fmi_version;
+    int fmi_major; /* 2 or 3 */
     char *model_name;
-    char *guid;
+    char *guid; /* FMI 2.0 guid, FMI 3.0 instantiationToken */
     char *generation_tool; /* NULL if absent */
     char *model_identifier; /* from <CoSimulation>, or <ModelExchange> without it */
     fr_cs_capabilities cs;
     fr_me_capabilities me;
-    size_t n_states;           /* <ModelStructure><Derivatives> entries */
-    size_t n_event_indicators; /* numberOfEventIndicators */
+    size_t n_states;           /* <ModelStructure>: <Derivatives> entries (2.0), <ContinuousStateDerivative> (3.0) */
+    size_t n_event_indicators; /* numberOfEventIndicators (2.0), <EventIndicator> entries (3.0) */
     fr_default_experiment experiment;
     fr_unit *units;
     size_t n_units;
