@@ -117,6 +117,37 @@ if(TARGET REMUS100_fmu)
            -P ${CMAKE_CURRENT_SOURCE_DIR}/me_only.cmake)
 endif()
 
+# FMI 3.0: each FMU's 3.0 file gives the CSV of its 2.0 file byte for byte (co-simulation,
+# an input file, --me); the FMI 3.0 REMUS100 without <CoSimulation> runs with --me; broken
+# 3.0 FMUs are refused as their 2.0 counterparts are; a system that mixes the versions
+# gives the all-2.0 system's CSV.
+set(_fr_fmi3_models REMUS100 vehicle NPSAUV2 vehicle Autopilot autopilot)
+while(_fr_fmi3_models)
+  list(POP_FRONT _fr_fmi3_models _m _kind)
+  if(TARGET ${_m}_fmu3)
+    string(TOLOWER ${_m} _lm)
+    add_test(NAME harness.fmi3.${_lm} COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+             -DFMU2=${AUV_FMU_ROOT}/${_m}.fmu -DFMU3=${AUV_FMU_ROOT}/${_m}-fmi3.fmu -DKIND=${_kind}
+             -DWORK=${FR_WORK}/fmi3_${_lm} -P ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_identity.cmake)
+  endif()
+endwhile()
+if(TARGET REMUS100_fmu3)
+  add_test(NAME harness.fmi3.me_only COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+           -DFMUZIP=$<TARGET_FILE:fmuzip> -DTREE=${AUV_FMU_ROOT}/REMUS100-fmi3
+           -DFMU=${AUV_FMU_ROOT}/REMUS100-fmi3.fmu -DWORK=${FR_WORK}/fmi3_me_only
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/me_only.cmake)
+  add_test(NAME harness.fmi3.errors COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+           -DTREE2=${AUV_FMU_ROOT}/REMUS100 -DTREE3=${AUV_FMU_ROOT}/REMUS100-fmi3
+           -DFMI2_ONLY_SO=$<TARGET_FILE:testfmu_Oscillator> -DWORK=${FR_WORK}/fmi3_errors
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_errors.cmake)
+endif()
+if(TARGET ssp AND TARGET REMUS100_fmu3 AND TARGET Autopilot_fmu3)
+  add_test(NAME harness.fmi3.system_mixed COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+           -DFMUZIP=$<TARGET_FILE:fmuzip> -DSSD=${CMAKE_SOURCE_DIR}/fmu/ssp/SystemStructure.ssd
+           -DFMU_DIR=${AUV_FMU_ROOT} -DSSP=${CMAKE_BINARY_DIR}/fmu/REMUS100_autopilot.ssp
+           -DWORK=${FR_WORK}/fmi3_system_mixed -P ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_system.cmake)
+endif()
+
 # fmurun --sweep: per-row files against single runs and closed forms, --jobs 1/3/64 alike,
 # the summary, parts of a table (--rows), a failing row, bad tables, unit columns; remus: the vehicle FMU in 2 threads.
 add_executable(sweep_check tests/sweep_check.c)

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fr_csv.h"
+#include "fr_values.h"
 
 struct fr_output {
     FILE *f;
@@ -149,7 +150,6 @@ fmi2Status fr_output_write(fr_output *o, fr_instance *inst, double t, fr_error *
     fmi2Integer *integer = o->got_integer;
     fmi2Boolean *boolean = o->got_boolean;
     fmi2String *string = o->got_string;
-    static const char *const fn[] = {"fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString"};
     for (int k = 0; k < 4; k++) {
         if (o->count[k] == 0) continue;
         switch (k) {
@@ -160,7 +160,8 @@ fmi2Status fr_output_write(fr_output *o, fr_instance *inst, double t, fr_error *
         }
         if (s > worst) worst = s;
         if (s > fmi2Warning) {
-            fr_error_set(err, "%s for the output row at t=%.17g returned %s", fn[k], t, fr_status_name(s));
+            fr_error_set(err, "%s for the output row at t=%.17g returned %s",
+                         fr_instance_fn_name(inst, fr_value_get_fn((fr_type)k)), t, fr_instance_status_name(inst, s));
             return worst;
         }
     }

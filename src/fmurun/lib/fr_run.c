@@ -10,6 +10,10 @@
 #include "fr_output.h"
 #include "fr_values.h"
 
+/* The FMU's own names of a call and a status, for messages. */
+#define FN(inst, fn) fr_instance_fn_name(inst, fn)
+#define ST(inst, s) fr_instance_status_name(inst, s)
+
 fr_run_options fr_run_defaults(void)
 {
     fr_run_options o;
@@ -70,8 +74,8 @@ static int apply_sets(fr_instance *inst, const assignment *a, size_t n, bool inp
         if ((a[i].var->causality == FR_CAUS_INPUT) != inputs) continue;
         fmi2Status s = fr_value_set(inst, a[i].var, &a[i].value);
         if (s > fmi2Warning) {
-            fr_error_set(err, "setting '%s' (--set) failed: fmi2Set%s returned %s", a[i].var->name,
-                         fr_type_name(fr_base_type(a[i].var->type)), fr_status_name(s));
+            fr_error_set(err, "setting '%s' (--set) failed: %s returned %s", a[i].var->name,
+                         FN(inst, fr_value_set_fn(a[i].var->type)), ST(inst, s));
             return -1;
         }
     }
@@ -113,13 +117,13 @@ static int event_iteration(fr_instance *inst, fmi2EventInfo *info, bool *changed
         memset(info, 0, sizeof *info);
         fmi2Status s = fr_new_discrete_states(inst, info);
         if (s > fmi2Warning) {
-            fr_error_set(err, "fmi2NewDiscreteStates returned %s", fr_status_name(s));
+            fr_error_set(err, "%s returned %s", FN(inst, FR_FN_NEW_DISCRETE_STATES), ST(inst, s));
             return -1;
         }
         *changed = *changed || info->valuesOfContinuousStatesChanged;
         if (!info->newDiscreteStatesNeeded || info->terminateSimulation) return 0;
     }
-    fr_error_set(err, "fmi2NewDiscreteStates still needs new discrete states after 1000 iterations");
+    fr_error_set(err, "%s still needs new discrete states after 1000 iterations", FN(inst, FR_FN_NEW_DISCRETE_STATES));
     return -1;
 }
 
@@ -139,7 +143,7 @@ static int me_rhs(me_ctx *c, double t, double t_in, const double *y, double *dy)
     if (s <= fmi2Warning && c->n) s = fr_set_continuous_states(c->inst, y, c->n);
     if (s <= fmi2Warning && c->n) s = fr_get_derivatives(c->inst, dy, c->n);
     if (s > fmi2Warning) {
-        fr_error_set(c->err, "evaluating the derivatives at t=%.17g failed (%s)", t, fr_status_name(s));
+        fr_error_set(c->err, "evaluating the derivatives at t=%.17g failed (%s)", t, ST(c->inst, s));
         return -1;
     }
     return 0;
@@ -168,7 +172,7 @@ static int me_step(me_ctx *c, double t, double t1, bool euler, bool jump)
     if (s <= fmi2Warning && c->input) s = fr_input_apply(c->input, c->inst, t1_in, false);
     if (s <= fmi2Warning && n) s = fr_set_continuous_states(c->inst, c->x, n);
     if (s > fmi2Warning) {
-        fr_error_set(c->err, "setting the state at t=%.17g failed (%s)", t1, fr_status_name(s));
+        fr_error_set(c->err, "setting the state at t=%.17g failed (%s)", t1, ST(c->inst, s));
         return -1;
     }
     return 0;
@@ -181,7 +185,7 @@ static int me_event(me_ctx *c, double t, fmi2EventInfo *info, bool first)
     fmi2Status s = first ? fmi2OK : fr_enter_event_mode(c->inst);
     if (s <= fmi2Warning && c->input && !first) s = fr_input_apply(c->input, c->inst, t, false);
     if (s > fmi2Warning) {
-        fr_error_set(c->err, "entering event mode at t=%.17g failed (%s)", t, fr_status_name(s));
+        fr_error_set(c->err, "entering event mode at t=%.17g failed (%s)", t, ST(c->inst, s));
         return -1;
     }
     bool changed = false;
@@ -190,7 +194,7 @@ static int me_event(me_ctx *c, double t, fmi2EventInfo *info, bool first)
     s = fr_enter_continuous_time_mode(c->inst);
     if (s <= fmi2Warning && (changed || first) && c->n) s = fr_get_continuous_states(c->inst, c->x, c->n);
     if (s > fmi2Warning) {
-        fr_error_set(c->err, "leaving event mode at t=%.17g failed (%s)", t, fr_status_name(s));
+        fr_error_set(c->err, "leaving event mode at t=%.17g failed (%s)", t, ST(c->inst, s));
         return -1;
     }
     return 0;
@@ -212,7 +216,7 @@ static int me_loop(fr_instance *inst, const fr_model_description *md, const fr_r
     double t = tm->start;
     if ((r = me_event(&c, t, &info, true)) < 0) goto fail;
     if (r == 0 && nz && fr_get_event_indicators(inst, z_prev, nz) > fmi2Warning) {
-        fr_error_set(err, "fmi2GetEventIndicators failed at t=%.17g", t);
+        fr_error_set(err, "%s failed at t=%.17g", FN(inst, FR_FN_GET_EVENT_INDICATORS), t);
         goto fail;
     }
     for (unsigned long long k = 0;; k++) {
@@ -230,7 +234,7 @@ static int me_loop(fr_instance *inst, const fr_model_description *md, const fr_r
             fmi2Boolean enter = fmi2False, terminate = fmi2False;
             fmi2Status s = fr_completed_integrator_step(inst, fmi2True, &enter, &terminate);
             if (s > fmi2Warning) {
-                fr_error_set(err, "fmi2CompletedIntegratorStep at t=%.17g returned %s", t, fr_status_name(s));
+                fr_error_set(err, "%s at t=%.17g returned %s", FN(inst, FR_FN_COMPLETED_INTEGRATOR_STEP), t, ST(inst, s));
                 goto fail;
             }
             if (terminate) {
@@ -240,7 +244,7 @@ static int me_loop(fr_instance *inst, const fr_model_description *md, const fr_r
             bool state_event = false;
             if (nz) {
                 if (fr_get_event_indicators(inst, z, nz) > fmi2Warning) {
-                    fr_error_set(err, "fmi2GetEventIndicators failed at t=%.17g", t);
+                    fr_error_set(err, "%s failed at t=%.17g", FN(inst, FR_FN_GET_EVENT_INDICATORS), t);
                     goto fail;
                 }
                 for (size_t i = 0; i < nz; i++)
@@ -250,7 +254,7 @@ static int me_loop(fr_instance *inst, const fr_model_description *md, const fr_r
             if (enter || state_event || (time_event && t == info.nextEventTime) || (input_event && t == te)) {
                 if ((r = me_event(&c, t, &info, false)) < 0) goto fail;
                 if (r == 0 && nz && fr_get_event_indicators(inst, z_prev, nz) > fmi2Warning) {
-                    fr_error_set(err, "fmi2GetEventIndicators failed at t=%.17g", t);
+                    fr_error_set(err, "%s failed at t=%.17g", FN(inst, FR_FN_GET_EVENT_INDICATORS), t);
                     goto fail;
                 }
             }
@@ -369,22 +373,22 @@ int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_
     if (apply_sets(inst, sets, opt->n_sets, false, err) != 0) goto done;
     fmi2Status s = fr_setup_experiment(inst, tol_defined, tol, start, fmi2True, stop);
     if (s > fmi2Warning) {
-        fr_error_set(err, "fmi2SetupExperiment returned %s", fr_status_name(s));
+        fr_error_set(err, "%s returned %s", FN(inst, FR_FN_SETUP_EXPERIMENT), ST(inst, s));
         goto done;
     }
     s = fr_enter_initialization_mode(inst);
     if (s > fmi2Warning) {
-        fr_error_set(err, "fmi2EnterInitializationMode returned %s", fr_status_name(s));
+        fr_error_set(err, "%s returned %s", FN(inst, FR_FN_ENTER_INITIALIZATION_MODE), ST(inst, s));
         goto done;
     }
     if (apply_sets(inst, sets, opt->n_sets, true, err) != 0) goto done;
     if (input && (s = fr_input_apply(input, inst, start, false)) > fmi2Warning) {
-        fr_error_set(err, "setting the inputs at t=%.17g in initialization mode returned %s", start, fr_status_name(s));
+        fr_error_set(err, "setting the inputs at t=%.17g in initialization mode returned %s", start, ST(inst, s));
         goto done;
     }
     s = fr_exit_initialization_mode(inst);
     if (s > fmi2Warning) {
-        fr_error_set(err, "fmi2ExitInitializationMode returned %s", fr_status_name(s));
+        fr_error_set(err, "%s returned %s", FN(inst, FR_FN_EXIT_INITIALIZATION_MODE), ST(inst, s));
         goto done;
     }
     stepping = true;
@@ -400,7 +404,7 @@ int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_
     for (unsigned long long k = 0;; k++) {
         double t = fr_time_at(start, stop, step, n_steps, k);
         if (input && (k > 0 || derivatives) && (s = fr_input_apply(input, inst, t, derivatives)) > fmi2Warning) {
-            fr_error_set(err, "setting the inputs at t=%.17g returned %s", t, fr_status_name(s));
+            fr_error_set(err, "setting the inputs at t=%.17g returned %s", t, ST(inst, s));
             stepping = s == fmi2Discard;
             goto done;
         }
@@ -438,14 +442,15 @@ int fr_run_model(fr_model *m, const fr_run_options *opt, fr_run_result *res, fr_
             }
             if (have_last) res->end_time = last;
             if (have_last)
-                fr_error_set(err, "fmi2DoStep from t=%.17g to t=%.17g returned fmi2Discard%s; last successful time %.17g%s",
-                             t, t + h, terminated ? " (the FMU asks to terminate)" : "", last, extra);
+                fr_error_set(err, "%s from t=%.17g to t=%.17g returned %s%s; last successful time %.17g%s",
+                             FN(inst, FR_FN_DO_STEP), t, t + h, ST(inst, s), terminated ? " (the FMU asks to terminate)" : "", last, extra);
             else
-                fr_error_set(err, "fmi2DoStep from t=%.17g to t=%.17g returned fmi2Discard%s; fmi2GetRealStatus("
-                             "fmi2LastSuccessfulTime) failed", t, t + h, terminated ? " (the FMU asks to terminate)" : "");
+                fr_error_set(err, "%s from t=%.17g to t=%.17g returned %s%s; fmi2GetRealStatus("
+                             "fmi2LastSuccessfulTime) failed", FN(inst, FR_FN_DO_STEP), t, t + h, ST(inst, s),
+                             terminated ? " (the FMU asks to terminate)" : "");
             goto done; /* Terminate is allowed after a discarded step */
         }
-        fr_error_set(err, "fmi2DoStep from t=%.17g to t=%.17g returned %s%s", t, t + h, fr_status_name(s),
+        fr_error_set(err, "%s from t=%.17g to t=%.17g returned %s%s", FN(inst, FR_FN_DO_STEP), t, t + h, ST(inst, s),
                      s == fmi2Pending ? " (asynchronous steps are not supported)" : "");
         stepping = false; /* after Error/Fatal/Pending only fmi2FreeInstance is legal */
         goto done;
@@ -455,7 +460,7 @@ done:
     if (inst && stepping && !fr_instance_fatal(inst)) {
         s = fr_terminate(inst);
         if (s > fmi2Warning && code == FR_EXIT_OK) {
-            fr_error_set(err, "fmi2Terminate returned %s", fr_status_name(s));
+            fr_error_set(err, "%s returned %s", FN(inst, FR_FN_TERMINATE), ST(inst, s));
             code = FR_EXIT_SIM_FAILED;
         }
     }

@@ -151,11 +151,8 @@ static void xfer_free(xfer *x)
     free(x->bb);
 }
 
-static const char *const GET_FN[NT] = {"fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean"};
-static const char *const SET_FN[NT] = {"fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean"};
-
 /* fmi2Get of every variable of x into its slot; on failure *fn names the call. */
-static fmi2Status xfer_get(xfer *x, fr_instance *in, const char **fn)
+static fmi2Status xfer_get(xfer *x, fr_instance *in, fr_fn *fn)
 {
     fmi2Status worst = fmi2OK;
     for (int k = 0; k < NT; k++) {
@@ -166,7 +163,7 @@ static fmi2Status xfer_get(xfer *x, fr_instance *in, const char **fn)
                                          : fr_get_boolean(in, x->vr[k], n, x->bb);
         if (s > worst) worst = s;
         if (s > fmi2Warning) {
-            *fn = GET_FN[k];
+            *fn = fr_value_get_fn((fr_type)k);
             return s;
         }
         for (size_t i = 0; i < n; i++)
@@ -175,7 +172,7 @@ static fmi2Status xfer_get(xfer *x, fr_instance *in, const char **fn)
     return worst;
 }
 
-static fmi2Status xfer_set(xfer *x, fr_instance *in, const char **fn)
+static fmi2Status xfer_set(xfer *x, fr_instance *in, fr_fn *fn)
 {
     fmi2Status worst = fmi2OK;
     for (int k = 0; k < NT; k++) {
@@ -192,7 +189,7 @@ static fmi2Status xfer_set(xfer *x, fr_instance *in, const char **fn)
                                          : fr_set_boolean(in, x->vr[k], n, x->bb);
         if (s > worst) worst = s;
         if (s > fmi2Warning) {
-            *fn = SET_FN[k];
+            *fn = fr_value_set_fn((fr_type)k);
             return s;
         }
     }
@@ -558,9 +555,10 @@ static int build_order(sys *S)
 
 /* ---- running ---- */
 
-static int fmi_fail(sys *S, const comp *c, const char *what, const char *fn, fmi2Status s, double t)
+static int fmi_fail(sys *S, const comp *c, const char *what, fr_fn fn, fmi2Status s, double t)
 {
-    fr_error_set(S->err, "component '%s': %s at t=%.17g: %s returned %s", c->sc->name, what, t, fn, fr_status_name(s));
+    fr_error_set(S->err, "component '%s': %s at t=%.17g: %s returned %s", c->sc->name, what, t,
+                 fr_instance_fn_name(c->inst, fn), fr_instance_status_name(c->inst, s));
     return -1;
 }
 
@@ -573,7 +571,7 @@ static int set_inputs(sys *S, comp *c, double t)
         if (l->type == FR_REAL) v = l->factor * v + l->offset;
         l->value = v;
     }
-    const char *fn = "";
+    fr_fn fn = FR_FN_COUNT;
     fmi2Status s = xfer_set(&c->in, c->inst, &fn);
     if (s > fmi2Warning) {
         if (s >= fmi2Error) c->stepping = false;
@@ -584,7 +582,7 @@ static int set_inputs(sys *S, comp *c, double t)
 
 static int read_outputs(sys *S, comp *c, double t)
 {
-    const char *fn = "";
+    fr_fn fn = FR_FN_COUNT;
     fmi2Status s = xfer_get(&c->out, c->inst, &fn);
     if (s > fmi2Warning) {
         if (s >= fmi2Error) c->stepping = false;
@@ -596,7 +594,7 @@ static int read_outputs(sys *S, comp *c, double t)
 /* Reads c's further output columns and takes the row's snapshot of all its columns. */
 static int snapshot(sys *S, comp *c, double t)
 {
-    const char *fn = "";
+    fr_fn fn = FR_FN_COUNT;
     fmi2Status s = xfer_get(&c->extra, c->inst, &fn);
     if (s > fmi2Warning) {
         if (s >= fmi2Error) c->stepping = false;
@@ -615,13 +613,15 @@ static int step(sys *S, comp *c, double t, double h)
         bool have = fr_get_real_status(c->inst, fmi2LastSuccessfulTime, &last) <= fmi2Warning;
         char extra[96] = "";
         if (have) snprintf(extra, sizeof extra, "; its last successful time is %.17g", last);
-        fr_error_set(S->err, "component '%s': fmi2DoStep from t=%.17g to t=%.17g returned fmi2Discard%s; the system "
-                     "stops at t=%.17g", c->sc->name, t, t + h, extra, t);
+        fr_error_set(S->err, "component '%s': %s from t=%.17g to t=%.17g returned %s%s; the system stops at t=%.17g",
+                     c->sc->name, fr_instance_fn_name(c->inst, FR_FN_DO_STEP), t, t + h,
+                     fr_instance_status_name(c->inst, s), extra, t);
         return -1; /* fmi2Terminate is still allowed */
     }
     c->stepping = false;
-    fr_error_set(S->err, "component '%s': fmi2DoStep from t=%.17g to t=%.17g returned %s%s", c->sc->name, t, t + h,
-                 fr_status_name(s), s == fmi2Pending ? " (asynchronous steps are not supported)" : "");
+    fr_error_set(S->err, "component '%s': %s from t=%.17g to t=%.17g returned %s%s", c->sc->name,
+                 fr_instance_fn_name(c->inst, FR_FN_DO_STEP), t, t + h, fr_instance_status_name(c->inst, s),
+                 s == fmi2Pending ? " (asynchronous steps are not supported)" : "");
     return -1;
 }
 
@@ -665,8 +665,9 @@ static int apply_sets(sys *S, comp *c, bool inputs)
         if ((a->var->causality == FR_CAUS_INPUT) != inputs) continue;
         fmi2Status s = fr_value_set(c->inst, a->var, &a->val);
         if (s > fmi2Warning) {
-            fr_error_set(S->err, "component '%s': setting '%s' failed: fmi2Set%s returned %s", c->sc->name, a->var->name,
-                         fr_type_name(fr_base_type(a->var->type)), fr_status_name(s));
+            fr_error_set(S->err, "component '%s': setting '%s' failed: %s returned %s", c->sc->name, a->var->name,
+                         fr_instance_fn_name(c->inst, fr_value_set_fn(a->var->type)),
+                         fr_instance_status_name(c->inst, s));
             return -1;
         }
     }
@@ -688,10 +689,10 @@ static int initialize(sys *S, double start, double stop)
         }
         if (apply_sets(S, c, false) != 0) return -1;
         fmi2Status s = fr_setup_experiment(c->inst, c->has_tolerance, c->tolerance, start, fmi2True, stop);
-        if (s > fmi2Warning) return fmi_fail(S, c, "setting up the experiment", "fmi2SetupExperiment", s, start);
+        if (s > fmi2Warning) return fmi_fail(S, c, "setting up the experiment", FR_FN_SETUP_EXPERIMENT, s, start);
         s = fr_enter_initialization_mode(c->inst);
         if (s > fmi2Warning)
-            return fmi_fail(S, c, "entering initialization mode", "fmi2EnterInitializationMode", s, start);
+            return fmi_fail(S, c, "entering initialization mode", FR_FN_ENTER_INITIALIZATION_MODE, s, start);
         if (apply_sets(S, c, true) != 0) return -1;
     }
     for (size_t i = 0; i < S->nc; i++)
@@ -703,7 +704,7 @@ static int initialize(sys *S, double start, double stop)
     for (size_t i = 0; i < S->nc; i++) {
         comp *c = &S->c[i];
         fmi2Status s = fr_exit_initialization_mode(c->inst);
-        if (s > fmi2Warning) return fmi_fail(S, c, "leaving initialization mode", "fmi2ExitInitializationMode", s, start);
+        if (s > fmi2Warning) return fmi_fail(S, c, "leaving initialization mode", FR_FN_EXIT_INITIALIZATION_MODE, s, start);
         c->stepping = true;
     }
     for (size_t i = 0; i < S->nc; i++)
@@ -743,7 +744,8 @@ static void teardown(sys *S, int *code)
         if (c->inst && c->stepping && !fr_instance_fatal(c->inst)) {
             fmi2Status s = fr_terminate(c->inst);
             if (s > fmi2Warning && *code == FR_EXIT_OK) {
-                fr_error_set(S->err, "component '%s': fmi2Terminate returned %s", c->sc->name, fr_status_name(s));
+                fr_error_set(S->err, "component '%s': %s returned %s", c->sc->name,
+                             fr_instance_fn_name(c->inst, FR_FN_TERMINATE), fr_instance_status_name(c->inst, s));
                 *code = FR_EXIT_SIM_FAILED;
             }
         }

@@ -187,3 +187,23 @@ int fr_split_assignment(const char *arg, char **name, const char **value)
     *value = eq + 1;
     return 0;
 }
+
+fr_fn fr_value_get_fn(fr_type t)
+{
+    switch (fr_base_type(t)) {
+    case FR_REAL: return FR_FN_GET_REAL;
+    case FR_BOOLEAN: return FR_FN_GET_BOOLEAN;
+    case FR_STRING: return FR_FN_GET_STRING;
+    default: return FR_FN_GET_INTEGER;
+    }
+}
+
+fr_fn fr_value_set_fn(fr_type t)
+{
+    switch (fr_base_type(t)) {
+    case FR_REAL: return FR_FN_SET_REAL;
+    case FR_BOOLEAN: return FR_FN_SET_BOOLEAN;
+    case FR_STRING: return FR_FN_SET_STRING;
+    default: return FR_FN_SET_INTEGER;
+    }
+}

@@ -33,6 +33,10 @@ fmi2Status fr_value_set(fr_instance *inst, const fr_variable *v, const fr_value 
 /* fmi2Get<Type> of one value. */
 fmi2Status fr_value_get(fr_instance *inst, const fmi2ValueReference vr, fr_type type, fr_value *out);
 
+/* The calls that get and set a value of type t (its base type's), to name them in messages. */
+fr_fn fr_value_get_fn(fr_type t);
+fr_fn fr_value_set_fn(fr_type t);
+
 /* 0 if the standard lets a host set v before the run starts (parameters, inputs, start
  * values with initial exact/approx); otherwise -1 and the reason. */
 int fr_value_settable(const fr_variable *v, fr_error *err);

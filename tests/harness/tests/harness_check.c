@@ -796,8 +796,12 @@ static void t_md_not_xml(void)
 static void t_md_wrong_version(void)
 {
     char *md = fixture_md();
-    char *bad = replace(md, "fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
-    md_case(bad, line_of(md, "<fmiModelDescription"), "fmiVersion is \"3.0\"; this host runs FMI 2.0");
+    char *bad = replace(md, "fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
+    md_case(bad, line_of(md, "<fmiModelDescription"),
+            "fmiVersion is \"1.0\"; fmurun runs FMI 2.0 (fmiVersion=\"2.0\") and FMI 3.0 (fmiVersion=\"3.0\") FMUs");
+    free(bad);
+    bad = replace(md, "fmiVersion=\"2.0\"", "fmiVersion=\"3.1\"");
+    md_case(bad, line_of(md, "<fmiModelDescription"), "fmiVersion is \"3.1\"; fmurun runs FMI 2.0");
     free(bad);
     bad = replace(md, "fmiVersion=\"2.0\"", "");
     md_case(bad, line_of(md, "<fmiModelDescription"), "<fmiModelDescription> has no fmiVersion attribute");
