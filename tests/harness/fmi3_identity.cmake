@@ -13,8 +13,9 @@ file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
 if(KIND STREQUAL "vehicle")
-  # Float64 (with a display unit), Int32, Boolean and String parameters and outputs
-  set(cs_args --stop 20 --step 0.05 --set trim_speed=1.54 --set delta_r=10deg --set wave_seed=3
+  # Float64 (with a display unit), Int32, Boolean and String parameters and outputs; a
+  # tolerance other than the FMU's default, which must reach it
+  set(cs_args --stop 20 --step 0.05 --tolerance 1e-8 --set trim_speed=1.54 --set delta_r=10deg --set wave_seed=3
       --set enable_crossflow=true --set coefficient_file=)
   set(cs_vars --output-vars x,y,z,psi,u,FZ_hydrostatics,wave_seed,enable_crossflow,coefficient_file)
   set(me_args --me --stop 5 --step 0.01 --set trim_speed=1.54 --set delta_s=-5deg)
