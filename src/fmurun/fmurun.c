@@ -1,4 +1,4 @@
-/* fmurun: run an FMI 2.0 co-simulation FMU from the command line (see usage()). The work
+/* fmurun: run an FMI 2.0 or FMI 3.0 FMU from the command line (see usage()). The work
  * is done by libfmurun (lib/); this file only reads options and, with --plot, hands the
  * result to gnuplot. */
 #include <ctype.h>
@@ -44,9 +44,10 @@ static void usage(FILE *f)
         "       fmurun --sweep TABLE.csv [--jobs N] [--output-dir DIR] [--rows A-B] [--no-timing]\n"
         "              [options] MODEL.fmu|DIR\n"
         "\n"
-        "Runs an FMI 2.0 co-simulation FMU (any vendor's) from start to stop time and writes\n"
-        "its outputs as CSV. A .fmu is unpacked into a private temporary folder that is removed\n"
-        "afterwards; an unpacked FMU folder is used in place.\n"
+        "Runs an FMI 2.0 or FMI 3.0 FMU (any vendor's; the version is the modelDescription's\n"
+        "fmiVersion) from start to stop time and writes its outputs as CSV. A .fmu is unpacked\n"
+        "into a private temporary folder that is removed afterwards; an unpacked FMU folder is\n"
+        "used in place. The fmi2 names below stand for their FMI 3.0 counterparts.\n"
         "\n"
         "Options:\n"
         "  --start T            start time [s] (default: DefaultExperiment, else 0)\n"
@@ -66,7 +67,7 @@ static void usage(FILE *f)
         "  --output FILE.csv    result file (default: standard output); rows are written as\n"
         "                       computed, at full precision (%.17g)\n"
         "  --output-vars A,B,C  write these variables (default: every output)\n"
-        "  --log-fmi-calls      print every fmi2 call with its arguments and status\n"
+        "  --log-fmi-calls      print every fmi2/fmi3 call with its arguments and status\n"
         "  --fmu-logging        instantiate with loggingOn=true (the FMU's debug messages)\n"
         "  --instance-name N    instanceName for fmi2Instantiate (default: modelIdentifier)\n"
         "  --plot FILE.png      plot the run with gnuplot (needs --output and gnuplot on PATH;\n"
@@ -390,7 +391,7 @@ int main(int argc, char **argv)
             }
             break;
         case O_HELP: usage(stdout); free(sets); return FR_EXIT_OK;
-        case O_VERSION: printf("fmurun %s (FMI 2.0 co-simulation host)\n", FMURUN_VERSION); free(sets); return FR_EXIT_OK;
+        case O_VERSION: printf("fmurun %s (FMI 2.0 and FMI 3.0 host)\n", FMURUN_VERSION); free(sets); return FR_EXIT_OK;
         case ':':
             fprintf(stderr, "fmurun: option '%s' needs a value\n", argv[optind - 1]);
             bad = 1;
