@@ -34,6 +34,35 @@ target_link_options(testfmu_NoDoStep PRIVATE
 set_target_properties(testfmu_NoDoStep PROPERTIES LINK_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/testfmu/nodostep.map)
 
+# fr_add_test_fmu3(ID [defines...]): the same oscillator as an FMI 3.0 FMU (the binary exports
+# the fmi2 and fmi3 functions; testfmu/modelDescription3.xml, binaries/x86_64-linux/).
+function(fr_add_test_fmu3 id)
+  set(dir ${FR_TESTFMU_DIR}/${id})
+  add_library(testfmu_${id} SHARED testfmu/oscillator.c)
+  target_include_directories(testfmu_${id} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_definitions(testfmu_${id} PRIVATE TESTFMU_ID="${id}" ${ARGN})
+  target_link_libraries(testfmu_${id} PRIVATE auv_fmi2_functions auv_fmi3_functions auv_fmi_common m)
+  if(NOT AUV_SANITIZE)
+    target_link_options(testfmu_${id} PRIVATE -Wl,--no-undefined)
+  endif()
+  set_target_properties(testfmu_${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${dir}/binaries/x86_64-linux)
+  set(MODEL_IDENTIFIER ${id})
+  configure_file(testfmu/modelDescription3.xml ${dir}/modelDescription.xml @ONLY)
+  configure_file(testfmu/resources/value.txt ${dir}/resources/value.txt COPYONLY)
+  add_custom_command(OUTPUT ${FR_TESTFMU_DIR}/${id}.fmu
+    COMMAND fmuzip ${FR_TESTFMU_DIR}/${id}.fmu ${dir}
+    DEPENDS fmuzip testfmu_${id} ${dir}/modelDescription.xml ${dir}/resources/value.txt VERBATIM)
+  add_custom_target(testfmu_${id}_fmu ALL DEPENDS ${FR_TESTFMU_DIR}/${id}.fmu)
+endfunction()
+fr_add_test_fmu3(Oscillator3)
+fr_add_test_fmu3(NoDoStep3)
+# NoDoStep3 lacks fmi3DoStep, as NoDoStep lacks fmi2DoStep.
+target_link_options(testfmu_NoDoStep3 PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/testfmu/nodostep3.map)
+set_target_properties(testfmu_NoDoStep3 PROPERTIES LINK_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/testfmu/nodostep3.map)
+
 # The system runner's test FMU (fmurun --system): testfmu/integrator.c, x' = g*u stepped
 # exactly, with x and u in UNIT (FACTOR m; display unit DISPLAY = 1000 UNIT).
 function(fr_add_integrator_fmu id unit factor display)
@@ -78,7 +107,8 @@ set(FR_CLI_TESTS
   zip_traversal zip_absolute zip_symlink zip_lying_size zip_declared_huge zip_ratio_bomb
   zip_too_many_entries zip_duplicate zip_backslash zip_not_a_zip zip_missing_description zip_missing_binary
   md_not_xml md_wrong_version md_missing_model_identifier md_duplicate_vr md_unknown_causality
-  md_bad_combination md_no_cosimulation missing_symbol wrong_version interrupt)
+  md_bad_combination md_no_cosimulation missing_symbol wrong_version interrupt
+  fmi3_same_as_fmi2 fmi3_discard fmi3_log_fmi_calls fmi3_missing_symbol)
 foreach(t ${FR_CLI_TESTS})
   add_test(NAME harness.${t}
     COMMAND harness_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/${t})
@@ -126,23 +156,23 @@ while(_fr_fmi3_models)
   list(POP_FRONT _fr_fmi3_models _m _kind)
   if(TARGET ${_m}_fmu3)
     string(TOLOWER ${_m} _lm)
-    add_test(NAME harness.fmi3.${_lm} COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+    add_test(NAME harness.fmi3_${_lm} COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
              -DFMU2=${AUV_FMU_ROOT}/${_m}.fmu -DFMU3=${AUV_FMU_ROOT}/${_m}-fmi3.fmu -DKIND=${_kind}
              -DWORK=${FR_WORK}/fmi3_${_lm} -P ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_identity.cmake)
   endif()
 endwhile()
 if(TARGET REMUS100_fmu3)
-  add_test(NAME harness.fmi3.me_only COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+  add_test(NAME harness.fmi3_me_only COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
            -DFMUZIP=$<TARGET_FILE:fmuzip> -DTREE=${AUV_FMU_ROOT}/REMUS100-fmi3
            -DFMU=${AUV_FMU_ROOT}/REMUS100-fmi3.fmu -DWORK=${FR_WORK}/fmi3_me_only
            -P ${CMAKE_CURRENT_SOURCE_DIR}/me_only.cmake)
-  add_test(NAME harness.fmi3.errors COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+  add_test(NAME harness.fmi3_errors COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
            -DTREE2=${AUV_FMU_ROOT}/REMUS100 -DTREE3=${AUV_FMU_ROOT}/REMUS100-fmi3
            -DFMI2_ONLY_SO=$<TARGET_FILE:testfmu_Oscillator> -DWORK=${FR_WORK}/fmi3_errors
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_errors.cmake)
 endif()
 if(TARGET ssp AND TARGET REMUS100_fmu3 AND TARGET Autopilot_fmu3)
-  add_test(NAME harness.fmi3.system_mixed COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
+  add_test(NAME harness.fmi3_system_mixed COMMAND ${CMAKE_COMMAND} -DFMURUN=$<TARGET_FILE:fmurun>
            -DFMUZIP=$<TARGET_FILE:fmuzip> -DSSD=${CMAKE_SOURCE_DIR}/fmu/ssp/SystemStructure.ssd
            -DFMU_DIR=${AUV_FMU_ROOT} -DSSP=${CMAKE_BINARY_DIR}/fmu/REMUS100_autopilot.ssp
            -DWORK=${FR_WORK}/fmi3_system_mixed -P ${CMAKE_CURRENT_SOURCE_DIR}/fmi3_system.cmake)
@@ -194,7 +224,8 @@ endif()
 find_program(FR_VALGRIND valgrind)
 # valgrind cannot run a sanitizer-instrumented program (both replace the allocator)
 if(FR_VALGRIND AND NOT AUV_SANITIZE)
-  foreach(t discard log_fmi_calls zip_symlink zip_lying_size md_wrong_version zip_missing_binary)
+  foreach(t discard log_fmi_calls zip_symlink zip_lying_size md_wrong_version zip_missing_binary
+          fmi3_discard fmi3_log_fmi_calls)
     add_test(NAME harness.valgrind.${t}
       COMMAND harness_check ${t} $<TARGET_FILE:fmurun> ${FR_TESTFMU_DIR} ${FR_WORK}/valgrind_${t})
     set_tests_properties(harness.valgrind.${t} PROPERTIES ENVIRONMENT

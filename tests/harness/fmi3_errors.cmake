@@ -1,4 +1,4 @@
-# harness.fmi3.errors: fmurun refuses broken FMI 3.0 FMUs with a clear message and the exit
+# harness.fmi3_errors: fmurun refuses broken FMI 3.0 FMUs with a clear message and the exit
 # code it gives the same fault in an FMI 2.0 FMU (3: the FMU was rejected; 1: the FMU failed).
 # Each case is a copy of the REMUS100 FMI 3.0 folder with one thing broken; where FMI 2.0 has
 # the same fault, the REMUS100 FMI 2.0 folder broken alike gives the expected exit code.

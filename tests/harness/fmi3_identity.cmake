@@ -1,4 +1,4 @@
-# harness.fmi3.*: fmurun gives the same CSV, byte for byte, for an FMU's FMI 3.0 file as for
+# harness.fmi3_<model>: fmurun gives the same CSV, byte for byte, for an FMU's FMI 3.0 file as for
 # its FMI 2.0 file (both carry the same binary, so any difference is the host's): a
 # co-simulation run with --set values of every type, one with an input file and, for a
 # vehicle, a Model Exchange run (--me).

@@ -1,4 +1,4 @@
-# harness.fmi3.system_mixed: an SSP system may mix FMI versions. The REMUS 100 + Autopilot
+# harness.fmi3_system_mixed: an SSP system may mix FMI versions. The REMUS 100 + Autopilot
 # system (fmu/ssp/SystemStructure.ssd) with the FMI 3.0 REMUS100 beside the FMI 2.0
 # Autopilot, and with both FMUs in FMI 3.0, each packed as a .ssp by fmuzip, gives the CSV of
 # the shipped all-2.0 REMUS100_autopilot.ssp byte for byte.

@@ -6,7 +6,8 @@
  *
  * The entry points are the project's FMI framework (src/fmi) over this file's callbacks.
  * Build variants for the loader tests (tests/harness/CMakeLists.txt): NoDoStep hides
- * fmi2DoStep with a version script, WrongVersion makes fmi2GetVersion answer "1.0". */
+ * fmi2DoStep with a version script, WrongVersion makes fmi2GetVersion answer "1.0";
+ * Oscillator3 is the same model as an FMI 3.0 FMU, NoDoStep3 that without fmi3DoStep. */
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -69,7 +70,10 @@ static int uri_to_path(const char *uri, char *out, size_t size)
 static double read_resource(osc *o, const char *uri)
 {
     char dir[4096], path[4200];
-    if (!uri || uri_to_path(uri, dir, sizeof dir) != 0) {
+    /* FMI 2.0 hands a file: URI, FMI 3.0 (Oscillator3) an absolute directory path */
+    bool bad = !uri || (uri[0] == '/' ? snprintf(dir, sizeof dir, "%s", uri) >= (int)sizeof dir
+                                      : uri_to_path(uri, dir, sizeof dir) != 0);
+    if (bad) {
         fmic_log(&o->base, fmi2Error, FMIC_LOG_ERROR, "bad resource location '%s'", uri ? uri : "(null)");
         return NAN;
     }

@@ -932,6 +932,107 @@ static void t_interrupt(void)
     free(o);
 }
 
+/* ---- FMI 3.0: Oscillator3 is Oscillator as an FMI 3.0 FMU (same binary code) ---- */
+
+/* The CSV of one run of testfmu id with args, or NULL (checked). */
+static char *run_csv(const char *id, const char *out_name, const char *const *args, size_t n, int code)
+{
+    char *f = fmu(id), *o = work_path(out_name);
+    const char *argv[32];
+    size_t k = 0;
+    argv[k++] = f;
+    for (size_t i = 0; i < n && k < 28; i++) argv[k++] = args[i];
+    argv[k++] = "--output";
+    argv[k++] = o;
+    argv[k] = NULL;
+    cu_result r = run_env(NULL, argv);
+    CHECK(r.code == code, "%s: exit %d, expected %d:\n%s", id, r.code, code, r.err);
+    cu_free_result(&r);
+    char *text = cu_read_text(o, NULL);
+    CHECK(text != NULL, "%s wrote no CSV", id);
+    free(f);
+    free(o);
+    return text;
+}
+
+/* Values of every type, units, an input file with events: the 3.0 FMU's CSV is the 2.0 one's. */
+static void t_fmi3_same_as_fmi2(void)
+{
+    char *in = work_path("in.csv");
+    /* F piecewise constant (its jumps as events), so 2.0's input derivative is 0 and
+       FMI 3.0, which has none, sees the same input */
+    cu_write_text(in, "time,F,count\n0,1,0\n0.5,1,0\n0.5,-2,3\n1.2,-2,3\n1.2,0.5,-1\n2,0.5,-1\n");
+    const char *args[] = {"--stop", "2", "--step", "0.05", "--set", "w0=3", "--set", "damped=true",
+                          "--set", "zeta=0.2", "--set", "angle=30deg", "--set", "speed=600rpm",
+                          "--set", "label=three", "--set", "temp=25degC", "--input", in};
+    const size_t n = sizeof args / sizeof args[0];
+    char *a = run_csv("Oscillator", "fmi2.csv", args, n, 0), *b = run_csv("Oscillator3", "fmi3.csv", args, n, 0);
+    CHECK(a && b && strlen(a) > 2000, "too little output");
+    CHECK(a && b && strcmp(a, b) == 0, "the FMI 3.0 FMU's CSV differs from the FMI 2.0 FMU's");
+    CHECK(b && strstr(b, ",42.5,") && strstr(b, ",three") && strstr(b, ",1,three"),
+          "resource_value (read through resourcePath), the String or the Boolean output is missing");
+    free(a);
+    free(b);
+    free(in);
+}
+
+/* A discarded fmi3DoStep: the message names it, the rows end at lastSuccessfulTime as in 2.0. */
+static void t_fmi3_discard(void)
+{
+    const char *args[] = {"--stop", "1", "--step", "0.1", "--set", "discard_at=0.35"};
+    char *a = run_csv("Oscillator", "fmi2.csv", args, 6, 1), *b = run_csv("Oscillator3", "fmi3.csv", args, 6, 1);
+    CHECK(a && b && strcmp(a, b) == 0, "the rows of the discarded runs differ");
+    free(a);
+    free(b);
+    char *f = fmu("Oscillator3");
+    cu_result r = RUN(f, "--stop", "1", "--step", "0.1", "--set", "discard_at=0.35", "--output", "-");
+    CHECK(r.code == 1, "exit %d, expected 1", r.code);
+    CHECK(strstr(r.err, "[Oscillator3] Discard logStatusWarning: "), "the FMU's message is not logged");
+    CHECK(strstr(r.err, "fmurun: fmi3DoStep from t=0.30000000000000004 to t=0.40000000000000002 returned "
+                        "fmi3Discard; last successful time 0.34999999999999998; the output ends with a row"),
+          "no Discard report naming fmi3DoStep:\n%s", r.err);
+    cu_free_result(&r);
+    free(f);
+}
+
+/* The call log of an FMI 3.0 FMU: its own functions, arguments and statuses. */
+static void t_fmi3_log_fmi_calls(void)
+{
+    char *f = fmu("Oscillator3");
+    cu_result r = RUN(f, "--stop", "0.2", "--step", "0.1", "--set", "w0=3", "--log-fmi-calls", "--output", "-");
+    CHECK(r.code == 0, "exit %d", r.code);
+    static const char *const want[] = {
+        "fmi3InstantiateCoSimulation(instanceName=\"Oscillator3\", instantiationToken=\"{5c8a3f0e-",
+        "fmi3SetFloat64(vr=[3], nvr=1, value=[3]) -> fmi3OK",
+        "fmi3EnterInitializationMode(toleranceDefined=true, tolerance=9.9999999999999995e-07, startTime=0, "
+        "stopTimeDefined=true, stopTime=0.20000000000000001) -> fmi3OK",
+        "fmi3ExitInitializationMode() -> fmi3OK",
+        "fmi3GetFloat64(vr=[0, 1, 9, 10, 11, 12, 13, 15], nvr=8, value=[1, 0,",
+        "fmi3GetBoolean(vr=[1], nvr=1, value=[false]) -> fmi3OK",
+        "fmi3DoStep(currentCommunicationPoint=0, communicationStepSize=0.10000000000000001, "
+        "noSetFMUStatePriorToCurrentPoint=true) -> fmi3OK",
+        "fmi3Terminate() -> fmi3OK",
+        "fmi3FreeInstance()",
+    };
+    const char *p = r.err;
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        const char *q = strstr(p, want[i]);
+        CHECK(q != NULL, "call log lacks (in order) \"%s\"", want[i]);
+        if (q) p = q;
+    }
+    CHECK(!strstr(r.err, "fmi2"), "an FMI 2.0 name in the FMI 3.0 call log:\n%s", r.err);
+    cu_free_result(&r);
+    free(f);
+}
+
+static void t_fmi3_missing_symbol(void)
+{
+    char *f = fmu("NoDoStep3");
+    cu_expect_fail(RUN(f), 3,
+                   "binaries/x86_64-linux/NoDoStep3.so does not export fmi3DoStep (required for every co-simulation FMU)");
+    free(f);
+}
+
 static const cu_case TESTS[] = {
     {"cli_help", t_cli_help},
     {"cli_usage_errors", t_cli_usage_errors},
@@ -945,6 +1046,10 @@ static const cu_case TESTS[] = {
     {"set_display_units", t_set_display_units},
     {"set_errors", t_set_errors},
     {"discard", t_discard},
+    {"fmi3_same_as_fmi2", t_fmi3_same_as_fmi2},
+    {"fmi3_discard", t_fmi3_discard},
+    {"fmi3_log_fmi_calls", t_fmi3_log_fmi_calls},
+    {"fmi3_missing_symbol", t_fmi3_missing_symbol},
     {"log_fmi_calls", t_log_fmi_calls},
     {"resource_uri", t_resource_uri},
     {"plot", t_plot},
