@@ -1,7 +1,9 @@
 # harness.fmi3_errors: fmurun refuses broken FMI 3.0 FMUs with a clear message and the exit
 # code it gives the same fault in an FMI 2.0 FMU (3: the FMU was rejected; 1: the FMU failed).
 # Each case is a copy of the REMUS100 FMI 3.0 folder with one thing broken; where FMI 2.0 has
-# the same fault, the REMUS100 FMI 2.0 folder broken alike gives the expected exit code.
+# the same fault, the REMUS100 FMI 2.0 folder broken alike gives the expected exit code. Also:
+# <Alias> names read and set their variables, an alias with a display unit its unit lacks is
+# refused.
 #   cmake -DFMURUN=... -DTREE2=<build>/fmu/REMUS100 -DTREE3=<build>/fmu/REMUS100-fmi3
 #         -DFMI2_ONLY_SO=<a shared object that exports only fmi2 functions> -DWORK=dir -P fmi3_errors.cmake
 foreach(v FMURUN TREE2 TREE3 FMI2_ONLY_SO WORK)
@@ -98,6 +100,48 @@ copy(nome3 3)
 string(REGEX REPLACE "<ModelExchange[^>]*/>" "" md "${md_nome3}")
 file(WRITE ${WORK}/nome3/modelDescription.xml "${md}")
 expect(nome3 2 "the FMU has no Model Exchange interface \\(no <ModelExchange>\\)" --me)
+
+# an <Alias> is another name of the same value: it reads as the variable, a parameter's alias
+# sets the parameter (with its own display unit), a display unit the unit lacks is refused
+copy(alias3 3)
+string(REGEX REPLACE "(<Float64 name=\"x\"[^>]*)/>" "\\1><Alias name=\"north\"/></Float64>" md "${md_alias3}")
+string(REGEX REPLACE "(<Float64 name=\"U\"[^>]*)/>" "\\1><Alias name=\"speed\" displayUnit=\"kn\"/></Float64>"
+       md "${md}")
+string(REGEX REPLACE "(<Float64 name=\"trim_speed\"[^>]*)/>" "\\1><Alias name=\"cruise\" displayUnit=\"kn\"/></Float64>"
+       md "${md}")
+file(WRITE ${WORK}/alias3/modelDescription.xml "${md}")
+foreach(f alias3 direct)
+  if(f STREQUAL "alias3")
+    set(a --set cruise=3kn --output-vars x,north,U,speed ${WORK}/alias3)
+  else()
+    set(a --set trim_speed=3kn --output-vars x,U ${TREE3})
+  endif()
+  execute_process(COMMAND ${FMURUN} --stop 5 --step 0.5 ${a} --output ${WORK}/${f}.csv
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    set(failures "${failures}\n${f}: exit ${rc}:\n${out}")
+  endif()
+endforeach()
+file(STRINGS ${WORK}/alias3.csv with_alias)
+file(STRINGS ${WORK}/direct.csv direct)
+list(POP_FRONT with_alias header)
+list(POP_FRONT direct)
+set(without "")
+foreach(row ${direct}) # time,x,U -> time,x,x,U,U
+  string(REGEX REPLACE "^([^,]*),([^,]*),([^,]*)$" "\\1,\\2,\\2,\\3,\\3" row "${row}")
+  list(APPEND without "${row}")
+endforeach()
+list(LENGTH with_alias rows)
+if(NOT header STREQUAL "time,x,north,U,speed" OR NOT with_alias STREQUAL without OR NOT rows EQUAL 11)
+  set(failures "${failures}\nalias3: the aliases do not read and set their variables (${header}, ${rows} rows)")
+else()
+  message(STATUS "alias3: north = x, speed = U, cruise=3kn sets trim_speed")
+endif()
+copy(badalias3 3)
+string(REGEX REPLACE "(<Float64 name=\"x\"[^>]*)/>" "\\1><Alias name=\"north\" displayUnit=\"km\"/></Float64>" md
+       "${md_badalias3}")
+file(WRITE ${WORK}/badalias3/modelDescription.xml "${md}")
+expect(badalias3 3 "alias \"north\": displayUnit \"km\" is not defined for unit \"m\"")
 
 if(failures)
   message(FATAL_ERROR "${failures}")

@@ -421,7 +421,7 @@ static int parse_start(parse_ctx *c, const xmlNode *e, fr_variable *v, const cha
     return 0;
 }
 
-/* FMI 3.0: the variable's type is its element's name; arrays and aliases are refused. */
+/* FMI 3.0: the variable's type is its element's name; arrays are refused. */
 static int variable3(parse_ctx *c, const xmlNode *sv, fr_variable *v)
 {
     const char *en = (const char *)sv->name;
@@ -431,9 +431,7 @@ static int variable3(parse_ctx *c, const xmlNode *sv, fr_variable *v)
     for (const xmlNode *n = sv->children; n; n = n->next) {
         if (is_elem(n, "Dimension"))
             return fail(c, n, "variable \"%s\" is an array (<Dimension>): fmurun runs scalar variables only", v->name);
-        if (is_elem(n, "Alias"))
-            return fail(c, n, "variable \"%s\" has an <Alias>, which fmurun does not support", v->name);
-        if (n->type == XML_ELEMENT_NODE && !is_elem(n, "Start") && !is_elem(n, "Annotations"))
+        if (n->type == XML_ELEMENT_NODE && !is_elem(n, "Start") && !is_elem(n, "Alias") && !is_elem(n, "Annotations"))
             return fail(c, n, "unexpected <%s> in <%s>", (const char *)n->name, en);
     }
     return 0;
@@ -688,12 +686,48 @@ static int check_uniqueness(parse_ctx *c)
     return 0;
 }
 
+/* An FMI 3.0 <Alias> of md->vars[base]: another name (with its own description and display
+ * unit) of the same value, a variable of its own here as a 2.0 alias is; the start value
+ * stays the variable's. */
+static int alias3(parse_ctx *c, const xmlNode *a, size_t base)
+{
+    fr_model_description *md = c->md;
+    fr_variable *x = &md->vars[md->n_vars++];
+    const fr_variable *v = &md->vars[base];
+    x->line = line_of(c, a);
+    if (required_str(c, a, "name", &x->name) != 0) return -1;
+    x->description = attr(a, "description");
+    x->vr = v->vr;
+    x->type = v->type;
+    x->causality = v->causality;
+    x->variability = v->variability;
+    x->initial = v->initial;
+    x->unit_def = v->unit_def;
+    x->display_unit = v->display_unit;
+    if ((v->declared_type && !(x->declared_type = strdup(v->declared_type))) || (v->unit && !(x->unit = strdup(v->unit))))
+        return fail(c, NULL, "out of memory");
+    char *du = attr(a, "displayUnit");
+    if (du) {
+        int r = 0;
+        if (!x->unit_def)
+            r = fail(c, a, "alias \"%s\" of \"%s\" has displayUnit \"%s\" but the variable has no unit in "
+                           "<UnitDefinitions>", x->name, v->name, du);
+        else if (!(x->display_unit = fr_md_find_display_unit(x, du)))
+            r = fail(c, a, "alias \"%s\": displayUnit \"%s\" is not defined for unit \"%s\"", x->name, du, x->unit);
+        free(du);
+        if (r) return -1;
+    }
+    return 0;
+}
+
 static int parse_variables(parse_ctx *c, const xmlNode *mv)
 {
     fr_model_description *md = c->md;
     size_t n = 0;
-    for (const xmlNode *s = mv->children; s; s = s->next)
+    for (const xmlNode *s = mv->children; s; s = s->next) {
         if (s->type == XML_ELEMENT_NODE) n++;
+        for (const xmlNode *a = s->children; v3(c) && a; a = a->next) n += is_elem(a, "Alias");
+    }
     md->vars = calloc(n ? n : 1, sizeof *md->vars);
     c->need_start = calloc(n ? n : 1, sizeof *c->need_start);
     if (!md->vars || !c->need_start) return fail(c, NULL, "out of memory");
@@ -701,7 +735,10 @@ static int parse_variables(parse_ctx *c, const xmlNode *mv)
         if (s->type != XML_ELEMENT_NODE) continue;
         if (!v3(c) && !is_elem(s, "ScalarVariable"))
             return fail(c, s, "unexpected <%s> in <ModelVariables>", (const char *)s->name);
+        const size_t base = md->n_vars;
         if (parse_variable(c, s, &md->vars[md->n_vars++]) != 0) return -1;
+        for (const xmlNode *a = s->children; v3(c) && a; a = a->next)
+            if (is_elem(a, "Alias") && alias3(c, a, base) != 0) return -1;
     }
     return check_uniqueness(c);
 }

@@ -3,7 +3,8 @@
  * start values, unique names, value references, units). Messages name the file and line.
  * Both versions land in one description: an FMI 3.0 Float64 is a Real, Int32 an Integer
  * (the host's value types are those of FMI 2.0, which the 3.0 scalars match); the 3.0
- * types without a 2.0 counterpart, arrays and structural parameters are refused by name. */
+ * types without a 2.0 counterpart, arrays and structural parameters are refused by name; an
+ * <Alias> is a variable of its own with the same value reference, as a 2.0 alias is. */
 #ifndef FR_MD_H
 #define FR_MD_H
 
@@ -55,7 +56,7 @@ typedef struct fr_variable {
     char *unit;          /* Real: the unit name (own or from declaredType), NULL if none */
     const fr_unit *unit_def;             /* its <Unit>, NULL if not in UnitDefinitions */
     const fr_display_unit *display_unit; /* NULL if none */
-    int line;                            /* line of the <ScalarVariable> element */
+    int line;                            /* line of its element (<ScalarVariable>, <Float64>, <Alias>, ...) */
 } fr_variable;
 
 typedef struct fr_cs_capabilities {
