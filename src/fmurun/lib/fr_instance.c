@@ -237,15 +237,8 @@ fmi2Status fr_setup_experiment(fr_instance *i, fmi2Boolean tol_defined, fmi2Real
     return track(i, s);
 }
 
-#define SIMPLE_CALL(wrapper, op, fn)                                       \
-    fmi2Status wrapper(fr_instance *i)                                     \
-    {                                                                      \
-        if (!ready(i, fn, i->be->op != NULL)) return fmi2Error;            \
-        fmi2Status s = i->be->op(i);                                       \
-        if (logging(i, fn)) log_call(i, fn, NULL, s);                      \
-        return track(i, s);                                                \
-    }
-/* FMI 3.0 passes the experiment here: the log shows what it got */
+/* FMI 3.0 passes the experiment here (its backend kept fmi2SetupExperiment's values): the log
+ * shows what the FMU got */
 fmi2Status fr_enter_initialization_mode(fr_instance *i)
 {
     const fr_fn fn = FR_FN_ENTER_INITIALIZATION_MODE;
@@ -262,6 +255,14 @@ fmi2Status fr_enter_initialization_mode(fr_instance *i)
     return track(i, s);
 }
 
+#define SIMPLE_CALL(wrapper, op, fn)                                       \
+    fmi2Status wrapper(fr_instance *i)                                     \
+    {                                                                      \
+        if (!ready(i, fn, i->be->op != NULL)) return fmi2Error;            \
+        fmi2Status s = i->be->op(i);                                       \
+        if (logging(i, fn)) log_call(i, fn, NULL, s);                      \
+        return track(i, s);                                                \
+    }
 SIMPLE_CALL(fr_exit_initialization_mode, exit_initialization_mode, FR_FN_EXIT_INITIALIZATION_MODE)
 SIMPLE_CALL(fr_terminate, terminate, FR_FN_TERMINATE)
 SIMPLE_CALL(fr_reset, reset, FR_FN_RESET)
