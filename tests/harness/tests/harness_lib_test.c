@@ -394,6 +394,118 @@ static void test_extract(const char *work)
     fr_remove_tree(dest);
 }
 
+/* An FMI 3.0 description: its own element and attribute names land in the same fields. */
+static const char *MD3 =
+    "<?xml version=\"1.0\"?>\n"
+    "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"T3\" instantiationToken=\"{3}\">\n"
+    "<ModelExchange modelIdentifier=\"T3\" canGetAndSetFMUState=\"true\"/>\n"
+    "<CoSimulation modelIdentifier=\"T3\" canHandleVariableCommunicationStepSize=\"true\"\n"
+    "   canInterpolateInputs=\"true\" maxOutputDerivativeOrder=\"1\" canGetAndSetFMUState=\"true\"\n"
+    "   canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\"/>\n"
+    "<UnitDefinitions>\n"
+    " <Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.29577951308232\"/></Unit>\n"
+    "</UnitDefinitions>\n"
+    "<TypeDefinitions><Float64Type name=\"Angle\" unit=\"rad\" displayUnit=\"deg\"/></TypeDefinitions>\n"
+    "<DefaultExperiment stopTime=\"2\"/>\n"
+    "<ModelVariables>\n"
+    " <Float64 name=\"time\" valueReference=\"0\" causality=\"independent\"/>\n"
+    " <Float64 name=\"phi\" valueReference=\"1\" declaredType=\"Angle\" initial=\"exact\" start=\"0.5\">\n"
+    "  <Alias name=\"roll\" description=\"phi by another name\" displayUnit=\"deg\"/>\n"
+    " </Float64>\n"
+    " <Float64 name=\"der(phi)\" valueReference=\"2\" derivative=\"1\"/>\n"
+    " <Float64 name=\"u\" valueReference=\"3\" causality=\"input\" initial=\"exact\" start=\"0\"/>\n"
+    " <Int32 name=\"n\" valueReference=\"4\" causality=\"parameter\" variability=\"fixed\" start=\"-7\"/>\n"
+    " <Boolean name=\"on\" valueReference=\"5\" causality=\"parameter\" variability=\"fixed\" start=\"true\"/>\n"
+    " <String name=\"s\" valueReference=\"6\" causality=\"parameter\" variability=\"fixed\"><Start value=\"abc\"/></String>\n"
+    "</ModelVariables>\n"
+    "<ModelStructure>\n"
+    " <ContinuousStateDerivative valueReference=\"2\"/>\n"
+    " <InitialUnknown valueReference=\"2\"/>\n"
+    " <EventIndicator valueReference=\"1\"/>\n"
+    "</ModelStructure>\n"
+    "</fmiModelDescription>\n";
+
+/* MD3 with from replaced by to; it must contain from (checked). */
+static int parse3(const char *from, const char *to, fr_model_description *md, fr_error *err)
+{
+    char buf[8192];
+    const char *at = from ? strstr(MD3, from) : NULL;
+    CHECK(!from || at, "'%s' is not in MD3", from);
+    if (at)
+        snprintf(buf, sizeof buf, "%.*s%s%s", (int)(at - MD3), MD3, to, at + strlen(from));
+    else
+        snprintf(buf, sizeof buf, "%s", MD3);
+    return fr_md_load_memory(buf, strlen(buf), "md3.xml", md, err);
+}
+
+static void expect_md3_error(const char *from, const char *to, const char *what)
+{
+    fr_model_description md;
+    fr_error err = {{0}};
+    int rc = parse3(from, to, &md, &err);
+    CHECK(rc != 0, "accepted, expected \"%s\"", what);
+    CHECK(strstr(err.msg, what) != NULL, "message \"%s\" lacks \"%s\"", err.msg, what);
+    if (rc == 0) fr_md_free(&md);
+}
+
+static void test_md3(void)
+{
+    fr_model_description md;
+    fr_error err = {{0}};
+    int rc = parse3(NULL, NULL, &md, &err);
+    CHECK(rc == 0, "FMI 3.0 description rejected: %s", err.msg);
+    if (rc != 0) return;
+    CHECK(md.fmi_major == 3 && strcmp(md.guid, "{3}") == 0, "version %d, token %s", md.fmi_major, md.guid);
+    CHECK(md.cs.present && md.cs.can_handle_variable_step && md.cs.max_output_derivative_order == 1 &&
+              md.cs.can_get_and_set_fmu_state && md.cs.can_serialize_fmu_state &&
+              md.cs.provides_directional_derivative,
+          "co-simulation capabilities under their FMI 3.0 names");
+    CHECK(!md.cs.can_interpolate_inputs, "canInterpolateInputs is no FMI 3.0 attribute");
+    CHECK(md.me.present && md.me.can_get_and_set_fmu_state && md.me.completed_integrator_step_not_needed,
+          "Model Exchange: needsCompletedIntegratorStep is false by default");
+    CHECK(md.n_states == 1 && md.n_event_indicators == 1, "%zu states, %zu event indicators", md.n_states,
+          md.n_event_indicators);
+    CHECK(md.n_vars == 8, "%zu variables (7 and an alias)", md.n_vars);
+    const fr_variable *phi = fr_md_find(&md, "phi"), *roll = fr_md_find(&md, "roll");
+    CHECK(phi && phi->type == FR_REAL && phi->has_start && phi->start_real == 0.5 && phi->unit &&
+              strcmp(phi->unit, "rad") == 0 && phi->display_unit && strcmp(phi->display_unit->name, "deg") == 0,
+          "Float64 with a Float64Type");
+    CHECK(roll && roll->vr == 1 && roll->type == FR_REAL && !roll->has_start && roll->display_unit &&
+              roll->description && strcmp(roll->description, "phi by another name") == 0,
+          "the alias");
+    const fr_variable *u = fr_md_find(&md, "u"), *n = fr_md_find(&md, "n"), *on = fr_md_find(&md, "on"),
+                      *str = fr_md_find(&md, "s");
+    CHECK(u && u->causality == FR_CAUS_INPUT && u->has_start, "an input with initial=\"exact\"");
+    CHECK(n && n->type == FR_INTEGER && n->start_int == -7, "Int32");
+    CHECK(on && on->type == FR_BOOLEAN && on->start_bool, "Boolean");
+    CHECK(str && str->type == FR_STRING && str->start_string && strcmp(str->start_string, "abc") == 0,
+          "String with <Start value=...>");
+    fr_md_free(&md);
+
+    expect_md3_error("fmiVersion=\"3.0\"", "fmiVersion=\"3.1\"", "fmiVersion is \"3.1\"");
+    expect_md3_error("instantiationToken=\"{3}\"", "guid=\"{3}\"", "has no instantiationToken attribute");
+    expect_md3_error("<Float64Type name=\"Angle\"", "<Float32Type name=\"Angle\"",
+                     "type definition <Float32Type>: fmurun runs FMI 3.0 FMUs with Float64, Int32, Boolean and String");
+    expect_md3_error("<Int32 name=\"n\" valueReference=\"4\" causality=\"parameter\" variability=\"fixed\" start=\"-7\"/>",
+                     "<Int8 name=\"n\" valueReference=\"4\" causality=\"parameter\" variability=\"fixed\" start=\"-7\"/>",
+                     "variable \"n\" is a <Int8>");
+    expect_md3_error("<Start value=\"abc\"/>", "<Start value=\"a\"/><Start value=\"b\"/>", "more than one <Start>");
+    expect_md3_error("<Start value=\"abc\"/>", "<Start/>", "<Start> has no value attribute");
+    expect_md3_error("<DefaultExperiment", "<VendorAnnotations/><DefaultExperiment",
+                     "unexpected element <VendorAnnotations>");
+    expect_md3_error("<ModelExchange modelIdentifier=\"T3\" canGetAndSetFMUState=\"true\"/>\n<CoSimulation",
+                     "<ScheduledExecution modelIdentifier=\"T3\"/>\n<VendorAnnotations",
+                     "unexpected element <VendorAnnotations>");
+    expect_md3_error("<ModelExchange modelIdentifier=\"T3\" canGetAndSetFMUState=\"true\"/>\n<CoSimulation",
+                     "<ScheduledExecution modelIdentifier=\"T3\"/>\n<Annotations", "only <ScheduledExecution>");
+    expect_md3_error("<Float64 name=\"der(phi)\" valueReference=\"2\" derivative=\"1\"/>",
+                     "<Float64 name=\"der(phi)\" valueReference=\"2\" derivative=\"1\"><Dimension start=\"2\"/></Float64>",
+                     "variable \"der(phi)\" is an array");
+    expect_md3_error("causality=\"input\"", "causality=\"structuralParameter\"", "is a structural parameter");
+    expect_md3_error("<Alias name=\"roll\" description=\"phi by another name\" displayUnit=\"deg\"/>",
+                     "<Alias name=\"n\"/>", "variable name \"n\" is used twice");
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -403,6 +515,7 @@ int main(int argc, char **argv)
     mkdir(argv[1], 0755);
     test_md();
     test_md_errors();
+    test_md3();
     test_uri();
     test_input(argv[1]);
     test_grid();
