@@ -36,7 +36,8 @@ typedef struct parse_ctx {
 } parse_ctx;
 
 static const char *const TYPE_NAMES[] = {"Real", "Integer", "Boolean", "String", "Enumeration"};
-/* FMI 3.0's variable elements for the types above (no Enumeration: 3.0 gives it Int64 values) */
+/* FMI 3.0's variable elements for the types above, in fr_type's order (no Enumeration: 3.0
+ * gives it Int64 values) */
 static const char *const TYPE_NAMES3[] = {"Float64", "Int32", "Boolean", "String"};
 /* FMI 3.0's other variable elements: valid, but without a type of this host */
 static const char *const UNSUPPORTED3[] = {"Float32", "Int8",   "UInt8",  "Int16",  "UInt16",     "UInt32",
@@ -437,27 +438,22 @@ static int variable3(parse_ctx *c, const xmlNode *sv, fr_variable *v)
     return 0;
 }
 
-static char START3_FAILED[1];
-
-/* FMI 3.0 String start: <Start value="..."/> (a malloc'd copy), NULL if none,
- * START3_FAILED (err set) if malformed. */
-static char *start3(parse_ctx *c, const xmlNode *sv, const fr_variable *v)
+/* FMI 3.0 String start: <Start value="..."/>, a malloc'd copy in *out (NULL if none); -1 (err
+ * set) if malformed. */
+static int start3(parse_ctx *c, const xmlNode *sv, const fr_variable *v, char **out)
 {
-    char *found = NULL;
+    *out = NULL;
     for (const xmlNode *n = sv->children; n; n = n->next) {
         if (!is_elem(n, "Start")) continue;
-        if (found) {
-            free(found);
-            fail(c, n, "variable \"%s\" has more than one <Start> (it is not an array)", v->name);
-            return START3_FAILED;
+        if (*out) {
+            free(*out);
+            *out = NULL;
+            return fail(c, n, "variable \"%s\" has more than one <Start> (it is not an array)", v->name);
         }
-        found = attr(n, "value");
-        if (!found) {
-            fail(c, n, "variable \"%s\": <Start> has no value attribute", v->name);
-            return START3_FAILED;
-        }
+        *out = attr(n, "value");
+        if (!*out) return fail(c, n, "variable \"%s\": <Start> has no value attribute", v->name);
     }
-    return found;
+    return 0;
 }
 
 static int parse_variable(parse_ctx *c, const xmlNode *sv, fr_variable *v)
@@ -543,10 +539,7 @@ static int parse_variable(parse_ctx *c, const xmlNode *sv, fr_variable *v)
     }
 
     char *start = attr(e, "start");
-    if (!start && v3(c) && v->type == FR_STRING && (s = start3(c, sv, v)) != NULL) {
-        if (s == START3_FAILED) return -1;
-        start = s;
-    }
+    if (!start && v3(c) && v->type == FR_STRING && start3(c, sv, v, &start) != 0) return -1;
     v->has_start = start != NULL;
     if (start) {
         int r = parse_start(c, e, v, start);
