@@ -284,6 +284,35 @@ void vehicle_derivatives(const vehicle_params *p, const double x[VEH_NSTATE],
     fins_actuator_rates(p, x + S_DR, c.in->delta_cmd, dx + S_DR);
 }
 
+/* 1 when a and b differ in no input the forces read: at most in the commands of channels
+ * with actuator dynamics (the forces see those fins' states; only the rates see the
+ * commands). Compared bit for bit, so -0 and +0 count as different. */
+static int only_rates_differ(const vehicle_params *p, const vehicle_inputs *a,
+                             const vehicle_inputs *b)
+{
+    if (memcmp(&a->n, &b->n, sizeof a->n) != 0 || memcmp(&a->t, &b->t, sizeof a->t) != 0 ||
+        memcmp(a->thr_n, b->thr_n, sizeof a->thr_n) != 0 ||
+        memcmp(a->current_ned, b->current_ned, sizeof a->current_ned) != 0)
+        return 0;
+    for (int ch = 0; ch < FIN_NCHAN; ch++)
+        if (fins_channel_ideal(p, ch) &&
+            memcmp(&a->delta_cmd[ch], &b->delta_cmd[ch], sizeof a->delta_cmd[ch]) != 0)
+            return 0;
+    return 1;
+}
+
+void vehicle_derivatives_for_inputs(const vehicle_params *p, const double x[VEH_NSTATE],
+                                    const vehicle_inputs *a, const double fa[VEH_NSTATE],
+                                    const vehicle_inputs *b, double fb[VEH_NSTATE])
+{
+    if (!p->prepared || !only_rates_differ(p, a, b)) {
+        vehicle_derivatives(p, x, b, fb);
+        return;
+    }
+    memcpy(fb, fa, VEH_NSTATE * sizeof *fb);
+    fins_actuator_rates(p, x + S_DR, b->delta_cmd, fb + S_DR);
+}
+
 /* Elevation above the CB's (x, y): the same point and sum as the context's zeta, without
  * the kinematics (the FMU's wave_elevation output). */
 double vehicle_wave_elevation(const vehicle_params *p, const double x[VEH_NSTATE], double t)

@@ -268,6 +268,13 @@ int vehicle_prepare(vehicle_params *p, char *err, size_t errlen);
 void vehicle_derivatives(const vehicle_params *p, const double x[VEH_NSTATE],
                          const vehicle_inputs *in, double dx[VEH_NSTATE]);
 
+/* fb = f(p, x, b), given fa = f(p, x, a): fa with b's fin rates when the inputs differ only
+ * in the commands of fins with actuator dynamics (which nothing but the rates reads, so
+ * the result is the one vehicle_derivatives gives, bit for bit), else computed anew. */
+void vehicle_derivatives_for_inputs(const vehicle_params *p, const double x[VEH_NSTATE],
+                                    const vehicle_inputs *a, const double fa[VEH_NSTATE],
+                                    const vehicle_inputs *b, double fb[VEH_NSTATE]);
+
 /* How many leading state components can change: VEH_NSTATE, or S_DR when every fin
  * actuator is ideal (the fin states then have derivative 0 for ever). */
 int vehicle_active_states(const vehicle_params *p);

@@ -363,7 +363,7 @@ static int can_continue(const vehicle_sim *S, double h)
     a.t = b.t = S->t;
     double fa[VEH_NSTATE], fb[VEH_NSTATE];
     vehicle_derivatives(&S->params, S->x, &a, fa);
-    vehicle_derivatives(&S->params, S->x, &b, fb);
+    vehicle_derivatives_for_inputs(&S->params, S->x, &a, fa, &b, fb);
     for (int i = 0; i < VEH_NSTATE; i++)
         fb[i] = h * (fb[i] - fa[i]);
     return integ_error_norm(S->integ, S->x, fb) <= VSIM_JUMP_RESTART;

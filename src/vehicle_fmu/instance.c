@@ -239,19 +239,44 @@ static double real_value(const fmu_instance *I, fmi2ValueReference vr)
     return NAN;
 }
 
+/* Where each Real of the table lives in fmu_values, + 1 (0: not a Real), by table index
+ * (the first FMU_NTABLE entries of the variable list are the table, in its order). */
+static const size_t REAL_AT[FMU_NTABLE] = {
+#define FMU_AT_REAL(field) offsetof(fmu_values, field) + 1,
+#define FMU_AT_INTEGER(field) 0,
+#define FMU_AT_BOOLEAN(field) 0,
+#define FMU_AT_STRING(field) 0,
+#define FMU_VAR(nm, vref, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_AT_##type(field)
+#include "variables.def"
+#undef FMU_VAR
+#undef FMU_AT_REAL
+#undef FMU_AT_INTEGER
+#undef FMU_AT_BOOLEAN
+#undef FMU_AT_STRING
+};
+
+/* The table Real of the variable d of I's list, or NULL (not a table Real). */
+static double *table_real_of(fmu_instance *I, const fmic_var *d)
+{
+    const size_t i = (size_t)(d - I->vars.v);
+    return i < FMU_NTABLE && REAL_AT[i] ? (double *)(void *)((unsigned char *)&I->vals + REAL_AT[i] - 1)
+                                        : NULL;
+}
+
 /* The motion outputs are the table's x .. r, in this order: copied from the state and its
  * angles, never from the force evaluation. */
 _Static_assert(offsetof(fmu_values, r) - offsetof(fmu_values, x) == 11 * sizeof(double),
                "x, y, z, phi, theta, psi, u, v, w, p, q, r lie in one run");
 
-/* 1 when the output d (value reference vr) comes from the force evaluation at the current
- * point (every output but the motion ones). */
-static int from_evaluation(fmu_instance *I, const fmic_var *d, fmi2ValueReference vr)
+/* 1 when the output d, whose table Real is p (NULL: none), comes from the force evaluation
+ * at the current point (every output but the motion ones). */
+static int from_evaluation(const fmu_instance *I, const fmic_var *d, const double *p)
 {
     if (d->causality != FMIC_OUTPUT)
         return 0;
-    const uintptr_t p = (uintptr_t)table_real(I, vr);
-    return !(p >= (uintptr_t)&I->vals.x && p <= (uintptr_t)&I->vals.r);
+    const uintptr_t a = (uintptr_t)p;
+    return !(a >= (uintptr_t)&I->vals.x && a <= (uintptr_t)&I->vals.r);
 }
 
 /* Value of a state derivative der(...) at the current point, computing dx once per call. */
@@ -300,14 +325,17 @@ static fmi2Status get_real(fmu_instance *I, const fmi2ValueReference vr[], size_
             if (I->base.is_me)
                 I->inputs_dirty = 0; /* no solver restart to signal in Model Exchange */
             have_dx = 0;
-        } else if (!I->sim.eval_fresh && from_evaluation(I, d, vr[k])) {
+        }
+        const double *p = table_real_of(I, d);
+        if (!I->sim.eval_fresh && from_evaluation(I, d, p)) {
             /* the step ended with the motion only: evaluate now, and at the end of every
                later step, as a host that reads these values expects */
             (void)vsim_refresh_evaluation(&I->sim); /* not finite: reported as it is */
             fmu_copy_outputs(I);
             I->sim.eval_at_step = 1;
         }
-        value[k] = d->derivative ? derivative_value(I, vr[k], dx, &have_dx) : real_value(I, vr[k]);
+        value[k] = p ? *p : d->derivative ? derivative_value(I, vr[k], dx, &have_dx)
+                                          : real_value(I, vr[k]);
     }
     return fmi2OK;
 }
