@@ -22,6 +22,24 @@ static inline double term_value(const veh_ctx *c, const veh_term *t)
     return v;
 }
 
+int term_factor_is_deflection(int f)
+{
+    return (f >= TF_DR && f <= TF_DB) || (f >= TF_ABS_DR && f <= TF_ABS_DB);
+}
+
+void term_table_row(const vehicle_params *p, const veh_ctx *c, int family, double row[6])
+{
+    for (int k = 0; k < 6; k++) row[k] = 0.0;
+    if (!p->enable[family]) return;
+    const veh_term *t = p->terms;
+    const veh_term *end = t + p->nterms;
+    for (; t < end; t++)
+        if (t->family == family) row[t->dof] += term_value(c, t);
+    if (family != VF_FINS || !c->surfaced) return;
+    for (t = p->terms; t < end; t++)
+        if (t->family == VF_FINS) row[t->dof] -= (1.0 - fin_term_wet(c, t)) * term_value(c, t);
+}
+
 /* Adds every table term of an enabled family to tau[family][dof]. Disabled families are
  * skipped here because this one call feeds several families at once. At the surface a
  * second pass takes the dry part of each fin term off again (the submerged loop stays as

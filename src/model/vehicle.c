@@ -218,6 +218,11 @@ int vehicle_prepare(vehicle_params *p, char *err, size_t errlen)
         return -1;
     if (hydrostatics_prepare(p, err, errlen)) return -1;
     if (check_waves(p, err, errlen)) return -1;
+    p->fin_factors_in_fins_only = 1;
+    for (int i = 0; i < p->nterms; i++)
+        for (int k = 0; k < p->terms[i].nfactors; k++)
+            if (p->terms[i].family != VF_FINS && term_factor_is_deflection(p->terms[i].factor[k]))
+                p->fin_factors_in_fins_only = 0;
     p->prepared = 1;
     return 0;
 }
@@ -264,6 +269,18 @@ void vehicle_forces_eval(const vehicle_params *p, const double x[VEH_NSTATE],
     forces_core(p, x, in, &c, out);
 }
 
+/* dx from the context and forces of x. */
+static void derivatives_of(const vehicle_params *p, const double x[VEH_NSTATE], const veh_ctx *c,
+                           const vehicle_forces *f, double dx[VEH_NSTATE])
+{
+    /* position of the origin moves with the ABSOLUTE velocity */
+    for (int i = 0; i < 3; i++)
+        dx[S_X + i] = c->R[i][0] * c->nu[0] + c->R[i][1] * c->nu[1] + c->R[i][2] * c->nu[2];
+    kin_quat_rate(x + S_Q0, c->nu + 3, dx + S_Q0); /* raw q, so the norm pull sees |q| */
+    for (int i = 0; i < 6; i++) dx[S_U + i] = f->nu_dot[i];
+    fins_actuator_rates(p, x + S_DR, c->in->delta_cmd, dx + S_DR);
+}
+
 /* dx = f(p, x, in). An unprepared p yields NaN so that the solver stops at once. */
 void vehicle_derivatives(const vehicle_params *p, const double x[VEH_NSTATE],
                          const vehicle_inputs *in, double dx[VEH_NSTATE])
@@ -275,42 +292,56 @@ void vehicle_derivatives(const vehicle_params *p, const double x[VEH_NSTATE],
     veh_ctx c;
     vehicle_forces f;
     forces_core(p, x, in, &c, &f);
-
-    /* position of the origin moves with the ABSOLUTE velocity */
-    for (int i = 0; i < 3; i++)
-        dx[S_X + i] = c.R[i][0] * c.nu[0] + c.R[i][1] * c.nu[1] + c.R[i][2] * c.nu[2];
-    kin_quat_rate(x + S_Q0, c.nu + 3, dx + S_Q0); /* raw q, so the norm pull sees |q| */
-    for (int i = 0; i < 6; i++) dx[S_U + i] = f.nu_dot[i];
-    fins_actuator_rates(p, x + S_DR, c.in->delta_cmd, dx + S_DR);
+    derivatives_of(p, x, &c, &f, dx);
 }
 
-/* 1 when a and b differ in no input the forces read: at most in the commands of channels
- * with actuator dynamics (the forces see those fins' states; only the rates see the
- * commands). Compared bit for bit, so -0 and +0 count as different. */
-static int only_rates_differ(const vehicle_params *p, const vehicle_inputs *a,
-                             const vehicle_inputs *b)
+/* 1 when a and b differ at most in their fin commands (bit for bit: -0 and +0 differ). */
+static int only_fin_commands_differ(const vehicle_inputs *a, const vehicle_inputs *b)
 {
-    if (memcmp(&a->n, &b->n, sizeof a->n) != 0 || memcmp(&a->t, &b->t, sizeof a->t) != 0 ||
-        memcmp(a->thr_n, b->thr_n, sizeof a->thr_n) != 0 ||
-        memcmp(a->current_ned, b->current_ned, sizeof a->current_ned) != 0)
-        return 0;
-    for (int ch = 0; ch < FIN_NCHAN; ch++)
-        if (fins_channel_ideal(p, ch) &&
-            memcmp(&a->delta_cmd[ch], &b->delta_cmd[ch], sizeof a->delta_cmd[ch]) != 0)
-            return 0;
-    return 1;
+    return memcmp(&a->n, &b->n, sizeof a->n) == 0 && memcmp(&a->t, &b->t, sizeof a->t) == 0 &&
+           memcmp(a->thr_n, b->thr_n, sizeof a->thr_n) == 0 &&
+           memcmp(a->current_ned, b->current_ned, sizeof a->current_ned) == 0;
 }
 
-void vehicle_derivatives_for_inputs(const vehicle_params *p, const double x[VEH_NSTATE],
-                                    const vehicle_inputs *a, const double fa[VEH_NSTATE],
-                                    const vehicle_inputs *b, double fb[VEH_NSTATE])
+void vehicle_derivatives_pair(const vehicle_params *p, const double x[VEH_NSTATE],
+                              const vehicle_inputs *a, const vehicle_inputs *b,
+                              double fa[VEH_NSTATE], double fb[VEH_NSTATE])
 {
-    if (!p->prepared || !only_rates_differ(p, a, b)) {
+    if (!p->prepared || !only_fin_commands_differ(a, b)) {
+        vehicle_derivatives(p, x, a, fa);
         vehicle_derivatives(p, x, b, fb);
         return;
     }
-    memcpy(fb, fa, VEH_NSTATE * sizeof *fb);
-    fins_actuator_rates(p, x + S_DR, b->delta_cmd, fb + S_DR);
+    veh_ctx c;
+    vehicle_forces f;
+    forces_core(p, x, a, &c, &f);
+    derivatives_of(p, x, &c, &f, fa);
+    /* the context of b: kin_context's with b's deflections (the rest reads no command) */
+    c.in = b;
+    int moved = 0;
+    for (int ch = 0; ch < FIN_NCHAN; ch++) {
+        const double d = fins_effective_delta(p, ch, x[S_DR + ch], b->delta_cmd[ch]);
+        moved |= memcmp(&d, &c.delta[ch], sizeof d) != 0;
+        c.delta[ch] = d;
+        c.factor[TF_DR + ch] = d;
+        c.factor[TF_ABS_DR + ch] = fabs(d);
+    }
+    if (moved && !p->fin_factors_in_fins_only) {
+        vehicle_derivatives(p, x, b, fb);
+        return;
+    }
+    if (moved) {
+        /* the fins' row as forces_core builds it: table terms, then the lift/drag fins */
+        double *row = f.tau[VF_FINS];
+        if (p->nterms > 0) term_table_row(p, &c, VF_FINS, row);
+        else for (int k = 0; k < 6; k++) row[k] = 0.0;
+        if (p->enable[VF_FINS] && p->nfins > 0) fins_forces(p, &c, row);
+        for (int k = 0; k < 6; k++) f.total[k] = 0.0;
+        for (int fam = 0; fam < VF_COUNT; fam++)
+            for (int k = 0; k < 6; k++) f.total[k] += f.tau[fam][k];
+        lu_solve6(p->M_lu, p->M_piv, f.total, f.nu_dot);
+    }
+    derivatives_of(p, x, &c, &f, fb);
 }
 
 /* Elevation above the CB's (x, y): the same point and sum as the context's zeta, without

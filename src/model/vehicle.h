@@ -199,6 +199,7 @@ typedef struct {
     double M[6][6];
     double M_lu[6][6];
     int M_piv[6];
+    int fin_factors_in_fins_only; /* no term outside VF_FINS has a fin-deflection factor */
     int prepared;
 } vehicle_params;
 
@@ -268,12 +269,13 @@ int vehicle_prepare(vehicle_params *p, char *err, size_t errlen);
 void vehicle_derivatives(const vehicle_params *p, const double x[VEH_NSTATE],
                          const vehicle_inputs *in, double dx[VEH_NSTATE]);
 
-/* fb = f(p, x, b), given fa = f(p, x, a): fa with b's fin rates when the inputs differ only
- * in the commands of fins with actuator dynamics (which nothing but the rates reads, so
- * the result is the one vehicle_derivatives gives, bit for bit), else computed anew. */
-void vehicle_derivatives_for_inputs(const vehicle_params *p, const double x[VEH_NSTATE],
-                                    const vehicle_inputs *a, const double fa[VEH_NSTATE],
-                                    const vehicle_inputs *b, double fb[VEH_NSTATE]);
+/* fa = f(p, x, a) and fb = f(p, x, b), bit for bit what two vehicle_derivatives calls give,
+ * for inputs that differ in a step of the co-simulation: when they differ only in fin
+ * commands, fb is fa with the fins' part evaluated again (nothing else reads the
+ * deflections; with actuator dynamics only the rates read the commands). */
+void vehicle_derivatives_pair(const vehicle_params *p, const double x[VEH_NSTATE],
+                              const vehicle_inputs *a, const vehicle_inputs *b,
+                              double fa[VEH_NSTATE], double fb[VEH_NSTATE]);
 
 /* How many leading state components can change: VEH_NSTATE, or S_DR when every fin
  * actuator is ideal (the fin states then have derivative 0 for ever). */

@@ -362,8 +362,7 @@ static int can_continue(const vehicle_sim *S, double h)
     vehicle_inputs a = S->in_step, b = S->in;
     a.t = b.t = S->t;
     double fa[VEH_NSTATE], fb[VEH_NSTATE];
-    vehicle_derivatives(&S->params, S->x, &a, fa);
-    vehicle_derivatives_for_inputs(&S->params, S->x, &a, fa, &b, fb);
+    vehicle_derivatives_pair(&S->params, S->x, &a, &b, fa, fb);
     for (int i = 0; i < VEH_NSTATE; i++)
         fb[i] = h * (fb[i] - fa[i]);
     return integ_error_norm(S->integ, S->x, fb) <= VSIM_JUMP_RESTART;

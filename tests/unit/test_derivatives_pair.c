@@ -1,9 +1,10 @@
-/* vehicle_derivatives_for_inputs(): the derivative for new inputs from the one for old inputs
- * at the same state, which the co-simulation uses to decide whether CVODE can continue
- * through an input change. Whichever path it takes, the result must be vehicle_derivatives'
- * own, bit for bit: commands of fins with actuator dynamics only (the shortcut), an ideal
- * fin's command, the propeller, a thruster, the current, a non-finite derivative, and an
- * unprepared parameter set. */
+/* vehicle_derivatives_pair(): the derivatives at one state for the old and the new inputs,
+ * which the co-simulation uses to decide whether CVODE can continue through an input
+ * change. Whichever path it takes, both must be vehicle_derivatives' own, bit for bit:
+ * commands of fins with actuator dynamics only, an ideal fin's command (the fins' row
+ * evaluated again), at the surface too, the propeller, a thruster, the current, a term
+ * outside the fins with a deflection factor, a non-finite derivative, and an unprepared
+ * parameter set. */
 #include <math.h>
 #include <string.h>
 
@@ -11,15 +12,16 @@
 #include "model/vehicle.h"
 #include "testutil.h"
 
-/* 1 when vehicle_derivatives_for_inputs(x, a -> b) gives vehicle_derivatives(x, b) exactly. */
+/* 1 when vehicle_derivatives_pair(x, a, b) gives vehicle_derivatives(x, a) and (x, b)
+ * exactly. */
 static int same_as_direct(const vehicle_params *p, const double x[VEH_NSTATE],
                           const vehicle_inputs *a, const vehicle_inputs *b)
 {
-    double fa[VEH_NSTATE], fb[VEH_NSTATE], direct[VEH_NSTATE];
-    vehicle_derivatives(p, x, a, fa);
-    vehicle_derivatives_for_inputs(p, x, a, fa, b, fb);
-    vehicle_derivatives(p, x, b, direct);
-    return memcmp(fb, direct, sizeof fb) == 0;
+    double fa[VEH_NSTATE], fb[VEH_NSTATE], da[VEH_NSTATE], db[VEH_NSTATE];
+    vehicle_derivatives_pair(p, x, a, b, fa, fb);
+    vehicle_derivatives(p, x, a, da);
+    vehicle_derivatives(p, x, b, db);
+    return memcmp(fa, da, sizeof fa) == 0 && memcmp(fb, db, sizeof fb) == 0;
 }
 
 int main(void)
@@ -29,7 +31,7 @@ int main(void)
                                  AUV_RESOURCES_DIR "/coeffset.xsd", err, sizeof err);
     CHECK(cs != NULL, "%s", err);
     if (!cs)
-        return tu_finish("derivatives_for_inputs");
+        return tu_finish("derivatives_pair");
     vehicle_params p;
     CHECK(coeffset_to_params(cs, &p, err, sizeof err) == 0, "%s", err);
     coeffset_free(cs);
@@ -60,10 +62,9 @@ int main(void)
     vehicle_inputs b = a;
     b.delta_cmd[FIN_STERN] = -0.2;
     b.delta_cmd[FIN_BOW] = 0.25;
-    CHECK(same_as_direct(&p, x, &a, &b), "actuated fin commands only (the shortcut)");
+    CHECK(same_as_direct(&p, x, &a, &b), "actuated fin commands only");
     double fa[VEH_NSTATE], fb[VEH_NSTATE];
-    vehicle_derivatives(&p, x, &a, fa);
-    vehicle_derivatives_for_inputs(&p, x, &a, fa, &b, fb);
+    vehicle_derivatives_pair(&p, x, &a, &b, fa, fb);
     CHECK(fb[S_DS] != fa[S_DS] && fb[S_DB] != fa[S_DB], "the new commands move the fin rates");
     CHECK(memcmp(fa, fb, S_DS * sizeof *fa) == 0,
           "and nothing else: the forces read the fins' states, not their commands");
@@ -71,6 +72,27 @@ int main(void)
     b = a;
     b.delta_cmd[FIN_RUDDER] = -0.05;
     CHECK(same_as_direct(&p, x, &a, &b), "an ideal fin's command (the forces read it)");
+    b.delta_cmd[FIN_STERN] = 0.3;
+    CHECK(same_as_direct(&p, x, &a, &b), "all fin commands");
+    double xs[VEH_NSTATE];
+    vehicle_state_from_euler(xs, (const double[3]){0.0, 0.0, 0.02}, 0.1, -0.2, 2.0, nu);
+    CHECK(same_as_direct(&p, xs, &a, &b), "at the surface (the fins' dry parts)");
+    vehicle_params p_off = p;
+    p_off.enable[VF_FINS] = 0;
+    CHECK(vehicle_prepare(&p_off, err, sizeof err) == 0 && same_as_direct(&p_off, x, &a, &b),
+          "fins switched off");
+    vehicle_params p_other = p;
+    int moved_term = 0;
+    for (int i = 0; i < p_other.nterms && !moved_term; i++)
+        for (int k = 0; k < p_other.terms[i].nfactors; k++)
+            if (p_other.terms[i].family == VF_FINS && p_other.terms[i].factor[k] == TF_DR) {
+                p_other.terms[i].family = VF_DAMPING; /* a deflection term outside the fins */
+                moved_term = 1;
+                break;
+            }
+    CHECK(moved_term && vehicle_prepare(&p_other, err, sizeof err) == 0 &&
+              !p_other.fin_factors_in_fins_only && same_as_direct(&p_other, x, &a, &b),
+          "a deflection factor outside the fins' row: evaluated anew");
     b = a;
     b.n = 18.0;
     CHECK(same_as_direct(&p, x, &a, &b), "the propeller");
@@ -90,8 +112,7 @@ int main(void)
     xbig[S_U] = 1e200;
     b = a;
     b.delta_cmd[FIN_STERN] = 0.0;
-    vehicle_derivatives(&p, xbig, &a, fa);
-    vehicle_derivatives_for_inputs(&p, xbig, &a, fa, &b, fb);
+    vehicle_derivatives_pair(&p, xbig, &a, &b, fa, fb);
     double direct[VEH_NSTATE];
     vehicle_derivatives(&p, xbig, &b, direct);
     int same_class = 1;
@@ -101,11 +122,10 @@ int main(void)
 
     b = a;
     b.delta_cmd[FIN_STERN] = -0.2;
-    vehicle_derivatives(&unprepared, x, &a, fa);
-    vehicle_derivatives_for_inputs(&unprepared, x, &a, fa, &b, fb);
+    vehicle_derivatives_pair(&unprepared, x, &a, &b, fa, fb);
     int all_nan = 1;
     for (int i = 0; i < VEH_NSTATE; i++)
         all_nan &= isnan(fb[i]) != 0;
     CHECK(all_nan, "unprepared: NaN everywhere, as vehicle_derivatives gives");
-    return tu_finish("derivatives_for_inputs");
+    return tu_finish("derivatives_pair");
 }
