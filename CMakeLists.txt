@@ -20,11 +20,12 @@ endif()
 
 if(AUV_WIN64_SUBBUILD)
   # The win64 sub-build (fmu/deps/Win64.cmake starts it with the mingw-w64 toolchain): the
-  # libraries of the FMUs from the same sources, then the DLLs and Windows programs.
+  # libraries of the FMUs from the same sources, then the DLLs and Windows programs, fmurun.exe
+  # among them.
   include(fmu/deps/Dependencies.cmake)
   include(fmu/deps/Win64.cmake)
   foreach(dir src/port src/model src/coeffs src/solver src/sim src/fmi src/vehicle_fmu
-          src/autopilot src/autopilot_fmu fmu/win64)
+          src/autopilot src/autopilot_fmu src/fmurun fmu/win64)
     add_subdirectory(${dir})
   endforeach()
   return()
@@ -33,16 +34,20 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
 find_package(ZLIB REQUIRED)
+# What fmurun reads zip archives with (the win64 sub-build's is in Dependencies.cmake).
+add_library(auv_unzip INTERFACE)
+target_link_libraries(auv_unzip INTERFACE PkgConfig::MINIZIP ZLIB::ZLIB)
 
 # glibc symbol pinning for binaries that must load on every glibc since 2.28 (see
 # fmu/deps/glibc_2_28.h); it applies to our code and to the dependency builds alike.
 include(fmu/deps/Portability.cmake)
+# win64 DLLs for every FMU and fmurun.exe, cross-built with mingw-w64 in a sub-build
+# (AUV_WIN64); first, because it decides which source packages Dependencies.cmake fetches.
+include(fmu/deps/Win64.cmake)
 # SUNDIALS (target sundials_static) and libxml2 (target auv_libxml2) for everything that
 # goes into an FMU, built from Debian's source packages. The host and the tests link the
 # same libraries, so no binary mixes two copies of libxml2.
 include(fmu/deps/Dependencies.cmake)
-# win64 DLLs for every FMU, cross-built with mingw-w64 in a sub-build (AUV_WIN64).
-include(fmu/deps/Win64.cmake)
 
 enable_testing()
 

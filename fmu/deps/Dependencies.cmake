@@ -1,7 +1,9 @@
 # The libraries that go inside the FMU binaries: SUNDIALS (CVODE) and libxml2, built from
 # Debian 12's source packages as optimised, position-independent static libraries.
 # Defines the targets sundials_static and auv_libxml2, and AUV_DEPS_IDENTITY (what went in,
-# for the GUID and the documentation).
+# for the GUID and the documentation). The win64 sub-build also builds zlib and minizip from
+# their Debian 12 source packages for fmurun.exe (targets auv_zlib and auv_minizip); a build
+# that starts the sub-build (AUV_WIN64) fetches their sources as well.
 #
 #   -DAUV_DEPS_SOURCES=DIR  take the source packages (.dsc + tarballs) from DIR, no download
 #   -DAUV_SYSTEM_DEPS=ON    link the system's libsundials-dev and libxml2-dev instead
@@ -18,6 +20,15 @@ machine's glibc)" OFF)
 set(AUV_DEPS_SOURCES "" CACHE PATH
   "Folder with the Debian source packages of sundials and libxml2 (.dsc, .orig.tar.*, .debian.tar.*), for offline builds")
 set(AUV_DEPS_PACKAGES "sundials;libxml2" CACHE STRING "Debian source packages built into the FMUs")
+# Debian 12 builds libminizip-dev from the source package minizip (zlib's contrib/minizip
+# 1.1 with Debian's fixes), not from zlib's own contrib/ copy: the same code as the linux64
+# fmurun links.
+set(AUV_DEPS_HOST_PACKAGES "zlib;minizip" CACHE STRING
+  "Debian source packages of the win64 fmurun.exe (zlib, minizip)")
+set(_auv_fetch ${AUV_DEPS_PACKAGES})
+if(WIN32 OR AUV_WIN64)
+  list(APPEND _auv_fetch ${AUV_DEPS_HOST_PACKAGES})
+endif()
 
 find_package(Threads REQUIRED)
 set(_deps_dir ${CMAKE_BINARY_DIR}/_deps)
@@ -94,10 +105,10 @@ function(_auv_find_dsc pkg out)
   endif()
 endfunction()
 
-# _auv_missing_dscs(OUT): the packages of AUV_DEPS_PACKAGES with no .dsc in the folder.
+# _auv_missing_dscs(OUT): the packages to fetch (_auv_fetch) with no .dsc in the folder.
 function(_auv_missing_dscs out)
   set(m "")
-  foreach(pkg ${AUV_DEPS_PACKAGES})
+  foreach(pkg ${_auv_fetch})
     _auv_find_dsc(${pkg} _dsc)
     if(NOT _dsc)
       list(APPEND m ${pkg})
@@ -154,6 +165,24 @@ function(_auv_run what)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "deps: ${what} failed (${rc}):\n${out}")
   endif()
+endfunction()
+
+# _auv_unpack_dep(PKG DSC): DSC unpacked into _deps/src/PKG (Debian's patches applied), once
+# per version of the .dsc; for sources our own build compiles (minizip).
+function(_auv_unpack_dep pkg dsc)
+  file(SHA256 ${dsc} _dsc_sha)
+  set(_stamp ${_deps_dir}/${pkg}.unpacked)
+  set(_src ${_deps_dir}/src/${pkg})
+  if(EXISTS ${_stamp} AND EXISTS ${_src})
+    file(READ ${_stamp} _old)
+    if(_old STREQUAL _dsc_sha)
+      return()
+    endif()
+  endif()
+  file(REMOVE_RECURSE ${_src})
+  file(MAKE_DIRECTORY ${_deps_dir}/src)
+  _auv_run("dpkg-source -x ${dsc}" ${AUV_DPKG_SOURCE} --no-check -x ${dsc} ${_src})
+  file(WRITE ${_stamp} "${_dsc_sha}")
 endfunction()
 
 # auv_build_dep(PKG DSC CMAKE_ARGS...): unpack DSC and build it with CMake into _prefix.
@@ -218,6 +247,18 @@ _auv_build_dep(libxml2 ${_libxml2_dsc}
   -DLIBXML2_WITH_THREADS=ON -DLIBXML2_WITH_SCHEMAS=ON -DLIBXML2_WITH_REGEXPS=ON
   -DLIBXML2_WITH_PATTERN=ON -DLIBXML2_WITH_TREE=ON -DLIBXML2_WITH_XPATH=ON)
 
+if(WIN32)
+  # fmurun.exe: zlib and minizip's reader (unzip.c, ioapi.c: fmurun never writes archives),
+  # compiled below as static libraries like our code. zlib's own CMake build cannot be
+  # used: it always makes the DLL too, from win32/zlib1.rc, which Debian's tarball lacks.
+  foreach(pkg zlib minizip)
+    _auv_find_dsc(${pkg} _dsc)
+    file(STRINGS ${_dsc} _verline REGEX "^Version: ")
+    string(REPLACE "Version: " "" AUV_DEP_${pkg}_VERSION "${_verline}")
+    _auv_unpack_dep(${pkg} ${_dsc})
+  endforeach()
+endif()
+
 # --- 3. the targets ----------------------------------------------------------------------
 set(_libs "")
 foreach(l cvode sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint nvecserial generic)
@@ -235,6 +276,30 @@ add_library(auv_libxml2 INTERFACE)
 target_include_directories(auv_libxml2 SYSTEM BEFORE INTERFACE ${_prefix}/include/libxml2)
 target_link_libraries(auv_libxml2 INTERFACE ${_prefix}/lib/libxml2.a Threads::Threads m)
 target_compile_definitions(auv_libxml2 INTERFACE LIBXML_STATIC)
+
+if(WIN32)
+  set(_z ${_deps_dir}/src/zlib)
+  set(_zsrc "")
+  foreach(f adler32 compress crc32 deflate gzclose gzlib gzread gzwrite infback inffast inflate
+          inftrees trees uncompr zutil)
+    list(APPEND _zsrc ${_z}/${f}.c)
+  endforeach()
+  add_library(auv_zlib STATIC ${_zsrc})
+  target_include_directories(auv_zlib SYSTEM BEFORE PUBLIC ${_z})
+  set(_mz ${_deps_dir}/src/minizip)
+  add_library(auv_minizip STATIC ${_mz}/unzip.c ${_mz}/ioapi.c)
+  target_include_directories(auv_minizip SYSTEM PUBLIC ${_mz})
+  target_link_libraries(auv_minizip PUBLIC auv_zlib)
+  # third-party code: its warnings are not ours to fix; the _POSIX_C_SOURCE of our build
+  # would hide what zlib's gz*.c need from mingw-w64's headers
+  foreach(t auv_zlib auv_minizip)
+    target_compile_options(${t} PRIVATE -w -U_POSIX_C_SOURCE)
+    set_target_properties(${t} PROPERTIES C_EXTENSIONS ON)
+  endforeach()
+  add_library(auv_unzip ALIAS auv_minizip)
+  set(AUV_HOST_DEPS_IDENTITY "zlib ${AUV_DEP_zlib_VERSION}, minizip ${AUV_DEP_minizip_VERSION} (Debian source packages, -O3, static)")
+  message(STATUS "deps: fmurun.exe: ${AUV_HOST_DEPS_IDENTITY}")
+endif()
 
 # The FMUs carry their dependencies; with the glibc pinning they load on glibc >= 2.28.
 set(AUV_FMUS_PORTABLE ${AUV_GLIBC_PINNED})

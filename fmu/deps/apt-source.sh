@@ -53,4 +53,14 @@ opts=(-o "Dir::Etc::SourceList=$list" -o "Dir::Etc::SourceParts=$state/parts"
 apt-get -qq "${opts[@]}" update >&2 || { echo "apt-source: apt-get update failed" >&2; exit 4; }
 mkdir -p "$dest"
 cd "$dest"
-apt-get -qq "${opts[@]}" source --download-only "$@" >&2 || { echo "apt-source: apt-get source failed" >&2; exit 4; }
+# One package at a time; a package whose newest version cannot be fetched (a mirror without
+# the security pool) falls back, with a warning, to the version of the release itself.
+for pkg in "$@"; do
+  apt-get -qq "${opts[@]}" source --download-only "$pkg" >&2 && continue
+  case $pkg in
+    *=* | */*) echo "apt-source: apt-get source $pkg failed" >&2; exit 4 ;;
+  esac
+  echo "apt-source: WARNING: the newest $pkg cannot be fetched; taking $pkg/$codename (the release's version)" >&2
+  apt-get -qq "${opts[@]}" source --download-only "$pkg/$codename" >&2 ||
+    { echo "apt-source: apt-get source $pkg failed" >&2; exit 4; }
+done

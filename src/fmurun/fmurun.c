@@ -1,6 +1,6 @@
 /* fmurun: run an FMI 2.0 co-simulation FMU from the command line (see usage()). The work
  * is done by libfmurun (lib/); this file only reads options and, with --plot, hands the
- * result to gnuplot. */
+ * result to gnuplot. getopt_long is glibc's, or mingw-w64's on Windows. */
 #include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
@@ -12,22 +12,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "fr_run.h"
 #include "fr_sweep.h"
 #include "fr_system.h"
+#include "port.h"
 
 #ifndef FMURUN_VERSION
 #define FMURUN_VERSION "unknown"
 #endif
 
-/* Set by SIGINT/SIGTERM/SIGHUP so the run stops at the next communication point and the
- * temporary folder is removed; the one global a signal handler needs. A second signal
- * kills as usual (SA_RESETHAND). */
+/* Set by Ctrl-C, SIGTERM or SIGHUP (port_catch_interrupts) so the run stops at the next
+ * communication point and the temporary folder is removed; the one global a signal
+ * handler needs. A second signal kills as usual. */
 static volatile sig_atomic_t g_interrupted;
 
 static void on_signal(int sig)
@@ -150,26 +147,12 @@ static int parse_time(const char *opt, const char *s, double *out)
     return 0;
 }
 
-/* True if an executable named prog is on PATH. */
-static int on_path(const char *prog)
+/* True if path names a file this process can read. */
+static bool readable(const char *path)
 {
-    const char *path = getenv("PATH");
-    if (!path || !*path) return 0;
-    char dir[PATH_MAX];
-    for (const char *p = path; *p;) {
-        const char *colon = strchr(p, ':');
-        size_t n = colon ? (size_t)(colon - p) : strlen(p);
-        if (n == 0) {
-            snprintf(dir, sizeof dir, "./%s", prog);
-        } else {
-            snprintf(dir, sizeof dir, "%.*s/%s", (int)n, p, prog);
-        }
-        struct stat st;
-        if (stat(dir, &st) == 0 && S_ISREG(st.st_mode) && access(dir, X_OK) == 0) return 1;
-        if (!colon) break;
-        p = colon + 1;
-    }
-    return 0;
+    FILE *f = port_fopen(path, "rb");
+    if (f) fclose(f);
+    return f != NULL;
 }
 
 /* The gnuplot script: $FMURUN_PLOT_SCRIPT, else <bin>/../share/fmurun/plot_run.gp, else
@@ -177,21 +160,19 @@ static int on_path(const char *prog)
 static char *find_plot_script(void)
 {
     const char *env = getenv("FMURUN_PLOT_SCRIPT");
-    if (env && *env) return access(env, R_OK) == 0 ? strdup(env) : NULL;
-    char exe[PATH_MAX];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-        exe[n] = '\0';
+    if (env && *env) return readable(env) ? strdup(env) : NULL;
+    char exe[PORT_PATH_MAX];
+    if (port_exe_path(exe, sizeof exe) == 0) {
         char *slash = strrchr(exe, '/');
         if (slash) {
             *slash = '\0';
-            char cand[PATH_MAX + 64];
+            char cand[PORT_PATH_MAX + 64];
             snprintf(cand, sizeof cand, "%s/../share/fmurun/plot_run.gp", exe);
-            if (access(cand, R_OK) == 0) return strdup(cand);
+            if (readable(cand)) return strdup(cand);
         }
     }
 #ifdef FMURUN_PLOT_SCRIPT_SOURCE
-    if (access(FMURUN_PLOT_SCRIPT_SOURCE, R_OK) == 0) return strdup(FMURUN_PLOT_SCRIPT_SOURCE);
+    if (readable(FMURUN_PLOT_SCRIPT_SOURCE)) return strdup(FMURUN_PLOT_SCRIPT_SOURCE);
 #endif
     return NULL;
 }
@@ -231,20 +212,10 @@ static int run_gnuplot(const char *script, const char *csv, const char *png, con
         return -1;
     }
     expr[used] = '\0';
-    pid_t pid = fork();
-    if (pid < 0) {
-        free(expr);
-        return -1;
-    }
-    if (pid == 0) {
-        execlp("gnuplot", "gnuplot", "-e", expr, script, (char *)NULL);
-        _exit(127);
-    }
+    const char *const args[] = {"gnuplot", "-e", expr, script, NULL};
+    int status = port_spawn_wait(args);
     free(expr);
-    int status;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR) return -1;
-    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+    return status == 0 ? 0 : -1;
 }
 
 /* Reads --rows A-B or --rows A (whole numbers from 1, A <= B) into *first, *last. */
@@ -304,6 +275,10 @@ static int sweep_check(const char *table, const char *jobs_text, const char *out
 
 int main(int argc, char **argv)
 {
+    if (port_utf8_args(&argc, &argv) != 0) {
+        fputs("fmurun: cannot read the command line\n", stderr);
+        return FR_EXIT_USAGE;
+    }
     enum {
         O_START = 256, O_STOP, O_STEP, O_TOL, O_SET, O_INPUT, O_OUTPUT, O_VARS, O_LOGCALLS, O_FMULOG, O_NAME,
         O_PLOT, O_PLOT_COMPONENT, O_SYSTEM, O_MASTER, O_SWEEP, O_JOBS, O_OUTPUT_DIR, O_HELP, O_VERSION,
@@ -453,8 +428,11 @@ int main(int argc, char **argv)
             free(sets);
             return FR_EXIT_USAGE;
         }
-        if (!on_path("gnuplot")) {
-            fputs("fmurun: --plot: gnuplot is not on PATH (on Debian: apt-get install gnuplot-nox)\n", stderr);
+        if (!port_on_path("gnuplot")) {
+            fputs(PORT_WINDOWS ? "fmurun: --plot: gnuplot is not on PATH (install gnuplot for Windows, "
+                                 "http://www.gnuplot.info, and add its bin folder to PATH)\n"
+                               : "fmurun: --plot: gnuplot is not on PATH (on Debian: apt-get install gnuplot-nox)\n",
+                  stderr);
             free(sets);
             return FR_EXIT_USAGE;
         }
@@ -465,14 +443,7 @@ int main(int argc, char **argv)
             return FR_EXIT_USAGE;
         }
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
+    port_catch_interrupts(on_signal);
     opt.interrupted = &g_interrupted;
     fr_error err;
     fr_error_clear(&err);

@@ -5,6 +5,7 @@
 #endif
 #include "port.h"
 
+#include <errno.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
@@ -73,7 +74,10 @@ int port_mkdir(const char *path)
 {
     wchar_t *wp = widen(path);
     int ok = wp && (CreateDirectoryW(wp, NULL) || GetLastError() == ERROR_ALREADY_EXISTS);
+    DWORD why = GetLastError();
     free(wp);
+    if (!ok)
+        errno = !wp ? EINVAL : why == ERROR_ACCESS_DENIED ? EACCES : why == ERROR_PATH_NOT_FOUND ? ENOENT : EIO;
     return ok ? 0 : -1;
 }
 
@@ -132,7 +136,6 @@ int port_dlclose(void *lib)
 
 #else /* POSIX */
 #include <dlfcn.h>
-#include <errno.h>
 #include <sys/stat.h>
 
 void port_once(port_once_t *once, void (*fn)(void))

@@ -3,23 +3,20 @@
  * minizip is used only to walk the central directory and to read each entry's raw
  * (still compressed) bytes; inflating is done here with zlib so the inflated size, the
  * ratio and the CRC are measured on the data itself, never taken from the headers. Files
- * are created with openat(O_CREAT|O_EXCL|O_NOFOLLOW) below a folder descriptor, so even a
- * name that slipped past the checks could not follow a link or overwrite a file. */
-#define _XOPEN_SOURCE 700 /* nftw */
+ * are created exclusively below an open folder (port_dir: openat(O_CREAT|O_EXCL|O_NOFOLLOW)
+ * on POSIX), so even a name that slipped past the checks could not follow a link or
+ * overwrite a file. The archive is opened by UTF-8 path through port_fopen. */
 #include "fr_archive.h"
 
 #include <errno.h>
-#include <fcntl.h>
-#include <ftw.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <unistd.h>
 #include <unzip.h>
 #include <zlib.h>
+
+#include "port.h"
 
 #define CHUNK (64u * 1024u)
 #define ZIP_HOST_UNIX 3u
@@ -110,49 +107,39 @@ static int check_name(char *name, size_t len, const fr_zip_limits *lim, bool *is
     return 0;
 }
 
-/* Opens (creating as needed) the folder chain of the first ncomp components below rootfd.
- * Returns a new descriptor or -1. */
-static int open_parent(int rootfd, const char *comps, unsigned ncomp, const char *entry,
-                       fr_error *err)
+/* Opens (creating as needed) the folder chain of the first ncomp components below root.
+ * Returns root itself for ncomp 0, else a new port_dir, or NULL. */
+static port_dir *open_parent(port_dir *root, const char *comps, unsigned ncomp, const char *entry,
+                             fr_error *err)
 {
-    int fd = dup(rootfd);
-    if (fd < 0) {
-        fr_error_set(err, "dup: %s", strerror(errno));
-        return -1;
-    }
+    port_dir *d = root;
     const char *c = comps;
     for (unsigned i = 0; i < ncomp; i++) {
-        if (mkdirat(fd, c, 0700) != 0 && errno != EEXIST) {
-            fr_error_set(err, "cannot create folder for '%s': %s", entry, strerror(errno));
-            close(fd);
-            return -1;
-        }
-        int next = openat(fd, c, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-        if (next < 0) {
-            fr_error_set(err, "cannot open folder for '%s': %s", entry, strerror(errno));
-            close(fd);
-            return -1;
-        }
-        close(fd);
-        fd = next;
+        port_dir *next = port_dir_child(d, c);
+        if (!next) fr_error_set(err, "cannot create folder for '%s': %s", entry, strerror(errno));
+        if (d != root) port_dir_close(d);
+        if (!next) return NULL;
+        d = next;
         c += strlen(c) + 1;
     }
-    return fd;
+    return d;
 }
 
-static int write_all(int fd, const unsigned char *buf, size_t n, const char *entry, fr_error *err)
+static int write_all(FILE *f, const unsigned char *buf, size_t n, const char *entry, fr_error *err)
 {
-    while (n > 0) {
-        ssize_t w = write(fd, buf, n);
-        if (w < 0) {
-            if (errno == EINTR) continue;
-            fr_error_set(err, "cannot write '%s': %s", entry, strerror(errno));
-            return -1;
-        }
-        buf += w;
-        n -= (size_t)w;
+    if (fwrite(buf, 1, n, f) != n) {
+        fr_error_set(err, "cannot write '%s': %s", entry, strerror(errno));
+        return -1;
     }
     return 0;
+}
+
+/* minizip's stdio file functions, but opening the archive by UTF-8 path (port_fopen). */
+static voidpf ZCALLBACK open_utf8(voidpf opaque, const void *filename, int mode)
+{
+    (void)opaque;
+    if (!filename || (mode & ZLIB_FILEFUNC_MODE_READWRITEFILTER) != ZLIB_FILEFUNC_MODE_READ) return NULL;
+    return port_fopen(filename, "rb");
 }
 
 typedef struct entry_ctx {
@@ -192,8 +179,8 @@ static int account(entry_ctx *e, size_t n, uint64_t consumed, fr_error *err)
 }
 
 /* Reads the current entry's raw bytes, inflates (method 8) or copies (method 0) them into
- * fd, checking sizes and CRC. */
-static int extract_data(unzFile uf, int method, int fd, entry_ctx *e, uLong want_crc, fr_error *err)
+ * out, checking sizes and CRC. */
+static int extract_data(unzFile uf, int method, FILE *out, entry_ctx *e, uLong want_crc, fr_error *err)
 {
     unsigned char *in = malloc(CHUNK);
     unsigned char *outb = malloc(CHUNK);
@@ -225,7 +212,7 @@ static int extract_data(unzFile uf, int method, int fd, entry_ctx *e, uLong want
         if (method == 0) {
             if (account(e, (size_t)n, consumed, err) != 0) goto done;
             e->crc = crc32(e->crc, in, (uInt)n);
-            if (write_all(fd, in, (size_t)n, e->name, err) != 0) goto done;
+            if (write_all(out, in, (size_t)n, e->name, err) != 0) goto done;
             continue;
         }
         if (stream_end) {
@@ -249,7 +236,7 @@ static int extract_data(unzFile uf, int method, int fd, entry_ctx *e, uLong want
             if (produced == 0 && zr == Z_BUF_ERROR) break;
             if (account(e, produced, consumed - z.avail_in, err) != 0) goto done;
             e->crc = crc32(e->crc, outb, (uInt)produced);
-            if (write_all(fd, outb, produced, e->name, err) != 0) goto done;
+            if (write_all(out, outb, produced, e->name, err) != 0) goto done;
         } while (!stream_end && (z.avail_in > 0 || z.avail_out == 0));
         if (stream_end && z.avail_in > 0) {
             fr_error_set(err, "zip entry '%s' has data after the end of its deflate stream", e->name);
@@ -283,9 +270,12 @@ int fr_zip_extract(const char *zip_path, const char *dest_dir, const fr_zip_limi
     fr_zip_limits defl = fr_zip_default_limits();
     const fr_zip_limits *lim = limits ? limits : &defl;
     int rc = -1;
-    int rootfd = -1;
     char *name = NULL;
-    unzFile uf = unzOpen64(zip_path);
+    port_dir *root = NULL;
+    zlib_filefunc64_def io;
+    fill_fopen64_filefunc(&io);
+    io.zopen64_file = open_utf8;
+    unzFile uf = unzOpen2_64(zip_path, &io);
     if (!uf) {
         fr_error_set(err, "'%s' is not a readable zip archive", zip_path);
         return -1;
@@ -300,8 +290,8 @@ int fr_zip_extract(const char *zip_path, const char *dest_dir, const fr_zip_limi
                      (unsigned long long)gi.number_entry, lim->max_entries);
         goto done;
     }
-    rootfd = open(dest_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (rootfd < 0) {
+    root = port_dir_open(dest_dir);
+    if (!root) {
         fr_error_set(err, "cannot open folder '%s': %s", dest_dir, strerror(errno));
         goto done;
     }
@@ -354,9 +344,9 @@ int fr_zip_extract(const char *zip_path, const char *dest_dir, const fr_zip_limi
             goto done;
         }
         if (is_dir) {
-            int fd = open_parent(rootfd, name, ncomp, shown, err);
-            if (fd < 0) goto done;
-            close(fd);
+            port_dir *d = open_parent(root, name, ncomp, shown, err);
+            if (!d) goto done;
+            if (d != root) port_dir_close(d);
         } else {
             if (info.compression_method != 0 && info.compression_method != Z_DEFLATED) {
                 fr_error_set(err, "zip entry '%s' uses compression method %lu (only stored and deflate are supported)",
@@ -375,14 +365,14 @@ int fr_zip_extract(const char *zip_path, const char *dest_dir, const fr_zip_limi
                              (unsigned long long)lim->max_total_bytes);
                 goto done;
             }
-            int dirfd = open_parent(rootfd, name, ncomp - 1, shown, err);
-            if (dirfd < 0) goto done;
+            port_dir *dir = open_parent(root, name, ncomp - 1, shown, err);
+            if (!dir) goto done;
             const char *leaf = name;
             for (unsigned i = 0; i + 1 < ncomp; i++) leaf += strlen(leaf) + 1;
-            int fd = openat(dirfd, leaf, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+            FILE *file = port_dir_create(dir, leaf);
             int saved = errno;
-            close(dirfd);
-            if (fd < 0) {
+            if (dir != root) port_dir_close(dir);
+            if (!file) {
                 if (saved == EEXIST)
                     fr_error_set(err, "zip entry '%s' appears twice (refused)", shown);
                 else
@@ -392,13 +382,13 @@ int fr_zip_extract(const char *zip_path, const char *dest_dir, const fr_zip_limi
             int method = 0, level = 0;
             if (unzOpenCurrentFile2(uf, &method, &level, 1) != UNZ_OK) {
                 fr_error_set(err, "cannot open zip entry '%s'", shown);
-                close(fd);
+                fclose(file);
                 goto done;
             }
             entry_ctx e = {lim, shown, info.uncompressed_size, 0, total, 0};
-            int xr = extract_data(uf, method, fd, &e, info.crc, err);
+            int xr = extract_data(uf, method, file, &e, info.crc, err);
             int cr = unzCloseCurrentFile(uf);
-            if (close(fd) != 0 && xr == 0) {
+            if (fclose(file) != 0 && xr == 0) {
                 fr_error_set(err, "cannot write '%s': %s", shown, strerror(errno));
                 xr = -1;
             }
@@ -418,7 +408,7 @@ int fr_zip_extract(const char *zip_path, const char *dest_dir, const fr_zip_limi
     rc = 0;
 done:
     free(name);
-    if (rootfd >= 0) close(rootfd);
+    port_dir_close(root);
     if (unzClose(uf) != UNZ_OK && rc == 0) {
         fr_error_set(err, "'%s': minizip error on close", zip_path);
         rc = -1;
@@ -426,57 +416,38 @@ done:
     return rc;
 }
 
-static int remove_cb(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
-{
-    (void)sb;
-    (void)flag;
-    (void)ftw;
-    return remove(path) == 0 ? 0 : -1;
-}
-
 int fr_remove_tree(const char *path)
 {
-    return nftw(path, remove_cb, 32, FTW_DEPTH | FTW_PHYS);
+    return port_remove_tree(path);
 }
 
 int fr_unpack(const char *path, const fr_zip_limits *limits, fr_unpacked *out, fr_error *err)
 {
     out->root = NULL;
     out->is_temporary = false;
-    struct stat st;
-    if (stat(path, &st) != 0) {
+    port_kind kind = port_file_kind(path, 0);
+    if (kind == PORT_NONE) {
         fr_error_set(err, "cannot open '%s': %s", path, strerror(errno));
         return -1;
     }
-    if (S_ISDIR(st.st_mode)) {
-        out->root = realpath(path, NULL);
+    if (kind == PORT_DIR) {
+        out->root = port_realpath_dup(path);
         if (!out->root) {
             fr_error_set(err, "cannot resolve '%s': %s", path, strerror(errno));
             return -1;
         }
     } else {
-        const char *tmp = getenv("TMPDIR");
-        if (!tmp || !*tmp) tmp = "/tmp";
-        size_t n = strlen(tmp) + sizeof "/fmurun-XXXXXX";
-        char *templ = malloc(n);
-        if (!templ) {
-            fr_error_set(err, "out of memory");
+        char tmp[PORT_PATH_MAX];
+        if (port_make_temp_dir("fmurun-", tmp, sizeof tmp) != 0) {
+            fr_error_set(err, "cannot create a temporary folder: %s", strerror(errno));
             return -1;
         }
-        snprintf(templ, n, "%s/fmurun-XXXXXX", tmp);
-        if (!mkdtemp(templ)) {
-            fr_error_set(err, "cannot create a temporary folder in '%s': %s", tmp, strerror(errno));
-            free(templ);
-            return -1;
-        }
-        out->root = realpath(templ, NULL);
+        out->root = strdup(tmp);
         if (!out->root) {
-            fr_error_set(err, "cannot resolve '%s': %s", templ, strerror(errno));
-            fr_remove_tree(templ);
-            free(templ);
+            fr_error_set(err, "out of memory");
+            fr_remove_tree(tmp);
             return -1;
         }
-        free(templ);
         out->is_temporary = true;
         if (fr_zip_extract(path, out->root, limits, err) != 0) {
             fr_error_prefix(err, "%s: ", path);
@@ -492,8 +463,7 @@ int fr_unpack(const char *path, const fr_zip_limits *limits, fr_unpacked *out, f
         return -1;
     }
     snprintf(md, n, "%s/modelDescription.xml", out->root);
-    struct stat ms;
-    int ok = lstat(md, &ms) == 0 && S_ISREG(ms.st_mode);
+    int ok = port_file_kind(md, 1) == PORT_FILE;
     free(md);
     if (!ok) {
         fr_error_set(err, "%s: the FMU has no modelDescription.xml at its top level", path);

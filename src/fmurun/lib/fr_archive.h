@@ -35,7 +35,8 @@ typedef struct fr_unpacked {
 } fr_unpacked;
 
 /* Opens path: a folder is used in place; anything else is extracted as a zip into a fresh
- * mkdtemp folder under $TMPDIR (or /tmp). limits NULL means the defaults. */
+ * private temporary folder ($TMPDIR or /tmp; %TEMP% on Windows). limits NULL means the
+ * defaults. */
 int fr_unpack(const char *path, const fr_zip_limits *limits, fr_unpacked *out, fr_error *err);
 
 /* Removes the temporary folder (if any) and frees root. Safe on a zeroed struct. */

@@ -63,13 +63,32 @@ void fr_csv_row_free(fr_csv_row *row)
     row->n = row->cap = 0;
 }
 
-void fr_csv_write_field(FILE *f, const char *s)
+/* True if s must be quoted as a CSV field. */
+static int needs_quote(const char *s)
 {
     size_t n = strlen(s);
     int quote = n > 0 && (s[0] == ' ' || s[n - 1] == ' ' || s[0] == '\t' || s[n - 1] == '\t');
     for (const char *c = s; *c && !quote; c++)
         if (*c == ',' || *c == '"' || *c == '\n' || *c == '\r') quote = 1;
-    if (!quote) {
+    return quote;
+}
+
+size_t fr_csv_format_field(char *out, const char *s)
+{
+    size_t n = 0;
+    int quote = needs_quote(s);
+    if (quote) out[n++] = '"';
+    for (const char *c = s; *c; c++) {
+        if (quote && *c == '"') out[n++] = '"';
+        out[n++] = *c;
+    }
+    if (quote) out[n++] = '"';
+    return n;
+}
+
+void fr_csv_write_field(FILE *f, const char *s)
+{
+    if (!needs_quote(s)) {
         fputs(s, f);
         return;
     }

@@ -21,4 +21,7 @@ void fr_csv_row_free(fr_csv_row *row);
 /* Writes s to a CSV field, quoting it if it holds a comma, quote, line end or blank edge. */
 void fr_csv_write_field(FILE *f, const char *s);
 
+/* The same field into out (room for 2 * strlen(s) + 2 bytes), without a NUL; its length. */
+size_t fr_csv_format_field(char *out, const char *s);
+
 #endif

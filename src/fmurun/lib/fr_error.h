@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+#include "port.h"
+
 #define FR_ERROR_MAX 1024
 
 typedef struct fr_error {
@@ -12,10 +14,10 @@ typedef struct fr_error {
 } fr_error;
 
 /* Sets the message (printf-style); a NULL err is allowed and ignored. */
-void fr_error_set(fr_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void fr_error_set(fr_error *err, const char *fmt, ...) PORT_PRINTF(2, 3);
 
 /* Prepends context ("while doing X: ") to an existing message. */
-void fr_error_prefix(fr_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void fr_error_prefix(fr_error *err, const char *fmt, ...) PORT_PRINTF(2, 3);
 
 /* Clears the message. */
 void fr_error_clear(fr_error *err);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fr_csv.h"
+#include "port.h"
 
 typedef struct column {
     const fr_variable *var;
@@ -111,7 +112,7 @@ static int grow(fr_input *in)
 
 fr_input *fr_input_load(const char *path, const fr_model_description *md, fr_error *err)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = port_fopen(path, "rb");
     if (!f) {
         fr_error_set(err, "cannot open input file '%s': %s", path, strerror(errno));
         return NULL;
@@ -126,7 +127,7 @@ fr_input *fr_input_load(const char *path, const fr_model_description *md, fr_err
     if (!in) goto oom;
     for (;;) {
         errno = 0;
-        ssize_t len = getline(&line, &linecap, f);
+        ssize_t len = port_getline(&line, &linecap, f);
         if (len < 0) {
             if (ferror(f)) {
                 fr_error_set(err, "%s: read error: %s", path, strerror(errno));

@@ -73,7 +73,7 @@ typedef struct sbuf {
     size_t n, cap;
 } sbuf;
 
-static void sb_printf(sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void sb_printf(sbuf *b, const char *fmt, ...) PORT_PRINTF(2, 3);
 static void sb_printf(sbuf *b, const char *fmt, ...)
 {
     for (;;) {

@@ -1,13 +1,11 @@
 /* Shared-object loading (see fr_loader.h). */
 #include "fr_loader.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "port.h"
 
@@ -71,10 +69,13 @@ char *fr_file_uri(const char *abs_path, bool dir)
     char *p = out;
     memcpy(p, "file://", 7);
     p += 7;
+    /* a Windows drive path C:/x is file:///C:/x */
+    bool drive = n >= 2 && abs_path[1] == ':' && abs_path[0] != '/';
+    if (drive) *p++ = '/';
     for (size_t i = 0; i < n; i++) {
         unsigned char c = (unsigned char)abs_path[i];
         bool keep = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
-                    c == '.' || c == '_' || c == '~' || c == '/';
+                    c == '.' || c == '_' || c == '~' || c == '/' || (drive && i == 1);
         if (keep) {
             *p++ = (char)c;
         } else {
@@ -88,6 +89,20 @@ char *fr_file_uri(const char *abs_path, bool dir)
     return out;
 }
 
+typedef struct platform_list {
+    char *buf;
+    size_t size, used;
+    int count;
+} platform_list;
+
+static void add_platform(const char *name, void *ctx)
+{
+    platform_list *l = ctx;
+    if (name[0] == '.') return;
+    if (l->used < l->size) l->used += (size_t)snprintf(l->buf + l->used, l->size - l->used, " %s", name);
+    l->count++;
+}
+
 /* Lists the platform folders an FMU does ship, for the "no binary for this platform" message. */
 static void list_platforms(const char *root, char *buf, size_t size)
 {
@@ -96,21 +111,11 @@ static void list_platforms(const char *root, char *buf, size_t size)
     char *path = malloc(n);
     if (!path) return;
     snprintf(path, n, "%s/binaries", root);
-    DIR *d = opendir(path);
+    platform_list l = {buf, size, (size_t)snprintf(buf, size, "it has binaries for:"), 0};
+    int rc = port_list_dir(path, add_platform, &l);
     free(path);
-    if (!d) {
-        snprintf(buf, size, "it has no binaries/ folder");
-        return;
-    }
-    size_t used = (size_t)snprintf(buf, size, "it has binaries for:");
-    int count = 0;
-    for (struct dirent *e; (e = readdir(d));) {
-        if (e->d_name[0] == '.') continue;
-        if (used < size) used += (size_t)snprintf(buf + used, size - used, " %s", e->d_name);
-        count++;
-    }
-    closedir(d);
-    if (count == 0) snprintf(buf, size, "its binaries/ folder is empty");
+    if (rc != 0) snprintf(buf, size, "it has no binaries/ folder");
+    else if (l.count == 0) snprintf(buf, size, "its binaries/ folder is empty");
 }
 
 int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, fr_error *err)
@@ -124,8 +129,7 @@ int fr_fmu_load(fr_fmu *fmu, const char *root, const fr_model_description *md, f
         return -1;
     }
     snprintf(fmu->binary_path, n, "%s/" BIN_DIR "%s" PORT_SHLIB_SUFFIX, root, id);
-    struct stat st;
-    if (stat(fmu->binary_path, &st) != 0 || !S_ISREG(st.st_mode)) {
+    if (port_file_kind(fmu->binary_path, 0) != PORT_FILE) {
         char platforms[256];
         list_platforms(root, platforms, sizeof platforms);
         fr_error_set(err, "the FMU has no binary for this platform, " BIN_DIR "%s" PORT_SHLIB_SUFFIX " (%s)", id,

@@ -3,6 +3,7 @@
  * element in the schema's order, so later parts can rely on earlier ones (units before
  * types before variables). */
 #include "fr_md.h"
+#include "port.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -71,7 +72,7 @@ static int line_of(const parse_ctx *c, const xmlNode *n)
     return (int)rep;
 }
 
-static int fail(parse_ctx *c, const xmlNode *n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(parse_ctx *c, const xmlNode *n, const char *fmt, ...) PORT_PRINTF(3, 4);
 static int fail(parse_ctx *c, const xmlNode *n, const char *fmt, ...)
 {
     char msg[FR_ERROR_MAX];
@@ -801,7 +802,7 @@ int fr_md_load_file(const char *path, fr_model_description *md, fr_error *err)
 int fr_md_load_file_as(const char *path, const char *name, fr_model_description *md, fr_error *err)
 {
     memset(md, 0, sizeof *md);
-    FILE *f = fopen(path, "rb");
+    FILE *f = port_fopen(path, "rb");
     if (!f) {
         fr_error_set(err, "cannot open '%s': %s", path, strerror(errno));
         return -1;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fr_csv.h"
+#include "port.h"
 
 struct fr_output {
     FILE *f;
@@ -114,7 +115,7 @@ fr_output *fr_output_open(const char *path, const fr_model_description *md, cons
         o->is_stdout = true;
         o->path = strdup("(stdout)");
     } else {
-        o->f = fopen(path, "w");
+        o->f = port_fopen(path, "wb");
         o->path = strdup(path);
         if (!o->f) {
             fr_error_set(err, "cannot create output file '%s': %s", path, strerror(errno));

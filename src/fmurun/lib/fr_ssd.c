@@ -4,6 +4,7 @@
  * dictionaries, connections to the system's own connectors) refused by name rather than
  * silently ignored, so a run never differs quietly from what the file describes. */
 #include "fr_ssd.h"
+#include "port.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -65,7 +66,7 @@ static int line_of(const ctx *c, const xmlNode *n)
     return (int)rep;
 }
 
-static int fail(ctx *c, const xmlNode *n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(ctx *c, const xmlNode *n, const char *fmt, ...) PORT_PRINTF(3, 4);
 static int fail(ctx *c, const xmlNode *n, const char *fmt, ...)
 {
     char msg[FR_ERROR_MAX];
@@ -346,7 +347,7 @@ static int read_doc(fr_error *err, const char *path, const char *display, xmlDoc
 {
     *doc = NULL;
     *buf = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = port_fopen(path, "rb");
     if (!f) {
         fr_error_set(err, "cannot open '%s': %s", display, strerror(errno));
         return -1;

@@ -1,18 +1,18 @@
 /* System files on disk (see fr_ssp.h). A zip is recognised by its signature, not by its
  * name, so a misnamed file still gets the zip rules rather than an XML parse error. */
-#define _XOPEN_SOURCE 700 /* realpath */
 #include "fr_ssp.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
+
+#include "port.h"
 
 /* True if the file starts with a zip local header or end-of-central-directory record. */
 static bool looks_like_zip(const char *path)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = port_fopen(path, "rb");
     if (!f) return false;
     unsigned char b[4] = {0};
     size_t n = fread(b, 1, 4, f);
@@ -41,7 +41,7 @@ static char *dir_of(const char *path)
         copy = strdup(".");
         if (!copy) return NULL;
     }
-    char *abs = realpath(copy, NULL);
+    char *abs = port_realpath_dup(copy);
     free(copy);
     return abs;
 }
@@ -53,8 +53,7 @@ static int load_ssd_in(fr_ssp *p, const char *dir, bool confined, const char *sh
         fr_error_set(err, "out of memory");
         return -1;
     }
-    struct stat st;
-    if (lstat(ssd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    if (port_file_kind(ssd, 1) != PORT_FILE) {
         fr_error_set(err, "%s: no SystemStructure.ssd at its top level", shown);
         free(ssd);
         return -1;
@@ -71,13 +70,13 @@ static int load_ssd_in(fr_ssp *p, const char *dir, bool confined, const char *sh
 int fr_ssp_open(fr_ssp *p, const char *path, const fr_zip_limits *limits, fr_error *err)
 {
     memset(p, 0, sizeof *p);
-    struct stat st;
-    if (stat(path, &st) != 0) {
+    port_kind kind = port_file_kind(path, 0);
+    if (kind == PORT_NONE) {
         fr_error_set(err, "cannot open '%s': %s", path, strerror(errno));
         return -1;
     }
-    if (S_ISDIR(st.st_mode)) {
-        char *dir = realpath(path, NULL);
+    if (kind == PORT_DIR) {
+        char *dir = port_realpath_dup(path);
         if (!dir) {
             fr_error_set(err, "cannot resolve '%s': %s", path, strerror(errno));
             return -1;
@@ -97,26 +96,17 @@ int fr_ssp_open(fr_ssp *p, const char *path, const fr_zip_limits *limits, fr_err
         free(dir);
         return rc;
     }
-    const char *tmp = getenv("TMPDIR");
-    if (!tmp || !*tmp) tmp = "/tmp";
-    char *templ = join(tmp, "fmurun-ssp-XXXXXX");
-    if (!templ) {
-        fr_error_set(err, "out of memory");
+    char tmp[PORT_PATH_MAX];
+    if (port_make_temp_dir("fmurun-ssp-", tmp, sizeof tmp) != 0) {
+        fr_error_set(err, "cannot create a temporary folder: %s", strerror(errno));
         return -1;
     }
-    if (!mkdtemp(templ)) {
-        fr_error_set(err, "cannot create a temporary folder in '%s': %s", tmp, strerror(errno));
-        free(templ);
-        return -1;
-    }
-    p->tmp_root = realpath(templ, NULL);
+    p->tmp_root = strdup(tmp);
     if (!p->tmp_root) {
-        fr_error_set(err, "cannot resolve '%s': %s", templ, strerror(errno));
-        fr_remove_tree(templ);
-        free(templ);
+        fr_error_set(err, "out of memory");
+        fr_remove_tree(tmp);
         return -1;
     }
-    free(templ);
     if (fr_zip_extract(path, p->tmp_root, limits, err) != 0) {
         fr_error_prefix(err, "%s: ", path);
         fr_ssp_close(p);

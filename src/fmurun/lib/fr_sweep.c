@@ -5,15 +5,11 @@
 #include "fr_sweep.h"
 
 #include <errno.h>
-#include <pthread.h>
 #include <stdatomic.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
 
 #include "fr_csv.h"
 #include "fr_input.h"
@@ -21,6 +17,7 @@
 #include "fr_output.h"
 #include "fr_table.h"
 #include "fr_values.h"
+#include "port.h"
 
 typedef struct row_result {
     bool ran;
@@ -56,16 +53,11 @@ fr_sweep_options fr_sweep_defaults(void)
 
 unsigned fr_sweep_default_jobs(void)
 {
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1u : n > FR_SWEEP_MAX_JOBS ? FR_SWEEP_MAX_JOBS : (unsigned)n;
+    unsigned n = port_cpu_count();
+    return n > FR_SWEEP_MAX_JOBS ? FR_SWEEP_MAX_JOBS : n;
 }
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+static double now(void) { return port_seconds(); }
 
 /* mkdir -p. */
 static int make_dirs(const char *path, fr_error *err)
@@ -76,11 +68,13 @@ static int make_dirs(const char *path, fr_error *err)
         return -1;
     }
     for (char *s = p + 1;; s++) {
-        if (*s != '/' && *s != '\0') continue;
+        if (!port_is_sep(*s) && *s != '\0') continue;
         char c = *s;
         *s = '\0';
-        if (mkdir(p, 0777) != 0 && errno != EEXIST) {
-            fr_error_set(err, "cannot create the output folder '%s': %s", p, strerror(errno));
+        /* a drive ("C:") or share cannot be made, but is there */
+        int made = port_mkdir(p), why = errno;
+        if (made != 0 && port_file_kind(p, 0) != PORT_DIR) {
+            fr_error_set(err, "cannot create the output folder '%s': %s", p, strerror(why));
             free(p);
             return -1;
         }
@@ -88,8 +82,7 @@ static int make_dirs(const char *path, fr_error *err)
         if (!c) break;
     }
     free(p);
-    struct stat st;
-    if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    if (port_file_kind(path, 0) != PORT_DIR) {
         fr_error_set(err, "the output folder '%s' is not a folder", path);
         return -1;
     }
@@ -206,7 +199,7 @@ static int buf_push(buf *b, char c)
  * the file has no data row of 1 + n_vars fields. Quoted fields may hold line ends. */
 static char *final_values(const char *path, size_t n_vars)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = port_fopen(path, "rb");
     if (!f) return NULL;
     buf cur = {0}, last = {0};
     size_t records = 0;
@@ -242,17 +235,15 @@ static char *final_values(const char *path, size_t n_vars)
     char *result = NULL;
     fr_csv_row row = {0};
     if (!oom && records >= 2 && fr_csv_split(last.p, &row) == 0 && row.n == n_vars + 1) {
-        size_t size = 0;
-        FILE *m = open_memstream(&result, &size);
-        if (m) {
+        size_t size = 1;
+        for (size_t c = 1; c < row.n; c++) size += 2 * strlen(row.fields[c]) + 3;
+        if ((result = malloc(size))) {
+            size_t used = 0;
             for (size_t c = 1; c < row.n; c++) {
-                if (c > 1) fputc(',', m);
-                fr_csv_write_field(m, row.fields[c]);
+                if (c > 1) result[used++] = ',';
+                used += fr_csv_format_field(result + used, row.fields[c]);
             }
-            if (fclose(m) != 0) {
-                free(result);
-                result = NULL;
-            }
+            result[used] = '\0';
         }
     }
     fr_csv_row_free(&row);
@@ -272,7 +263,8 @@ static void run_row(sweep *s, size_t r, const char **sets)
     snprintf(prefix, sizeof prefix, "[run_%zu] ", number);
     fr_error err;
     fr_error_clear(&err);
-    FILE *log = path && name ? fr_linelog_open(&s->log, prefix, &err) : NULL;
+    fr_linelog_stream *ls = path && name ? fr_linelog_open(&s->log, prefix, &err) : NULL;
+    FILE *log = ls ? fr_linelog_file(ls) : NULL;
     res->ran = true;
     if (!log) {
         res->code = FR_EXIT_SIM_FAILED;
@@ -299,13 +291,13 @@ static void run_row(sweep *s, size_t r, const char **sets)
         fprintf(log, "fmurun: %s\n", err.msg);
         res->message = strdup(err.msg);
     }
-    fclose(log);
+    fr_linelog_close(ls);
     if (rr.rows > 0) res->values = final_values(path, s->n_vars);
     free(path);
     free(name);
 }
 
-static void *worker(void *arg)
+static void worker(void *arg)
 {
     sweep *s = arg;
     const char **sets = calloc(s->n_base + s->table->n_cols + 1, sizeof *sets);
@@ -323,7 +315,6 @@ static void *worker(void *arg)
         run_row(s, r, sets);
     }
     free(sets);
-    return NULL;
 }
 
 static int write_summary(const sweep *s, const fr_variable *const *cols, fr_error *err)
@@ -335,7 +326,7 @@ static int write_summary(const sweep *s, const fr_variable *const *cols, fr_erro
         return -1;
     }
     snprintf(path, plen, "%s/summary.csv", s->dir);
-    FILE *f = fopen(path, "w");
+    FILE *f = port_fopen(path, "wb");
     if (!f) {
         fr_error_set(err, "cannot create '%s': %s", path, strerror(errno));
         free(path);
@@ -463,19 +454,15 @@ int fr_sweep_model(fr_model *m, const fr_sweep_options *opt, fr_sweep_result *re
     atomic_init(&s.next, first);
 
     double t0 = now();
-    pthread_t threads[FR_SWEEP_MAX_JOBS];
-    unsigned started = 0;
-    for (unsigned j = 0; j < jobs; j++) {
-        int rc = pthread_create(&threads[j], NULL, worker, &s);
-        if (rc != 0) {
-            fr_linelog_printf(&s.log, "fmurun: could not start worker thread %u of %u (%s); using %u", j + 1, jobs,
-                              strerror(rc), started);
-            break;
-        }
-        started++;
+    void *args[FR_SWEEP_MAX_JOBS];
+    for (unsigned j = 0; j < jobs; j++) args[j] = &s;
+    unsigned started = jobs;
+    if (port_run_threads((int)jobs, worker, args) != 0) {
+        /* the threads that did start have taken rows from the queue; this one takes the rest */
+        fr_linelog_printf(&s.log, "fmurun: could not start all %u worker threads; the rows left run here", jobs);
+        worker(&s);
+        started = 1;
     }
-    if (started == 0) worker(&s); /* no thread at all: this one does the work */
-    for (unsigned j = 0; j < started; j++) pthread_join(threads[j], NULL);
     res->wall = now() - t0;
     res->jobs = started ? started : 1;
     res->rows = end - first;

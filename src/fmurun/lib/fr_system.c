@@ -14,6 +14,7 @@
 #include "fr_model.h"
 #include "fr_ssp.h"
 #include "fr_values.h"
+#include "port.h"
 
 enum { NT = 3 }; /* the base types a system moves: Real, Integer, Boolean */
 
@@ -882,7 +883,7 @@ int fr_system_run_path(const char *path, const fr_system_options *opt, fr_run_re
     if (!o->output_path || strcmp(o->output_path, "-") == 0) {
         S.out = stdout;
         S.out_is_stdout = true;
-    } else if (!(S.out = fopen(o->output_path, "w"))) {
+    } else if (!(S.out = port_fopen(o->output_path, "wb"))) {
         fr_error_set(err, "cannot create output file '%s': %s", o->output_path, strerror(errno));
         goto done;
     }

@@ -10,6 +10,7 @@
 
 #include "fr_csv.h"
 #include "fr_values.h"
+#include "port.h"
 
 static bool blank(char c) { return c == ' ' || c == '\t'; }
 
@@ -135,7 +136,7 @@ static int grow_rows(fr_table *t, size_t *cap)
 int fr_table_load(const char *path, const fr_model_description *md, fr_table *t, fr_error *err)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "r");
+    FILE *f = port_fopen(path, "rb");
     if (!f) {
         fr_error_set(err, "cannot open the sweep table '%s': %s", path, strerror(errno));
         return -1;
@@ -146,7 +147,7 @@ int fr_table_load(const char *path, const fr_model_description *md, fr_table *t,
     int rc = -1;
     ssize_t got;
     errno = 0;
-    while ((got = getline(&line, &line_cap, f)) >= 0) {
+    while ((got = port_getline(&line, &line_cap, f)) >= 0) {
         lineno++;
         size_t len = (size_t)got;
         while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = '\0';
