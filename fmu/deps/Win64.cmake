@@ -4,7 +4,9 @@
 # and libxml2 from the same Debian source packages, links them statically and writes each
 # DLL straight into the FMU tree, so fmuzip packs both platforms into one .fmu. The DLLs are
 # given the identity files (GUID) this build generates: one modelDescription.xml, one GUID
-# for both binaries, which covers the inputs of both builds (AUV_WIN64_IDENTITY).
+# for both binaries, which covers the inputs of both builds (AUV_WIN64_IDENTITY). The same
+# sub-build makes the Windows host, build/win64/bin/fmurun.exe (with zlib and minizip from
+# their Debian source packages), and the Windows test programs.
 #
 #   -DAUV_WIN64=OFF   linux64 binaries only (default where x86_64-w64-mingw32-gcc is missing)
 find_program(AUV_MINGW_CC NAMES x86_64-w64-mingw32-gcc-posix x86_64-w64-mingw32-gcc)
@@ -71,7 +73,7 @@ function(auv_win64_subbuild)
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""
     BUILD_BYPRODUCTS ${_dlls} ${AUV_WIN64_ROOT}/bin/fmu_loadrun.exe ${AUV_WIN64_ROOT}/bin/libm_ulps.exe
-                     ${AUV_WIN64_ROOT}/bin/fmu_port_check.exe
+                     ${AUV_WIN64_ROOT}/bin/fmu_port_check.exe ${AUV_WIN64_ROOT}/bin/fmurun.exe
     DEPENDS ${_ids}
     USES_TERMINAL_CONFIGURE OFF)
 endfunction()

@@ -48,3 +48,18 @@ add_test(NAME portable.wine_fmu
                  "${_win64_bin}" wine ${CMAKE_CURRENT_BINARY_DIR}/port_win64)
 set_tests_properties(fmu.port_checks portable.wine_fmu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 set_tests_properties(portable.wine_fmu PROPERTIES LABELS "portable;wine" RESOURCE_LOCK wine)
+
+# portable.wine_fmurun: the win64 fmurun.exe under Wine (the default manoeuvre, CRLF files
+# in a non-ASCII folder, bad input) against the linux64 fmurun; portable.fmurun_pe: what
+# fmurun.exe imports (no Wine needed).
+add_test(NAME portable.wine_fmurun
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_wine_fmurun.sh ${AUV_FMU_ROOT} $<TARGET_FILE:fmurun>
+                 "${_win64_bin}" ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/wine_fmurun -- ${AUV_DEMO_ARGS})
+set_tests_properties(portable.wine_fmurun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                     LABELS "portable;wine" RESOURCE_LOCK wine)
+if(AUV_WIN64)
+  find_program(AUV_MINGW_OBJDUMP x86_64-w64-mingw32-objdump)
+  add_test(NAME portable.fmurun_pe COMMAND ${CMAKE_COMMAND} -DEXE=${_win64_bin}/fmurun.exe
+           -DOBJDUMP=${AUV_MINGW_OBJDUMP} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exe_pe.cmake)
+  set_tests_properties(portable.fmurun_pe PROPERTIES LABELS portable)
+endif()

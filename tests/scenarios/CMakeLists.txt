@@ -59,11 +59,13 @@ set_tests_properties(scenario.remus_turn_starboard PROPERTIES FIXTURES_REQUIRED 
 # change depth to 8 m, in the SSP system vehicle + autopilot (fmu/ssp).
 set(DEMO_DIR ${CMAKE_BINARY_DIR}/demo)
 set(DEMO_VARS vehicle.x,vehicle.y,vehicle.z,vehicle.phi,vehicle.theta,vehicle.psi,vehicle.u,vehicle.v,vehicle.w,vehicle.p,vehicle.q,vehicle.r,vehicle.U,vehicle.delta_r_actual,vehicle.delta_s_actual,vehicle.n,autopilot.delta_r,autopilot.delta_s)
+# The manoeuvre's options, also for portable.wine_fmurun (the same run by fmurun.exe).
+set(AUV_DEMO_ARGS --stop 60 --set vehicle.z0=2 --set autopilot.depth_cmd=8 --set autopilot.heading_cmd=180deg
+    --output-vars ${DEMO_VARS} CACHE INTERNAL "fmurun options of the default manoeuvre (target demo)")
 add_custom_target(demo
   COMMAND ${CMAKE_COMMAND} -E make_directory ${DEMO_DIR}
   COMMAND $<TARGET_FILE:fmurun> --system ${CMAKE_BINARY_DIR}/fmu/REMUS100_autopilot.ssp
-          --stop 60 --set vehicle.z0=2 --set autopilot.depth_cmd=8 --set autopilot.heading_cmd=180deg
-          --output-vars ${DEMO_VARS}
+          ${AUV_DEMO_ARGS}
           --output ${DEMO_DIR}/remus100_manoeuvre.csv --plot ${DEMO_DIR}/remus100_manoeuvre.png
   COMMAND ${CMAKE_COMMAND} -E echo "REMUS 100 manoeuvre (turn to 180 deg, 2 m -> 8 m depth, autopilot):"
   COMMAND ${CMAKE_COMMAND} -E echo "  CSV:  ${DEMO_DIR}/remus100_manoeuvre.csv"

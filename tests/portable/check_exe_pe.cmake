@@ -1,0 +1,26 @@
+# portable.fmurun_pe: fmurun.exe imports only Windows system DLLs (KERNEL32, the C runtime
+# msvcrt, SHELL32 for the UTF-16 command line): zlib, minizip, libxml2, libgcc and
+# winpthreads are linked in statically, so the .exe runs on its own.
+# Run as: cmake -DEXE=<build>/win64/bin/fmurun.exe -DOBJDUMP=x86_64-w64-mingw32-objdump -P check_exe_pe.cmake
+if(NOT EXISTS "${EXE}")
+  message(FATAL_ERROR "${EXE} was not built")
+endif()
+execute_process(COMMAND ${OBJDUMP} -p ${EXE} OUTPUT_VARIABLE pe RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${OBJDUMP} -p failed on ${EXE}")
+endif()
+string(REGEX MATCHALL "DLL Name: [^\n]+" imports "${pe}")
+set(names "")
+foreach(imp ${imports})
+  string(REPLACE "DLL Name: " "" imp "${imp}")
+  string(STRIP "${imp}" imp)
+  string(TOLOWER "${imp}" lower)
+  if(NOT lower MATCHES "^(kernel32|msvcrt|shell32)\\.dll$")
+    message(FATAL_ERROR "${EXE} imports ${imp} (allowed: KERNEL32.dll, msvcrt.dll, SHELL32.dll)")
+  endif()
+  list(APPEND names ${imp})
+endforeach()
+if(NOT names)
+  message(FATAL_ERROR "${EXE}: no import table found in objdump's output")
+endif()
+message(STATUS "${EXE} imports only ${names}")

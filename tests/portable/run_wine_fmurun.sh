@@ -1,0 +1,161 @@
+#!/usr/bin/env bash
+# portable.wine_fmurun: the win64 fmurun.exe under Wine against the linux64 fmurun.
+#   1. The default manoeuvre (the README's first command, target demo: REMUS 100 + Autopilot
+#      SSP, options DEMO_ARGS): fmurun.exe runs the .ssp (its FMUs' binaries/win64 DLLs) from
+#      a folder with a space and non-ASCII letters; its CSV is compared column by column with
+#      the linux64 fmurun's CSV of the same run.
+#   2. REMUS100 unpacked in that folder, a CRLF input CSV beside it and a CRLF coefficient file
+#      in its resources/: compared with the linux64 run of the same FMU with the LF files.
+#   3. Bad input (a missing FMU, a bad input cell, --plot without gnuplot): the same message
+#      and exit status as fmurun on linux64 (--plot: the Windows wording, exit 2).
+#   run_wine_fmurun.sh FMU_ROOT FMURUN WIN64_BIN SOURCE_DIR WORKDIR -- DEMO_ARGS...
+# Exit 77 (ctest: skipped, with the reason) without Wine or without the win64 build; in CI
+# (CI=true) a missing Wine fails (wine.sh).
+set -euo pipefail
+fmu_root=$1 fmurun=$2 win64_bin=$3 src=$4 work=$5
+shift 5
+[ "${1:-}" = "--" ] && shift
+demo_args=("$@")
+exe=$win64_bin/fmurun.exe
+skip() { echo "SKIP: $*"; exit 77; }
+[ -n "$win64_bin" ] && [ -f "$exe" ] || skip "this build has no win64 fmurun.exe (AUV_WIN64 is OFF: no x86_64-w64-mingw32-gcc, or a sanitizer build)"
+. "$(dirname "$0")/wine.sh"
+status=0
+fail() { echo "FAIL: $*"; status=1; }
+winpath() { "$wine" winepath -w "$1" 2> /dev/null; }
+win() { "$wine" "$exe" "$@"; }
+
+# Tolerances (differences relative to max(|value|, 1), per column over all rows). The two
+# builds differ only in the C library's math functions (1-2 ULP per call, measured by
+# portable.wine); fmurun's own arithmetic, CSV parsing and printing (mingw-w64's C99 printf
+# and strtod) are the same.
+# - The manoeuvre agrees to 2e-13 up to t = 50 s (measured 1.7e-13 at the default rtol,
+#   1.9e-13 at rtol 1e-10): tol_early = 1e-11. After about 53 s the turn is complete, the depth loop
+#   saturates the stern plane, and the open-loop unstable REMUS 100 amplifies any last-bit
+#   difference: on linux64 alone a start depth 1 ULP off (z0 = 2 -+ 2.2e-16) moves the end of
+#   the run by 1.9e-6 (default rtol) and 2.1e-6 (rtol 1e-10). Measured win64 against linux64:
+#   2.6e-6 (default rtol) and 7.3e-7 (rtol 1e-10), both in the last 7 s. tol_demo = 1e-5,
+#   five times that sensitivity, for the whole run.
+# - REMUS100 open loop with the CRLF files at rtol 1e-10: measured 4.3e-16; tol_tight = 1e-7
+#   (ten times atol 1e-8, the bound a flipped CVODE step decision stays within, as in
+#   portable.wine).
+tol_early=1e-11
+t_early=50
+tol_demo=1e-5
+tol_tight=1e-7
+
+# compare_csv WHAT WINDOWS.csv LINUX.csv TOL [T TOL_T]: same header and rows; every column
+# within TOL, and within TOL_T in the rows up to time T.
+compare_csv() {
+  local what=$1 a=$2 b=$3 tol=$4 t_split=${5:--1} tol_split=${6:-0} out
+  if [ "$(head -n 1 "$a")" != "$(head -n 1 "$b")" ]; then
+    fail "$what: the headers differ: $(head -n 1 "$a") / $(head -n 1 "$b")"; return
+  fi
+  if [ "$(wc -l < "$a")" != "$(wc -l < "$b")" ]; then
+    fail "$what: win64 gives $(($(wc -l < "$a") - 1)) rows, linux64 $(($(wc -l < "$b") - 1))"; return
+  fi
+  if grep -q $'\r' "$a"; then fail "$what: fmurun.exe wrote CR LF line ends (LF expected)"; return; fi
+  if cmp -s "$a" "$b"; then echo "$what: $(($(wc -l < "$b") - 1)) rows, bit-identical"; return; fi
+  if ! out=$(paste -d, "$a" "$b" | awk -F, -v tol="$tol" -v ts="$t_split" -v tols="$tol_split" '
+      NR == 1 { n = NF / 2; for (i = 1; i <= n; i++) name[i] = $i; next }
+      { for (i = 1; i <= n; i++) { x = $i; y = $(i + n); d = x - y; if (d < 0) d = -d
+          s = (x < 0 ? -x : x); if (s < 1) s = 1; if (d / s > m[i]) m[i] = d / s
+          if ($1 <= ts && d / s > early) early = d / s } }
+      END { worst = 0
+        for (i = 1; i <= n; i++) { if (m[i] > worst) worst = m[i]
+          if (m[i] > 0) printf "  %-24s %.3g\n", name[i], m[i] }
+        if (ts >= 0) printf "  up to t = %s s: largest %.3g (<= %s)\n", ts, early, tols
+        printf "largest %.3g\n", worst; exit (worst > tol || (ts >= 0 && early > tols)) }'); then
+    echo "$out"; fail "$what: differs between win64 and linux64 above $tol (or above $tol_split up to t = $t_split s)"; return
+  fi
+  echo "$what: $(($(wc -l < "$b") - 1)) rows; columns that differ (relative):"
+  echo "$out" | sed '$d'
+  echo "  $(echo "$out" | tail -n 1) (<= $tol)"
+}
+
+dir="$work/Läufe (test ä ø)"
+rm -rf "$dir" "$work/linux" && mkdir -p "$dir" "$work/linux"
+
+# 1. The default manoeuvre, as the README runs it and once more at rtol 1e-10.
+[ -f "$fmu_root/REMUS100_autopilot.ssp" ] || { echo "FAIL: $fmu_root/REMUS100_autopilot.ssp not built"; exit 1; }
+cp "$fmu_root/REMUS100_autopilot.ssp" "$dir/REMUS100 autopilot.ssp"
+# manoeuvre NAME TOL [OPTIONS...]: the run by fmurun.exe and by fmurun, compared.
+manoeuvre() {
+  local name=$1 tol=$2
+  shift 2
+  if ! win --system "$(winpath "$dir/REMUS100 autopilot.ssp")" "${demo_args[@]}" "$@" \
+      --output "$(winpath "$dir/$name.csv")" > "$work/$name.win.out" 2>&1; then
+    cat "$work/$name.win.out"; fail "$name: does not run under Wine"
+  elif ! "$fmurun" --system "$fmu_root/REMUS100_autopilot.ssp" "${demo_args[@]}" "$@" \
+      --output "$work/linux/$name.csv" > "$work/$name.linux.out" 2>&1; then
+    cat "$work/$name.linux.out"; fail "$name: does not run on linux64"
+  else
+    compare_csv "$name (REMUS100 + Autopilot SSP${*:+, $*})" "$dir/$name.csv" "$work/linux/$name.csv" "$tol" \
+      "$t_early" "$tol_early"
+  fi
+}
+manoeuvre "default manoeuvre" "$tol_demo"
+manoeuvre "default manoeuvre, rtol 1e-10" "$tol_demo" --tolerance 1e-10
+
+# 2. CRLF input and coefficient file, an unpacked FMU in the non-ASCII folder.
+mkdir -p "$dir/REMUS100" "$work/linux/REMUS100"
+(cd "$dir/REMUS100" && cmake -E tar xf "$fmu_root/REMUS100.fmu")
+(cd "$work/linux/REMUS100" && cmake -E tar xf "$fmu_root/REMUS100.fmu")
+sed 's/$/\r/' "$src/tests/scenarios/remus100_manoeuvre_in.csv" > "$dir/fins (CRLF).csv"
+sed 's/$/\r/' "$src/resources/remus100.xml" > "$dir/REMUS100/resources/remus100 crlf.xml"
+cp "$src/tests/scenarios/remus100_manoeuvre_in.csv" "$work/linux/fins.csv"
+cp "$src/resources/remus100.xml" "$work/linux/REMUS100/resources/remus100 crlf.xml"
+grep -q $'\r' "$dir/fins (CRLF).csv" || { echo "FAIL: the CRLF input was not made"; exit 1; }
+run_args=(--stop 60 --step 0.1 --tolerance 1e-10 --set trim_speed=1.54 --set z0=5
+          --set "coefficient_file=remus100 crlf.xml")
+if ! win "${run_args[@]}" --input "$(winpath "$dir/fins (CRLF).csv")" --output "$(winpath "$dir/crlf.csv")" \
+    "$(winpath "$dir/REMUS100")" > "$work/crlf.win.out" 2>&1; then
+  cat "$work/crlf.win.out"; fail "the CRLF run does not run under Wine"
+elif ! "$fmurun" "${run_args[@]}" --input "$work/linux/fins.csv" --output "$work/linux/crlf.csv" \
+    "$work/linux/REMUS100" > "$work/crlf.linux.out" 2>&1; then
+  cat "$work/crlf.linux.out"; fail "the LF run does not run on linux64"
+else
+  compare_csv "REMUS100, CRLF input and coefficient file" "$dir/crlf.csv" "$work/linux/crlf.csv" "$tol_tight"
+fi
+
+# 3. Bad input: message (CR LF of the Windows console stripped) and exit status as on linux64.
+printf 'time,delta_r\r\n0,0\r\n1,abc\r\n' > "$dir/bad input.csv"
+cp "$dir/bad input.csv" "$work/linux/bad input.csv"
+cp "$fmu_root/REMUS100.fmu" "$dir/REMUS100.fmu"
+cp "$fmu_root/REMUS100.fmu" "$work/linux/REMUS100.fmu"
+same_error() {
+  local what=$1 want=$2 wrc lrc
+  shift 2
+  set +e
+  (cd "$dir" && win "$@" > /dev/null 2> "$work/err.win")
+  wrc=$?
+  (cd "$work/linux" && "$fmurun" "$@" > /dev/null 2> "$work/err.linux")
+  lrc=$?
+  set -e
+  tr -d '\r' < "$work/err.win" > "$work/err.win.lf"
+  if [ "$wrc" != "$want" ] || [ "$lrc" != "$want" ]; then
+    fail "$what: exit status win64 $wrc, linux64 $lrc (expected $want)"
+  elif ! cmp -s "$work/err.win.lf" "$work/err.linux"; then
+    fail "$what: the messages differ:"; diff "$work/err.win.lf" "$work/err.linux" || true
+  else
+    echo "$what: exit $want on both, the same message: $(head -n 1 "$work/err.linux")"
+  fi
+}
+same_error "missing FMU" 3 --stop 1 "no such.fmu"
+same_error "bad input cell" 3 --stop 2 --input "bad input.csv" REMUS100.fmu
+
+# --plot: without gnuplot on PATH fmurun.exe says how to get it and runs nothing (exit 2).
+set +e
+(cd "$dir" && PATH=/usr/bin:/bin WINEPATH= win --stop 1 --output p.csv --plot p.png REMUS100.fmu \
+  > /dev/null 2> "$work/plot.err")
+rc=$?
+set -e
+if [ "$rc" != 2 ] || ! grep -q 'gnuplot is not on PATH (install gnuplot for Windows' "$work/plot.err"; then
+  cat "$work/plot.err"; fail "--plot without gnuplot: exit $rc (expected 2 and the Windows message)"
+elif [ -e "$dir/p.csv" ]; then
+  fail "--plot without gnuplot ran the FMU anyway"
+else
+  echo "--plot without gnuplot: exit 2, $(tr -d '\r' < "$work/plot.err")"
+fi
+[ "$status" = 0 ] && echo "PASS"
+exit "$status"
