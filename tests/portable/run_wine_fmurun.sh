@@ -118,6 +118,26 @@ else
   compare_csv "REMUS100, CRLF input and coefficient file" "$dir/crlf.csv" "$work/linux/crlf.csv" "$tol_tight"
 fi
 
+# 2b. A sweep in Windows threads into a non-ASCII folder: the rows as on linux64, and every
+# log line of a run whole and prefixed (the line streams of port_line_open).
+printf 'delta_r [deg],trim_speed\r\n5,1.5\r\n10,1.5\r\n-5,1.4\r\n' > "$dir/table.csv"
+# 2 s: the open-loop REMUS 100 turns grow a last-bit difference to 1e-6 by 5 s
+sweep_args=(--jobs 2 --stop 2 --tolerance 1e-10 --no-timing --fmu-logging)
+if ! win --sweep "$(winpath "$dir/table.csv")" "${sweep_args[@]}" --output-dir "$(winpath "$dir/sweep ä")" \
+    "$(winpath "$dir/REMUS100")" > /dev/null 2> "$work/sweep.win.err"; then
+  tail -n 5 "$work/sweep.win.err"; fail "the sweep does not run under Wine"
+elif ! "$fmurun" --sweep "$dir/table.csv" "${sweep_args[@]}" --output-dir "$work/linux/sweep" \
+    "$work/linux/REMUS100" > /dev/null 2> "$work/sweep.linux.err"; then
+  tail -n 5 "$work/sweep.linux.err"; fail "the sweep does not run on linux64"
+else
+  for r in 1 2 3; do
+    compare_csv "sweep row $r" "$dir/sweep ä/run_$r.csv" "$work/linux/sweep/run_$r.csv" "$tol_tight"
+  done
+  bad=$(tr -d '\r' < "$work/sweep.win.err" | grep -Ev '^\[run_[123]\] |^fmurun: 3 runs: 3 ok' | head -n 3 || true)
+  [ -z "$bad" ] || fail "sweep log lines without their run's prefix: $bad"
+  grep -q 'fmurun: 3 runs: 3 ok, 0 failed' "$work/sweep.win.err" || fail "the sweep's last line is missing"
+fi
+
 # 3. Bad input: message (CR LF of the Windows console stripped) and exit status as on linux64.
 printf 'time,delta_r\r\n0,0\r\n1,abc\r\n' > "$dir/bad input.csv"
 cp "$dir/bad input.csv" "$work/linux/bad input.csv"
@@ -143,6 +163,15 @@ same_error() {
 }
 same_error "missing FMU" 3 --stop 1 "no such.fmu"
 same_error "bad input cell" 3 --stop 2 --input "bad input.csv" REMUS100.fmu
+# The hostile and broken archives of the fuzz corpus (traversal, links, bombs, bad CRC, ...).
+cp -r "$src/tests/fuzz/corpus/zip" "$dir/zips"
+cp -r "$src/tests/fuzz/corpus/zip" "$work/linux/zips"
+for z in "$dir"/zips/*.zip; do
+  same_error "zip corpus $(basename "$z")" 3 --stop 0.1 "zips/$(basename "$z")"
+done
+# Every temporary folder fmurun.exe made is gone (%TEMP% of the Wine prefix).
+left=$(find "$WINEPREFIX/drive_c" -maxdepth 8 -name 'fmurun-*' 2> /dev/null | head -n 3)
+[ -z "$left" ] || fail "fmurun.exe left temporary folders: $left"
 
 # --plot: without gnuplot on PATH fmurun.exe says how to get it and runs nothing (exit 2).
 set +e
