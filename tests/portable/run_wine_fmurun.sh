@@ -97,6 +97,28 @@ manoeuvre() {
 manoeuvre "default manoeuvre" "$tol_demo"
 manoeuvre "default manoeuvre, rtol 1e-10" "$tol_demo" --tolerance 1e-10
 
+# 1b. The same system as an unpacked SystemStructure.ssd whose sources are Windows spellings:
+# the vehicle a file:///Z:/... URI (percent-encoded), the autopilot a drive path Z:/...; the
+# first 20 s against the linux64 run of the .ssp.
+mkdir -p "$dir/system"
+cp "$fmu_root/REMUS100.fmu" "$fmu_root/Autopilot.fmu" "$dir/"
+vehicle_uri="file:///$(winpath "$dir/REMUS100.fmu" | tr '\\' / | sed 's/ /%20/g; s/(/%28/g; s/)/%29/g')"
+autopilot_path=$(winpath "$dir/Autopilot.fmu" | tr '\\' /)
+sed -e "s|source=\"resources/REMUS100.fmu\"|source=\"$vehicle_uri\"|" \
+    -e "s|source=\"resources/Autopilot.fmu\"|source=\"$autopilot_path\"|" \
+    "$src/fmu/ssp/SystemStructure.ssd" > "$dir/system/SystemStructure.ssd"
+grep -q "$vehicle_uri" "$dir/system/SystemStructure.ssd" || { echo "FAIL: the .ssd was not rewritten"; exit 1; }
+if ! win --system "$(winpath "$dir/system/SystemStructure.ssd")" "${demo_args[@]}" --stop 20 \
+    --output "$(winpath "$dir/ssd.csv")" > "$work/ssd.win.out" 2>&1; then
+  cat "$work/ssd.win.out"; fail "the .ssd with Windows sources does not run under Wine"
+elif ! "$fmurun" --system "$fmu_root/REMUS100_autopilot.ssp" "${demo_args[@]}" --stop 20 \
+    --output "$work/linux/ssd.csv" > "$work/ssd.linux.out" 2>&1; then
+  cat "$work/ssd.linux.out"; fail "the manoeuvre to 20 s does not run on linux64"
+else
+  compare_csv "SystemStructure.ssd, sources file:///Z:/... and Z:/... (20 s)" "$dir/ssd.csv" "$work/linux/ssd.csv" \
+    "$tol_early"
+fi
+
 # 2. CRLF input and coefficient file, an unpacked FMU in the non-ASCII folder.
 mkdir -p "$dir/REMUS100" "$work/linux/REMUS100"
 (cd "$dir/REMUS100" && cmake -E tar xf "$fmu_root/REMUS100.fmu")

@@ -294,6 +294,8 @@ static int resolve(ctx *c, const xmlNode *n, const char *src, char **out)
                 free(dec);
                 return fail(c, n, "source \"%s\" is not an absolute file: URI", src);
             }
+            /* file:///C:/x is the Windows path C:/x */
+            if (PORT_WINDOWS && p[1] && p[2] == ':') p++;
             absolute = true;
         } else {
             int rc = c->res->confined
@@ -303,7 +305,7 @@ static int resolve(ctx *c, const xmlNode *n, const char *src, char **out)
             free(dec);
             return rc;
         }
-    } else if (p[0] == '/') {
+    } else if (p[0] == '/' || (PORT_WINDOWS && sl == 1 && p[1] == ':')) { /* "/x", or "C:/x" on Windows */
         if (c->res->confined) {
             free(dec);
             return fail(c, n, "source \"%s\" is an absolute path; inside an .ssp a source must be a relative path "
