@@ -132,6 +132,9 @@ FILE *port_dir_create(port_dir *d, const char *name);
 /* Closes d (NULL is fine). */
 void port_dir_close(port_dir *d);
 
+/* Writes f's bytes as they are (Windows: no LF -> CR LF; a no-op elsewhere); 0 or -1. */
+int port_binary_stream(FILE *f);
+
 /* True if an executable prog is found on PATH (on Windows also as prog.exe). */
 int port_on_path(const char *prog);
 

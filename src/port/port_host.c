@@ -448,6 +448,12 @@ void port_dir_close(port_dir *d)
     free(d);
 }
 
+int port_binary_stream(FILE *f)
+{
+    fflush(f);
+    return _setmode(_fileno(f), _O_BINARY) == -1 ? -1 : 0;
+}
+
 int port_on_path(const char *prog)
 {
     wchar_t *w = widen_extra(prog, 0);
@@ -722,6 +728,12 @@ void port_dir_close(port_dir *d)
     if (!d) return;
     close(d->fd);
     free(d);
+}
+
+int port_binary_stream(FILE *f)
+{
+    (void)f;
+    return 0;
 }
 
 int port_on_path(const char *prog)

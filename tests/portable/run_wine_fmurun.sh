@@ -140,6 +140,12 @@ else
   compare_csv "REMUS100, CRLF input and coefficient file" "$dir/crlf.csv" "$work/linux/crlf.csv" "$tol_tight"
 fi
 
+# The CSV on standard output has LF line ends too, the same bytes as --output writes.
+(cd "$dir" && win --stop 1 --tolerance 1e-10 REMUS100 > stdout.csv 2> /dev/null) || fail "fmurun.exe with the CSV on stdout failed"
+(cd "$dir" && win --stop 1 --tolerance 1e-10 --output stdout_file.csv REMUS100 2> /dev/null) || fail "fmurun.exe --output failed"
+cmp -s "$dir/stdout.csv" "$dir/stdout_file.csv" && echo "CSV on stdout: the bytes of --output (LF line ends)" ||
+  fail "the CSV on stdout differs from --output's file (CR LF?)"
+
 # 2b. A sweep in Windows threads into a non-ASCII folder: the rows as on linux64, and every
 # log line of a run whole and prefixed (the line streams of port_line_open).
 printf 'delta_r [deg],trim_speed\r\n5,1.5\r\n10,1.5\r\n-5,1.4\r\n' > "$dir/table.csv"

@@ -113,6 +113,7 @@ fr_output *fr_output_open(const char *path, const fr_model_description *md, cons
     if (!path || strcmp(path, "-") == 0) {
         o->f = stdout;
         o->is_stdout = true;
+        (void)port_binary_stream(stdout); /* the same LF line ends as a file; else CR LF, still a CSV */
         o->path = strdup("(stdout)");
     } else {
         o->f = port_fopen(path, "wb");

@@ -883,6 +883,7 @@ int fr_system_run_path(const char *path, const fr_system_options *opt, fr_run_re
     if (!o->output_path || strcmp(o->output_path, "-") == 0) {
         S.out = stdout;
         S.out_is_stdout = true;
+        (void)port_binary_stream(stdout); /* the same LF line ends as a file; else CR LF, still a CSV */
     } else if (!(S.out = port_fopen(o->output_path, "wb"))) {
         fr_error_set(err, "cannot create output file '%s': %s", o->output_path, strerror(errno));
         goto done;
