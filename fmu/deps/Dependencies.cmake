@@ -128,7 +128,17 @@ if(_missing AND NOT AUV_DEPS_SOURCES)
   endif()
   _auv_missing_dscs(_missing)
 endif()
-if(_missing)
+set(_missing_fmu ${_missing})
+list(REMOVE_ITEM _missing_fmu ${AUV_DEPS_HOST_PACKAGES})
+if(_missing AND NOT _missing_fmu)
+  string(REPLACE ";" " " _m "${_missing}")
+  message(FATAL_ERROR
+    "deps: the Debian source packages '${_m}' are not in ${_dl}${_why}\n"
+    "The win64 host fmurun.exe is built from Debian 12's source packages zlib and minizip. "
+    "Either fetch them into that folder ('bash fmu/deps/apt-source.sh ${_dl} ${_m}' on a "
+    "machine that reaches a Debian mirror), or configure without -DAUV_DEPS_SOURCES (the "
+    "build downloads them), or with -DAUV_WIN64=OFF (no win64 binaries at all).")
+elseif(_missing)
   string(REPLACE ";" " " _m "${_missing}")
   message(FATAL_ERROR
     "deps: the Debian source packages '${_m}' are not available${_why}\n"

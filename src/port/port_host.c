@@ -267,7 +267,7 @@ int port_make_temp_dir(const char *prefix, char *out, size_t outlen)
     for (int attempt = 0; attempt < 100 && rc != 0; attempt++) {
         seed = seed * 6364136223846793005ull + 1442695040888963407ull;
         wchar_t path[MAX_PATH + 64];
-        _snwprintf(path, sizeof path / sizeof path[0], L"%ls%ls%06llx", tmp, wp, (seed >> 40) & 0xffffffull);
+        _snwprintf(path, sizeof path / sizeof path[0], L"%ls%ls%06lx", tmp, wp, (unsigned long)((seed >> 40) & 0xffffffu));
         path[sizeof path / sizeof path[0] - 1] = L'\0';
         if (CreateDirectoryW(path, NULL)) {
             wchar_t full[32768];
