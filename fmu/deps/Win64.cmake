@@ -76,4 +76,12 @@ function(auv_win64_subbuild)
                      ${AUV_WIN64_ROOT}/bin/fmu_port_check.exe ${AUV_WIN64_ROOT}/bin/fmurun.exe
     DEPENDS ${_ids}
     USES_TERMINAL_CONFIGURE OFF)
+  # fmurun.exe with its plot script in the layout it looks for, one file to copy to Windows.
+  set(_zip ${CMAKE_BINARY_DIR}/fmurun-${PROJECT_VERSION}-win64.zip)
+  add_custom_command(OUTPUT ${_zip}
+    COMMAND ${CMAKE_COMMAND} -E tar cf ${_zip} --format=zip bin/fmurun.exe share/fmurun/plot_run.gp
+    WORKING_DIRECTORY ${AUV_WIN64_ROOT}
+    DEPENDS auv_win64 ${AUV_WIN64_ROOT}/bin/fmurun.exe
+    COMMENT "fmurun-${PROJECT_VERSION}-win64.zip")
+  add_custom_target(fmurun_win64_zip ALL DEPENDS ${_zip})
 endfunction()
