@@ -74,6 +74,7 @@ function(auv_win64_subbuild)
     INSTALL_COMMAND ""
     BUILD_BYPRODUCTS ${_dlls} ${AUV_WIN64_ROOT}/bin/fmu_loadrun.exe ${AUV_WIN64_ROOT}/bin/libm_ulps.exe
                      ${AUV_WIN64_ROOT}/bin/fmu_port_check.exe ${AUV_WIN64_ROOT}/bin/fmurun.exe
+                     ${AUV_WIN64_ROOT}/bin/fake/gnuplot.exe
     DEPENDS ${_ids}
     USES_TERMINAL_CONFIGURE OFF)
   # fmurun.exe with its plot script in the layout it looks for, one file to copy to Windows.

@@ -43,6 +43,12 @@ add_executable(libm_ulps ${CMAKE_SOURCE_DIR}/tests/portable/libm_ulps.c)
 target_link_libraries(libm_ulps PRIVATE auv_port m)
 target_link_options(libm_ulps PRIVATE ${AUV_WIN64_LINK_OPTIONS})
 
+# A stand-in gnuplot.exe for portable.wine_fmurun (what fmurun.exe --plot starts), in bin/fake/.
+add_executable(fake_gnuplot ${CMAKE_SOURCE_DIR}/tests/portable/fake_gnuplot.c)
+target_link_libraries(fake_gnuplot PRIVATE auv_port)
+set_target_properties(fake_gnuplot PROPERTIES OUTPUT_NAME gnuplot RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/fake)
+target_link_options(fake_gnuplot PRIVATE ${AUV_WIN64_LINK_OPTIONS})
+
 # The platform checks of the vehicle FMU (tests/portable/fmu_port_check.c), for Wine.
 add_executable(fmu_port_check ${CMAKE_SOURCE_DIR}/tests/portable/fmu_port_check.c)
 target_include_directories(fmu_port_check PRIVATE ${CMAKE_SOURCE_DIR}/src/fmi)

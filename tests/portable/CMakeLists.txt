@@ -54,7 +54,8 @@ set_tests_properties(portable.wine_fmu PROPERTIES LABELS "portable;wine" RESOURC
 # fmurun.exe imports (no Wine needed).
 add_test(NAME portable.wine_fmurun
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_wine_fmurun.sh ${AUV_FMU_ROOT} $<TARGET_FILE:fmurun>
-                 "${_win64_bin}" ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/wine_fmurun -- ${AUV_DEMO_ARGS})
+                 "${_win64_bin}" ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/wine_fmurun
+                 ${CMAKE_BINARY_DIR}/fmurun-${PROJECT_VERSION}-win64.zip -- ${AUV_DEMO_ARGS})
 set_tests_properties(portable.wine_fmurun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
                      LABELS "portable;wine" RESOURCE_LOCK wine)
 if(AUV_WIN64)

@@ -8,12 +8,14 @@
 #      in its resources/: compared with the linux64 run of the same FMU with the LF files.
 #   3. Bad input (a missing FMU, a bad input cell, --plot without gnuplot): the same message
 #      and exit status as fmurun on linux64 (--plot: the Windows wording, exit 2).
-#   run_wine_fmurun.sh FMU_ROOT FMURUN WIN64_BIN SOURCE_DIR WORKDIR -- DEMO_ARGS...
+#   4. --plot from the unpacked fmurun-<version>-win64.zip with a stand-in gnuplot.exe on
+#      PATH: the arguments gnuplot gets (quoting, the plot script found beside the .exe).
+#   run_wine_fmurun.sh FMU_ROOT FMURUN WIN64_BIN SOURCE_DIR WORKDIR ZIP -- DEMO_ARGS...
 # Exit 77 (ctest: skipped, with the reason) without Wine or without the win64 build; in CI
 # (CI=true) a missing Wine fails (wine.sh).
 set -euo pipefail
-fmu_root=$1 fmurun=$2 win64_bin=$3 src=$4 work=$5
-shift 5
+fmu_root=$1 fmurun=$2 win64_bin=$3 src=$4 work=$5 zip=$6
+shift 6
 [ "${1:-}" = "--" ] && shift
 demo_args=("$@")
 exe=$win64_bin/fmurun.exe
@@ -213,6 +215,27 @@ elif [ -e "$dir/p.csv" ]; then
   fail "--plot without gnuplot ran the FMU anyway"
 else
   echo "--plot without gnuplot: exit 2, $(tr -d '\r' < "$work/plot.err")"
+fi
+# 4. --plot: what fmurun.exe, unpacked from the zip, starts gnuplot with.
+[ -f "$zip" ] || { echo "FAIL: $zip not built"; exit 1; }
+mkdir -p "$dir/fmurun zip"
+(cd "$dir/fmurun zip" && cmake -E tar xf "$zip")
+rm -f "$work/gnuplot.log"
+csv_w=$(winpath "$dir/it's a run.csv") png_w=$(winpath "$dir/plot ä.png")
+if ! (cd "$dir" && WINEPATH=$(winpath "$win64_bin/fake") FAKE_GNUPLOT_LOG=$work/gnuplot.log FMURUN_PLOT_SCRIPT= \
+    "$wine" "$dir/fmurun zip/bin/fmurun.exe" --stop 1 --output "$csv_w" --plot "$png_w" REMUS100.fmu \
+    > /dev/null 2> "$work/plot.err"); then
+  cat "$work/plot.err"; fail "--plot with gnuplot on PATH failed"
+else
+  script_w="$(winpath "$dir/fmurun zip/bin" | tr '\\' /)/../share/fmurun/plot_run.gp"
+  want=$(printf 'gnuplot\n-e\ncsv=%s; png=%s; prefix=%s\n%s' "'${csv_w//\'/\'\'}'" "'$png_w'" "''" "$script_w")
+  got=$(tr -d '\r' < "$work/gnuplot.log" 2> /dev/null || true)
+  got=${got/#*gnuplot.exe/gnuplot} # argv[0] as the child sees it
+  if [ "$got" != "$want" ]; then
+    fail "--plot: gnuplot was started with"; echo "$got"; echo "expected:"; echo "$want"
+  else
+    echo "--plot: gnuplot started with -e \"csv=...; png=...; prefix=''\" and the zip's plot_run.gp, quoted intact"
+  fi
 fi
 [ "$status" = 0 ] && echo "PASS"
 exit "$status"
