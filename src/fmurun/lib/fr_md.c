@@ -3,7 +3,6 @@
  * element in the schema's order, so later parts can rely on earlier ones (units before
  * types before variables). */
 #include "fr_md.h"
-#include "port.h"
 
 #include <errno.h>
 #include <limits.h>
