@@ -99,17 +99,26 @@ manoeuvre() {
 manoeuvre "default manoeuvre" "$tol_demo"
 manoeuvre "default manoeuvre, rtol 1e-10" "$tol_demo" --tolerance 1e-10
 
-# 1b. The same system as an unpacked SystemStructure.ssd whose sources are Windows spellings:
-# the vehicle a file:///Z:/... URI (percent-encoded), the autopilot a drive path Z:/...; the
-# first 20 s against the linux64 run of the .ssp.
+# 1b. The same system as an unpacked SystemStructure.ssd, given by its Windows path, whose
+# sources are Windows spellings: the vehicle a file:///Z:/... URI (percent-encoded), the
+# autopilot relative to the .ssd's folder; the first 20 s against the linux64 run of the .ssp.
+# And once with the autopilot as a drive path Z:/... (it must load and run).
 mkdir -p "$dir/system"
 cp "$fmu_root/REMUS100.fmu" "$fmu_root/Autopilot.fmu" "$dir/"
 vehicle_uri="file:///$(winpath "$dir/REMUS100.fmu" | tr '\\' / | sed 's/ /%20/g; s/(/%28/g; s/)/%29/g')"
 autopilot_path=$(winpath "$dir/Autopilot.fmu" | tr '\\' /)
 sed -e "s|source=\"resources/REMUS100.fmu\"|source=\"$vehicle_uri\"|" \
-    -e "s|source=\"resources/Autopilot.fmu\"|source=\"$autopilot_path\"|" \
+    -e "s|source=\"resources/Autopilot.fmu\"|source=\"../Autopilot.fmu\"|" \
     "$src/fmu/ssp/SystemStructure.ssd" > "$dir/system/SystemStructure.ssd"
 grep -q "$vehicle_uri" "$dir/system/SystemStructure.ssd" || { echo "FAIL: the .ssd was not rewritten"; exit 1; }
+mkdir -p "$dir/system2"
+sed -e "s|source=\"../Autopilot.fmu\"|source=\"$autopilot_path\"|" "$dir/system/SystemStructure.ssd" \
+    > "$dir/system2/SystemStructure.ssd"
+if win --system "$(winpath "$dir/system2/SystemStructure.ssd")" --stop 1 > /dev/null 2> "$work/ssd2.err"; then
+  echo "SystemStructure.ssd with a drive-path source ($autopilot_path): runs"
+else
+  cat "$work/ssd2.err"; fail "an .ssd with a drive-path source does not run"
+fi
 if ! win --system "$(winpath "$dir/system/SystemStructure.ssd")" "${demo_args[@]}" --stop 20 \
     --output "$(winpath "$dir/ssd.csv")" > "$work/ssd.win.out" 2>&1; then
   cat "$work/ssd.win.out"; fail "the .ssd with Windows sources does not run under Wine"
@@ -117,7 +126,7 @@ elif ! "$fmurun" --system "$fmu_root/REMUS100_autopilot.ssp" "${demo_args[@]}" -
     --output "$work/linux/ssd.csv" > "$work/ssd.linux.out" 2>&1; then
   cat "$work/ssd.linux.out"; fail "the manoeuvre to 20 s does not run on linux64"
 else
-  compare_csv "SystemStructure.ssd, sources file:///Z:/... and Z:/... (20 s)" "$dir/ssd.csv" "$work/linux/ssd.csv" \
+  compare_csv "SystemStructure.ssd, sources file:///Z:/... and ../Autopilot.fmu (20 s)" "$dir/ssd.csv" "$work/linux/ssd.csv" \
     "$tol_early"
 fi
 

@@ -33,8 +33,10 @@ static char *dir_of(const char *path)
 {
     char *copy = strdup(path);
     if (!copy) return NULL;
-    char *slash = strrchr(copy, '/');
-    if (slash == copy) slash[1] = '\0';
+    char *slash = NULL;
+    for (char *q = copy; *q; q++)
+        if (port_is_sep(*q)) slash = q;
+    if (slash == copy || (PORT_WINDOWS && slash == copy + 2 && copy[1] == ':')) slash[1] = '\0'; /* "/", "C:\\" */
     else if (slash) *slash = '\0';
     else {
         free(copy);
