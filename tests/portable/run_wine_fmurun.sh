@@ -208,6 +208,24 @@ cp -r "$src/tests/fuzz/corpus/zip" "$work/linux/zips"
 for z in "$dir"/zips/*.zip; do
   same_error "zip corpus $(basename "$z")" 3 --stop 0.1 "zips/$(basename "$z")"
 done
+# An .ssp whose sources leave the archive in Windows spellings is refused (on Windows '\' is
+# a separator and \\server\share a path).
+for bad in 'resources\..\..\REMUS100.fmu' '\\server\share\REMUS100.fmu' 'C:/REMUS100.fmu'; do
+  rm -rf "$work/hostile" && mkdir -p "$work/hostile"
+  sed "s|source=\"resources/REMUS100.fmu\"|source=\"${bad//\\/\\\\}\"|" "$src/fmu/ssp/SystemStructure.ssd" \
+    > "$work/hostile/SystemStructure.ssd"
+  grep -qF "source=\"$bad\"" "$work/hostile/SystemStructure.ssd" || { echo "FAIL: the hostile .ssd was not made"; exit 1; }
+  (cd "$work/hostile" && cmake -E tar cf ../hostile.ssp --format=zip SystemStructure.ssd)
+  set +e
+  win --system "$(winpath "$work/hostile.ssp")" --stop 1 > /dev/null 2> "$work/hostile.err"
+  rc=$?
+  set -e
+  if [ "$rc" = 3 ] && grep -Eq 'leaves the .ssp archive|is an absolute path' "$work/hostile.err"; then
+    echo "hostile .ssp source $bad: refused, $(tr -d '\r' < "$work/hostile.err" | sed 's/.*): //')"
+  else
+    cat "$work/hostile.err"; fail "hostile .ssp source $bad: exit $rc (expected 3, refused)"
+  fi
+done
 # Every temporary folder fmurun.exe made is gone (%TEMP% of the Wine prefix).
 left=$(find "$WINEPREFIX/drive_c" -maxdepth 8 -name 'fmurun-*' 2> /dev/null | head -n 3)
 [ -z "$left" ] || fail "fmurun.exe left temporary folders: $left"

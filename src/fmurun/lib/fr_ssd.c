@@ -305,7 +305,7 @@ static int resolve(ctx *c, const xmlNode *n, const char *src, char **out)
             free(dec);
             return rc;
         }
-    } else if (p[0] == '/' || (PORT_WINDOWS && sl == 1 && p[1] == ':')) { /* "/x", or "C:/x" on Windows */
+    } else if (port_is_sep(p[0]) || (PORT_WINDOWS && sl == 1 && p[1] == ':')) { /* "/x"; "\\x", "C:/x" on Windows */
         if (c->res->confined) {
             free(dec);
             return fail(c, n, "source \"%s\" is an absolute path; inside an .ssp a source must be a relative path "
@@ -319,7 +319,9 @@ static int resolve(ctx *c, const xmlNode *n, const char *src, char **out)
     }
     if (c->res->confined) {
         for (const char *q = p; *q;) {
-            const char *e = strchr(q, '/');
+            const char *e = q;
+            while (*e && !port_is_sep(*e)) e++; /* on Windows '\\' separates too */
+            if (!*e) e = NULL;
             size_t cl = e ? (size_t)(e - q) : strlen(q);
             if (cl == 2 && q[0] == '.' && q[1] == '.') {
                 free(dec);
