@@ -32,12 +32,13 @@ win() { "$wine" "$exe" "$@"; }
 # portable.wine); fmurun's own arithmetic, CSV parsing and printing (mingw-w64's C99 printf
 # and strtod) are the same.
 # - The manoeuvre agrees to 2e-13 up to t = 50 s (measured 1.7e-13 at the default rtol,
-#   1.9e-13 at rtol 1e-10): tol_early = 1e-11. After about 53 s the turn is complete, the depth loop
-#   saturates the stern plane, and the open-loop unstable REMUS 100 amplifies any last-bit
-#   difference: on linux64 alone a start depth 1 ULP off (z0 = 2 -+ 2.2e-16) moves the end of
-#   the run by 1.9e-6 (default rtol) and 2.1e-6 (rtol 1e-10). Measured win64 against linux64:
-#   2.6e-6 (default rtol) and 7.3e-7 (rtol 1e-10), both in the last 7 s. tol_demo = 1e-5,
-#   five times that sensitivity, for the whole run.
+#   1.9e-13 at rtol 1e-10): tol_early = 1e-11. From about 53 s, with the heading settled at
+#   180 deg (where psi wraps between -pi and +pi) and the heading loop chattering (the rudder
+#   alternates from step to step), a last-bit difference grows to 1e-6 within 3 s: on
+#   linux64 alone a start depth 1 ULP off (z0 = 2 -+ 2.2e-16) moves the end of the run by
+#   1.9e-6 (default rtol) and 2.1e-6 (rtol 1e-10). Measured win64 against linux64: 2.6e-6
+#   (default rtol) and 7.3e-7 (rtol 1e-10), both in the last 7 s. tol_demo = 1e-5, five
+#   times that sensitivity, for the whole run.
 # - REMUS100 open loop with the CRLF files at rtol 1e-10: measured 4.3e-16; tol_tight = 1e-7
 #   (ten times atol 1e-8, the bound a flipped CVODE step decision stays within, as in
 #   portable.wine).
