@@ -20,8 +20,11 @@ endif()
 
 add_executable(fmurun fmurun.c)
 target_link_libraries(fmurun PRIVATE fmurun_lib)
-target_compile_definitions(fmurun PRIVATE FMURUN_VERSION="${PROJECT_VERSION}"
-  FMURUN_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.gp")
+target_compile_definitions(fmurun PRIVATE FMURUN_VERSION="${PROJECT_VERSION}")
+if(NOT WIN32)
+  # the last place to look for the plot script; fmurun.exe runs elsewhere than the sources
+  target_compile_definitions(fmurun PRIVATE FMURUN_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.gp")
+endif()
 set_target_properties(fmurun PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 if(WIN32)
   # static libgcc and winpthreads, as for the FMU DLLs: fmurun.exe imports Windows system DLLs only
