@@ -8,6 +8,7 @@
 
 #include "fr_csv.h"
 #include "fr_values.h"
+#include "port.h"
 
 struct fr_output {
     FILE *f;
@@ -113,9 +114,10 @@ fr_output *fr_output_open(const char *path, const fr_model_description *md, cons
     if (!path || strcmp(path, "-") == 0) {
         o->f = stdout;
         o->is_stdout = true;
+        (void)port_binary_stream(stdout); /* the same LF line ends as a file; else CR LF, still a CSV */
         o->path = strdup("(stdout)");
     } else {
-        o->f = fopen(path, "w");
+        o->f = port_fopen(path, "wb");
         o->path = strdup(path);
         if (!o->f) {
             fr_error_set(err, "cannot create output file '%s': %s", path, strerror(errno));

@@ -4,6 +4,7 @@
  * dictionaries, connections to the system's own connectors) refused by name rather than
  * silently ignored, so a run never differs quietly from what the file describes. */
 #include "fr_ssd.h"
+#include "port.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -65,7 +66,7 @@ static int line_of(const ctx *c, const xmlNode *n)
     return (int)rep;
 }
 
-static int fail(ctx *c, const xmlNode *n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(ctx *c, const xmlNode *n, const char *fmt, ...) PORT_PRINTF(3, 4);
 static int fail(ctx *c, const xmlNode *n, const char *fmt, ...)
 {
     char msg[FR_ERROR_MAX];
@@ -293,6 +294,8 @@ static int resolve(ctx *c, const xmlNode *n, const char *src, char **out)
                 free(dec);
                 return fail(c, n, "source \"%s\" is not an absolute file: URI", src);
             }
+            /* file:///C:/x is the Windows path C:/x */
+            if (PORT_WINDOWS && p[1] && p[2] == ':') p++;
             absolute = true;
         } else {
             int rc = c->res->confined
@@ -302,7 +305,7 @@ static int resolve(ctx *c, const xmlNode *n, const char *src, char **out)
             free(dec);
             return rc;
         }
-    } else if (p[0] == '/') {
+    } else if (port_is_sep(p[0]) || (PORT_WINDOWS && sl == 1 && p[1] == ':')) { /* "/x"; "\\x", "C:/x" on Windows */
         if (c->res->confined) {
             free(dec);
             return fail(c, n, "source \"%s\" is an absolute path; inside an .ssp a source must be a relative path "
@@ -316,7 +319,9 @@ static int resolve(ctx *c, const xmlNode *n, const char *src, char **out)
     }
     if (c->res->confined) {
         for (const char *q = p; *q;) {
-            const char *e = strchr(q, '/');
+            const char *e = q;
+            while (*e && !port_is_sep(*e)) e++; /* on Windows '\\' separates too */
+            if (!*e) e = NULL;
             size_t cl = e ? (size_t)(e - q) : strlen(q);
             if (cl == 2 && q[0] == '.' && q[1] == '.') {
                 free(dec);
@@ -346,7 +351,7 @@ static int read_doc(fr_error *err, const char *path, const char *display, xmlDoc
 {
     *doc = NULL;
     *buf = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = port_fopen(path, "rb");
     if (!f) {
         fr_error_set(err, "cannot open '%s': %s", display, strerror(errno));
         return -1;
