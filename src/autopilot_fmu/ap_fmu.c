@@ -7,6 +7,7 @@
 
 #include "ap_fmu.h"
 #include "fmi_model.h"
+#include "port.h"
 
 ap_instance *ap_of(fmi2Component c) { return (ap_instance *)fmic_base_of(c); }
 
@@ -43,7 +44,7 @@ int ap_load_waypoint_file(const ap_instance *I, const char *file, ap_waypoints *
                           size_t errlen)
 {
     char path[PATH_MAX + AP_FILE_MAX];
-    if (file[0] == '/') {
+    if (port_path_is_absolute(file)) {
         snprintf(path, sizeof path, "%s", file);
     } else {
         if (!I->resource_dir[0]) {

@@ -55,6 +55,19 @@ int port_mkdir(const char *path);
 /* Absolute path of the shared object (DLL) that contains addr, with '/' separators; 0 or -1. */
 int port_module_path(const void *addr, char *out, size_t outlen);
 
+/* 1 when path is absolute: "/..." and, on Windows, also "C:\...", "C:/...", "\\server\..."
+ * and "\..." (the current drive's root); relative paths are relative to something else. */
+static inline int port_path_is_absolute(const char *path)
+{
+    if (path[0] == '/')
+        return 1;
+    if (!PORT_WINDOWS)
+        return 0;
+    const int drive = ((path[0] >= 'A' && path[0] <= 'Z') || (path[0] >= 'a' && path[0] <= 'z')) &&
+                      path[1] == ':' && (path[2] == '/' || path[2] == '\\');
+    return drive || path[0] == '\\';
+}
+
 /* Canonical absolute path of an existing file or directory, '/' separators; 0 or -1. */
 int port_realpath(const char *path, char *out, size_t outlen);
 

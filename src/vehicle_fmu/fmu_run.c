@@ -9,6 +9,7 @@
 
 #include "fmu_identity.h"
 #include "fmu_instance.h"
+#include "port.h"
 
 coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t errlen)
 {
@@ -19,7 +20,7 @@ coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t
         return cs;
     }
     char path[PATH_MAX + FMU_STRING_MAX], xsd[PATH_MAX + 32];
-    if (file[0] == '/')
+    if (port_path_is_absolute(file))
         snprintf(path, sizeof path, "%s", file);
     else
         snprintf(path, sizeof path, "%s%s", I->resource_dir, file);

@@ -5,6 +5,7 @@
  *     resources/ must be used as given (no fallback), an empty one must find resources/ from
  *     the binary's own path;
  *   - a coefficient set and schema with CRLF line ends give the same run as the shipped ones;
+ *   - coefficient_file given as an absolute path of this system (C:\... on Windows) is used;
  *   - FMU states: get, serialize, deserialize into another instance, and the continued runs
  *     are bit-identical;
  *   - bad input: wrong GUID, unknown value reference, NaN input, negative step;
@@ -52,6 +53,7 @@ typedef struct {
     fmi2DoStepTYPE *step;
     fmi2GetRealTYPE *get;
     fmi2SetRealTYPE *set;
+    fmi2SetStringTYPE *set_string;
     fmi2FreeInstanceTYPE *free_instance;
     fmi2GetFMUstateTYPE *get_state;
     fmi2FreeFMUstateTYPE *free_state;
@@ -239,6 +241,37 @@ static void check_crlf(const fmu_api *F, const char *tree, const char *work)
         F->free_instance(crlf);
 }
 
+/* coefficient_file as an absolute path of this system: WORKDIR as the host gave it (on
+ * Windows a drive path with backslashes), to the CRLF copy check_crlf made there. */
+static void check_coefficient_path(const fmu_api *F, const char *work)
+{
+    char file[2048];
+    snprintf(file, sizeof file, "%s%ccrlf resources \xc3\xa9%cremus100.xml", work,
+             PORT_WINDOWS ? '\\' : '/', PORT_WINDOWS ? '\\' : '/');
+    check(port_path_is_absolute(file), "%s counts as absolute", file);
+    check(!port_path_is_absolute("resources/x.xml") && !port_path_is_absolute("x.xml"),
+          "relative paths count as relative");
+    check(port_path_is_absolute("C:\\x.xml") == PORT_WINDOWS &&
+              port_path_is_absolute("\\\\server\\share\\x.xml") == PORT_WINDOWS,
+          "drive and UNC paths are absolute on Windows only");
+    double a[NOUT * NSTEP], b[NOUT * NSTEP];
+    fmi2Component lf = make(F, "", NULL), abs_set = make(F, "", NULL);
+    const fmi2ValueReference vr_file = 1; /* coefficient_file */
+    const fmi2String value = file;
+    check(abs_set && F->set_string(abs_set, &vr_file, 1, &value) == fmi2OK,
+          "coefficient_file = %s accepted", file);
+    if (lf && abs_set) {
+        check(init(F, lf) == 0 && run(F, lf, 0.0, NSTEP, a) == 0, "run (packaged set)");
+        check(init(F, abs_set) == 0 && run(F, abs_set, 0.0, NSTEP, b) == 0,
+              "run (coefficient_file %s)", file);
+        check(memcmp(a, b, sizeof a) == 0, "the set at %s gives another run", file);
+    }
+    if (lf)
+        F->free_instance(lf);
+    if (abs_set)
+        F->free_instance(abs_set);
+}
+
 /* ---- FMU states and serialization ------------------------------------------------------ */
 
 static void check_states(const fmu_api *F)
@@ -365,12 +398,13 @@ static int load(fmu_api *F, void *lib, const char *tree)
 {
     void **slots[] = {(void **)&F->instantiate, (void **)&F->setup, (void **)&F->enter,
                       (void **)&F->exit_init, (void **)&F->step, (void **)&F->get,
-                      (void **)&F->set, (void **)&F->free_instance, (void **)&F->get_state,
+                      (void **)&F->set, (void **)&F->set_string, (void **)&F->free_instance,
+                      (void **)&F->get_state,
                       (void **)&F->free_state, (void **)&F->state_size, (void **)&F->serialize,
                       (void **)&F->deserialize, (void **)&F->set_state};
     const char *names[] = {"fmi2Instantiate", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
                            "fmi2ExitInitializationMode", "fmi2DoStep", "fmi2GetReal", "fmi2SetReal",
-                           "fmi2FreeInstance", "fmi2GetFMUstate", "fmi2FreeFMUstate",
+                           "fmi2SetString", "fmi2FreeInstance", "fmi2GetFMUstate", "fmi2FreeFMUstate",
                            "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
                            "fmi2DeSerializeFMUstate", "fmi2SetFMUstate"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
@@ -416,6 +450,7 @@ int main(int argc, char **argv)
     }
     check_uri_instantiate(&F, tree);
     check_crlf(&F, tree, work);
+    check_coefficient_path(&F, work);
     check_states(&F);
     check_bad_input(&F);
     check_threads(&F);
