@@ -44,7 +44,8 @@ struct integrator {
     integ_stats acc;
     size_t snap_len;  /* bytes of an exact snapshot of the current run (integ_snapshot.c) */
     size_t raw_len;   /* bytes of its raw form */
-    unsigned char *scratch; /* room for the largest snapshot (restoring a raw one) */
+    unsigned char *scratch; /* room for the largest snapshot (restoring a raw one of another
+                               CVODE memory); NULL until the first such restore */
     size_t scratch_len;
     const void **snap_src;  /* where a raw snapshot copies each vector from, in its order */
     size_t snap_nsrc;

@@ -25,6 +25,7 @@
 #include <limits.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #if defined(AUV_CVODE_INTERNALS)
@@ -1059,6 +1060,10 @@ int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len)
         return 0;
     }
     const size_t n = integ_snapshot_raw_bytes(raw, len);
+    if (n > 0 && n <= it->scratch_len && !it->scratch && !(it->scratch = malloc(it->scratch_len))) {
+        snprintf(it->err, sizeof it->err, "integrator snapshot: out of memory");
+        return -1;
+    }
     if (n == 0 || n > it->scratch_len || !it->scratch ||
         integ_snapshot_raw_serialize(raw, len, it->scratch, n) != 0) {
         snprintf(it->err, sizeof it->err, "not a raw integrator snapshot of this build");

@@ -184,10 +184,8 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
     what = solver_alloc(it, n);
     if (what)
         goto fail;
-    it->scratch_len = integ_snapshot_max_bytes(n);
+    it->scratch_len = integ_snapshot_max_bytes(n); /* allocated when first needed */
     what = "calloc";
-    if (it->scratch_len > 0 && !(it->scratch = calloc(1, it->scratch_len)))
-        goto fail;
     if (it->scratch_len > 0 &&
         !(it->snap_src = calloc(integ_snapshot_max_vectors(n), sizeof *it->snap_src)))
         goto fail;
