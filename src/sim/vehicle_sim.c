@@ -30,6 +30,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Communication steps in which CVODE stops at every point after a repeated input change,
@@ -89,6 +90,8 @@ void vsim_free(vehicle_sim *S)
 {
     integ_free(S->integ);
     S->integ = NULL;
+    free(S->sea);
+    S->sea = NULL;
 }
 
 /* The sea kinds by their wave_spectrum numbers (the documented public values). */
@@ -96,9 +99,11 @@ _Static_assert(SEA_REGULAR == 0 && SEA_JONSWAP == 1 && SEA_PM == 2, "wave_spectr
 _Static_assert(WAVES_AT_CB == 0 && WAVES_ALONG_HULL == 1, "wave_mode values");
 
 /* Checks the wave settings under their parameter names (sea_build knows only its own field
- * names) and builds S->sea with gravity g when the waves are on. */
-static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, char *err, size_t errlen)
+ * names) and builds S->sea with gravity g when the waves are on (*sea: it, or NULL). */
+static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, const veh_sea **sea, char *err,
+                     size_t errlen)
 {
+    *sea = NULL;
 #define WAVE_CHECK(ok, name, ...)                                                          \
     do {                                                                                   \
         if (!(ok)) {                                                                       \
@@ -126,9 +131,11 @@ static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, char *err
     WAVE_CHECK(v->wave_mode == WAVES_AT_CB || v->wave_mode == WAVES_ALONG_HULL, "wave_mode",
                "%d: must be 0 (at the centre of buoyancy) or 1 (along the hull)", v->wave_mode);
 #undef WAVE_CHECK
-    if (!v->enable[VF_WAVES]) {
-        memset(&S->sea, 0, sizeof S->sea); /* calm: n = 0, never evaluated */
-        return 0;
+    if (!v->enable[VF_WAVES])
+        return 0; /* calm: no sea, never evaluated */
+    if (!S->sea && !(S->sea = calloc(1, sizeof *S->sea))) {
+        snprintf(err, errlen, "wave parameters: out of memory for the sea state");
+        return -1;
     }
     sea_spec sp;
     sea_spec_init(&sp);
@@ -143,10 +150,11 @@ static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, char *err
     sp.water_depth = v->water_depth;
     sp.g = g;
     char e[512];
-    if (sea_build(&S->sea, &sp, e, sizeof e) != 0) {
+    if (sea_build(S->sea, &sp, e, sizeof e) != 0) {
         snprintf(err, errlen, "wave parameters (wave_*, water_depth): %s", e);
         return -1;
     }
+    *sea = S->sea;
     return 0;
 }
 
@@ -186,9 +194,8 @@ int vsim_build(vehicle_sim *S, const vehicle_params *set, const vsim_settings *s
     char e[512];
     for (int f = 0; f < VF_COUNT; f++)
         p.enable[f] = st->enable[f] ? 1 : 0;
-    if (build_sea(S, st, p.g, err, errlen) != 0)
+    if (build_sea(S, st, p.g, &p.sea, err, errlen) != 0)
         return -1;
-    p.sea = &S->sea;
     p.wave_mode = st->wave_mode;
     if (!(st->fin_time_constant >= 0.0) || !(st->fin_rate_limit >= 0.0) || !(st->fin_max > 0.0)) {
         snprintf(err, errlen,

@@ -32,8 +32,8 @@ typedef struct {
 } vsim_settings;
 
 typedef struct {
-    vehicle_params params;           /* prepared parameters in use; params.sea = &sea */
-    veh_sea sea;
+    vehicle_params params;           /* prepared parameters in use; params.sea = sea (NULL: calm) */
+    veh_sea *sea;                    /* the waves (allocated when first on; NULL: calm) */
     vehicle_inputs in;               /* inputs as the model sees them (limited); in.t is
                                         unused: every evaluation passes a copy with its time */
     vehicle_inputs in_step;          /* the inputs of the last integration step */

@@ -199,7 +199,7 @@ static vehicle_inputs inputs_at(const fmu_instance *I, double t)
 /* 1 when the waves act on the vehicle (the RHS then depends on time). */
 static int waves_on(const fmu_instance *I)
 {
-    return I->sim.params.enable[VF_WAVES] && sea_active(&I->sim.sea);
+    return I->sim.params.enable[VF_WAVES] && sea_active(I->sim.params.sea);
 }
 
 int fmu_compute_outputs(fmu_instance *I)
