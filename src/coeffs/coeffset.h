@@ -15,6 +15,12 @@ typedef struct coeffset coeffset;
  * vehicle_prepare) or NULL. Thread safe; never calls xmlCleanupParser(). */
 coeffset *coeffset_load(const char *path, const char *xsd_path, char *err, size_t errlen);
 
+/* coeffset_load for a file that may be one this build has validated already: when its bytes
+ * are exactly `known` (known_len bytes, validated against the same schema), the schema is
+ * not parsed and applied again, which is most of the cost of loading. Same results. */
+coeffset *coeffset_load_known(const char *path, const char *xsd_path, const void *known,
+                              size_t known_len, char *err, size_t errlen);
+
 /* Same from a memory buffer (used by the fuzzer); `name` stands for the file in messages
  * and, when xsd_path is NULL, locates coeffset.xsd (its directory). */
 coeffset *coeffset_load_memory(const char *buf, size_t len, const char *name,

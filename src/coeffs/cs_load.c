@@ -194,24 +194,32 @@ static void quiet_generic(void *ctx, const char *msg, ...)
 }
 
 static coeffset *load_memory(const char *buf, size_t len, const char *name,
-                             const char *xsd_path, char *err, size_t errlen);
+                             const char *xsd_path, int valid, char *err, size_t errlen);
 
-/* Loads a set from memory; see coeffset.h. */
-coeffset *coeffset_load_memory(const char *buf, size_t len, const char *name,
-                               const char *xsd_path, char *err, size_t errlen)
+/* load_memory with the generic error handler of this thread silenced. */
+static coeffset *load_memory_quiet(const char *buf, size_t len, const char *name,
+                                   const char *xsd_path, int valid, char *err, size_t errlen)
 {
     port_once(&xml_once, xml_init_once);
     /* libxml2 keeps the generic handler per thread: concurrent loads do not interfere */
     xmlGenericErrorFunc old_fn = xmlGenericError;
     void *old_ctx = xmlGenericErrorContext;
     xmlSetGenericErrorFunc(NULL, quiet_generic);
-    coeffset *cs = load_memory(buf, len, name, xsd_path, err, errlen);
+    coeffset *cs = load_memory(buf, len, name, xsd_path, valid, err, errlen);
     xmlSetGenericErrorFunc(old_ctx, old_fn);
     return cs;
 }
 
+/* Loads a set from memory; see coeffset.h. */
+coeffset *coeffset_load_memory(const char *buf, size_t len, const char *name,
+                               const char *xsd_path, char *err, size_t errlen)
+{
+    return load_memory_quiet(buf, len, name, xsd_path, 0, err, errlen);
+}
+
+/* valid: buf is known to pass the schema (the schema is then not applied). */
 static coeffset *load_memory(const char *buf, size_t len, const char *name,
-                             const char *xsd_path, char *err, size_t errlen)
+                             const char *xsd_path, int valid, char *err, size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
     cs_errs x = {name ? name : "<memory>", err, errlen, 0};
@@ -247,7 +255,7 @@ static coeffset *load_memory(const char *buf, size_t len, const char *name,
         goto fail;
     }
     const char *xsd = xsd_path;
-    if (!xsd) {
+    if (!xsd && !valid) {
         xsd_alloc = default_xsd(name);
         if (!xsd_alloc) {
             cs_report(&x, 1, NULL, "none", "", "out of memory");
@@ -255,7 +263,7 @@ static coeffset *load_memory(const char *buf, size_t len, const char *name,
         }
         xsd = xsd_alloc;
     }
-    if (validate(&x, doc, xsd)) goto fail;
+    if (!valid && validate(&x, doc, xsd)) goto fail;
 
     cs = cs_new();
     if (!cs || csb_pool_add(cs, x.file, &cs->file)) {
@@ -294,6 +302,24 @@ coeffset *coeffset_load(const char *path, const char *xsd_path, char *err, size_
     size_t len;
     if (read_file(&x, path, &buf, &len)) return NULL;
     coeffset *cs = coeffset_load_memory(buf, len, path, xsd_path, err, errlen);
+    free(buf);
+    return cs;
+}
+
+coeffset *coeffset_load_known(const char *path, const char *xsd_path, const void *known,
+                              size_t known_len, char *err, size_t errlen)
+{
+    if (err && errlen) err[0] = '\0';
+    cs_errs x = {path ? path : "<null>", err, errlen, 0};
+    if (!path) {
+        cs_report(&x, 0, NULL, "none", "", "no file name");
+        return NULL;
+    }
+    char *buf;
+    size_t len;
+    if (read_file(&x, path, &buf, &len)) return NULL;
+    const int valid = known && len == known_len && memcmp(buf, known, len) == 0;
+    coeffset *cs = load_memory_quiet(buf, len, path, xsd_path, valid, err, errlen);
     free(buf);
     return cs;
 }

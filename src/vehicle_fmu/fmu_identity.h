@@ -4,6 +4,12 @@
 
 extern const char fmu_guid[];             /* also in modelDescription.xml */
 extern const char fmu_model_identifier[]; /* e.g. "REMUS100" */
+#include <stddef.h>
+
 extern const char fmu_default_coeffset[]; /* file name of the packaged set in resources/ */
+/* The packaged set's bytes as the build validated them against the schema: a file with
+ * exactly these bytes need not be validated again at instantiation. */
+extern const unsigned char fmu_default_coeffset_bytes[];
+extern const size_t fmu_default_coeffset_size;
 
 #endif

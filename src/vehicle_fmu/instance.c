@@ -76,7 +76,9 @@ static int vf_instantiate(fmic_base *b, const char *uri)
     char path[PATH_MAX + 64], xsd[PATH_MAX + 32];
     snprintf(path, sizeof path, "%s%s", I->resource_dir, fmu_default_coeffset);
     snprintf(xsd, sizeof xsd, "%scoeffset.xsd", I->resource_dir);
-    I->cs_pkg = coeffset_load(path, xsd, err, sizeof err);
+    /* the packaged set as built was validated by the build: only a changed one is again */
+    I->cs_pkg = coeffset_load_known(path, xsd, fmu_default_coeffset_bytes,
+                                    fmu_default_coeffset_size, err, sizeof err);
     if (!I->cs_pkg) {
         fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: packaged set: %s", err);
         return -1;
