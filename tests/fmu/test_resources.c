@@ -97,6 +97,28 @@ int main(void)
               strcmp(out, "/x%zz/") == 0, "a stray %% stays literal: %s", out);
     }
 
+    /* a packaged set changed after the build is validated again at instantiation: a copy of
+       resources/ whose remus100.xml breaks the schema (its root renamed) is refused */
+    {
+        char res[PATH_MAX], cmd[6 * PATH_MAX];
+        snprintf(res, sizeof res, "/tmp/auv_res_%d", (int)getpid());
+        snprintf(cmd, sizeof cmd, "rm -rf '%s' && cp -r '%s/resources' '%s' && "
+                 "sed -i 's/<coefficientSet/<vehicleSet/; s#</coefficientSet>#</vehicleSet>#' "
+                 "'%s/remus100.xml'", res, dir, res, res);
+        CHECK(system(cmd) == 0, "copy resources/ with a changed set: %s", cmd);
+        fmud_log tl = {0};
+        fmi2CallbackFunctions tcb = FMUD_CALLBACKS(&tl);
+        snprintf(uri, sizeof uri, "file://%s/", res);
+        fmi2Component t = F.Instantiate("tampered", fmi2CoSimulation, F.guid, uri, &tcb, fmi2False,
+                                        fmi2False);
+        CHECK(t == NULL && fmud_log_has(&tl, "remus100.xml:") && fmud_log_has(&tl, "schema"),
+              "changed packaged set refused by the schema: %s", tl.text);
+        if (t)
+            F.FreeInstance(t);
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", res);
+        CHECK(system(cmd) == 0, "clean up");
+    }
+
     /* coefficient_file */
     fmud_log log = {0};
     fmi2CallbackFunctions cb = FMUD_CALLBACKS(&log);
