@@ -292,18 +292,7 @@ fail:
 /* Reads a whole file (bounded) and loads it; see coeffset.h. */
 coeffset *coeffset_load(const char *path, const char *xsd_path, char *err, size_t errlen)
 {
-    if (err && errlen) err[0] = '\0';
-    cs_errs x = {path ? path : "<null>", err, errlen, 0};
-    if (!path) {
-        cs_report(&x, 0, NULL, "none", "", "no file name");
-        return NULL;
-    }
-    char *buf;
-    size_t len;
-    if (read_file(&x, path, &buf, &len)) return NULL;
-    coeffset *cs = coeffset_load_memory(buf, len, path, xsd_path, err, errlen);
-    free(buf);
-    return cs;
+    return coeffset_load_known(path, xsd_path, NULL, 0, err, errlen);
 }
 
 coeffset *coeffset_load_known(const char *path, const char *xsd_path, const void *known,
