@@ -246,12 +246,6 @@ static void x_fixed(cur *c, int *v)
         *v = (int)t;
 }
 
-static void x_reals(cur *c, realtype *v, size_t k)
-{
-    for (size_t i = 0; i < k; i++)
-        x_real(c, &v[i]);
-}
-
 /* c->n numbers: a vector's contents (NULL: zeros, as when the solver has none); finite:
  * the history or the weights, which must be finite numbers (work space may hold anything). */
 static void x_data_as(cur *c, realtype *d, int finite)
@@ -406,138 +400,193 @@ static void x_pivots(cur *c, SUNLinearSolver LS)
         d->last_flag = (sunindextype)lf;
 }
 
-static void x_bool(cur *c, booleantype *v) { x_int(c, v); }
+/* The numbers of a structure as a table: where each is and how it is stored. */
+typedef enum { F_REAL, F_REAL_ANY, F_LONG, F_INT, F_FIXED } field_kind;
+typedef struct {
+    unsigned short off;   /* offsetof in its structure */
+    unsigned char kind;   /* field_kind; F_INT also for booleantype (an int) */
+    unsigned char count;  /* consecutive ones (arrays) */
+} snap_field;
+#define FLD(type, member, kind) {offsetof(type, member), kind, 1}
+#define FLDN(type, member, kind, n) {offsetof(type, member), kind, n}
+_Static_assert(sizeof(booleantype) == sizeof(int), "booleantype is stored as an int");
+
+/* Bytes of one field of kind k. */
+static size_t field_size(int k)
+{
+    return k == F_REAL || k == F_REAL_ANY ? sizeof(realtype) : k == F_LONG ? sizeof(long) : sizeof(int);
+}
+
+/* One pass over the n fields of the structure at base. COPY takes them from the raw
+ * snapshot's copy of that structure in one run (fixed ones compared, not copied). */
+static void x_fields(cur *c, void *base, const snap_field *f, size_t n)
+{
+    unsigned char *b = base;
+    if (c->mode == SNAP_COPY) {
+        const unsigned char *src = copy_src(c, b, 1);
+        for (size_t i = 0; i < n && src; i++) {
+            unsigned char *d = b + f[i].off;
+            const unsigned char *s = src + f[i].off;
+            switch (f[i].kind) { /* sizes known here, so every copy is a move */
+            case F_REAL:
+            case F_REAL_ANY:
+                for (size_t j = 0; j < f[i].count; j++)
+                    memcpy(d + j * sizeof(realtype), s + j * sizeof(realtype), sizeof(realtype));
+                break;
+            case F_LONG: memcpy(d, s, sizeof(long)); break;
+            case F_INT: memcpy(d, s, sizeof(int)); break;
+            default: {
+                int live_v, snap_v;
+                memcpy(&live_v, d, sizeof live_v);
+                memcpy(&snap_v, s, sizeof snap_v);
+                c->mismatch |= live_v != snap_v;
+            }
+            }
+        }
+        return;
+    }
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < f[i].count; j++) {
+            void *v = b + f[i].off + j * field_size(f[i].kind);
+            switch (f[i].kind) {
+            case F_REAL: x_real(c, v); break;
+            case F_REAL_ANY: x_real_any(c, v); break;
+            case F_LONG: x_long(c, v); break;
+            case F_INT: x_int(c, v); break;
+            default: x_fixed(c, v); break;
+            }
+        }
+}
+#define X_FIELDS(c, base, table) x_fields(c, base, table, sizeof table / sizeof table[0])
 
 /* The wrapper's own state: method switching, settings of the current run, counters. */
-static void x_wrapper(cur *c, integrator *it)
-{
-    x_int(c, &it->stiff);
-    x_long(c, &it->stiff_since);
-    x_long(c, &it->retry_after);
-    x_long(c, &it->adams_since);
-    x_fixed(c, &it->initialised);
-    x_real(c, &it->rtol);
-    x_real(c, &it->atol);
-    x_real(c, &it->hmax);
-    x_real(c, &it->horizon);
-    x_real(c, &it->ewt_rtol);
-    x_real(c, &it->ewt_atol);
-    x_real(c, &it->t);
-    x_int(c, &it->stop_at_output);
-    x_int(c, &it->at_output);
-    x_real_any(c, &it->tstop); /* NAN: unknown */
-    x_long(c, &it->acc.nsteps);
-    x_long(c, &it->acc.nrhs);
-    x_long(c, &it->acc.njac);
-    x_long(c, &it->acc.nerrfails);
-    x_long(c, &it->acc.nconvfails);
-    x_long(c, &it->acc.nrestarts);
-    x_long(c, &it->acc.nswitches);
-    x_real(c, &it->acc.last_h);
-}
+static const snap_field WRAPPER_FIELDS[] = {
+    FLD(integrator, stiff, F_INT),
+    FLD(integrator, stiff_since, F_LONG),
+    FLD(integrator, retry_after, F_LONG),
+    FLD(integrator, adams_since, F_LONG),
+    FLD(integrator, initialised, F_FIXED),
+    FLD(integrator, rtol, F_REAL),
+    FLD(integrator, atol, F_REAL),
+    FLD(integrator, hmax, F_REAL),
+    FLD(integrator, horizon, F_REAL),
+    FLD(integrator, ewt_rtol, F_REAL),
+    FLD(integrator, ewt_atol, F_REAL),
+    FLD(integrator, t, F_REAL),
+    FLD(integrator, stop_at_output, F_INT),
+    FLD(integrator, at_output, F_INT),
+    FLD(integrator, tstop, F_REAL_ANY), /* NAN: unknown */
+    FLD(integrator, acc.nsteps, F_LONG),
+    FLD(integrator, acc.nrhs, F_LONG),
+    FLD(integrator, acc.njac, F_LONG),
+    FLD(integrator, acc.nerrfails, F_LONG),
+    FLD(integrator, acc.nconvfails, F_LONG),
+    FLD(integrator, acc.nrestarts, F_LONG),
+    FLD(integrator, acc.nswitches, F_LONG),
+    FLD(integrator, acc.last_h, F_REAL),
+};
 
 /* CVODE's memory: every field that is not a pointer. */
-static void x_cvode(cur *c, CVodeMem cv)
-{
-    x_fixed(c, &cv->cv_lmm);
-    x_fixed(c, &cv->cv_itol);
-    x_real(c, &cv->cv_reltol);
-    x_real(c, &cv->cv_Sabstol);
-    x_bool(c, &cv->cv_atolmin0);
-    x_fixed(c, &cv->cv_user_efun);
-    x_fixed(c, &cv->cv_constraintsSet);
-    x_bool(c, &cv->cv_tstopset);
-    x_real(c, &cv->cv_tstop);
-    x_int(c, &cv->cv_q);
-    x_int(c, &cv->cv_qprime);
-    x_int(c, &cv->cv_next_q);
-    x_int(c, &cv->cv_qwait);
-    x_int(c, &cv->cv_L);
-    x_real(c, &cv->cv_hin);
-    x_real(c, &cv->cv_h);
-    x_real(c, &cv->cv_hprime);
-    x_real(c, &cv->cv_next_h);
-    x_real(c, &cv->cv_eta);
-    x_real(c, &cv->cv_hscale);
-    x_real(c, &cv->cv_tn);
-    x_real(c, &cv->cv_tretlast);
-    x_reals(c, cv->cv_tau, L_MAX + 1);
-    x_reals(c, cv->cv_tq, NUM_TESTS + 1);
-    x_reals(c, cv->cv_l, L_MAX);
-    x_real(c, &cv->cv_rl1);
-    x_real(c, &cv->cv_gamma);
-    x_real(c, &cv->cv_gammap);
-    x_real(c, &cv->cv_gamrat);
-    x_real(c, &cv->cv_crate);
-    x_real(c, &cv->cv_delp);
-    x_real(c, &cv->cv_acnrm);
-    x_bool(c, &cv->cv_acnrmcur);
-    x_real(c, &cv->cv_nlscoef);
-    x_fixed(c, &cv->cv_qmax);
-    x_long(c, &cv->cv_mxstep);
-    x_int(c, &cv->cv_mxhnil);
-    x_int(c, &cv->cv_maxnef);
-    x_int(c, &cv->cv_maxncf);
-    x_real(c, &cv->cv_hmin);
-    x_real(c, &cv->cv_hmax_inv);
-    x_real(c, &cv->cv_etamax);
-    x_real(c, &cv->cv_eta_min_fx);
-    x_real(c, &cv->cv_eta_max_fx);
-    x_real(c, &cv->cv_eta_max_fs);
-    x_real(c, &cv->cv_eta_max_es);
-    x_real(c, &cv->cv_eta_max_gs);
-    x_real(c, &cv->cv_eta_min);
-    x_real(c, &cv->cv_eta_min_ef);
-    x_real(c, &cv->cv_eta_max_ef);
-    x_real(c, &cv->cv_eta_cf);
-    x_long(c, &cv->cv_small_nst);
-    x_int(c, &cv->cv_small_nef);
-    x_long(c, &cv->cv_nst);
-    x_long(c, &cv->cv_nfe);
-    x_long(c, &cv->cv_ncfn);
-    x_long(c, &cv->cv_nni);
-    x_long(c, &cv->cv_nnf);
-    x_long(c, &cv->cv_netf);
-    x_long(c, &cv->cv_nsetups);
-    x_int(c, &cv->cv_nhnil);
-    x_real(c, &cv->cv_etaqm1);
-    x_real(c, &cv->cv_etaq);
-    x_real(c, &cv->cv_etaqp1);
-    x_fixed(c, &cv->ownNLS);
-    x_int(c, &cv->convfail);
-    x_long(c, &cv->cv_msbp);
-    x_real(c, &cv->cv_dgmax_lsetup);
-    x_int(c, &cv->cv_qu);
-    x_long(c, &cv->cv_nstlp);
-    x_real(c, &cv->cv_h0u);
-    x_real(c, &cv->cv_hu);
-    x_real(c, &cv->cv_saved_tq5);
-    x_bool(c, &cv->cv_jcur);
-    x_real(c, &cv->cv_tolsf);
-    x_fixed(c, &cv->cv_qmax_alloc);
-    x_int(c, &cv->cv_indx_acor);
-    x_fixed(c, &cv->cv_VabstolMallocDone);
-    x_fixed(c, &cv->cv_MallocDone);
-    x_fixed(c, &cv->cv_constraintsMallocDone);
-    x_long(c, &cv->cv_monitor_interval);
-    x_fixed(c, &cv->cv_sldeton);
-    x_reals(c, &cv->cv_ssdat[0][0], 6 * 4);
-    x_int(c, &cv->cv_nscon);
-    x_long(c, &cv->cv_nor);
-    x_fixed(c, &cv->cv_nrtfn);
-    x_real(c, &cv->cv_tlo);
-    x_real(c, &cv->cv_thi);
-    x_real(c, &cv->cv_trout);
-    x_real(c, &cv->cv_toutc);
-    x_real(c, &cv->cv_ttol);
-    x_int(c, &cv->cv_taskc);
-    x_int(c, &cv->cv_irfnd);
-    x_long(c, &cv->cv_nge);
-    x_int(c, &cv->cv_mxgnull);
-    x_fixed(c, &cv->proj_enabled);
-    x_bool(c, &cv->proj_applied);
-    x_fixed(c, &cv->cv_usefused);
-}
+static const snap_field CVODE_FIELDS[] = {
+    FLD(struct CVodeMemRec, cv_lmm, F_FIXED),
+    FLD(struct CVodeMemRec, cv_itol, F_FIXED),
+    FLD(struct CVodeMemRec, cv_reltol, F_REAL),
+    FLD(struct CVodeMemRec, cv_Sabstol, F_REAL),
+    FLD(struct CVodeMemRec, cv_atolmin0, F_INT),
+    FLD(struct CVodeMemRec, cv_user_efun, F_FIXED),
+    FLD(struct CVodeMemRec, cv_constraintsSet, F_FIXED),
+    FLD(struct CVodeMemRec, cv_tstopset, F_INT),
+    FLD(struct CVodeMemRec, cv_tstop, F_REAL),
+    FLD(struct CVodeMemRec, cv_q, F_INT),
+    FLD(struct CVodeMemRec, cv_qprime, F_INT),
+    FLD(struct CVodeMemRec, cv_next_q, F_INT),
+    FLD(struct CVodeMemRec, cv_qwait, F_INT),
+    FLD(struct CVodeMemRec, cv_L, F_INT),
+    FLD(struct CVodeMemRec, cv_hin, F_REAL),
+    FLD(struct CVodeMemRec, cv_h, F_REAL),
+    FLD(struct CVodeMemRec, cv_hprime, F_REAL),
+    FLD(struct CVodeMemRec, cv_next_h, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta, F_REAL),
+    FLD(struct CVodeMemRec, cv_hscale, F_REAL),
+    FLD(struct CVodeMemRec, cv_tn, F_REAL),
+    FLD(struct CVodeMemRec, cv_tretlast, F_REAL),
+    FLDN(struct CVodeMemRec, cv_tau, F_REAL, L_MAX + 1),
+    FLDN(struct CVodeMemRec, cv_tq, F_REAL, NUM_TESTS + 1),
+    FLDN(struct CVodeMemRec, cv_l, F_REAL, L_MAX),
+    FLD(struct CVodeMemRec, cv_rl1, F_REAL),
+    FLD(struct CVodeMemRec, cv_gamma, F_REAL),
+    FLD(struct CVodeMemRec, cv_gammap, F_REAL),
+    FLD(struct CVodeMemRec, cv_gamrat, F_REAL),
+    FLD(struct CVodeMemRec, cv_crate, F_REAL),
+    FLD(struct CVodeMemRec, cv_delp, F_REAL),
+    FLD(struct CVodeMemRec, cv_acnrm, F_REAL),
+    FLD(struct CVodeMemRec, cv_acnrmcur, F_INT),
+    FLD(struct CVodeMemRec, cv_nlscoef, F_REAL),
+    FLD(struct CVodeMemRec, cv_qmax, F_FIXED),
+    FLD(struct CVodeMemRec, cv_mxstep, F_LONG),
+    FLD(struct CVodeMemRec, cv_mxhnil, F_INT),
+    FLD(struct CVodeMemRec, cv_maxnef, F_INT),
+    FLD(struct CVodeMemRec, cv_maxncf, F_INT),
+    FLD(struct CVodeMemRec, cv_hmin, F_REAL),
+    FLD(struct CVodeMemRec, cv_hmax_inv, F_REAL),
+    FLD(struct CVodeMemRec, cv_etamax, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_min_fx, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_max_fx, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_max_fs, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_max_es, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_max_gs, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_min, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_min_ef, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_max_ef, F_REAL),
+    FLD(struct CVodeMemRec, cv_eta_cf, F_REAL),
+    FLD(struct CVodeMemRec, cv_small_nst, F_LONG),
+    FLD(struct CVodeMemRec, cv_small_nef, F_INT),
+    FLD(struct CVodeMemRec, cv_nst, F_LONG),
+    FLD(struct CVodeMemRec, cv_nfe, F_LONG),
+    FLD(struct CVodeMemRec, cv_ncfn, F_LONG),
+    FLD(struct CVodeMemRec, cv_nni, F_LONG),
+    FLD(struct CVodeMemRec, cv_nnf, F_LONG),
+    FLD(struct CVodeMemRec, cv_netf, F_LONG),
+    FLD(struct CVodeMemRec, cv_nsetups, F_LONG),
+    FLD(struct CVodeMemRec, cv_nhnil, F_INT),
+    FLD(struct CVodeMemRec, cv_etaqm1, F_REAL),
+    FLD(struct CVodeMemRec, cv_etaq, F_REAL),
+    FLD(struct CVodeMemRec, cv_etaqp1, F_REAL),
+    FLD(struct CVodeMemRec, ownNLS, F_FIXED),
+    FLD(struct CVodeMemRec, convfail, F_INT),
+    FLD(struct CVodeMemRec, cv_msbp, F_LONG),
+    FLD(struct CVodeMemRec, cv_dgmax_lsetup, F_REAL),
+    FLD(struct CVodeMemRec, cv_qu, F_INT),
+    FLD(struct CVodeMemRec, cv_nstlp, F_LONG),
+    FLD(struct CVodeMemRec, cv_h0u, F_REAL),
+    FLD(struct CVodeMemRec, cv_hu, F_REAL),
+    FLD(struct CVodeMemRec, cv_saved_tq5, F_REAL),
+    FLD(struct CVodeMemRec, cv_jcur, F_INT),
+    FLD(struct CVodeMemRec, cv_tolsf, F_REAL),
+    FLD(struct CVodeMemRec, cv_qmax_alloc, F_FIXED),
+    FLD(struct CVodeMemRec, cv_indx_acor, F_INT),
+    FLD(struct CVodeMemRec, cv_VabstolMallocDone, F_FIXED),
+    FLD(struct CVodeMemRec, cv_MallocDone, F_FIXED),
+    FLD(struct CVodeMemRec, cv_constraintsMallocDone, F_FIXED),
+    FLD(struct CVodeMemRec, cv_monitor_interval, F_LONG),
+    FLD(struct CVodeMemRec, cv_sldeton, F_FIXED),
+    FLDN(struct CVodeMemRec, cv_ssdat[0][0], F_REAL, 6 * 4),
+    FLD(struct CVodeMemRec, cv_nscon, F_INT),
+    FLD(struct CVodeMemRec, cv_nor, F_LONG),
+    FLD(struct CVodeMemRec, cv_nrtfn, F_FIXED),
+    FLD(struct CVodeMemRec, cv_tlo, F_REAL),
+    FLD(struct CVodeMemRec, cv_thi, F_REAL),
+    FLD(struct CVodeMemRec, cv_trout, F_REAL),
+    FLD(struct CVodeMemRec, cv_toutc, F_REAL),
+    FLD(struct CVodeMemRec, cv_ttol, F_REAL),
+    FLD(struct CVodeMemRec, cv_taskc, F_INT),
+    FLD(struct CVodeMemRec, cv_irfnd, F_INT),
+    FLD(struct CVodeMemRec, cv_nge, F_LONG),
+    FLD(struct CVodeMemRec, cv_mxgnull, F_INT),
+    FLD(struct CVodeMemRec, proj_enabled, F_FIXED),
+    FLD(struct CVodeMemRec, proj_applied, F_INT),
+    FLD(struct CVodeMemRec, cv_usefused, F_FIXED),
+};
 
 /* The vectors, in one order: the wrapper's state at t; CVODE's Nordsieck history
  * zn[0..qmax_alloc], error weights, correction and work space; the linear solver's work
@@ -573,51 +622,48 @@ static void x_vectors(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls
 }
 
 /* The linear solver interface of the BDF runs: Newton matrix, Jacobian, their ages. */
-static void x_ls(cur *c, CVLsMem ls)
-{
-    x_fixed(c, &ls->iterative);
-    x_fixed(c, &ls->matrixbased);
-    x_fixed(c, &ls->jacDQ);
-    x_bool(c, &ls->jbad);
-    x_real(c, &ls->dgmax_jbad);
-    x_bool(c, &ls->scalesol);
-    x_real(c, &ls->eplifac);
-    x_real(c, &ls->nrmfac);
-    x_long(c, &ls->msbj);
-    x_long(c, &ls->nje);
-    x_long(c, &ls->nfeDQ);
-    x_long(c, &ls->nstlj);
-    x_long(c, &ls->npe);
-    x_long(c, &ls->nli);
-    x_long(c, &ls->nps);
-    x_long(c, &ls->ncfl);
-    x_long(c, &ls->njtsetup);
-    x_long(c, &ls->njtimes);
-    x_fixed(c, &ls->jtimesDQ);
-    x_fixed(c, &ls->user_linsys);
-    x_int(c, &ls->last_flag);
-}
+static const snap_field LS_FIELDS[] = {
+    FLD(struct CVLsMemRec, iterative, F_FIXED),
+    FLD(struct CVLsMemRec, matrixbased, F_FIXED),
+    FLD(struct CVLsMemRec, jacDQ, F_FIXED),
+    FLD(struct CVLsMemRec, jbad, F_INT),
+    FLD(struct CVLsMemRec, dgmax_jbad, F_REAL),
+    FLD(struct CVLsMemRec, scalesol, F_INT),
+    FLD(struct CVLsMemRec, eplifac, F_REAL),
+    FLD(struct CVLsMemRec, nrmfac, F_REAL),
+    FLD(struct CVLsMemRec, msbj, F_LONG),
+    FLD(struct CVLsMemRec, nje, F_LONG),
+    FLD(struct CVLsMemRec, nfeDQ, F_LONG),
+    FLD(struct CVLsMemRec, nstlj, F_LONG),
+    FLD(struct CVLsMemRec, npe, F_LONG),
+    FLD(struct CVLsMemRec, nli, F_LONG),
+    FLD(struct CVLsMemRec, nps, F_LONG),
+    FLD(struct CVLsMemRec, ncfl, F_LONG),
+    FLD(struct CVLsMemRec, njtsetup, F_LONG),
+    FLD(struct CVLsMemRec, njtimes, F_LONG),
+    FLD(struct CVLsMemRec, jtimesDQ, F_FIXED),
+    FLD(struct CVLsMemRec, user_linsys, F_FIXED),
+    FLD(struct CVLsMemRec, last_flag, F_INT),
+};
 
 /* The nonlinear solver: Newton (BDF) or fixed-point iteration (Adams). */
-static void x_newton(cur *c, struct _SUNNonlinearSolverContent_Newton *nw)
-{
-    x_bool(c, &nw->jcur);
-    x_int(c, &nw->curiter);
-    x_int(c, &nw->maxiters);
-    x_long(c, &nw->niters);
-    x_long(c, &nw->nconvfails);
-}
+static const snap_field NEWTON_FIELDS[] = {
+    FLD(struct _SUNNonlinearSolverContent_Newton, jcur, F_INT),
+    FLD(struct _SUNNonlinearSolverContent_Newton, curiter, F_INT),
+    FLD(struct _SUNNonlinearSolverContent_Newton, maxiters, F_INT),
+    FLD(struct _SUNNonlinearSolverContent_Newton, niters, F_LONG),
+    FLD(struct _SUNNonlinearSolverContent_Newton, nconvfails, F_LONG),
+};
 
-static void x_fixedpoint(cur *c, struct _SUNNonlinearSolverContent_FixedPoint *fp)
-{
-    x_fixed(c, &fp->m);
-    x_bool(c, &fp->damping);
-    x_real(c, &fp->beta);
-    x_int(c, &fp->curiter);
-    x_int(c, &fp->maxiters);
-    x_long(c, &fp->niters);
-    x_long(c, &fp->nconvfails);
-}
+static const snap_field FIXEDPOINT_FIELDS[] = {
+    FLD(struct _SUNNonlinearSolverContent_FixedPoint, m, F_FIXED),
+    FLD(struct _SUNNonlinearSolverContent_FixedPoint, damping, F_INT),
+    FLD(struct _SUNNonlinearSolverContent_FixedPoint, beta, F_REAL),
+    FLD(struct _SUNNonlinearSolverContent_FixedPoint, curiter, F_INT),
+    FLD(struct _SUNNonlinearSolverContent_FixedPoint, maxiters, F_INT),
+    FLD(struct _SUNNonlinearSolverContent_FixedPoint, niters, F_LONG),
+    FLD(struct _SUNNonlinearSolverContent_FixedPoint, nconvfails, F_LONG),
+};
 
 /* The highest order CVODE's memory is allocated for with each method (integrator.c). */
 static int qmax_of(int lmm) { return lmm == CV_BDF ? BDF_Q_MAX : INTEG_ADAMS_MAXORD; }
@@ -626,13 +672,13 @@ static int qmax_of(int lmm) { return lmm == CV_BDF ? BDF_Q_MAX : INTEG_ADAMS_MAX
  * alone a TAKE pass visits). */
 static void x_body(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls, int lmm)
 {
-    x_wrapper(c, it);
-    x_cvode(c, cv);
+    X_FIELDS(c, it, WRAPPER_FIELDS);
+    X_FIELDS(c, cv, CVODE_FIELDS);
     if (lmm == CV_BDF) {
-        x_ls(c, ls);
-        x_newton(c, nls);
+        X_FIELDS(c, ls, LS_FIELDS);
+        X_FIELDS(c, nls, NEWTON_FIELDS);
     } else {
-        x_fixedpoint(c, nls);
+        X_FIELDS(c, nls, FIXEDPOINT_FIELDS);
     }
     x_vectors(c, it, cv, ls, nls, lmm);
 }
