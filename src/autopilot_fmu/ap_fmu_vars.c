@@ -35,6 +35,36 @@ void ap_fmu_data_default(ap_fmu_data *d)
 #define AP_SS_BOOLEAN(d, w) NULL
 #define AP_SS_STRING(d, w) ((d)->w)
 
+/* The knowns each output's initial value depends on: ap_reset (src/autopilot/autopilot.c)
+ * starts every loop at its trim value within its limit and the propeller at the
+ * feed-forward speed within its limits, and tracks the setpoints; waypoint mode (mode 1)
+ * starts at the first waypoint's depth (the waypoint file's, when one is given), heading
+ * still unwrapped, waypoint 1 active. The inputs come in only at the first step. */
+static const struct {
+    const char *name, *init_depends;
+} init_rules[] = {
+    {"delta_r", "delta_r_trim delta_r_max"},
+    {"delta_s", "delta_s_trim delta_s_max"},
+    {"n", "speed_cmd n_nominal u_nominal n_min n_max"},
+    {"theta_ref", "theta_trim theta_max"},
+    {"psi_ref", "mode heading_cmd"},
+    {"z_ref", "mode depth_cmd waypoint_file wp_z[1]"},
+    {"U_ref", "speed_cmd"},
+    {"cross_track", ""},
+    {"active_waypoint", "mode"},
+    {"mission_complete", ""},
+    {"manoeuvre_phase", ""},
+};
+
+/* The initial dependencies of an output (NULL for a variable that has none to declare). */
+static const char *init_depends_of(const char *name)
+{
+    for (size_t k = 0; k < sizeof init_rules / sizeof init_rules[0]; k++)
+        if (strcmp(init_rules[k].name, name) == 0)
+            return init_rules[k].init_depends;
+    return NULL;
+}
+
 void ap_fmu_describe(fmic_var out[AP_NVARS], const ap_fmu_data *d)
 {
     size_t i = 0;
@@ -51,6 +81,8 @@ void ap_fmu_describe(fmic_var out[AP_NVARS], const ap_fmu_data *d)
     out[i].display_unit = DU;                                                            \
     out[i].description = DE;                                                             \
     out[i].depends = "";                                                                 \
+    out[i].init_depends = init_depends_of(NM);                                           \
+    out[i].init_constant = NULL;                                                         \
     i++;
 #include "ap_variables.def"
 #undef AP_VAR

@@ -212,6 +212,12 @@ typedef struct {
                                      directly; NULL or "" = none */
     const char *derivative;       /* a state derivative: name of its continuous state (the
                                      <Real derivative=...> attribute); NULL otherwise */
+    const char *init_depends;     /* initial unknowns: space-separated names of the knowns of
+                                     Initialization Mode (inputs, initial="exact") it depends
+                                     on; NULL = the attribute is omitted (every known), "" =
+                                     none */
+    const char *init_constant;    /* the names of init_depends that enter as a constant factor
+                                     (dependenciesKind="constant"); NULL or "" = none */
 } fmic_var;
 
 const char *fmic_type_name(fmic_type t);

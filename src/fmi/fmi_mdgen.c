@@ -262,6 +262,62 @@ static int is_output_dep_ok(const fmic_var *vars, size_t nvars, const char *name
     return 0;
 }
 
+/* A known of Initialization Mode: an input or a variable with initial="exact" (FMI 2.0
+ * section 2.2.8, FMI 3.0 section 2.4.8). */
+static int is_init_known(const fmic_var *v)
+{
+    return v->causality == FMIC_INPUT || v->initial == FMIC_EXACT;
+}
+
+/* 1 when the space-separated list holds name. */
+static int list_has(const char *list, const char *name)
+{
+    const size_t n = strlen(name);
+    for (const char *p = list; p && *p;) {
+        while (*p == ' ')
+            p++;
+        const char *e = strchr(p, ' ');
+        const size_t l = e ? (size_t)(e - p) : strlen(p);
+        if (l == n && l && strncmp(p, name, n) == 0)
+            return 1;
+        p += l;
+    }
+    return 0;
+}
+
+/* Checks v's init_depends and init_constant: each name a known of Initialization Mode, each
+ * constant one a dependency. 0, or -1 with err. */
+static int check_init_deps(const fmic_var *vars, size_t nvars, const fmic_var *v, char *err,
+                           size_t errlen)
+{
+    const char *lists[2] = {v->init_depends, v->init_constant};
+    for (int l = 0; l < 2; l++) {
+        if (!lists[l] || !lists[l][0])
+            continue;
+        char *buf = strdup(lists[l]);
+        if (!buf) {
+            ferr(err, errlen, "out of memory");
+            return -1;
+        }
+        for (char *tok = strtok(buf, " "); tok; tok = strtok(NULL, " ")) {
+            const size_t i = index_of(vars, nvars, tok);
+            const char *why = !i ? "is not a variable"
+                              : !is_init_known(&vars[i - 1]) ? "is not a known of Initialization "
+                                                               "Mode (an input or initial=\"exact\")"
+                              : (l == 1 && !list_has(v->init_depends, tok))
+                                  ? "is constant but not a dependency" : NULL;
+            if (why) {
+                ferr(err, errlen, "the initial value of %s depends on %s, which %s", v->name, tok,
+                     why);
+                free(buf);
+                return -1;
+            }
+        }
+        free(buf);
+    }
+    return 0;
+}
+
 static const fmic_unit *find_unit(const fmic_unit *units, size_t n, const char *name)
 {
     for (size_t i = 0; i < n; i++)
@@ -434,6 +490,8 @@ static int check_vars(const fmic_var *vars, size_t nvars, const fmic_unit *units
                 }
             }
         }
+        if (check_init_deps(vars, nvars, v, err, errlen))
+            return -1;
         if (v->derivative) {
             size_t s = index_of(vars, nvars, v->derivative);
             if (!s || vars[s - 1].type != FMIC_REAL || vars[s - 1].variability != FMIC_CONTINUOUS ||
@@ -631,6 +689,56 @@ static void write_dependencies(FILE *out, const fmic_var *vars, size_t nvars, co
     fprintf(out, "\"");
 }
 
+typedef struct {
+    size_t key;   /* index (FMI 2.0) or value reference (FMI 3.0) */
+    int constant;
+} init_dep;
+
+static int cmp_init_dep(const void *a, const void *b)
+{
+    const size_t x = ((const init_dep *)a)->key, y = ((const init_dep *)b)->key;
+    return x < y ? -1 : x > y;
+}
+
+/* Writes the dependencies="..." and dependenciesKind="..." of initial unknown v (nothing
+ * when v->init_depends is NULL: it may depend on every known), ascending by index (FMI 2.0)
+ * or by value reference (by_vr, FMI 3.0). -1 when out of memory. */
+static int write_init_dependencies(FILE *out, const fmic_var *vars, size_t nvars,
+                                   const fmic_var *v, int by_vr)
+{
+    if (!v->init_depends)
+        return 0;
+    char *buf = strdup(v->init_depends);
+    init_dep *d = calloc(nvars ? nvars : 1, sizeof *d);
+    if (!buf || !d) {
+        free(buf);
+        free(d);
+        return -1;
+    }
+    size_t n = 0;
+    for (char *tok = strtok(buf, " "); tok && n < nvars; tok = strtok(NULL, " ")) {
+        const size_t i = index_of(vars, nvars, tok); /* checked: a known */
+        if (!i)
+            continue;
+        d[n].key = by_vr ? vars[i - 1].vr : i;
+        d[n].constant = list_has(v->init_constant, tok);
+        n++;
+    }
+    qsort(d, n, sizeof *d, cmp_init_dep);
+    fprintf(out, " dependencies=\"");
+    for (size_t k = 0; k < n; k++)
+        if (k == 0 || d[k].key != d[k - 1].key)
+            fprintf(out, "%s%zu", k ? " " : "", d[k].key);
+    fprintf(out, "\" dependenciesKind=\"");
+    for (size_t k = 0; k < n; k++)
+        if (k == 0 || d[k].key != d[k - 1].key)
+            fprintf(out, "%s%s", k ? " " : "", d[k].constant ? "constant" : "dependent");
+    fprintf(out, "\"");
+    free(buf);
+    free(d);
+    return 0;
+}
+
 /* FMI 2.0 section 2.2.8: outputs and calculated parameters, plus the continuous states and
  * state derivatives, whose initial value is calculated or approximate. */
 static int is_initial_unknown(const fmic_var *vars, size_t nvars, size_t i)
@@ -678,12 +786,15 @@ static int write_structure(FILE *out, const fmic_var *vars, size_t nvars)
         fprintf(out, "    </Derivatives>\n");
     }
     if (ninit) {
-        /* dependencies omitted: an initial unknown may depend on every known (parameters,
-           inputs), which is what the standard assumes without the attribute */
         fprintf(out, "    <InitialUnknowns>\n");
-        for (size_t i = 0; i < nvars; i++)
-            if (is_initial_unknown(vars, nvars, i))
-                fprintf(out, "      <Unknown index=\"%zu\"/>\n", i + 1);
+        for (size_t i = 0; i < nvars; i++) {
+            if (!is_initial_unknown(vars, nvars, i))
+                continue;
+            fprintf(out, "      <Unknown index=\"%zu\"", i + 1);
+            if (write_init_dependencies(out, vars, nvars, &vars[i], 0))
+                return -1;
+            fprintf(out, "/>\n");
+        }
         fprintf(out, "    </InitialUnknowns>\n");
     }
     fprintf(out, "  </ModelStructure>");
@@ -792,10 +903,14 @@ static int write_structure3(FILE *out, const fmic_var *vars, size_t nvars)
             write_dependencies(out, vars, nvars, &vars[i], 1);
             fprintf(out, "/>\n");
         }
-    /* dependencies omitted, as in FMI 2.0: an initial unknown may depend on every known */
-    for (size_t i = 0; i < nvars; i++)
-        if (is_initial_unknown(vars, nvars, i))
-            fprintf(out, "    <InitialUnknown valueReference=\"%u\"/>\n", vars[i].vr);
+    for (size_t i = 0; i < nvars; i++) {
+        if (!is_initial_unknown(vars, nvars, i))
+            continue;
+        fprintf(out, "    <InitialUnknown valueReference=\"%u\"", vars[i].vr);
+        if (write_init_dependencies(out, vars, nvars, &vars[i], 1))
+            return -1;
+        fprintf(out, "/>\n");
+    }
     fprintf(out, "  </ModelStructure>");
     return 0;
 }

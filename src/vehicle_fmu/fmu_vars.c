@@ -5,6 +5,7 @@
 #include "sim/vehicle_sim.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -189,6 +190,191 @@ static unsigned family_deps(int fam)
     }
 }
 
+
+/* The DEPS column of the table and the DER_DEPS of every state derivative. */
+static const unsigned table_deps[FMU_NTABLE] = {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field) deps,
+#include "variables.def"
+#undef FMU_VAR
+};
+static const unsigned der_deps[VEH_NSTATE] = {
+#define FMU_VAR(name, vr, type, caus, var, init, start, unit, disp, descr, deps, field)
+#define FMU_STATE(nm, idx, kind, vr, un, di, de, dvr, dun, ddi, dde, ddeps) [idx] = ddeps,
+#include "variables.def"
+#undef FMU_STATE
+#undef FMU_VAR
+};
+
+/* ---- dependencies of the initial unknowns ------------------------------------------------
+ * What fmu_prepare_initial (fmu_run.c) computes from the knowns of Initialization Mode
+ * (every input and every initial="exact" variable), as groups of knowns (IK_*). A state
+ * starts at its parameter (x0 ... r0) or, when trim_speed > 0, at the trim, which depends on
+ * trim_speed, the coefficient set (coefficient_file and every coefficient), the switches of
+ * the calm-water families and the thruster inputs (vehicle_trim: still water, calm sea, the
+ * fins and propeller its own unknowns); p, q, r are 0 in the trim. The fin actuator state
+ * starts at the clamped command or at the trim's fin angle; an input the host did not set
+ * stands in for the trim's (n, delta_*). Everything else is computed from the initial state
+ * and inputs with the parameters of the families that compute it. */
+enum {
+    IK_X0, IK_Y0, IK_Z0, IK_PHI0, IK_THETA0, IK_PSI0, IK_U0, IK_V0, IK_W0, IK_P0, IK_Q0, IK_R0,
+    IK_TRIM_SPEED, IK_SET, IK_FIN_MAX, IK_FIN_DYN, IK_WAVES, IK_RUDDER, IK_STERN, IK_BOW,
+    IK_PROP, IK_CUR, IK_THR, IK_ENABLE0
+};
+#define IK(b) (1ull << (b))
+#define IK_ENABLE(f) IK(IK_ENABLE0 + (f))
+_Static_assert(IK_ENABLE0 + VF_COUNT <= 64, "initial-dependency groups fit 64 bits");
+#define IK_ENABLE_ALL (IK_ENABLE(VF_COUNT) - IK_ENABLE(0))
+#define IK_SEA (IK(IK_WAVES) | IK_ENABLE(VF_WAVES))
+/* what the trim depends on, and with it every state but the position */
+#define IK_TRIM (IK(IK_TRIM_SPEED) | IK(IK_SET) | (IK_ENABLE_ALL & ~IK_ENABLE(VF_WAVES)) | \
+                 IK(IK_THR))
+
+/* The knowns the initial value of state i depends on. */
+static uint64_t state_init(int i)
+{
+    switch (i) {
+    case S_X: return IK(IK_X0);
+    case S_Y: return IK(IK_Y0);
+    case S_Z: return IK(IK_Z0);
+    case S_Q0: case S_Q1: case S_Q2: case S_Q3:
+        return IK(IK_PHI0) | IK(IK_THETA0) | IK(IK_PSI0) | IK_TRIM;
+    case S_U: case S_V: case S_W: return IK(IK_U0 + (i - S_U)) | IK_TRIM;
+    case S_P: case S_Q: case S_R: return IK(IK_P0 + (i - S_P)) | IK(IK_TRIM_SPEED);
+    default: /* S_DR, S_DS, S_DB: the clamped command, or the trim's angle */
+        return IK(IK_RUDDER + (i - S_DR)) | IK(IK_FIN_MAX) | IK_TRIM;
+    }
+}
+
+/* The knowns behind a DEPS mask (inputs and states of the model at the initial point). */
+static uint64_t init_of_deps(unsigned deps)
+{
+    uint64_t m = 0;
+    if (deps & DEP_RUDDER) m |= IK(IK_RUDDER) | IK(IK_FIN_MAX) | IK_TRIM;
+    if (deps & DEP_STERN) m |= IK(IK_STERN) | IK(IK_FIN_MAX) | IK_TRIM;
+    if (deps & DEP_BOW) m |= IK(IK_BOW) | IK(IK_FIN_MAX) | IK_TRIM;
+    if (deps & DEP_PROP) m |= IK(IK_PROP) | IK_TRIM;
+    if (deps & DEP_THR) m |= IK(IK_THR);
+    if (deps & DEP_CUR) m |= IK(IK_CUR);
+    for (int i = 0; i < VEH_NSTATE; i++)
+        if (deps & DEP_S(i))
+            m |= state_init(i);
+    return m;
+}
+
+/* Parameters a force family's value uses besides its inputs and states. */
+static uint64_t family_params(int fam)
+{
+    const uint64_t p = IK(IK_SET) | IK_ENABLE(fam);
+    switch (fam) {
+    case VF_RIGID_BODY: return p;
+    case VF_DAMPING: case VF_PROPULSION: case VF_FINS: return p | IK_SEA | IK(IK_FIN_DYN);
+    default: return p | IK_SEA;
+    }
+}
+
+/* The initial dependencies of the variable v (an initial unknown) whose DEPS mask is deps;
+ * *constant: the groups that enter as a constant factor. */
+static uint64_t init_deps(const fmic_var *v, unsigned deps, uint64_t *constant)
+{
+    *constant = 0;
+    const fmi2ValueReference vr = v->vr;
+    if (v->causality == FMIC_CALCULATED_PARAMETER) /* the trim results, 0 without a trim */
+        return IK_TRIM;
+    if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS) {
+        const int row = (int)(vr - FMU_VR_FORCE) / 6;
+        if (row < VF_COUNT)
+            return init_of_deps(family_deps(row)) | family_params(row);
+        return init_of_deps(DEP_ALL_INPUTS | DEP_ALL_STATES) | IK(IK_SET) | IK_ENABLE_ALL |
+               IK_SEA | IK(IK_FIN_DYN);
+    }
+    if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_COEFF)
+        return IK(IK_THR) | IK(IK_SET); /* the input limited to the set's n_max */
+    if (v->derivative) {
+        const uint64_t m = init_of_deps(deps);
+        const int s = (int)(vr - FMU_VR_DER);
+        if (s >= S_U && s <= S_R) /* the forces over the mass matrix */
+            return m | IK(IK_SET) | IK_ENABLE_ALL | IK_SEA | IK(IK_FIN_DYN);
+        if (s >= S_DR) /* the actuator's lag and rate limit */
+            return m | IK(IK_FIN_DYN);
+        return m; /* kinematics */
+    }
+    switch (vr) {
+    case VR_x: *constant = IK(IK_X0); return IK(IK_X0);
+    case VR_y: *constant = IK(IK_Y0); return IK(IK_Y0);
+    case VR_z: *constant = IK(IK_Z0); return IK(IK_Z0);
+    /* the Euler angles of the initial attitude: phi0, theta0, psi0 back, except that a
+       theta0 beyond +-90 deg comes back as 180 deg - theta0 with phi and psi turned by
+       180 deg; the trim gives phi and theta and keeps psi0 */
+    case VR_phi: return IK(IK_PHI0) | IK(IK_THETA0) | IK_TRIM;
+    case VR_theta: return IK(IK_THETA0) | IK_TRIM;
+    case VR_psi: return IK(IK_PSI0) | IK(IK_THETA0) | IK(IK_TRIM_SPEED);
+    case VR_U: case VR_wave_elevation: case VR_submerged_fraction: case VR_draft:
+        /* the water and the hull where the vehicle is: the sea, the centre of buoyancy */
+        return init_of_deps(deps) | IK(IK_SET) | IK_SEA;
+    case VR_delta_r_actual: case VR_delta_s_actual: case VR_delta_b_actual:
+        /* the actuator state, or the clamped command for an ideal actuator */
+        return init_of_deps(deps) | IK(IK_FIN_DYN);
+    case VR_n_actual: return init_of_deps(deps) | IK(IK_SET);
+    default: /* the local states */
+        return fmu_state_index(vr) >= 0 ? state_init(fmu_state_index(vr)) : init_of_deps(deps);
+    }
+}
+
+/* The group of a known of Initialization Mode, or -1 for one that no initial value uses
+ * (the solver's tolerances and step) and for a variable that is not a known. */
+static int known_group(const fmic_var *v)
+{
+    if (v->causality != FMIC_INPUT && v->initial != FMIC_EXACT)
+        return -1;
+    const fmi2ValueReference vr = v->vr;
+    if (v->type == FMIC_BOOLEAN)
+        return IK_ENABLE0 + (int)(vr - FMU_VR_ENABLE);
+    if (vr >= FMU_VR_COEFF || vr == VR_coefficient_file)
+        return IK_SET;
+    if (vr >= FMU_VR_THRUSTER)
+        return IK_THR;
+    if (vr >= VR_x0 && vr <= VR_r0)
+        return IK_X0 + (int)(vr - VR_x0);
+    if (vr >= VR_wave_Hs && vr <= VR_wave_mode)
+        return IK_WAVES;
+    if (vr >= VR_delta_r && vr <= VR_n)
+        return IK_RUDDER + (int)(vr - VR_delta_r);
+    if (vr >= VR_current_north && vr <= VR_current_down)
+        return IK_CUR;
+    switch (vr) {
+    case VR_trim_speed: return IK_TRIM_SPEED;
+    case VR_fin_max: return IK_FIN_MAX;
+    case VR_fin_time_constant: case VR_fin_rate_limit: return IK_FIN_DYN;
+    default: return -1; /* rtol, atol, max_step */
+    }
+}
+_Static_assert(VR_r0 - VR_x0 == IK_R0 - IK_X0 && VR_n - VR_delta_r == IK_PROP - IK_RUDDER &&
+               VR_wave_mode - VR_wave_Hs == 9, "known groups follow the table's order");
+
+/* The names of the knowns in the groups of mask, in list order, space-separated, in the
+ * arena ("" for none). */
+static const char *known_names(fmu_varlist *L, size_t nvars, uint64_t mask, int *fail)
+{
+    size_t len = 0, cap = 1;
+    for (size_t j = 0; j < nvars; j++)
+        cap += strlen(L->v[j].name) + 1;
+    char *buf = malloc(cap);
+    if (!buf) {
+        *fail = 1;
+        return NULL;
+    }
+    buf[0] = '\0';
+    for (size_t j = 0; j < nvars; j++) {
+        const int g = known_group(&L->v[j]);
+        if (g < 0 || !(mask & IK(g)))
+            continue;
+        len += (size_t)snprintf(buf + len, cap - len, "%s%s", len ? " " : "", L->v[j].name);
+    }
+    const char *s = arena_add(L, buf, fail);
+    free(buf);
+    return s;
+}
+
 static int cmp_vr(const void *a, const void *b, void *ctx);
 
 int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *defaults,
@@ -227,7 +413,8 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
 #define FMU_STATE(a_nm, a_idx, a_kind, a_vr, a_un, a_di, a_de, a_dvr, a_dun, a_ddi, a_dde, a_dd) \
     if (FMU_KIND_##a_kind)                                                                      \
         L->v[k++] = (fmic_var){#a_nm, a_vr, FMIC_REAL, FMIC_LOCAL, FMIC_CONTINUOUS,             \
-                               FMIC_CALCULATED, 0.0, empty, a_un, a_di, a_de, NULL, NULL};
+                               FMIC_CALCULATED, 0.0, empty, a_un, a_di, a_de, NULL, NULL,      \
+                               NULL, NULL};
 #define FMU_KIND_TABLE 0
 #define FMU_KIND_LOCAL 1
 #include "variables.def"
@@ -235,7 +422,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
 #define FMU_STATE(a_nm, a_idx, a_kind, a_vr, a_un, a_di, a_de, a_dvr, a_dun, a_ddi, a_dde, a_dd) \
     L->v[k++] = (fmic_var){"der(" #a_nm ")", a_dvr, FMIC_REAL, FMIC_LOCAL, FMIC_CONTINUOUS,     \
                            FMIC_CALCULATED, 0.0, empty, a_dun, a_ddi, a_dde,                   \
-                           dep_names(L, a_dd, pkg, &fail), #a_nm};
+                           dep_names(L, a_dd, pkg, &fail), #a_nm, NULL, NULL};
 #include "variables.def"
 #undef FMU_STATE
 #undef FMU_KIND_TABLE
@@ -248,7 +435,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         fmic_var *v = &L->v[k++];
         *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_ENABLE + (unsigned)f, FMIC_BOOLEAN,
                         FMIC_PARAMETER, FMIC_FIXED, FMIC_EXACT, enable_defaults[f] ? 1.0 : 0.0,
-                        empty, NULL, NULL, arena_add(L, ds, &fail), NULL, NULL};
+                        empty, NULL, NULL, arena_add(L, ds, &fail), NULL, NULL, NULL, NULL};
     }
     /* 3. force breakdown outputs */
     for (int row = 0; row < FMU_FORCE_ROWS; row++) {
@@ -261,7 +448,8 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
             *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_FORCE + (unsigned)(6 * row + dof),
                             FMIC_REAL, FMIC_OUTPUT, FMIC_CONTINUOUS, FMIC_CALCULATED, 0.0, empty,
                             dof < 3 ? "N" : "N.m", NULL, arena_add(L, ds, &fail),
-                            dep_names(L, family_deps(row), pkg, &fail), NULL};
+                            dep_names(L, family_deps(row), pkg, &fail), NULL, NULL,
+                            NULL};
         }
     }
     /* 4. thruster inputs */
@@ -271,7 +459,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         fmic_var *v = &L->v[k++];
         *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_THRUSTER + (unsigned)t, FMIC_REAL,
                         FMIC_INPUT, FMIC_CONTINUOUS, FMIC_INITIAL_NONE, 0.0, empty, "1/s", "rpm",
-                        arena_add(L, ds, &fail), NULL, NULL};
+                        arena_add(L, ds, &fail), NULL, NULL, NULL, NULL};
     }
     /* 5. the thruster speeds the model uses (each depends on its own input only) */
     for (size_t t = 0; t < nthr; t++) {
@@ -283,7 +471,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         fmic_var *v = &L->v[k++];
         *v = (fmic_var){arena_add(L, nm, &fail), FMU_VR_THR_ACTUAL + (unsigned)t, FMIC_REAL,
                         FMIC_OUTPUT, FMIC_CONTINUOUS, FMIC_CALCULATED, 0.0, empty, "1/s", "rpm",
-                        arena_add(L, ds, &fail), arena_add(L, dep, &fail), NULL};
+                        arena_add(L, ds, &fail), arena_add(L, dep, &fail), NULL, NULL, NULL};
     }
     /* 6. coefficients */
     for (size_t i = 0; i < ncoef; i++) {
@@ -298,7 +486,19 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
                         FMIC_REAL, FMIC_PARAMETER, FMIC_FIXED, FMIC_EXACT, coeffset_value(pkg, i),
                         empty, nounit ? NULL : arena_add(L, un, &fail),
                         (nounit || !dn[0]) ? NULL : arena_add(L, dn, &fail),
-                        arena_add(L, ds, &fail), NULL, NULL};
+                        arena_add(L, ds, &fail), NULL, NULL, NULL, NULL};
+    }
+    /* 7. the dependencies of every calculated variable in Initialization Mode */
+    for (size_t i = 0; i < k && !fail; i++) {
+        fmic_var *v = &L->v[i];
+        if (v->causality == FMIC_INPUT || v->initial == FMIC_EXACT)
+            continue;
+        uint64_t constant;
+        const unsigned deps = i < FMU_NTABLE ? table_deps[i]
+                              : v->derivative ? der_deps[v->vr - FMU_VR_DER] : 0u;
+        const uint64_t m = init_deps(v, deps, &constant);
+        v->init_depends = known_names(L, k, m, &fail);
+        v->init_constant = constant ? known_names(L, k, constant, &fail) : NULL;
     }
     L->n = k;
     if (fail)
