@@ -56,6 +56,41 @@ int coeffset_set(coeffset *cs, size_t i, double value, char *err, size_t errlen)
 size_t coeffset_thruster_count(const coeffset *cs);
 const char *coeffset_thruster_name(const coeffset *cs, size_t i);
 
+/* What an entry feeds in the model, as coeffset_to_params reads it (bits of
+ * coeffset_usage.feeds). */
+enum {
+    CSF_MASS = 1u << 0,        /* the mass as inertia (mass, or weight / g) */
+    CSF_WEIGHT = 1u << 1,      /* the weight force m g */
+    CSF_GRAVITY = 1u << 2,     /* g itself (the sea's dispersion relation) */
+    CSF_CG = 1u << 3,          /* the centre of gravity */
+    CSF_INERTIA = 1u << 4,     /* the rigid-body inertia tensor */
+    CSF_DENSITY = 1u << 5,     /* the water's density (also the scale of nondimensional entries) */
+    CSF_BUOYANCY = 1u << 6,    /* the buoyancy rho g V: volume, or buoyancy, compressibility */
+    CSF_CB = 1u << 7,          /* the centre of buoyancy */
+    CSF_LENGTH = 1u << 8,      /* the reference length of the nondimensional entries */
+    CSF_HULL = 1u << 9,        /* the cross-flow hull: shape, stations, drag coefficients */
+    CSF_PROPELLER = 1u << 10,  /* the main propeller and the hull resistance */
+    CSF_PROP_NMAX = 1u << 11,  /* the propeller's speed limit */
+    CSF_THRUSTER = 1u << 12,   /* a through-body thruster */
+    CSF_THR_NMAX = 1u << 13,   /* a thruster's speed limit */
+    CSF_FIN = 1u << 14,        /* a lift/drag fin */
+    CSF_ACTUATOR = 1u << 15,   /* a fin actuator's limit, rate or lag */
+    CSF_ADDED_MASS = 1u << 16, /* an added-mass entry with a translational row or column */
+    CSF_ADDED_MASS_ROT = 1u << 17, /* an added-mass entry between two rotations */
+    CSF_TERM = 1u << 18,       /* the coefficient of a term (families in term_families) */
+    CSF_TERM_STEADY = 1u << 19, /* ... of a term without an angular-rate factor */
+    CSF_PROP_NSCALE = 1u << 20  /* the propeller's speed scale (thrust and torque functions of
+                                   n times it) */
+};
+typedef struct {
+    unsigned feeds;            /* CSF_* */
+    unsigned term_families;    /* bit per VF_* family of its terms */
+    int nondim;                /* scaled by rho0/2 L^k */
+} coeffset_usage;
+
+/* How entry i feeds the model (all zero for an entry nothing reads). */
+void coeffset_entry_usage(const coeffset *cs, size_t i, coeffset_usage *u);
+
 /* Builds the parameter struct (not yet prepared) from the entries; -1 with message on a
  * physically invalid combination. Enable flags are set to the set's defaults. */
 int coeffset_to_params(const coeffset *cs, vehicle_params *p, char *err, size_t errlen);

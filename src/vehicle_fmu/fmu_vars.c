@@ -180,8 +180,8 @@ static unsigned family_deps(int fam)
     case VF_RIGID_BODY: return DEP_LIN | DEP_ANG; /* -C_RB(nu) nu, absolute velocities */
     case VF_HYDROSTATICS: return DEP_POS | DEP_QUAT; /* rho(z), Vol(z), attitude; the wave surface over x, y */
     case VF_WAVES: return DEP_POS | DEP_QUAT; /* the sea's acceleration where the CB is; time */
-    case VF_ADDED_MASS:
-    case VF_CROSSFLOW: return fluid;
+    case VF_ADDED_MASS: return fluid;
+    case VF_CROSSFLOW: return fluid & ~DEP_S(S_P); /* the sections' (v + x r, w - x q) */
     case VF_THRUSTERS: return fluid | DEP_THR;
     case VF_DAMPING:
     case VF_PROPULSION:
@@ -217,21 +217,54 @@ static const unsigned der_deps[VEH_NSTATE] = {
  * and inputs with the parameters of the families that compute it. */
 enum {
     IK_X0, IK_Y0, IK_Z0, IK_PHI0, IK_THETA0, IK_PSI0, IK_U0, IK_V0, IK_W0, IK_P0, IK_Q0, IK_R0,
-    IK_TRIM_SPEED, IK_SET, IK_FIN_MAX, IK_FIN_DYN, IK_WAVES, IK_RUDDER, IK_STERN, IK_BOW,
-    IK_PROP, IK_CUR, IK_THR, IK_ENABLE0
+    IK_TRIM_SPEED, IK_FIN_MAX, IK_FIN_DYN, IK_WAVES, IK_RUDDER, IK_STERN, IK_BOW, IK_PROP,
+    IK_CUR, IK_THR,
+    /* coefficients (and coefficient_file, in every one of these) by what they feed */
+    IK_C_TRIM,      /* the steady straight run: a force at p = q = r = 0 */
+    IK_C_ANY,       /* anything: the accelerations */
+    IK_C_WATER,     /* where the water is sampled: the centre of buoyancy, g of the sea */
+    IK_C_HULL,      /* the hull against the surface: its shape, volume, centre of buoyancy */
+    IK_C_PROP_NMAX, IK_C_THR_NMAX,
+    IK_C_NSCALE,    /* the scale of the propeller speed: the trim's n, nothing else of it */
+    IK_C_FILE,      /* coefficient_file alone: another set, other channels and terms */
+    IK_C_FAM0,      /* + family: the coefficients a family's force reads */
+    IK_ENABLE0 = IK_C_FAM0 + VF_COUNT
 };
 #define IK(b) (1ull << (b))
 #define IK_ENABLE(f) IK(IK_ENABLE0 + (f))
+#define IK_C_FAM(f) IK(IK_C_FAM0 + (f))
 _Static_assert(IK_ENABLE0 + VF_COUNT <= 64, "initial-dependency groups fit 64 bits");
+#define IK_C_ALL_FAM (IK_C_FAM(VF_COUNT) - IK_C_FAM(0))
+#define IK_COEFFS (IK(IK_C_TRIM) | IK(IK_C_ANY) | IK(IK_C_WATER) | IK(IK_C_HULL) | \
+                   IK(IK_C_PROP_NMAX) | IK(IK_C_THR_NMAX) | IK(IK_C_NSCALE) | IK(IK_C_FILE) | \
+                   IK_C_ALL_FAM)
 #define IK_ENABLE_ALL (IK_ENABLE(VF_COUNT) - IK_ENABLE(0))
 #define IK_SEA (IK(IK_WAVES) | IK_ENABLE(VF_WAVES))
-/* what the trim depends on, and with it every state but the position */
-#define IK_TRIM (IK(IK_TRIM_SPEED) | IK(IK_SET) | (IK_ENABLE_ALL & ~IK_ENABLE(VF_WAVES)) | \
-                 IK(IK_THR))
+/* what the trim depends on, and with it every state but the position (the rigid-body
+   term -C_RB(nu) nu vanishes at p = q = r = 0) */
+#define IK_TRIM (IK(IK_TRIM_SPEED) | IK(IK_C_TRIM) | IK(IK_THR) | \
+                 (IK_ENABLE_ALL & ~IK_ENABLE(VF_WAVES) & ~IK_ENABLE(VF_RIGID_BODY)))
 
-/* The knowns the initial value of state i depends on. */
-static uint64_t state_init(int i)
+/* What the rules need to know of the packaged set. */
+typedef struct {
+    size_t nthr;            /* thrusters (each an input) */
+    unsigned trim_channels; /* bit per fin channel the trim sets: the rudder, and the stern
+                               planes, or the bow planes of a set without stern planes */
+} init_ctx;
+
+/* Removes the trim from m where the value vanishes at p = q = r = 0 whatever the trim is:
+ * it then depends on the trim only through trim_speed, which replaces the rates by 0. */
+static uint64_t rates_vanish(uint64_t m)
 {
+    return (m & ~IK_TRIM) | IK(IK_TRIM_SPEED);
+}
+
+/* The knowns the initial value of state i depends on (a fin channel the trim does not set
+ * starts at its command; only another set, through coefficient_file, can trim it). */
+static uint64_t state_init(const init_ctx *cx, int i)
+{
+    if (i >= S_DR && !(cx->trim_channels & (1u << (i - S_DR))))
+        return IK(IK_RUDDER + (i - S_DR)) | IK(IK_FIN_MAX) | IK(IK_TRIM_SPEED) | IK(IK_C_FILE);
     switch (i) {
     case S_X: return IK(IK_X0);
     case S_Y: return IK(IK_Y0);
@@ -245,26 +278,30 @@ static uint64_t state_init(int i)
     }
 }
 
-/* The knowns behind a DEPS mask (inputs and states of the model at the initial point). */
-static uint64_t init_of_deps(unsigned deps)
+/* The knowns behind a DEPS mask (inputs and states of the model at the initial point): a
+ * fin command the host did not set is the trim's angle, as the actuator state; n is the
+ * trim's propeller speed. */
+static uint64_t init_of_deps(const init_ctx *cx, unsigned deps)
 {
     uint64_t m = 0;
-    if (deps & DEP_RUDDER) m |= IK(IK_RUDDER) | IK(IK_FIN_MAX) | IK_TRIM;
-    if (deps & DEP_STERN) m |= IK(IK_STERN) | IK(IK_FIN_MAX) | IK_TRIM;
-    if (deps & DEP_BOW) m |= IK(IK_BOW) | IK(IK_FIN_MAX) | IK_TRIM;
-    if (deps & DEP_PROP) m |= IK(IK_PROP) | IK_TRIM;
+    for (int ch = 0; ch < FIN_NCHAN; ch++)
+        if (deps & (DEP_RUDDER << ch))
+            m |= state_init(cx, S_DR + ch);
+    if (deps & DEP_PROP) m |= IK(IK_PROP) | IK_TRIM | IK(IK_C_NSCALE);
     if (deps & DEP_THR) m |= IK(IK_THR);
     if (deps & DEP_CUR) m |= IK(IK_CUR);
     for (int i = 0; i < VEH_NSTATE; i++)
         if (deps & DEP_S(i))
-            m |= state_init(i);
+            m |= state_init(cx, i);
     return m;
 }
+_Static_assert(DEP_STERN == DEP_RUDDER << FIN_STERN && DEP_BOW == DEP_RUDDER << FIN_BOW,
+               "fin input bits follow the channels");
 
 /* Parameters a force family's value uses besides its inputs and states. */
 static uint64_t family_params(int fam)
 {
-    const uint64_t p = IK(IK_SET) | IK_ENABLE(fam);
+    const uint64_t p = IK_C_FAM(fam) | IK_ENABLE(fam);
     switch (fam) {
     case VF_RIGID_BODY: return p;
     case VF_DAMPING: case VF_PROPULSION: case VF_FINS: return p | IK_SEA | IK(IK_FIN_DYN);
@@ -274,28 +311,40 @@ static uint64_t family_params(int fam)
 
 /* The initial dependencies of the variable v (an initial unknown) whose DEPS mask is deps;
  * *constant: the groups that enter as a constant factor. */
-static uint64_t init_deps(const fmic_var *v, unsigned deps, uint64_t *constant)
+static uint64_t init_deps(const init_ctx *cx, const fmic_var *v, unsigned deps,
+                          uint64_t *constant)
 {
     *constant = 0;
     const fmi2ValueReference vr = v->vr;
+    if (vr >= VR_trim_delta_r && vr <= VR_trim_delta_b) /* a channel's trim angle */
+        return state_init(cx, S_DR + (int)(vr - VR_trim_delta_r)) &
+               ~(IK(IK_RUDDER) | IK(IK_STERN) | IK(IK_BOW) | IK(IK_FIN_MAX));
+    if (vr == VR_trim_n)
+        return IK_TRIM | IK(IK_C_NSCALE);
     if (v->causality == FMIC_CALCULATED_PARAMETER) /* the trim results, 0 without a trim */
         return IK_TRIM;
     if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS) {
         const int row = (int)(vr - FMU_VR_FORCE) / 6;
+        if (row == VF_THRUSTERS && cx->nthr == 0)
+            return 0; /* no thruster input: every thruster of any set runs at n = 0, T = 0 */
+        if (row == VF_RIGID_BODY) /* -C_RB(nu) nu: zero without rates */
+            return rates_vanish(init_of_deps(cx, family_deps(row))) | family_params(row);
         if (row < VF_COUNT)
-            return init_of_deps(family_deps(row)) | family_params(row);
-        return init_of_deps(DEP_ALL_INPUTS | DEP_ALL_STATES) | IK(IK_SET) | IK_ENABLE_ALL |
+            return init_of_deps(cx, family_deps(row)) | family_params(row);
+        return init_of_deps(cx, DEP_ALL_INPUTS | DEP_ALL_STATES) | IK_C_ALL_FAM | IK_ENABLE_ALL |
                IK_SEA | IK(IK_FIN_DYN);
     }
     if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_COEFF)
-        return IK(IK_THR) | IK(IK_SET); /* the input limited to the set's n_max */
+        return IK(IK_THR) | IK(IK_C_THR_NMAX); /* the input limited to the set's n_max */
     if (v->derivative) {
-        const uint64_t m = init_of_deps(deps);
+        const uint64_t m = init_of_deps(cx, deps);
         const int s = (int)(vr - FMU_VR_DER);
         if (s >= S_U && s <= S_R) /* the forces over the mass matrix */
-            return m | IK(IK_SET) | IK_ENABLE_ALL | IK_SEA | IK(IK_FIN_DYN);
+            return m | IK(IK_C_ANY) | IK_ENABLE_ALL | IK_SEA | IK(IK_FIN_DYN);
         if (s >= S_DR) /* the actuator's lag and rate limit */
             return m | IK(IK_FIN_DYN);
+        if (s == S_Z || (s >= S_Q0 && s <= S_Q3)) /* the trim runs level, without rates */
+            return rates_vanish(m);
         return m; /* kinematics */
     }
     switch (vr) {
@@ -308,44 +357,103 @@ static uint64_t init_deps(const fmic_var *v, unsigned deps, uint64_t *constant)
     case VR_phi: return IK(IK_PHI0) | IK(IK_THETA0) | IK_TRIM;
     case VR_theta: return IK(IK_THETA0) | IK_TRIM;
     case VR_psi: return IK(IK_PSI0) | IK(IK_THETA0) | IK(IK_TRIM_SPEED);
-    case VR_U: case VR_wave_elevation: case VR_submerged_fraction: case VR_draft:
-        /* the water and the hull where the vehicle is: the sea, the centre of buoyancy */
-        return init_of_deps(deps) | IK(IK_SET) | IK_SEA;
+    case VR_U: case VR_wave_elevation:
+        /* the water at the centre of buoyancy */
+        return init_of_deps(cx, deps) | IK(IK_C_WATER) | IK_SEA;
+    case VR_submerged_fraction: case VR_draft: /* the hull against the local surface */
+        return init_of_deps(cx, deps) | IK(IK_C_HULL) | IK_SEA;
     case VR_delta_r_actual: case VR_delta_s_actual: case VR_delta_b_actual:
         /* the actuator state, or the clamped command for an ideal actuator */
-        return init_of_deps(deps) | IK(IK_FIN_DYN);
-    case VR_n_actual: return init_of_deps(deps) | IK(IK_SET);
+        return init_of_deps(cx, deps) | IK(IK_FIN_DYN);
+    case VR_n_actual: return init_of_deps(cx, deps) | IK(IK_C_PROP_NMAX);
     default: /* the local states */
-        return fmu_state_index(vr) >= 0 ? state_init(fmu_state_index(vr)) : init_of_deps(deps);
+        return fmu_state_index(vr) >= 0 ? state_init(cx, fmu_state_index(vr))
+                                         : init_of_deps(cx, deps);
     }
 }
 
-/* The group of a known of Initialization Mode, or -1 for one that no initial value uses
- * (the solver's tolerances and step) and for a variable that is not a known. */
-static int known_group(const fmic_var *v)
+/* The groups of coefficient i of the packaged set: what it feeds (coeffset_entry_usage);
+ * none for an entry the model does not read (the fin actuator entries are only the defaults
+ * of fin_time_constant, fin_rate_limit and fin_max). */
+static uint64_t coefficient_groups(const coeffset *pkg, size_t i)
+{
+    coeffset_usage u;
+    coeffset_entry_usage(pkg, i, &u);
+    const unsigned f = u.feeds;
+    uint64_t g = 0;
+    /* every nondimensional entry scales with the density and the length */
+    const unsigned scale = CSF_DENSITY | CSF_LENGTH;
+    const unsigned sea = CSF_GRAVITY | CSF_CB | scale; /* what the water's motion at the CB
+                                                          and its forces see */
+    /* a speed limit changes no trim: one that binds leaves no steady state */
+    if (f & (CSF_WEIGHT | CSF_CG | CSF_BUOYANCY | CSF_CB | scale | CSF_HULL | CSF_PROPELLER |
+             CSF_THRUSTER | CSF_FIN | CSF_ADDED_MASS | CSF_TERM_STEADY))
+        g |= IK(IK_C_TRIM);
+    if (f & CSF_PROP_NSCALE)
+        g |= IK(IK_C_NSCALE) | IK_C_FAM(VF_PROPULSION);
+    if (f & ~CSF_ACTUATOR)
+        g |= IK(IK_C_ANY);
+    if (f & (CSF_GRAVITY | CSF_CB))
+        g |= IK(IK_C_WATER);
+    if (f & (CSF_GRAVITY | CSF_CB | CSF_HULL | CSF_BUOYANCY))
+        g |= IK(IK_C_HULL);
+    if (f & CSF_PROP_NMAX)
+        g |= IK(IK_C_PROP_NMAX);
+    if (f & CSF_THR_NMAX)
+        g |= IK(IK_C_THR_NMAX);
+    if (f & (CSF_MASS | CSF_CG | CSF_INERTIA))
+        g |= IK_C_FAM(VF_RIGID_BODY);
+    if (f & (CSF_WEIGHT | CSF_CG | CSF_BUOYANCY | CSF_CB | CSF_DENSITY | CSF_HULL | CSF_GRAVITY))
+        g |= IK_C_FAM(VF_HYDROSTATICS);
+    if (f & (CSF_ADDED_MASS | CSF_ADDED_MASS_ROT | sea))
+        g |= IK_C_FAM(VF_ADDED_MASS) | IK_C_FAM(VF_WAVES);
+    if (f & (CSF_HULL | CSF_BUOYANCY | sea))
+        g |= IK_C_FAM(VF_CROSSFLOW) | IK_C_FAM(VF_WAVES);
+    if (f & (CSF_PROPELLER | CSF_PROP_NMAX | sea))
+        g |= IK_C_FAM(VF_PROPULSION);
+    if (f & CSF_PROP_NMAX) /* the trim's n too, where it binds */
+        g |= IK(IK_C_NSCALE);
+    if (f & (CSF_THRUSTER | CSF_THR_NMAX | sea))
+        g |= IK_C_FAM(VF_THRUSTERS);
+    if (f & (CSF_FIN | sea))
+        g |= IK_C_FAM(VF_FINS);
+    if (f & sea)
+        g |= IK_C_FAM(VF_DAMPING);
+    for (int fam = 0; fam < VF_COUNT; fam++)
+        if (u.term_families & (1u << fam))
+            g |= IK_C_FAM(fam);
+    return g;
+}
+
+/* The groups of a known of Initialization Mode: none for the solver's tolerances and step,
+ * which no initial value uses, and for a variable that is not a known. */
+static uint64_t known_groups(const fmic_var *v, const coeffset *pkg)
 {
     if (v->causality != FMIC_INPUT && v->initial != FMIC_EXACT)
-        return -1;
+        return 0;
     const fmi2ValueReference vr = v->vr;
-    if (v->type == FMIC_BOOLEAN)
-        return IK_ENABLE0 + (int)(vr - FMU_VR_ENABLE);
-    if (vr >= FMU_VR_COEFF || vr == VR_coefficient_file)
-        return IK_SET;
+    if (v->type == FMIC_BOOLEAN) /* enable_thrusters switches nothing without thrusters */
+        return vr - FMU_VR_ENABLE == VF_THRUSTERS && coeffset_thruster_count(pkg) == 0
+                   ? 0 : IK_ENABLE((int)(vr - FMU_VR_ENABLE));
+    if (vr == VR_coefficient_file)
+        return IK_COEFFS;
+    if (vr >= FMU_VR_COEFF)
+        return coefficient_groups(pkg, vr - FMU_VR_COEFF);
     if (vr >= FMU_VR_THRUSTER)
-        return IK_THR;
+        return IK(IK_THR);
     if (vr >= VR_x0 && vr <= VR_r0)
-        return IK_X0 + (int)(vr - VR_x0);
+        return IK(IK_X0 + (int)(vr - VR_x0));
     if (vr >= VR_wave_Hs && vr <= VR_wave_mode)
-        return IK_WAVES;
+        return IK(IK_WAVES);
     if (vr >= VR_delta_r && vr <= VR_n)
-        return IK_RUDDER + (int)(vr - VR_delta_r);
+        return IK(IK_RUDDER + (int)(vr - VR_delta_r));
     if (vr >= VR_current_north && vr <= VR_current_down)
-        return IK_CUR;
+        return IK(IK_CUR);
     switch (vr) {
-    case VR_trim_speed: return IK_TRIM_SPEED;
-    case VR_fin_max: return IK_FIN_MAX;
-    case VR_fin_time_constant: case VR_fin_rate_limit: return IK_FIN_DYN;
-    default: return -1; /* rtol, atol, max_step */
+    case VR_trim_speed: return IK(IK_TRIM_SPEED);
+    case VR_fin_max: return IK(IK_FIN_MAX);
+    case VR_fin_time_constant: case VR_fin_rate_limit: return IK(IK_FIN_DYN);
+    default: return 0; /* rtol, atol, max_step */
     }
 }
 _Static_assert(VR_r0 - VR_x0 == IK_R0 - IK_X0 && VR_n - VR_delta_r == IK_PROP - IK_RUDDER &&
@@ -353,7 +461,8 @@ _Static_assert(VR_r0 - VR_x0 == IK_R0 - IK_X0 && VR_n - VR_delta_r == IK_PROP - 
 
 /* The names of the knowns in the groups of mask, in list order, space-separated, in the
  * arena ("" for none). */
-static const char *known_names(fmu_varlist *L, size_t nvars, uint64_t mask, int *fail)
+static const char *known_names(fmu_varlist *L, size_t nvars, const uint64_t *groups,
+                               uint64_t mask, int *fail)
 {
     size_t len = 0, cap = 1;
     for (size_t j = 0; j < nvars; j++)
@@ -365,8 +474,7 @@ static const char *known_names(fmu_varlist *L, size_t nvars, uint64_t mask, int 
     }
     buf[0] = '\0';
     for (size_t j = 0; j < nvars; j++) {
-        const int g = known_group(&L->v[j]);
-        if (g < 0 || !(mask & IK(g)))
+        if (!(groups[j] & mask))
             continue;
         len += (size_t)snprintf(buf + len, cap - len, "%s%s", len ? " " : "", L->v[j].name);
     }
@@ -489,6 +597,20 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
                         arena_add(L, ds, &fail), NULL, NULL, NULL, NULL};
     }
     /* 7. the dependencies of every calculated variable in Initialization Mode */
+    init_ctx cx = {nthr, 0u};
+    vehicle_params *pp = malloc(sizeof *pp);
+    uint64_t *groups = calloc(k ? k : 1, sizeof *groups);
+    if (!groups || !pp || coeffset_to_params(pkg, pp, ds, sizeof ds) != 0) {
+        free(pp);
+        free(groups);
+        goto oom;
+    }
+    cx.trim_channels = pp->fin_channel_present[FIN_RUDDER] ? 1u << FIN_RUDDER : 0u;
+    cx.trim_channels |= pp->fin_channel_present[FIN_STERN] ? 1u << FIN_STERN
+                        : pp->fin_channel_present[FIN_BOW] ? 1u << FIN_BOW : 0u;
+    free(pp);
+    for (size_t j = 0; j < k; j++)
+        groups[j] = known_groups(&L->v[j], pkg);
     for (size_t i = 0; i < k && !fail; i++) {
         fmic_var *v = &L->v[i];
         if (v->causality == FMIC_INPUT || v->initial == FMIC_EXACT)
@@ -496,10 +618,11 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         uint64_t constant;
         const unsigned deps = i < FMU_NTABLE ? table_deps[i]
                               : v->derivative ? der_deps[v->vr - FMU_VR_DER] : 0u;
-        const uint64_t m = init_deps(v, deps, &constant);
-        v->init_depends = known_names(L, k, m, &fail);
-        v->init_constant = constant ? known_names(L, k, constant, &fail) : NULL;
+        const uint64_t m = init_deps(&cx, v, deps, &constant);
+        v->init_depends = known_names(L, k, groups, m, &fail);
+        v->init_constant = constant ? known_names(L, k, groups, constant, &fail) : NULL;
     }
+    free(groups);
     L->n = k;
     if (fail)
         goto oom;
