@@ -75,8 +75,11 @@ enum {
     CSF_THR_NMAX = 1u << 13,   /* a thruster's speed limit */
     CSF_FIN = 1u << 14,        /* a lift/drag fin */
     CSF_ACTUATOR = 1u << 15,   /* a fin actuator's limit, rate or lag */
-    CSF_ADDED_MASS = 1u << 16, /* an added-mass entry with a translational row or column */
-    CSF_ADDED_MASS_ROT = 1u << 17, /* an added-mass entry between two rotations */
+    CSF_ADDED_MASS = 1u << 16, /* an added-mass entry in the Munk forces of the steady run (a
+                                  translational row or column) */
+    CSF_ADDED_MASS_ROT = 1u << 17, /* an added-mass entry that acts only with rates and
+                                      accelerations (between two rotations, or Munk terms
+                                      given as terms: coriolis="inTerms") */
     CSF_TERM = 1u << 18,       /* the coefficient of a term (families in term_families) */
     CSF_TERM_STEADY = 1u << 19, /* ... of a term without an angular-rate factor */
     CSF_PROP_NSCALE = 1u << 20  /* the propeller's speed scale (thrust and torque functions of
@@ -85,6 +88,9 @@ enum {
 typedef struct {
     unsigned feeds;            /* CSF_* */
     unsigned term_families;    /* bit per VF_* family of its terms */
+    unsigned steady_channels;  /* bit per fin channel a deflection factor of one of its
+                                  terms without a rate factor names */
+    int steady_unchannelled;   /* one of its terms has neither a rate nor a deflection factor */
     int nondim;                /* scaled by rho0/2 L^k */
 } coeffset_usage;
 

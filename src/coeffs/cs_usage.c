@@ -92,19 +92,31 @@ void coeffset_entry_usage(const coeffset *cs, size_t i, coeffset_usage *u)
     if (!cs || i >= cs->ne)
         return;
     u->feeds = rigid_feeds(cs, i) | hydro_feeds(cs, i) | part_feeds(cs, i);
+    /* with coriolis="inTerms" the Munk terms are terms of their own: the matrix is then the
+       accelerations' and the current's (with rates) only, as between two rotations */
     for (int k = 0; k < cs->nma; k++)
         if ((size_t)cs->ma[k].entry == i)
-            u->feeds |= cs->ma[k].row >= 3 && cs->ma[k].col >= 3 ? CSF_ADDED_MASS_ROT
-                                                                 : CSF_ADDED_MASS;
+            u->feeds |= (cs->ma[k].row >= 3 && cs->ma[k].col >= 3) || cs->ma_coriolis_in_terms
+                            ? CSF_ADDED_MASS_ROT : CSF_ADDED_MASS;
     for (int k = 0; k < cs->nterms; k++) {
         const cs_term *t = &cs->term[k];
         if ((size_t)t->entry != i)
             continue;
         int rate = 0;
-        for (int j = 0; j < t->nfactors; j++)
-            rate |= (t->factor[j] >= TF_P && t->factor[j] <= TF_R) ||
-                    (t->factor[j] >= TF_ABS_P && t->factor[j] <= TF_ABS_R);
+        unsigned ch = 0;
+        for (int j = 0; j < t->nfactors; j++) {
+            const int fc = t->factor[j];
+            rate |= (fc >= TF_P && fc <= TF_R) || (fc >= TF_ABS_P && fc <= TF_ABS_R);
+            if (fc >= TF_DR && fc <= TF_DB)
+                ch |= 1u << (fc - TF_DR);
+            if (fc >= TF_ABS_DR && fc <= TF_ABS_DB)
+                ch |= 1u << (fc - TF_ABS_DR);
+        }
         u->feeds |= rate ? CSF_TERM : CSF_TERM | CSF_TERM_STEADY;
+        if (!rate) {
+            u->steady_channels |= ch;
+            u->steady_unchannelled |= ch == 0;
+        }
         u->term_families |= 1u << t->family;
     }
     u->nondim = cs->e[i].k >= 0;

@@ -181,7 +181,8 @@ static unsigned family_deps(int fam)
     case VF_HYDROSTATICS: return DEP_POS | DEP_QUAT; /* rho(z), Vol(z), attitude; the wave surface over x, y */
     case VF_WAVES: return DEP_POS | DEP_QUAT; /* the sea's acceleration where the CB is; time */
     case VF_ADDED_MASS: return fluid;
-    case VF_CROSSFLOW: return fluid & ~DEP_S(S_P); /* the sections' (v + x r, w - x q) */
+    case VF_CROSSFLOW: /* the sections' (v + x r, w - x q) */
+        return fluid & ~(DEP_S(S_U) | DEP_S(S_P));
     case VF_THRUSTERS: return fluid | DEP_THR;
     case VF_DAMPING:
     case VF_PROPULSION:
@@ -218,7 +219,7 @@ static const unsigned der_deps[VEH_NSTATE] = {
 enum {
     IK_X0, IK_Y0, IK_Z0, IK_PHI0, IK_THETA0, IK_PSI0, IK_U0, IK_V0, IK_W0, IK_P0, IK_Q0, IK_R0,
     IK_TRIM_SPEED, IK_FIN_MAX, IK_FIN_DYN, IK_WAVES, IK_RUDDER, IK_STERN, IK_BOW, IK_PROP,
-    IK_CUR, IK_THR,
+    IK_CUR, IK_THR, IK_WAVE_MODE,
     /* coefficients (and coefficient_file, in every one of these) by what they feed */
     IK_C_TRIM,      /* the steady straight run: a force at p = q = r = 0 */
     IK_C_ANY,       /* anything: the accelerations */
@@ -250,6 +251,8 @@ typedef struct {
     size_t nthr;            /* thrusters (each an input) */
     unsigned trim_channels; /* bit per fin channel the trim sets: the rudder, and the stern
                                planes, or the bow planes of a set without stern planes */
+    int munk_in_terms;      /* the added-mass family is the current's term alone (with rates) */
+    uint64_t trim;          /* IK_TRIM without the switches of families that vanish there */
 } init_ctx;
 
 /* Removes the trim from m where the value vanishes at p = q = r = 0 whatever the trim is:
@@ -270,11 +273,11 @@ static uint64_t state_init(const init_ctx *cx, int i)
     case S_Y: return IK(IK_Y0);
     case S_Z: return IK(IK_Z0);
     case S_Q0: case S_Q1: case S_Q2: case S_Q3:
-        return IK(IK_PHI0) | IK(IK_THETA0) | IK(IK_PSI0) | IK_TRIM;
-    case S_U: case S_V: case S_W: return IK(IK_U0 + (i - S_U)) | IK_TRIM;
+        return IK(IK_PHI0) | IK(IK_THETA0) | IK(IK_PSI0) | cx->trim;
+    case S_U: case S_V: case S_W: return IK(IK_U0 + (i - S_U)) | cx->trim;
     case S_P: case S_Q: case S_R: return IK(IK_P0 + (i - S_P)) | IK(IK_TRIM_SPEED);
     default: /* S_DR, S_DS, S_DB: the clamped command, or the trim's angle */
-        return IK(IK_RUDDER + (i - S_DR)) | IK(IK_FIN_MAX) | IK_TRIM;
+        return IK(IK_RUDDER + (i - S_DR)) | IK(IK_FIN_MAX) | cx->trim;
     }
 }
 
@@ -287,7 +290,7 @@ static uint64_t init_of_deps(const init_ctx *cx, unsigned deps)
     for (int ch = 0; ch < FIN_NCHAN; ch++)
         if (deps & (DEP_RUDDER << ch))
             m |= state_init(cx, S_DR + ch);
-    if (deps & DEP_PROP) m |= IK(IK_PROP) | IK_TRIM | IK(IK_C_NSCALE);
+    if (deps & DEP_PROP) m |= IK(IK_PROP) | cx->trim | IK(IK_C_NSCALE);
     if (deps & DEP_THR) m |= IK(IK_THR);
     if (deps & DEP_CUR) m |= IK(IK_CUR);
     for (int i = 0; i < VEH_NSTATE; i++)
@@ -305,6 +308,9 @@ static uint64_t family_params(int fam)
     switch (fam) {
     case VF_RIGID_BODY: return p;
     case VF_DAMPING: case VF_PROPULSION: case VF_FINS: return p | IK_SEA | IK(IK_FIN_DYN);
+    case VF_CROSSFLOW: return p | IK_SEA | IK(IK_WAVE_MODE);
+    case VF_WAVES: /* Froude-Krylov, and the added mass's reaction when that family is on */
+        return p | IK_SEA | IK(IK_WAVE_MODE) | IK_ENABLE(VF_ADDED_MASS);
     default: return p | IK_SEA;
     }
 }
@@ -320,19 +326,20 @@ static uint64_t init_deps(const init_ctx *cx, const fmic_var *v, unsigned deps,
         return state_init(cx, S_DR + (int)(vr - VR_trim_delta_r)) &
                ~(IK(IK_RUDDER) | IK(IK_STERN) | IK(IK_BOW) | IK(IK_FIN_MAX));
     if (vr == VR_trim_n)
-        return IK_TRIM | IK(IK_C_NSCALE);
+        return cx->trim | IK(IK_C_NSCALE);
     if (v->causality == FMIC_CALCULATED_PARAMETER) /* the trim results, 0 without a trim */
-        return IK_TRIM;
+        return cx->trim;
     if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS) {
         const int row = (int)(vr - FMU_VR_FORCE) / 6;
         if (row == VF_THRUSTERS && cx->nthr == 0)
             return 0; /* no thruster input: every thruster of any set runs at n = 0, T = 0 */
-        if (row == VF_RIGID_BODY) /* -C_RB(nu) nu: zero without rates */
+        if (row == VF_RIGID_BODY || (row == VF_ADDED_MASS && cx->munk_in_terms))
+            /* -C_RB(nu) nu, -M_A [w x v_c; 0]: zero without rates */
             return rates_vanish(init_of_deps(cx, family_deps(row))) | family_params(row);
         if (row < VF_COUNT)
             return init_of_deps(cx, family_deps(row)) | family_params(row);
         return init_of_deps(cx, DEP_ALL_INPUTS | DEP_ALL_STATES) | IK_C_ALL_FAM | IK_ENABLE_ALL |
-               IK_SEA | IK(IK_FIN_DYN);
+               IK_SEA | IK(IK_FIN_DYN) | IK(IK_WAVE_MODE);
     }
     if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_COEFF)
         return IK(IK_THR) | IK(IK_C_THR_NMAX); /* the input limited to the set's n_max */
@@ -340,10 +347,12 @@ static uint64_t init_deps(const init_ctx *cx, const fmic_var *v, unsigned deps,
         const uint64_t m = init_of_deps(cx, deps);
         const int s = (int)(vr - FMU_VR_DER);
         if (s >= S_U && s <= S_R) /* the forces over the mass matrix */
-            return m | IK(IK_C_ANY) | IK_ENABLE_ALL | IK_SEA | IK(IK_FIN_DYN);
+            return m | IK(IK_C_ANY) | IK_ENABLE_ALL | IK_SEA | IK(IK_FIN_DYN) | IK(IK_WAVE_MODE);
         if (s >= S_DR) /* the actuator's lag and rate limit */
             return m | IK(IK_FIN_DYN);
-        if (s == S_Z || (s >= S_Q0 && s <= S_Q3)) /* the trim runs level, without rates */
+        if (s == S_Z) /* the trim runs level; the vertical speed does not see the heading */
+            return rates_vanish(m) & ~IK(IK_PSI0);
+        if (s >= S_Q0 && s <= S_Q3) /* the trim has no rates */
             return rates_vanish(m);
         return m; /* kinematics */
     }
@@ -354,8 +363,8 @@ static uint64_t init_deps(const init_ctx *cx, const fmic_var *v, unsigned deps,
     /* the Euler angles of the initial attitude: phi0, theta0, psi0 back, except that a
        theta0 beyond +-90 deg comes back as 180 deg - theta0 with phi and psi turned by
        180 deg; the trim gives phi and theta and keeps psi0 */
-    case VR_phi: return IK(IK_PHI0) | IK(IK_THETA0) | IK_TRIM;
-    case VR_theta: return IK(IK_THETA0) | IK_TRIM;
+    case VR_phi: return IK(IK_PHI0) | IK(IK_THETA0) | cx->trim;
+    case VR_theta: return IK(IK_THETA0) | cx->trim;
     case VR_psi: return IK(IK_PSI0) | IK(IK_THETA0) | IK(IK_TRIM_SPEED);
     case VR_U: case VR_wave_elevation:
         /* the water at the centre of buoyancy */
@@ -375,11 +384,14 @@ static uint64_t init_deps(const init_ctx *cx, const fmic_var *v, unsigned deps,
 /* The groups of coefficient i of the packaged set: what it feeds (coeffset_entry_usage);
  * none for an entry the model does not read (the fin actuator entries are only the defaults
  * of fin_time_constant, fin_rate_limit and fin_max). */
-static uint64_t coefficient_groups(const coeffset *pkg, size_t i)
+static uint64_t coefficient_groups(const init_ctx *cx, const coeffset *pkg, size_t i)
 {
     coeffset_usage u;
     coeffset_entry_usage(pkg, i, &u);
-    const unsigned f = u.feeds;
+    /* a term acts in the trim without rates, and with no deflection but of the channels the
+       trim sets (it holds the others at 0) */
+    const int trim_term = u.steady_unchannelled || (u.steady_channels & cx->trim_channels);
+    const unsigned f = u.feeds & ~(trim_term ? 0u : CSF_TERM_STEADY);
     uint64_t g = 0;
     /* every nondimensional entry scales with the density and the length */
     const unsigned scale = CSF_DENSITY | CSF_LENGTH;
@@ -427,7 +439,7 @@ static uint64_t coefficient_groups(const coeffset *pkg, size_t i)
 
 /* The groups of a known of Initialization Mode: none for the solver's tolerances and step,
  * which no initial value uses, and for a variable that is not a known. */
-static uint64_t known_groups(const fmic_var *v, const coeffset *pkg)
+static uint64_t known_groups(const init_ctx *cx, const fmic_var *v, const coeffset *pkg)
 {
     if (v->causality != FMIC_INPUT && v->initial != FMIC_EXACT)
         return 0;
@@ -438,11 +450,13 @@ static uint64_t known_groups(const fmic_var *v, const coeffset *pkg)
     if (vr == VR_coefficient_file)
         return IK_COEFFS;
     if (vr >= FMU_VR_COEFF)
-        return coefficient_groups(pkg, vr - FMU_VR_COEFF);
+        return coefficient_groups(cx, pkg, vr - FMU_VR_COEFF);
     if (vr >= FMU_VR_THRUSTER)
         return IK(IK_THR);
     if (vr >= VR_x0 && vr <= VR_r0)
         return IK(IK_X0 + (int)(vr - VR_x0));
+    if (vr == VR_wave_mode) /* the cross-flow stations' sea: the wave and cross-flow forces */
+        return IK(IK_WAVE_MODE);
     if (vr >= VR_wave_Hs && vr <= VR_wave_mode)
         return IK(IK_WAVES);
     if (vr >= VR_delta_r && vr <= VR_n)
@@ -597,7 +611,7 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
                         arena_add(L, ds, &fail), NULL, NULL, NULL, NULL};
     }
     /* 7. the dependencies of every calculated variable in Initialization Mode */
-    init_ctx cx = {nthr, 0u};
+    init_ctx cx = {nthr, 0u, 0, IK_TRIM};
     vehicle_params *pp = malloc(sizeof *pp);
     uint64_t *groups = calloc(k ? k : 1, sizeof *groups);
     if (!groups || !pp || coeffset_to_params(pkg, pp, ds, sizeof ds) != 0) {
@@ -608,9 +622,12 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
     cx.trim_channels = pp->fin_channel_present[FIN_RUDDER] ? 1u << FIN_RUDDER : 0u;
     cx.trim_channels |= pp->fin_channel_present[FIN_STERN] ? 1u << FIN_STERN
                         : pp->fin_channel_present[FIN_BOW] ? 1u << FIN_BOW : 0u;
+    cx.munk_in_terms = pp->added_mass_coriolis_in_terms;
+    if (cx.munk_in_terms)
+        cx.trim &= ~IK_ENABLE(VF_ADDED_MASS);
     free(pp);
     for (size_t j = 0; j < k; j++)
-        groups[j] = known_groups(&L->v[j], pkg);
+        groups[j] = known_groups(&cx, &L->v[j], pkg);
     for (size_t i = 0; i < k && !fail; i++) {
         fmic_var *v = &L->v[i];
         if (v->causality == FMIC_INPUT || v->initial == FMIC_EXACT)

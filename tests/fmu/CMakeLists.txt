@@ -22,9 +22,32 @@ foreach(src ${AUV_FMU_TESTS})
     AUV_FMU_ROOT="${AUV_FMU_ROOT}" AUV_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources"
     AUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" AUV_WIN64_FMUS=$<BOOL:${AUV_WIN64}>)
   add_dependencies(fmutest_${short} fmus)
+  if(short STREQUAL "init_deps")
+    continue() # one test per FMU and FMI version, below
+  endif()
   add_test(NAME fmu.${short} COMMAND fmutest_${short})
   set_tests_properties(fmu.${short} PROPERTIES TIMEOUT 120)
 endforeach()
+
+# fmu.init_deps_<ID>_fmi<2|3>: the InitialUnknowns' dependencies of each description against
+# the binary, through that version's entry points (NPSAUV2's, with its ~190 knowns, take
+# about 5 s each and are labelled slow).
+if(TARGET fmutest_init_deps)
+  if(TARGET Autopilot_fmu3)
+    add_dependencies(fmutest_init_deps Autopilot_fmu3)
+  endif()
+  foreach(_id REMUS100 NPSAUV2 Autopilot)
+    foreach(_v 2 3)
+      add_test(NAME fmu.init_deps_${_id}_fmi${_v} COMMAND fmutest_init_deps ${_id} ${_v})
+      set(_labels "fmu")
+      if(_id STREQUAL "NPSAUV2")
+        set(_labels "fmu;slow")
+      endif()
+      set_tests_properties(fmu.init_deps_${_id}_fmi${_v} PROPERTIES TIMEOUT 120
+                           LABELS "${_labels}")
+    endforeach()
+  endforeach()
+endif()
 
 # test_varlist links the variable-list machinery itself (no FMU needed for it).
 if(TARGET fmutest_varlist)
