@@ -16,15 +16,15 @@ fmi2Status ap_do_step(fmic_base *b, double tc, double h, double tol)
     ap_instance *I = (ap_instance *)b;
     if (fabs(tc - I->t) > tol)
         fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
-                 "fmi2DoStep: currentCommunicationPoint %.17g differs from the FMU time %.17g",
-                 tc, I->t);
+                 "%s: currentCommunicationPoint %.17g differs from the FMU time %.17g",
+                 I->base.fn, tc, I->t);
     if (h == 0.0)
         return fmi2OK; /* some hosts send one; a sample needs a sample time */
     if (I->par_dirty) {
         char err[1024];
         if (ap_params_check(&I->d.par, err, sizeof err) != 0)
-            return fmic_error(&I->base, "fmi2DoStep: parameters changed to an unusable set: %s",
-                              err);
+            return fmic_error(&I->base, "%s: parameters changed to an unusable set: %s",
+                              I->base.fn, err);
         I->par_dirty = 0;
     }
     const int wp_before = I->d.st.out.active_waypoint;

@@ -50,7 +50,7 @@ void fmi2FreeInstance(fmi2Component c) { fmic_call_free(c); }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
-    return fmic_set_debug_logging(c, loggingOn, nCategories, categories);
+    return fmic_set_debug_logging(c, "fmi2SetDebugLogging", loggingOn, nCategories, categories);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,

@@ -26,7 +26,8 @@ const char *fmi3GetVersion(void) { return fmi3Version; }
 fmi3Status fmi3SetDebugLogging(fmi3Instance c, fmi3Boolean loggingOn, size_t nCategories,
                                const fmi3String categories[])
 {
-    return st3(fmic_set_debug_logging(c, loggingOn, nCategories, categories));
+    return st3(fmic_set_debug_logging(c, "fmi3SetDebugLogging", loggingOn, nCategories,
+                                      categories));
 }
 
 /* ---- lifecycle ----------------------------------------------------------------------- */

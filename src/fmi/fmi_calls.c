@@ -23,6 +23,7 @@ int fmic_call_instantiate(fmic_base *b, const char *fn, unsigned want, const cha
         return 0;
     }
     b->is_me = want == FMIC_IF_ME;
+    b->fn = fn;
     if (fmic_check_guid(b, fn, guid, M->guid) != 0 || M->instantiate(b, resource) != 0) {
         M->free_instance(b);
         fmic_instance_delete(b);

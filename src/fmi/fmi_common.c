@@ -15,8 +15,8 @@
 static const char *const cat_names[FMIC_LOG_NCAT] = {
     "logStatusError", "logStatusWarning", "logEvents", "logSolver", "logAll"};
 static const char *const cat_descr[FMIC_LOG_NCAT] = {
-    "Errors: every call that returns fmi2Error or fmi2Fatal",
-    "Warnings: every call that returns fmi2Warning or fmi2Discard",
+    "Errors: every call that returns Error or Fatal",
+    "Warnings: every call that returns Warning or Discard",
     "Mode changes, input clamping, solver restarts",
     "Integrator messages and statistics",
     "Everything, including each FMI call"};
@@ -169,10 +169,10 @@ fmi2Status fmic_error(fmic_base *b, const char *fmt, ...)
     return fmi2Error;
 }
 
-fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,
+fmi2Status fmic_set_debug_logging(fmi2Component c, const char *fn, fmi2Boolean on, size_t n,
                                   const fmi2String categories[])
 {
-    fmic_base *b = fmic_enter(c, FMIC_MASK_SetDebugLogging, "fmi2SetDebugLogging");
+    fmic_base *b = fmic_enter(c, FMIC_MASK_SetDebugLogging, fn);
     if (!b)
         return fmi2Error;
     unsigned mask = b->cat_mask;
@@ -180,14 +180,14 @@ fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,
         mask = on ? (1u << FMIC_LOG_NCAT) - 1u : 0u;
     } else {
         if (!categories)
-            return fmic_error(b, "fmi2SetDebugLogging: categories is NULL with nCategories = %zu", n);
+            return fmic_error(b, "%s: categories is NULL with nCategories = %zu", fn, n);
         for (size_t i = 0; i < n; i++) {
             int found = -1;
             for (int c = 0; c < FMIC_LOG_NCAT; c++)
                 if (categories[i] && strcmp(categories[i], cat_names[c]) == 0)
                     found = c;
             if (found < 0)
-                return fmic_error(b, "fmi2SetDebugLogging: unknown log category \"%s\"",
+                return fmic_error(b, "%s: unknown log category \"%s\"", fn,
                                   categories[i] ? categories[i] : "(null)");
             unsigned bits = found == FMIC_LOG_ALL ? (1u << FMIC_LOG_NCAT) - 1u : 1u << found;
             mask = on ? (mask | bits) : (mask & ~bits);
@@ -200,6 +200,7 @@ fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,
 
 int fmic_allowed(fmic_base *b, unsigned mask, const char *fn)
 {
+    b->fn = fn;
     if ((unsigned)b->state & mask)
         return 1;
     int was = b->state;
@@ -221,14 +222,6 @@ fmic_base *fmic_enter_vr(fmi2Component c, unsigned mask, const char *fn, size_t 
         fmic_error(b, "%s: NULL array with nvr = %zu", fn, nvr);
         return NULL;
     }
-    return b;
-}
-
-fmic_base *fmic_enter_initialization_mode(fmi2Component c)
-{
-    fmic_base *b = fmic_enter(c, FMIC_MASK_EnterInitializationMode, "fmi2EnterInitializationMode");
-    if (b)
-        b->state = FMIC_INIT_MODE;
     return b;
 }
 

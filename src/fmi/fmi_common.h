@@ -90,6 +90,9 @@ typedef struct {
     int state;                            /* enum fmic_state */
     int is_me;                            /* instantiated for Model Exchange (else co-simulation) */
     unsigned long magic;                  /* guards against foreign pointers */
+    const char *fn;                       /* the entry point being run (fmi2... or fmi3...),
+                                             named by the model's messages; set by
+                                             fmic_allowed and fmic_call_instantiate */
     void *states;                         /* live FMU states (fmi_states.c), freed with it */
 } fmic_base;
 
@@ -127,12 +130,13 @@ void fmic_vlog(const fmic_base *b, fmi2Status status, int cat, const char *fmt, 
 /* Logs an error, moves the instance to FMIC_ERROR and returns fmi2Error. */
 fmi2Status fmic_error(fmic_base *b, const char *fmt, ...) PORT_PRINTF(2, 3);
 
-/* fmi2SetDebugLogging for the standard categories (handle and state checked here). */
-fmi2Status fmic_set_debug_logging(fmi2Component c, fmi2Boolean on, size_t n,
+/* fmi2SetDebugLogging and fmi3SetDebugLogging (fn) for the standard categories (handle and
+ * state checked here). */
+fmi2Status fmic_set_debug_logging(fmi2Component c, const char *fn, fmi2Boolean on, size_t n,
                                   const fmi2String categories[]);
 
 /* 1 when the call is allowed in the current state; else logs "<fn>: illegal call in state
- * <s>", moves to FMIC_ERROR (unless fatal) and returns 0. */
+ * <s>", moves to FMIC_ERROR (unless fatal) and returns 0. Either way fn becomes b->fn. */
 int fmic_allowed(fmic_base *b, unsigned mask, const char *fn);
 
 /* Validates an fmi2Component handle: non-NULL and carrying FMIC_MAGIC. */
@@ -144,8 +148,6 @@ fmic_base *fmic_enter(fmi2Component c, unsigned mask, const char *fn);
 /* fmic_enter for the fmi2Get/Set functions: also rejects NULL arrays with nvr > 0. */
 fmic_base *fmic_enter_vr(fmi2Component c, unsigned mask, const char *fn, size_t nvr,
                          const void *vr, const void *value);
-/* fmic_enter for fmi2EnterInitializationMode; moves the instance to FMIC_INIT_MODE. */
-fmic_base *fmic_enter_initialization_mode(fmi2Component c);
 
 /* The checks of the experiment's times (fmi2SetupExperiment, fmi3EnterInitializationMode:
  * fn): 0, or -1 (logged, error state). */

@@ -17,16 +17,16 @@ fmi2Status fmu_do_step(fmic_base *b, double tc, double h, double tol)
         const double offset = tc - S->t;
         if (!(fabs(offset - I->clock_offset) <= tol))
             fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
-                     "fmi2DoStep: currentCommunicationPoint %.17g differs from the FMU time "
-                     "%.17g; stepping from the FMU time by %.17g", tc, S->t, h);
+                     "%s: currentCommunicationPoint %.17g differs from the FMU time "
+                     "%.17g; stepping from the FMU time by %.17g", I->base.fn, tc, S->t, h);
         I->clock_offset = offset;
     }
     if (h == 0.0)
         return fmi2OK;
     const double t0 = S->t, tend = S->t + h;
     if (!(tend > t0))
-        return fmic_error(&I->base, "fmi2DoStep: step %.17g is below the time resolution at %.17g",
-                          h, t0);
+        return fmic_error(&I->base, "%s: step %.17g is below the time resolution at %.17g",
+                          I->base.fn, h, t0);
     int changed = 0;
     if (I->inputs_dirty) {
         fmu_update_inputs(I);
@@ -40,23 +40,24 @@ fmi2Status fmu_do_step(fmic_base *b, double tc, double h, double tol)
         return fmi2OK;
     case VSIM_RESTART_FAILED:
         I->base.state = FMIC_STEP_FAILED;
-        fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING, "fmi2DoStep: restart at t = %g failed: %s",
-                 t0, integ_error(S->integ));
+        fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING, "%s: restart at t = %g failed: %s",
+                 I->base.fn, t0, integ_error(S->integ));
         return fmi2Discard;
     case VSIM_FAILED:
         I->base.state = FMIC_STEP_FAILED;
         fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,
-                 "fmi2DoStep: integration from t = %.17g to %.17g failed (%s%s%s); the state "
-                 "stays at t = %.17g", t0, tend, integ_error(S->integ), S->err[0] ? "; " : "",
-                 S->err, t0);
+                 "%s: integration from t = %.17g to %.17g failed (%s%s%s); the state "
+                 "stays at t = %.17g", I->base.fn, t0, tend, integ_error(S->integ),
+                 S->err[0] ? "; " : "", S->err, t0);
         return fmi2Discard;
     default: /* VSIM_NOT_FINITE */
         fmu_copy_outputs(I);
         I->outputs_stale = 0;
         I->base.state = FMIC_STEP_FAILED;
         fmic_log(&I->base, fmi2Discard, FMIC_LOG_WARNING,
-                 "fmi2DoStep: the outputs at t = %.17g are not finite (the state there is "
-                 "outside any physical range); the state stays at t = %.17g", tend, t0);
+                 "%s: the outputs at t = %.17g are not finite (the state there is "
+                 "outside any physical range); the state stays at t = %.17g", I->base.fn, tend,
+                 t0);
         return fmi2Discard;
     }
 }
@@ -75,14 +76,12 @@ fmi2Status fmu_output_derivatives(fmic_base *b, const fmi2ValueReference vr[], s
     for (size_t k = 0; k < nvr; k++) {
         const fmic_var *d = fmu_varlist_find(&I->vars, FMIC_REAL, vr[k]);
         if (!d || d->causality != FMIC_OUTPUT)
-            return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: %u is not a Real output",
-                              vr[k]);
+            return fmic_error(&I->base, "%s: %u is not a Real output", I->base.fn, vr[k]);
         if (order[k] != 1)
-            return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: order %d of %s not "
-                              "available (maxOutputDerivativeOrder=\"1\")", order[k], d->name);
+            return fmic_error(&I->base, "%s: order %d of %s not available "
+                              "(maxOutputDerivativeOrder=\"1\")", I->base.fn, order[k], d->name);
         if (fmu_output_derivative(I, vr[k], &value[k]) != 0)
-            return fmic_error(&I->base, "fmi2GetRealOutputDerivatives: no derivative for %s",
-                              d->name);
+            return fmic_error(&I->base, "%s: no derivative for %s", I->base.fn, d->name);
     }
     return fmi2OK;
 }

@@ -56,8 +56,8 @@ static int find_resources(fmu_instance *I, const char *uri)
     }
     if (fmic_default_resource_dir((const void *)fmu_guid, I->resource_dir,
                                   sizeof I->resource_dir, err, sizeof err) != 0) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: resources not found "
-                 "(location \"%s\"): %s", uri ? uri : "(null)", err);
+        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "%s: resources not found "
+                 "(location \"%s\"): %s", I->base.fn, uri ? uri : "(null)", err);
         return -1;
     }
     return 0;
@@ -76,25 +76,27 @@ static int vf_instantiate(fmic_base *b, const char *uri)
     snprintf(xsd, sizeof xsd, "%scoeffset.xsd", I->resource_dir);
     I->cs_pkg = coeffset_load(path, xsd, err, sizeof err);
     if (!I->cs_pkg) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: packaged set: %s", err);
+        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "%s: packaged set: %s", I->base.fn,
+                 err);
         return -1;
     }
     if (coeffset_to_params(I->cs_pkg, &I->pkg_params, err, sizeof err) != 0) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: packaged set: %s", err);
+        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "%s: packaged set: %s", I->base.fn,
+                 err);
         return -1;
     }
     fmu_enable_defaults(&I->pkg_params, I->enable_default);
     I->ncoef = coeffset_count(I->cs_pkg);
     I->nthr = coeffset_thruster_count(I->cs_pkg);
     if (I->nthr > VEH_MAX_THRUSTERS) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %zu thrusters, at most %d",
-                 I->nthr, VEH_MAX_THRUSTERS);
+        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "%s: %zu thrusters, at most %d",
+                 I->base.fn, I->nthr, VEH_MAX_THRUSTERS);
         return -1;
     }
     fmu_values defaults;
     fmu_values_defaults(&defaults, &I->pkg_params);
     if (fmu_varlist_build(&I->vars, I->cs_pkg, &defaults, I->enable_default, err, sizeof err) != 0) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
+        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "%s: %s", I->base.fn, err);
         return -1;
     }
     I->coef_set = calloc(I->ncoef ? I->ncoef : 1, 1);
@@ -102,11 +104,11 @@ static int vf_instantiate(fmic_base *b, const char *uri)
     if (!I->coef_set || !I->coef_val)
         return -1;
     if (vsim_init(&I->sim, sim_log, I, err, sizeof err) != 0) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
+        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "%s: %s", I->base.fn, err);
         return -1;
     }
     if (fmu_reset_values(I, err, sizeof err) != 0) {
-        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "fmi2Instantiate: %s", err);
+        fmic_log(&I->base, fmi2Error, FMIC_LOG_ERROR, "%s: %s", I->base.fn, err);
         return -1;
     }
     fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS,
@@ -126,8 +128,8 @@ static void vf_setup_experiment(fmic_base *b, int tolerance_defined, double tole
     I->stop_defined = stop_defined;
     I->t_stop = stop_defined ? stop : 0.0;
     I->init_dirty = 1;
-    fmic_log(&I->base, fmi2OK, FMIC_LOG_ALL, "fmi2SetupExperiment: tolerance %s%g, start %g, stop %s%g",
-             tolerance_defined ? "" : "(undefined) ", tolerance, start,
+    fmic_log(&I->base, fmi2OK, FMIC_LOG_ALL, "%s: tolerance %s%g, start %g, stop %s%g",
+             I->base.fn, tolerance_defined ? "" : "(undefined) ", tolerance, start,
              stop_defined ? "" : "(undefined) ", stop);
 }
 
@@ -260,19 +262,19 @@ int fmu_refresh_initial(fmu_instance *I, const char *fn)
     return 0;
 }
 
-static fmi2Status get_real(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                           fmi2Real value[])
+static fmi2Status get_real(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                           size_t nvr, fmi2Real value[])
 {
     double dx[VEH_NSTATE];
     int have_dx = 0;
     for (size_t k = 0; k < nvr; k++) {
         const fmic_var *d = fmu_varlist_find(&I->vars, FMIC_REAL, vr[k]);
         if (!d)
-            return fmic_unknown_vr(&I->base, "fmi2GetReal", vr[k]);
+            return fmic_unknown_vr(&I->base, fn, vr[k]);
         /* locals: the continuous states and their derivatives, calculated like outputs */
         const int calculated = d->causality == FMIC_OUTPUT || d->causality == FMIC_LOCAL;
         if ((calculated || d->causality == FMIC_CALCULATED_PARAMETER) &&
-            fmu_refresh_initial(I, "fmi2GetReal"))
+            fmu_refresh_initial(I, fn))
             return fmi2Error;
         if (calculated && I->outputs_stale) {
             /* direct feedthrough: outputs at this point follow the inputs just set (and in
@@ -289,36 +291,36 @@ static fmi2Status get_real(fmu_instance *I, const fmi2ValueReference vr[], size_
     return fmi2OK;
 }
 
-static fmi2Status get_integer(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                              fmi2Integer value[])
+static fmi2Status get_integer(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                              size_t nvr, fmi2Integer value[])
 {
     for (size_t k = 0; k < nvr; k++) {
         const int *p = fmu_varlist_find(&I->vars, FMIC_INTEGER, vr[k]) ? table_integer(I, vr[k])
                                                                         : NULL;
         if (!p)
-            return fmic_unknown_vr(&I->base, "fmi2GetInteger", vr[k]);
+            return fmic_unknown_vr(&I->base, fn, vr[k]);
         value[k] = *p;
     }
     return fmi2OK;
 }
 
-static fmi2Status get_boolean(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                              fmi2Boolean value[])
+static fmi2Status get_boolean(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                              size_t nvr, fmi2Boolean value[])
 {
     for (size_t k = 0; k < nvr; k++) {
         if (!fmu_varlist_find(&I->vars, FMIC_BOOLEAN, vr[k]))
-            return fmic_unknown_vr(&I->base, "fmi2GetBoolean", vr[k]);
+            return fmic_unknown_vr(&I->base, fn, vr[k]);
         value[k] = I->enable[vr[k] - FMU_VR_ENABLE] ? fmi2True : fmi2False;
     }
     return fmi2OK;
 }
 
-static fmi2Status get_string(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                             fmi2String value[])
+static fmi2Status get_string(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                             size_t nvr, fmi2String value[])
 {
     for (size_t k = 0; k < nvr; k++) {
         if (vr[k] != VR_coefficient_file)
-            return fmic_unknown_vr(&I->base, "fmi2GetString", vr[k]);
+            return fmic_unknown_vr(&I->base, fn, vr[k]);
         value[k] = I->vals.coefficient_file.s;
     }
     return fmi2OK;
@@ -341,17 +343,17 @@ static void note_set(fmu_instance *I, int changed)
     }
 }
 
-static fmi2Status set_real(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                           const fmi2Real value[])
+static fmi2Status set_real(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                           size_t nvr, const fmi2Real value[])
 {
     /* validate everything first: a rejected call changes nothing */
     size_t ncoef_set = 0;
     for (size_t k = 0; k < nvr; k++) {
-        const fmic_var *d = settable(I, "fmi2SetReal", FMIC_REAL, vr[k]);
+        const fmic_var *d = settable(I, fn, FMIC_REAL, vr[k]);
         if (!d)
             return fmi2Error;
         if (!isfinite(value[k]))
-            return fmic_error(&I->base, "fmi2SetReal: %s = %g rejected (not finite); nothing was set",
+            return fmic_error(&I->base, "%s: %s = %g rejected (not finite); nothing was set", fn,
                               d->name, value[k]);
         ncoef_set += vr[k] >= FMU_VR_COEFF;
     }
@@ -360,7 +362,7 @@ static fmi2Status set_real(fmu_instance *I, const fmi2ValueReference vr[], size_
     if (ncoef_set) {
         old = calloc(nvr, sizeof *old);
         if (!old)
-            return fmic_error(&I->base, "fmi2SetReal: out of memory");
+            return fmic_error(&I->base, "%s: out of memory", fn);
     }
     for (size_t k = 0; k < nvr && ncoef_set; k++) {
         if (vr[k] < FMU_VR_COEFF)
@@ -378,7 +380,7 @@ static fmi2Status set_real(fmu_instance *I, const fmi2ValueReference vr[], size_
                     coeffset_set(I->cs_work, (size_t)I->coef_map[vr[m] - FMU_VR_COEFF], old[m],
                                  e, 0);
             free(old);
-            return fmic_error(&I->base, "fmi2SetReal: coefficient %s = %g rejected: %s",
+            return fmic_error(&I->base, "%s: coefficient %s = %g rejected: %s", fn,
                               coeffset_name(I->cs_pkg, i), value[k], e);
         }
     }
@@ -405,11 +407,11 @@ static fmi2Status set_real(fmu_instance *I, const fmi2ValueReference vr[], size_
     return fmi2OK;
 }
 
-static fmi2Status set_integer(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                              const fmi2Integer value[])
+static fmi2Status set_integer(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                              size_t nvr, const fmi2Integer value[])
 {
     for (size_t k = 0; k < nvr; k++)
-        if (!settable(I, "fmi2SetInteger", FMIC_INTEGER, vr[k]) || !table_integer(I, vr[k]))
+        if (!settable(I, fn, FMIC_INTEGER, vr[k]) || !table_integer(I, vr[k]))
             return fmi2Error;
     /* ranges are checked where the values are used (fmi2ExitInitializationMode), as for
        the Real parameters, so a host may set related values in any order */
@@ -423,11 +425,11 @@ static fmi2Status set_integer(fmu_instance *I, const fmi2ValueReference vr[], si
     return fmi2OK;
 }
 
-static fmi2Status set_boolean(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                              const fmi2Boolean value[])
+static fmi2Status set_boolean(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                              size_t nvr, const fmi2Boolean value[])
 {
     for (size_t k = 0; k < nvr; k++)
-        if (!settable(I, "fmi2SetBoolean", FMIC_BOOLEAN, vr[k]))
+        if (!settable(I, fn, FMIC_BOOLEAN, vr[k]))
             return fmi2Error;
     for (size_t k = 0; k < nvr; k++) {
         I->enable[vr[k] - FMU_VR_ENABLE] = value[k] != fmi2False;
@@ -436,21 +438,21 @@ static fmi2Status set_boolean(fmu_instance *I, const fmi2ValueReference vr[], si
     return fmi2OK;
 }
 
-static fmi2Status set_string(fmu_instance *I, const fmi2ValueReference vr[], size_t nvr,
-                             const fmi2String value[])
+static fmi2Status set_string(fmu_instance *I, const char *fn, const fmi2ValueReference vr[],
+                             size_t nvr, const fmi2String value[])
 {
     for (size_t k = 0; k < nvr; k++) {
-        if (!settable(I, "fmi2SetString", FMIC_STRING, vr[k]))
+        if (!settable(I, fn, FMIC_STRING, vr[k]))
             return fmi2Error;
         const char *s = value[k] ? value[k] : "";
         if (strlen(s) >= FMU_STRING_MAX)
-            return fmic_error(&I->base, "fmi2SetString: coefficient_file is too long");
+            return fmic_error(&I->base, "%s: coefficient_file is too long", fn);
         if (strcmp(s, I->vals.coefficient_file.s) == 0)
             continue;
         char err[1024];
         coeffset *cs = fmu_load_coeffset(I, s, err, sizeof err);
         if (!cs || fmu_adopt_coeffset(I, cs, err, sizeof err) != 0)
-            return fmic_error(&I->base, "fmi2SetString: %s", err);
+            return fmic_error(&I->base, "%s: %s", fn, err);
         snprintf(I->vals.coefficient_file.s, FMU_STRING_MAX, "%s", s);
         I->host_set[FMU_IDX_coefficient_file] = 1;
         note_set(I, 1);
@@ -463,13 +465,12 @@ static fmi2Status set_string(fmu_instance *I, const fmi2ValueReference vr[], siz
 static fmi2Status vf_get(fmic_base *b, const char *fn, fmic_type t, const fmi2ValueReference vr[],
                          size_t nvr, void *value)
 {
-    (void)fn;
     fmu_instance *I = (fmu_instance *)b;
     switch (t) {
-    case FMIC_REAL: return get_real(I, vr, nvr, value);
-    case FMIC_INTEGER: return get_integer(I, vr, nvr, value);
-    case FMIC_BOOLEAN: return get_boolean(I, vr, nvr, value);
-    case FMIC_STRING: return get_string(I, vr, nvr, value);
+    case FMIC_REAL: return get_real(I, fn, vr, nvr, value);
+    case FMIC_INTEGER: return get_integer(I, fn, vr, nvr, value);
+    case FMIC_BOOLEAN: return get_boolean(I, fn, vr, nvr, value);
+    case FMIC_STRING: return get_string(I, fn, vr, nvr, value);
     }
     return fmi2Error;
 }
@@ -477,13 +478,12 @@ static fmi2Status vf_get(fmic_base *b, const char *fn, fmic_type t, const fmi2Va
 static fmi2Status vf_set(fmic_base *b, const char *fn, fmic_type t, const fmi2ValueReference vr[],
                          size_t nvr, const void *value)
 {
-    (void)fn;
     fmu_instance *I = (fmu_instance *)b;
     switch (t) {
-    case FMIC_REAL: return set_real(I, vr, nvr, value);
-    case FMIC_INTEGER: return set_integer(I, vr, nvr, value);
-    case FMIC_BOOLEAN: return set_boolean(I, vr, nvr, value);
-    case FMIC_STRING: return set_string(I, vr, nvr, value);
+    case FMIC_REAL: return set_real(I, fn, vr, nvr, value);
+    case FMIC_INTEGER: return set_integer(I, fn, vr, nvr, value);
+    case FMIC_BOOLEAN: return set_boolean(I, fn, vr, nvr, value);
+    case FMIC_STRING: return set_string(I, fn, vr, nvr, value);
     }
     return fmi2Error;
 }

@@ -80,7 +80,7 @@ void fmu_get_derivatives(fmic_base *b, double dx[])
 int fmu_get_states(fmic_base *b, double x[])
 {
     fmu_instance *I = (fmu_instance *)b;
-    if (fmu_refresh_initial(I, "fmi2GetContinuousStates"))
+    if (fmu_refresh_initial(I, I->base.fn))
         return -1;
     memcpy(x, I->sim.x, sizeof I->sim.x);
     return 0;

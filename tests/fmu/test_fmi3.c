@@ -5,6 +5,7 @@
  * derivative is the transpose of the directional one; the FMI 3.0 state machine and
  * argument checks refuse what they must. */
 #include <dlfcn.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -60,10 +61,14 @@ static int fmi3_open(fmi3_fmu *g, const char *dir, const char *id)
     return 0;
 }
 
-/* The FMI 3.0 logger: counts messages and errors, keeps the last. */
+/* The FMI 3.0 logger: counts messages and errors, keeps the last, and the first that names
+ * an FMI 2.0 function (a 3.0 call must name itself). */
 typedef struct {
     int count, errors;
     char last[1024];
+    char fmi2[1024];
+    char all[1 << 15]; /* every message, one per line, as long as there is room */
+    size_t alen;
 } log3;
 
 static void logger3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category,
@@ -74,6 +79,11 @@ static void logger3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String c
     l->errors += status >= fmi3Error;
     snprintf(l->last, sizeof l->last, "[%s] %s", category ? category : "(null)",
              message ? message : "(null)");
+    if (message && strstr(message, "fmi2") && !l->fmi2[0])
+        snprintf(l->fmi2, sizeof l->fmi2, "%s", message);
+    const int n = snprintf(l->all + l->alen, sizeof l->all - l->alen, "%s\n", l->last);
+    if (n > 0 && l->alen + (size_t)n < sizeof l->all)
+        l->alen += (size_t)n;
 }
 
 /* The variables a run reads and writes, from the 2.0 description. */
@@ -648,6 +658,64 @@ static void refusals(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const
     CHECK(strcmp(g->GetVersion(), "3.0") == 0, "%s: fmi3GetVersion %s", id, g->GetVersion());
 }
 
+/* Errors and events of calls through fmi3 entry points name those entry points, never an
+ * fmi2 one: debug logging, initialization, Set/Get, a step off the FMU's clock. */
+static void version_named(const char *id, const fmud_fmu *f, const fmi3_fmu *g)
+{
+    log3 l = {0};
+    fmi3Instance c = g->InstantiateCoSimulation("x", g->token, g->resources, 0, 1, 0, 0, NULL,
+                                                0, &l, logger3, NULL);
+    CHECK(c != NULL, "%s: instantiate: %s", id, l.last);
+    if (!c)
+        return;
+    const fmi3String bad[] = {"noSuchCategory"};
+    CHECK(g->SetDebugLogging(c, fmi3True, 1, bad) == fmi3Error &&
+          strstr(l.last, "fmi3SetDebugLogging: unknown log category"),
+          "%s: fmi3SetDebugLogging's error: %s", id, l.last);
+    CHECK(g->Reset(c) == fmi3OK && g->SetDebugLogging(c, fmi3True, 0, NULL) == fmi3OK,
+          "%s: reset, all categories on: %s", id, l.last);
+    /* the first Real parameter refuses NaN */
+    const fmud_var *p = NULL;
+    for (size_t i = 0; i < f->nvars && !p; i++)
+        if (!strcmp(f->vars[i].causality, "parameter") && !strcmp(f->vars[i].type, "Real"))
+            p = &f->vars[i];
+    const double nan = NAN;
+    CHECK(p && g->SetFloat64(c, &p->vr, 1, &nan, 1) == fmi3Error &&
+          strstr(l.last, "fmi3SetFloat64: "), "%s: fmi3SetFloat64's error: %s", id, l.last);
+    CHECK(g->Reset(c) == fmi3OK && g->SetDebugLogging(c, fmi3True, 0, NULL) == fmi3OK, "%s: reset",
+          id);
+    const fmud_var *cf = fmud_var_by_name(f, "coefficient_file");
+    const fmi3String missing = "no_such_set.xml";
+    if (cf) {
+        CHECK(g->SetString(c, &cf->vr, 1, &missing, 1) == fmi3Error &&
+              strstr(l.last, "fmi3SetString: "), "%s: fmi3SetString's error: %s", id, l.last);
+        CHECK(g->Reset(c) == fmi3OK && g->SetDebugLogging(c, fmi3True, 0, NULL) == fmi3OK,
+              "%s: reset", id);
+    }
+    CHECK(g->EnterInitializationMode(c, fmi3True, 1e-6, 0.0, fmi3False, 0.0) == fmi3OK &&
+              g->ExitInitializationMode(c) == fmi3OK,
+          "%s: initialization: %s", id, l.last);
+    const fmi3ValueReference nosuch = 987654321u;
+    double y;
+    CHECK(g->GetFloat64(c, &nosuch, 1, &y, 1) == fmi3Error &&
+          strstr(l.last, "fmi3GetFloat64: unknown value reference"),
+          "%s: fmi3GetFloat64's error: %s", id, l.last);
+    g->FreeInstance(c);
+    c = g->InstantiateCoSimulation("x", g->token, g->resources, 0, 1, 0, 0, NULL, 0, &l,
+                                   logger3, NULL);
+    if (!c)
+        return;
+    fmi3Boolean ev, term, early;
+    CHECK(g->SetDebugLogging(c, fmi3True, 0, NULL) == fmi3OK &&
+              g->EnterInitializationMode(c, fmi3True, 1e-6, 0.0, fmi3False, 0.0) == fmi3OK &&
+              g->ExitInitializationMode(c) == fmi3OK &&
+              g->DoStep(c, 5.0, 0.01, 0, &ev, &term, &early, &y) == fmi3OK &&
+              strstr(l.all, "fmi3DoStep: currentCommunicationPoint"),
+          "%s: fmi3DoStep's clock message: %s", id, l.last);
+    g->FreeInstance(c);
+    CHECK(!l.fmi2[0], "%s: a call through fmi3 logged \"%s\"", id, l.fmi2);
+}
+
 int main(void)
 {
     const char *ids[] = {"REMUS100", "NPSAUV2", "Autopilot"};
@@ -674,6 +742,7 @@ int main(void)
             me_compare(ids[k], &f, &g, &v);
         replays(ids[k], &f, &g, &v);
         refusals(ids[k], &f, &g, &v);
+        version_named(ids[k], &f, &g);
         dlclose(g.so);
         fmud_close(&f);
     }
