@@ -82,17 +82,26 @@ static void ap_setup_experiment(fmic_base *b, int tolerance_defined, double tole
 
 static void ap_enter_initialization(fmic_base *b) { ((ap_instance *)b)->init_dirty = 1; }
 
+/* The waypoint file, when one is named, replaces wp_* (at exitInitializationMode, and for
+ * the initial outputs read before it). 0, or -1 with err. */
+static int load_waypoints(ap_instance *I, char *err, size_t errlen)
+{
+    if (!I->d.waypoint_file[0])
+        return 0;
+    ap_waypoints w;
+    if (ap_load_waypoint_file(I, I->d.waypoint_file, &w, err, errlen) != 0)
+        return -1;
+    I->d.par.wp = w;
+    fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "%d waypoints from %s replace wp_*", w.count,
+             I->d.waypoint_file);
+    return 0;
+}
+
 static int ap_exit_initialization(fmic_base *b, char *err, size_t errlen)
 {
     ap_instance *I = (ap_instance *)b;
-    if (I->d.waypoint_file[0]) {
-        ap_waypoints w;
-        if (ap_load_waypoint_file(I, I->d.waypoint_file, &w, err, errlen) != 0)
-            return -1;
-        I->d.par.wp = w;
-        fmic_log(&I->base, fmi2OK, FMIC_LOG_EVENTS, "%d waypoints from %s replace wp_*",
-                 w.count, I->d.waypoint_file);
-    }
+    if (load_waypoints(I, err, errlen) != 0)
+        return -1;
     if (ap_params_check(&I->d.par, err, errlen) != 0)
         return -1;
     ap_reset(&I->d.par, &I->d.st);
@@ -127,7 +136,7 @@ static double ap_time(const fmic_base *b) { return ((const ap_instance *)b)->t; 
  * variable lives, so the types differ only in how a value is stored and checked. */
 
 /* Looks a variable up for a Get; in initialization mode the calculated outputs follow the
- * parameters set so far (they depend on no input). */
+ * parameters set so far, the waypoint file's included (they depend on no input). */
 static const fmic_var *gettable(ap_instance *I, const char *fn, fmic_type t,
                                 fmi2ValueReference vr)
 {
@@ -137,6 +146,11 @@ static const fmic_var *gettable(ap_instance *I, const char *fn, fmic_type t,
         return NULL;
     }
     if (d->causality == FMIC_OUTPUT && I->base.state == FMIC_INIT_MODE && I->init_dirty) {
+        char err[AP_FILE_MAX + 512];
+        if (load_waypoints(I, err, sizeof err) != 0) {
+            fmic_error(&I->base, "%s: %s", fn, err);
+            return NULL;
+        }
         ap_reset(&I->d.par, &I->d.st);
         I->init_dirty = 0;
     }

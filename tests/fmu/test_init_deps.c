@@ -2,10 +2,12 @@
  * <InitialUnknowns><Unknown> (FMI 2.0) of REMUS100, NPSAUV2 and Autopilot against what the
  * binary does. At each test point every known of Initialization Mode (every input and every
  * variable with initial="exact") is perturbed in turn, the instance initialized, and every
- * initial unknown read after fmi2/fmi3ExitInitializationMode: a change the description does
- * not declare fails, and so does a declared dependency that no perturbation at any point
- * shows (the points are chosen so that each structural dependency is active at one of them:
- * see the point tables). Each FMU runs through its own FMI version's entry points. */
+ * initial unknown read after fmi2/fmi3ExitInitializationMode (at each point unperturbed also
+ * in Initialization Mode, where it must be the same): a change the description does not
+ * declare fails, and so does a declared dependency that no perturbation at any point shows,
+ * unless excuse() names its reason (the points are chosen so that each structural dependency
+ * is active at one of them: see the point tables). Each FMU runs through its own FMI
+ * version's entry points. */
 #include <dlfcn.h>
 #include <math.h>
 #include <stdio.h>
@@ -268,13 +270,23 @@ static int run(runner *r, const setting *pt, size_t npt, const setting *pert,
     if (ok && pert)
         ok = set_one(r, pert) == 0;
     if (ok)
-        ok = r->version == 2 ? f->EnterInitializationMode(r->c) == fmi2OK &&
-                                   f->ExitInitializationMode(r->c) == fmi2OK
+        ok = r->version == 2 ? f->EnterInitializationMode(r->c) == fmi2OK
                              : r->g.EnterInitializationMode(r->c, fmi3False, 0.0, 0.0, fmi3False,
-                                                            0.0) == fmi3OK &&
-                                   r->g.ExitInitializationMode(r->c) == fmi3OK;
+                                                            0.0) == fmi3OK;
+    /* without a perturbation, the values in Initialization Mode too: the same as after it */
+    double *in_init = !pert && ok ? calloc(nu, sizeof *in_init) : NULL;
+    for (size_t k = 0; k < nu && ok && in_init; k++)
+        ok = get_one(r, &f->vars[u[k].var], &in_init[k]) == 0;
+    if (ok)
+        ok = r->version == 2 ? f->ExitInitializationMode(r->c) == fmi2OK
+                             : r->g.ExitInitializationMode(r->c) == fmi3OK;
     for (size_t k = 0; k < nu && ok; k++)
         ok = get_one(r, &f->vars[u[k].var], &out[k]) == 0;
+    for (size_t k = 0; k < nu && ok && in_init; k++)
+        CHECK(memcmp(&in_init[k], &out[k], sizeof out[k]) == 0,
+              "%s FMI %d: %s is %.17g in Initialization Mode, %.17g after it", f->id,
+              r->version, f->vars[u[k].var].name, in_init[k], out[k]);
+    free(in_init);
     if (!ok && r->version == 2) {
         f->FreeInstance(r->c);
         fmi2CallbackFunctions cb = FMUD_CALLBACKS(&r->log);
@@ -371,13 +383,19 @@ static const point vehicle_points[] = {
 
 /* The autopilot: the defaults; waypoint mode with a heading beyond pi (wrapped only outside
  * waypoint mode), a depth setpoint other than the first waypoint's and trim values beyond
- * the limits (the limits clamp); a speed command below n_min's share. */
+ * the limits (the limits clamp); a speed command below n_min's share; waypoint mode with
+ * the packaged waypoint file (its first depth, already in Initialization Mode). */
 static const point autopilot_points[] = {
     {"defaults", {{NULL, 0, 0, NULL}}},
     {"waypoints, clamped trims",
      {{"mode", 1, 0, NULL}, {"depth_cmd", 5.0, 0, NULL}, {"heading_cmd", 4.0, 0, NULL}, {"delta_r_trim", 0.5, 0, NULL},
       {"delta_s_trim", 0.5, 0, NULL}, {"theta_trim", 0.5, 0, NULL}, {"speed_cmd", 2.0, 0, NULL}, {NULL, 0, 0, NULL}}},
-    {"slow", {{"speed_cmd", 0.1, 0, NULL}, {"n_min", 5, 0, NULL}, {"heading_cmd", -4.0, 0, NULL}, {NULL, 0, 0, NULL}}},
+    {"slow",
+     {{"speed_cmd", 0.1, 0, NULL}, {"n_min", 5, 0, NULL}, {"heading_cmd", -4.0, 0, NULL},
+      {NULL, 0, 0, NULL}}},
+    {"waypoints from the file",
+     {{"mode", 1, 0, NULL}, {"depth_cmd", 5.0, 0, NULL}, {"waypoint_file", 0, 0, "@alt"},
+      {NULL, 0, 0, NULL}}},
 };
 
 /* ---- the check ---------------------------------------------------------------------------- */
