@@ -341,8 +341,9 @@ static uint64_t init_deps(const init_ctx *cx, const fmic_var *v, unsigned deps,
         return init_of_deps(cx, DEP_ALL_INPUTS | DEP_ALL_STATES) | IK_C_ALL_FAM | IK_ENABLE_ALL |
                IK_SEA | IK(IK_FIN_DYN) | IK(IK_WAVE_MODE);
     }
-    if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_COEFF)
-        return IK(IK_THR) | IK(IK_C_THR_NMAX); /* the input limited to the set's n_max */
+    if (vr >= FMU_VR_THR_ACTUAL && vr < FMU_VR_COEFF) /* its input (added by the caller),
+                                                          limited to the set's n_max */
+        return IK(IK_C_THR_NMAX);
     if (v->derivative) {
         const uint64_t m = init_of_deps(cx, deps);
         const int s = (int)(vr - FMU_VR_DER);
@@ -638,6 +639,14 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         const uint64_t m = init_deps(&cx, v, deps, &constant);
         v->init_depends = known_names(L, k, groups, m, &fail);
         v->init_constant = constant ? known_names(L, k, groups, constant, &fail) : NULL;
+        if (v->vr >= FMU_VR_THR_ACTUAL && v->vr < FMU_VR_THR_ACTUAL + nthr && !fail) {
+            /* its own thruster's input, of all thruster inputs in the mask */
+            char buf[4096];
+            snprintf(buf, sizeof buf, "%s%sn_%s", v->init_depends,
+                     v->init_depends[0] ? " " : "",
+                     coeffset_thruster_name(pkg, v->vr - FMU_VR_THR_ACTUAL));
+            v->init_depends = arena_add(L, buf, &fail);
+        }
     }
     free(groups);
     L->n = k;

@@ -90,6 +90,43 @@ int main(void)
     const fmic_var *tot = by_name(&L, "FX_total");
     CHECK(tot && tot->depends && strstr(tot->depends, "n_bow_tunnel"),
           "the total depends on the thrusters: %s", tot && tot->depends ? tot->depends : "");
+    /* initial dependencies: each thruster's speed its own input and the set's limits; the
+       initial position its parameter, as a constant factor; the thrusters' forces the
+       inputs, the switch, and not the solver's tolerances */
+    for (size_t t = 0; t < 2; t++) {
+        char out[128], own[128], other[128];
+        snprintf(out, sizeof out, "n_%s_actual", coeffset_thruster_name(cs, t));
+        snprintf(own, sizeof own, "n_%s", coeffset_thruster_name(cs, t));
+        snprintf(other, sizeof other, "n_%s", coeffset_thruster_name(cs, 1 - t));
+        const fmic_var *vo = by_name(&L, out);
+        CHECK(vo && vo->init_depends && strstr(vo->init_depends, own) &&
+              !strstr(vo->init_depends, other) && strstr(vo->init_depends, "coefficient_file"),
+              "%s: initial dependencies %s", out, vo && vo->init_depends ? vo->init_depends : "");
+    }
+    const fmic_var *x = by_name(&L, "x");
+    CHECK(x && x->init_depends && !strcmp(x->init_depends, "x0") && x->init_constant &&
+          !strcmp(x->init_constant, "x0"), "x: x0, constant");
+    const fmic_var *ft = by_name(&L, "FX_thrusters");
+    CHECK(ft && ft->init_depends && strstr(ft->init_depends, "n_bow_tunnel") &&
+          strstr(ft->init_depends, "enable_thrusters") && !strstr(ft->init_depends, "rtol"),
+          "FX_thrusters: initial dependencies %s", ft && ft->init_depends ? ft->init_depends : "");
+    /* the generator refuses an initial dependency that is not a known of Initialization
+       Mode (an output here) */
+    fmic_var *bad = (fmic_var *)by_name(&L, "y");
+    size_t nu;
+    const fmic_unit *units = fmic_units(&nu);
+    const char *keep = bad ? bad->init_depends : NULL;
+    if (bad)
+        bad->init_depends = "x";
+    FILE *sink = tmpfile();
+    CHECK(sink && bad && fmic_mdgen_write(sink, 3, "@MODEL_STRUCTURE@", NULL, 0, L.v, L.n, units,
+                                          nu, err, sizeof err) != 0 &&
+          strstr(err, "is not a known of Initialization Mode"),
+          "an output as initial dependency refused: %s", err);
+    if (bad)
+        bad->init_depends = keep;
+    if (sink)
+        fclose(sink);
     fmu_varlist_free(&L);
     coeffset_free(cs);
     return tu_finish("fmu.varlist");
