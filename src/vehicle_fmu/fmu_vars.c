@@ -210,12 +210,13 @@ static const unsigned der_deps[VEH_NSTATE] = {
  * What fmu_prepare_initial (fmu_run.c) computes from the knowns of Initialization Mode
  * (every input and every initial="exact" variable), as groups of knowns (IK_*). A state
  * starts at its parameter (x0 ... r0) or, when trim_speed > 0, at the trim, which depends on
- * trim_speed, the coefficient set (coefficient_file and every coefficient), the switches of
- * the calm-water families and the thruster inputs (vehicle_trim: still water, calm sea, the
- * fins and propeller its own unknowns); p, q, r are 0 in the trim. The fin actuator state
- * starts at the clamped command or at the trim's fin angle; an input the host did not set
- * stands in for the trim's (n, delta_*). Everything else is computed from the initial state
- * and inputs with the parameters of the families that compute it. */
+ * trim_speed, the coefficients that act in a steady straight run (coefficient_groups), the
+ * switches of the calm-water families and the thruster inputs (vehicle_trim: still water,
+ * calm sea, the fins and propeller its own unknowns); p, q, r are 0 in the trim. The fin
+ * actuator state starts at the clamped command or at the trim's fin angle; an input the host
+ * did not set stands in for the trim's (n, delta_*). Everything else is computed from the
+ * initial state and inputs (its DEPS, mapped by init_of_deps) with the parameters of the
+ * families that compute it. fmu.init_deps_* checks the result against the binary. */
 enum {
     IK_X0, IK_Y0, IK_Z0, IK_PHI0, IK_THETA0, IK_PSI0, IK_U0, IK_V0, IK_W0, IK_P0, IK_Q0, IK_R0,
     IK_TRIM_SPEED, IK_FIN_MAX, IK_FIN_DYN, IK_WAVES, IK_RUDDER, IK_STERN, IK_BOW, IK_PROP,

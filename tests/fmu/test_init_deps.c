@@ -315,6 +315,11 @@ typedef struct {
     const char *what;
     named set[40];
 } point;
+/* Entries of a point: a value, a value relative to the start, a String's value, the end. */
+#define N(name, value) {name, value, 0, NULL}
+#define R(name, value) {name, value, 1, NULL}
+#define T(name, text) {name, 0, 0, text}
+#define END {NULL, 0, 0, NULL}
 
 /* The vehicle, so that each structural dependency is active at one point at least:
  * - at rest (the defaults);
@@ -333,52 +338,44 @@ typedef struct {
  *   up beyond 90 deg (without the trim), every family on, fin commands beyond fin_max (the
  *   trim then has sideslip, roll, pitch and heave velocity: every steady term is at work;
  *   the actuators move from the trim towards the clamped commands);
+ * - another coefficient set, moving (its fins and terms bring in what the packaged set has
+ *   not: each FMU's alternative set, in fmu_case).
  * NPSAUV2's block hull (every station the same) hides its station positions: every other
- *   station is made narrower at the moving and the heavy trimmed points (HULL_TAPER). */
-#define HULL_TAPER                                                                            \
-    {"station_02_h", -0.1, 1, NULL}, {"station_04_h", -0.1, 1, NULL},                        \
-        {"station_04_b", -0.2, 1, NULL}, {"station_06_h", -0.05, 1, NULL},                   \
-        {"station_08_h", -0.1, 1, NULL}, {"station_10_h", -0.2, 1, NULL}
+ * station is made narrower at the moving and the heavy trimmed points (HULL_TAPER). */
+#define HULL_TAPER                                                                          \
+    R("station_02_h", -0.1), R("station_04_h", -0.1), R("station_04_b", -0.2),               \
+        R("station_06_h", -0.05), R("station_08_h", -0.1), R("station_10_h", -0.2)
 static const point vehicle_points[] = {
-    {"defaults", {{NULL, 0, 0, NULL}}},
+    {"defaults", {END}},
     {"moving deep, every family on",
-     {{"u0", 1.5, 0, NULL}, {"v0", 0.1, 0, NULL}, {"w0", 0.05, 0, NULL}, {"p0", 0.02, 0, NULL}, {"q0", 0.03, 0, NULL},
-      {"r0", 0.04, 0, NULL}, {"phi0", 0.1, 0, NULL}, {"theta0", 0.2, 0, NULL}, {"psi0", 0.3, 0, NULL},
-      {"delta_r", 0.39, 0, NULL}, {"delta_s", -0.3, 0, NULL}, {"delta_b", 0.3, 0, NULL}, {"n", 20, 0, NULL},
-      {"current_north", 0.2, 0, NULL}, {"current_east", 0.1, 0, NULL}, {"current_down", 0.05, 0, NULL},
-      {"fin_time_constant", 0.1, 0, NULL}, {"fin_rate_limit", 0.5, 0, NULL}, {"enable_crossflow", 1, 0, NULL},
-      {"enable_waves", 1, 0, NULL}, {"wave_Tp", 12, 0, NULL}, {"z0", 6.0, 0, NULL}, {"wave_spreading", 2, 0, NULL},
-      {"xb", 0.002, 0, NULL}, {"xB", 0.002, 0, NULL}, {"zb", 0.002, 0, NULL}, {"zB", 0.002, 0, NULL},
-      {"water_depth", 60, 0, NULL}, HULL_TAPER,
-      {NULL, 0, 0, NULL}}},
-    {"nose up", {{"theta0", 1.6, 0, NULL}, {"phi0", 0.3, 0, NULL}, {"psi0", 0.4, 0, NULL}, {"z0", 10.0, 0, NULL}, {"u0", 0.5, 0, NULL}, {NULL, 0, 0, NULL}}},
+     {N("u0", 1.5), N("v0", 0.1), N("w0", 0.05), N("p0", 0.02), N("q0", 0.03), N("r0", 0.04),
+      N("phi0", 0.1), N("theta0", 0.2), N("psi0", 0.3), N("delta_r", 0.39), N("delta_s", -0.3),
+      N("delta_b", 0.3), N("n", 20), N("current_north", 0.2), N("current_east", 0.1),
+      N("current_down", 0.05), N("fin_time_constant", 0.1), N("fin_rate_limit", 0.5),
+      N("enable_crossflow", 1), N("enable_waves", 1), N("wave_Tp", 12), N("z0", 6.0),
+      N("wave_spreading", 2), N("xb", 0.002), N("xB", 0.002), N("zb", 0.002), N("zB", 0.002),
+      N("water_depth", 60), HULL_TAPER, END}},
+    {"nose up",
+     {N("theta0", 1.6), N("phi0", 0.3), N("psi0", 0.4), N("z0", 10.0), N("u0", 0.5), END}},
     {"at the surface, in low waves",
-     {{"z0", 0.0, 0, NULL}, {"enable_waves", 1, 0, NULL}, {"wave_Hs", 0.05, 0, NULL},
-      {"wave_Tp", 3.0, 0, NULL}, {"wave_direction", 0.5, 0, NULL}, {"u0", 1.0, 0, NULL},
-      {"phi0", 0.3, 0, NULL}, {"theta0", 0.05, 0, NULL}, {"psi0", 0.4, 0, NULL},
-      {"enable_crossflow", 1, 0, NULL}, {"wave_mode", 1, 0, NULL}, {NULL, 0, 0, NULL}}},
+     {N("z0", 0.0), N("enable_waves", 1), N("wave_Hs", 0.05), N("wave_Tp", 3.0),
+      N("wave_direction", 0.5), N("u0", 1.0), N("phi0", 0.3), N("theta0", 0.05), N("psi0", 0.4),
+      N("enable_crossflow", 1), N("wave_mode", 1), END}},
     {"trimmed, ideal actuators, fins set",
-     {{"trim_speed", 1.5, 0, NULL}, {"fin_time_constant", 0, 0, NULL},
-      {"fin_rate_limit", 0, 0, NULL}, {"z0", 0.05, 0, NULL}, {"u0", 1.0, 0, NULL},
-      {"w0", 0.05, 0, NULL}, {"theta0", 0.1, 0, NULL}, {"phi0", 0.05, 0, NULL},
-      {"delta_r", 0.05, 0, NULL}, {"delta_s", -0.05, 0, NULL},
-      {"delta_b", 0.05, 0, NULL}, {"r0", 0.05, 0, NULL}, {"p0", 0.02, 0, NULL}, {"q0", 0.03, 0, NULL},
-      {NULL, 0, 0, NULL}}},
+     {N("trim_speed", 1.5), N("fin_time_constant", 0), N("fin_rate_limit", 0), N("z0", 0.05),
+      N("u0", 1.0), N("w0", 0.05), N("theta0", 0.1), N("phi0", 0.05), N("delta_r", 0.05),
+      N("delta_s", -0.05), N("delta_b", 0.05), N("r0", 0.05), N("p0", 0.02), N("q0", 0.03), END}},
     {"trimmed heavy, CG and CB off the centreline, in waves, fins set",
-     {{"trim_speed", 1.5, 0, NULL}, {"fin_time_constant", 0.1, 0, NULL}, {"enable_crossflow", 1, 0, NULL},
-      {"enable_waves", 1, 0, NULL}, {"psi0", 0.5, 0, NULL}, {"theta0", 1.6, 0, NULL},
-      {"phi0", 0.3, 0, NULL}, {"z0", 0.2, 0, NULL}, {"wave_Tp", 12, 0, NULL},
-      {"W", 0.01, 1, NULL}, {"yg", 0.002, 0, NULL}, {"yG", 0.002, 0, NULL}, {"xb", 0.002, 0, NULL}, {"xB", 0.002, 0, NULL},
-      {"zb", 0.002, 0, NULL}, {"zB", 0.002, 0, NULL}, {"current_north", 0.2, 0, NULL},
-      {"current_east", 0.1, 0, NULL}, {"delta_r", 0.39, 0, NULL}, {"delta_s", -0.3, 0, NULL},
-      {"delta_b", 0.3, 0, NULL}, HULL_TAPER, {NULL, 0, 0, NULL}}},
-    /* another set through coefficient_file: its fins and terms bring in what the packaged
-       set has not (each FMU's alternative set, in fmu_case) */
+     {N("trim_speed", 1.5), N("fin_time_constant", 0.1), N("enable_crossflow", 1),
+      N("enable_waves", 1), N("psi0", 0.5), N("theta0", 1.6), N("phi0", 0.3), N("z0", 0.2),
+      N("wave_Tp", 12), R("W", 0.01), N("yg", 0.002), N("yG", 0.002), N("xb", 0.002),
+      N("xB", 0.002), N("zb", 0.002), N("zB", 0.002), N("current_north", 0.2),
+      N("current_east", 0.1),
+      N("delta_r", 0.39), N("delta_s", -0.3), N("delta_b", 0.3), HULL_TAPER, END}},
     {"another set, moving",
-     {{"coefficient_file", 0, 0, "@alt"}, {"u0", 1.2, 0, NULL}, {"v0", 0.1, 0, NULL}, {"w0", 0.05, 0, NULL},
-      {"p0", 0.05, 0, NULL}, {"q0", 0.03, 0, NULL}, {"r0", 0.04, 0, NULL}, {"delta_r", 0.1, 0, NULL},
-      {"delta_s", 0.05, 0, NULL}, {"delta_b", 0.05, 0, NULL}, {"n", 15, 0, NULL}, {"z0", 6.0, 0, NULL},
-      {"enable_crossflow", 1, 0, NULL}, {NULL, 0, 0, NULL}}},
+     {T("coefficient_file", "@alt"), N("u0", 1.2), N("v0", 0.1), N("w0", 0.05), N("p0", 0.05),
+      N("q0", 0.03), N("r0", 0.04), N("delta_r", 0.1), N("delta_s", 0.05), N("delta_b", 0.05),
+      N("n", 15), N("z0", 6.0), N("enable_crossflow", 1), END}},
 };
 
 /* The autopilot: the defaults; waypoint mode with a heading beyond pi (wrapped only outside
@@ -386,16 +383,14 @@ static const point vehicle_points[] = {
  * the limits (the limits clamp); a speed command below n_min's share; waypoint mode with
  * the packaged waypoint file (its first depth, already in Initialization Mode). */
 static const point autopilot_points[] = {
-    {"defaults", {{NULL, 0, 0, NULL}}},
+    {"defaults", {END}},
     {"waypoints, clamped trims",
-     {{"mode", 1, 0, NULL}, {"depth_cmd", 5.0, 0, NULL}, {"heading_cmd", 4.0, 0, NULL}, {"delta_r_trim", 0.5, 0, NULL},
-      {"delta_s_trim", 0.5, 0, NULL}, {"theta_trim", 0.5, 0, NULL}, {"speed_cmd", 2.0, 0, NULL}, {NULL, 0, 0, NULL}}},
+     {N("mode", 1), N("depth_cmd", 5.0), N("heading_cmd", 4.0), N("delta_r_trim", 0.5),
+      N("delta_s_trim", 0.5), N("theta_trim", 0.5), N("speed_cmd", 2.0), END}},
     {"slow",
-     {{"speed_cmd", 0.1, 0, NULL}, {"n_min", 5, 0, NULL}, {"heading_cmd", -4.0, 0, NULL},
-      {NULL, 0, 0, NULL}}},
+     {N("speed_cmd", 0.1), N("n_min", 5), N("heading_cmd", -4.0), END}},
     {"waypoints from the file",
-     {{"mode", 1, 0, NULL}, {"depth_cmd", 5.0, 0, NULL}, {"waypoint_file", 0, 0, "@alt"},
-      {NULL, 0, 0, NULL}}},
+     {N("mode", 1), N("depth_cmd", 5.0), T("waypoint_file", "@alt"), END}},
 };
 
 /* ---- the check ---------------------------------------------------------------------------- */
