@@ -612,14 +612,49 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
                         (nounit || !dn[0]) ? NULL : arena_add(L, dn, &fail),
                         arena_add(L, ds, &fail), NULL, NULL, NULL, NULL};
     }
-    /* 7. the dependencies of every calculated variable in Initialization Mode */
+    L->n = k;
+    if (fail)
+        goto oom;
+    for (size_t i = 0; i < k; i++)
+        L->by_vr[i] = i;
+    /* insertion sort by (type, vr): a few hundred entries, once per instance */
+    for (size_t i = 1; i < k; i++) {
+        size_t x = L->by_vr[i], j = i;
+        while (j > 0 && cmp_vr(&L->by_vr[j - 1], &x, L) > 0) {
+            L->by_vr[j] = L->by_vr[j - 1];
+            j--;
+        }
+        L->by_vr[j] = x;
+    }
+    if (L->n < 0xFFFFu) {
+        L->real_direct = calloc(FMU_VR_DIRECT, sizeof *L->real_direct);
+        if (!L->real_direct)
+            goto oom;
+        for (size_t i = 0; i < L->n; i++)
+            if (L->v[i].type == FMIC_REAL && L->v[i].vr < FMU_VR_DIRECT &&
+                !L->real_direct[L->v[i].vr]) /* the first of aliases, as the search finds */
+                L->real_direct[L->v[i].vr] = (unsigned short)(i + 1);
+    }
+    return 0;
+oom:
+    snprintf(err, errlen, "out of memory building the variable list");
+    fmu_varlist_free(L);
+    return -1;
+}
+
+int fmu_varlist_add_init_deps(fmu_varlist *L, const coeffset *pkg, char *err, size_t errlen)
+{
+    const size_t k = L->n, nthr = coeffset_thruster_count(pkg);
+    int fail = 0;
     init_ctx cx = {nthr, 0u, 0, IK_TRIM};
     vehicle_params *pp = malloc(sizeof *pp);
     uint64_t *groups = calloc(k ? k : 1, sizeof *groups);
-    if (!groups || !pp || coeffset_to_params(pkg, pp, ds, sizeof ds) != 0) {
+    char e[512] = "out of memory";
+    if (!groups || !pp || coeffset_to_params(pkg, pp, e, sizeof e) != 0) {
         free(pp);
         free(groups);
-        goto oom;
+        snprintf(err, errlen, "the initial dependencies: %s", e);
+        return -1;
     }
     cx.trim_channels = pp->fin_channel_present[FIN_RUDDER] ? 1u << FIN_RUDDER : 0u;
     cx.trim_channels |= pp->fin_channel_present[FIN_STERN] ? 1u << FIN_STERN
@@ -650,34 +685,11 @@ int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *def
         }
     }
     free(groups);
-    L->n = k;
-    if (fail)
-        goto oom;
-    for (size_t i = 0; i < k; i++)
-        L->by_vr[i] = i;
-    /* insertion sort by (type, vr): a few hundred entries, once per instance */
-    for (size_t i = 1; i < k; i++) {
-        size_t x = L->by_vr[i], j = i;
-        while (j > 0 && cmp_vr(&L->by_vr[j - 1], &x, L) > 0) {
-            L->by_vr[j] = L->by_vr[j - 1];
-            j--;
-        }
-        L->by_vr[j] = x;
-    }
-    if (L->n < 0xFFFFu) {
-        L->real_direct = calloc(FMU_VR_DIRECT, sizeof *L->real_direct);
-        if (!L->real_direct)
-            goto oom;
-        for (size_t i = 0; i < L->n; i++)
-            if (L->v[i].type == FMIC_REAL && L->v[i].vr < FMU_VR_DIRECT &&
-                !L->real_direct[L->v[i].vr]) /* the first of aliases, as the search finds */
-                L->real_direct[L->v[i].vr] = (unsigned short)(i + 1);
+    if (fail) {
+        snprintf(err, errlen, "out of memory writing the initial dependencies");
+        return -1;
     }
     return 0;
-oom:
-    snprintf(err, errlen, "out of memory building the variable list");
-    fmu_varlist_free(L);
-    return -1;
 }
 
 static int cmp_vr(const void *a, const void *b, void *ctx)

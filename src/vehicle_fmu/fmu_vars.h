@@ -101,6 +101,10 @@ typedef struct {
  * enable_defaults: the set's family switches. Returns 0 or -1 with err. */
 int fmu_varlist_build(fmu_varlist *L, const coeffset *pkg, const fmu_values *defaults,
                       const int enable_defaults[VF_COUNT], char *err, size_t errlen);
+/* Adds to the calculated variables of L (built from pkg) their dependencies in
+ * Initialization Mode (init_depends, init_constant), for the modelDescription; the runtime
+ * does not need them. 0, or -1 with err. */
+int fmu_varlist_add_init_deps(fmu_varlist *L, const coeffset *pkg, char *err, size_t errlen);
 void fmu_varlist_free(fmu_varlist *L);
 
 /* Descriptor of (type, vr), or NULL. */

@@ -85,7 +85,8 @@ int main(int argc, char **argv)
     int enable[VF_COUNT];
     fmu_enable_defaults(&p, enable);
     fmu_varlist L;
-    if (fmu_varlist_build(&L, cs, &defaults, enable, err, sizeof err) != 0)
+    if (fmu_varlist_build(&L, cs, &defaults, enable, err, sizeof err) != 0 ||
+        fmu_varlist_add_init_deps(&L, cs, err, sizeof err) != 0)
         return die(err);
     size_t nunits;
     char *unit_strings;

@@ -45,7 +45,8 @@ int main(void)
     CHECK(d.wave_components == 100 && d.wave_seed == 1 && d.wave_spectrum == 1 &&
           d.wave_mode == 0 && d.wave_gamma == 3.3, "wave defaults");
     fmu_varlist L;
-    CHECK(fmu_varlist_build(&L, cs, &d, enable, err, sizeof err) == 0, "%s", err);
+    CHECK(fmu_varlist_build(&L, cs, &d, enable, err, sizeof err) == 0 &&
+              fmu_varlist_add_init_deps(&L, cs, err, sizeof err) == 0, "%s", err);
 
     for (size_t t = 0; t < 2; t++) {
         char in[128], out[128];
