@@ -30,6 +30,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Communication steps in which CVODE stops at every point after a repeated input change,
@@ -89,6 +90,8 @@ void vsim_free(vehicle_sim *S)
 {
     integ_free(S->integ);
     S->integ = NULL;
+    free(S->sea);
+    S->sea = NULL;
 }
 
 /* The sea kinds by their wave_spectrum numbers (the documented public values). */
@@ -96,9 +99,11 @@ _Static_assert(SEA_REGULAR == 0 && SEA_JONSWAP == 1 && SEA_PM == 2, "wave_spectr
 _Static_assert(WAVES_AT_CB == 0 && WAVES_ALONG_HULL == 1, "wave_mode values");
 
 /* Checks the wave settings under their parameter names (sea_build knows only its own field
- * names) and builds S->sea with gravity g when the waves are on. */
-static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, char *err, size_t errlen)
+ * names) and builds S->sea with gravity g when the waves are on (*sea: it, or NULL). */
+static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, const veh_sea **sea, char *err,
+                     size_t errlen)
 {
+    *sea = NULL;
 #define WAVE_CHECK(ok, name, ...)                                                          \
     do {                                                                                   \
         if (!(ok)) {                                                                       \
@@ -126,9 +131,11 @@ static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, char *err
     WAVE_CHECK(v->wave_mode == WAVES_AT_CB || v->wave_mode == WAVES_ALONG_HULL, "wave_mode",
                "%d: must be 0 (at the centre of buoyancy) or 1 (along the hull)", v->wave_mode);
 #undef WAVE_CHECK
-    if (!v->enable[VF_WAVES]) {
-        memset(&S->sea, 0, sizeof S->sea); /* calm: n = 0, never evaluated */
-        return 0;
+    if (!v->enable[VF_WAVES])
+        return 0; /* calm: no sea, never evaluated */
+    if (!S->sea && !(S->sea = calloc(1, sizeof *S->sea))) {
+        snprintf(err, errlen, "wave parameters: out of memory for the sea state");
+        return -1;
     }
     sea_spec sp;
     sea_spec_init(&sp);
@@ -143,10 +150,11 @@ static int build_sea(vehicle_sim *S, const vsim_settings *v, double g, char *err
     sp.water_depth = v->water_depth;
     sp.g = g;
     char e[512];
-    if (sea_build(&S->sea, &sp, e, sizeof e) != 0) {
+    if (sea_build(S->sea, &sp, e, sizeof e) != 0) {
         snprintf(err, errlen, "wave parameters (wave_*, water_depth): %s", e);
         return -1;
     }
+    *sea = S->sea;
     return 0;
 }
 
@@ -186,9 +194,8 @@ int vsim_build(vehicle_sim *S, const vehicle_params *set, const vsim_settings *s
     char e[512];
     for (int f = 0; f < VF_COUNT; f++)
         p.enable[f] = st->enable[f] ? 1 : 0;
-    if (build_sea(S, st, p.g, err, errlen) != 0)
+    if (build_sea(S, st, p.g, &p.sea, err, errlen) != 0)
         return -1;
-    p.sea = &S->sea;
     p.wave_mode = st->wave_mode;
     if (!(st->fin_time_constant >= 0.0) || !(st->fin_rate_limit >= 0.0) || !(st->fin_max > 0.0)) {
         snprintf(err, errlen,
@@ -280,18 +287,26 @@ void vsim_derivatives(const vehicle_sim *S, double t, const double x[VEH_NSTATE]
     vehicle_derivatives(&S->params, x, &in, dx);
 }
 
-int vsim_update_outputs(vehicle_sim *S)
+int vsim_update_motion(vehicle_sim *S)
 {
-    vehicle_inputs in = S->in;
-    in.t = S->t;
     vehicle_state_euler(S->x, &S->euler[0], &S->euler[1], &S->euler[2]);
-    vehicle_evaluate(&S->params, S->x, &in, &S->forces, &S->out);
+    S->eval_fresh = 0;
     int finite = 1;
     for (int i = 0; i < VEH_NSTATE; i++)
         finite &= isfinite(S->x[i]) != 0;
     for (int i = 0; i < 3; i++)
         finite &= isfinite(S->euler[i]) != 0;
-    finite &= isfinite(S->out.U) && isfinite(S->out.n) && isfinite(S->out.zeta) &&
+    return finite ? 0 : -1;
+}
+
+/* S->out and S->forces at (S->t, S->x); 0, or -1 when one of them is not finite. */
+static int evaluate(vehicle_sim *S)
+{
+    vehicle_inputs in = S->in;
+    in.t = S->t;
+    vehicle_evaluate(&S->params, S->x, &in, &S->forces, &S->out);
+    S->eval_fresh = 1;
+    int finite = isfinite(S->out.U) && isfinite(S->out.n) && isfinite(S->out.zeta) &&
               isfinite(S->out.wet) && isfinite(S->out.draft);
     for (int ch = 0; ch < FIN_NCHAN; ch++)
         finite &= isfinite(S->out.delta[ch]) != 0;
@@ -303,6 +318,24 @@ int vsim_update_outputs(vehicle_sim *S)
     for (int d = 0; d < 6; d++)
         finite &= isfinite(S->forces.total[d]) != 0;
     return finite ? 0 : -1;
+}
+
+int vsim_update_outputs(vehicle_sim *S)
+{
+    const int motion = vsim_update_motion(S);
+    return evaluate(S) == 0 && motion == 0 ? 0 : -1;
+}
+
+int vsim_refresh_evaluation(vehicle_sim *S)
+{
+    return S->eval_fresh ? 0 : evaluate(S);
+}
+
+/* The outputs at the end of a step: the whole evaluation, or the motion alone when no one
+ * has asked for the rest (S->eval_at_step). 0, or -1 when one is not finite. */
+static int step_outputs(vehicle_sim *S)
+{
+    return S->eval_at_step ? vsim_update_outputs(S) : vsim_update_motion(S);
 }
 
 int vsim_rhs(double t, const double *x, double *dx, void *user)
@@ -336,8 +369,7 @@ static int can_continue(const vehicle_sim *S, double h)
     vehicle_inputs a = S->in_step, b = S->in;
     a.t = b.t = S->t;
     double fa[VEH_NSTATE], fb[VEH_NSTATE];
-    vehicle_derivatives(&S->params, S->x, &a, fa);
-    vehicle_derivatives(&S->params, S->x, &b, fb);
+    vehicle_derivatives_pair(&S->params, S->x, &a, &b, fa, fb);
     for (int i = 0; i < VEH_NSTATE; i++)
         fb[i] = h * (fb[i] - fa[i]);
     return integ_error_norm(S->integ, S->x, fb) <= VSIM_JUMP_RESTART;
@@ -365,7 +397,7 @@ int vsim_step(vehicle_sim *S, double h, double tol, int inputs_changed)
         if (tend - S->t <= tol) {
             /* below the solver's time resolution: the state cannot change measurably */
             S->t = S->last_successful_time = tend;
-            (void)vsim_update_outputs(S);
+            (void)step_outputs(S);
             return VSIM_OK;
         }
         /* ideal fins: their states never change, and CVODE need not carry them */
@@ -401,13 +433,13 @@ int vsim_step(vehicle_sim *S, double h, double tol, int inputs_changed)
     memcpy(x_prev, S->x, sizeof x_prev);
     memcpy(S->x, xn, sizeof xn);
     S->t = tend;
-    if (vsim_update_outputs(S) != 0) {
+    if (step_outputs(S) != 0) {
         /* CVODE followed a solution that left every physical range (a restored state or
            coefficients far out: velocities of 1e170 within a millisecond); its outputs
            overflow, so the step has failed like any other */
         memcpy(S->x, x_prev, sizeof x_prev);
         S->t = t_prev;
-        (void)vsim_update_outputs(S);
+        (void)step_outputs(S);
         S->restart_pending = 1;
         return VSIM_NOT_FINITE;
     }

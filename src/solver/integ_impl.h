@@ -25,6 +25,8 @@ struct integrator {
     SUNLinearSolver LS;
     SUNNonlinearSolver NLS; /* fixed-point iteration of the Adams runs */
     int lmm;          /* CV_ADAMS or CV_BDF: the method it->cvode was created for */
+    unsigned long mem_gen; /* counts CVODE memories created: a raw snapshot of this one
+                              can be copied back field by field (integ_snapshot.c) */
     int stiff;        /* BDF from the next restart on */
     long stiff_since; /* internal steps (all runs) when the current BDF episode began */
     long retry_after; /* BDF steps before Adams is tried again */
@@ -42,7 +44,8 @@ struct integrator {
     integ_stats acc;
     size_t snap_len;  /* bytes of an exact snapshot of the current run (integ_snapshot.c) */
     size_t raw_len;   /* bytes of its raw form */
-    unsigned char *scratch; /* room for the largest snapshot (restoring a raw one) */
+    unsigned char *scratch; /* room for the largest snapshot (restoring a raw one of another
+                               CVODE memory); NULL until the first such restore */
     size_t scratch_len;
     const void **snap_src;  /* where a raw snapshot copies each vector from, in its order */
     size_t snap_nsrc;

@@ -9,6 +9,7 @@
 
 #include "fmu_identity.h"
 #include "fmu_instance.h"
+#include "port.h"
 
 coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t errlen)
 {
@@ -19,7 +20,7 @@ coeffset *fmu_load_coeffset(fmu_instance *I, const char *file, char *err, size_t
         return cs;
     }
     char path[PATH_MAX + FMU_STRING_MAX], xsd[PATH_MAX + 32];
-    if (file[0] == '/')
+    if (port_path_is_absolute(file))
         snprintf(path, sizeof path, "%s", file);
     else
         snprintf(path, sizeof path, "%s%s", I->resource_dir, file);
@@ -88,7 +89,9 @@ int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
     memcpy(I->enable, I->enable_default, sizeof I->enable);
     memset(I->thr_n, 0, sizeof I->thr_n);
     memset(&I->sim.forces, 0, sizeof I->sim.forces);
+    I->sim.eval_at_step = 0; /* until a host reads an output of the force evaluation */
     memset(I->coef_set, 0, I->ncoef ? I->ncoef : 1);
+    I->coef_gen++;
     memset(I->sim.clamped, 0, sizeof I->sim.clamped);
     memset(I->sim.x, 0, sizeof I->sim.x);
     I->t_start = I->sim.t = I->sim.last_successful_time = 0.0;
@@ -196,7 +199,7 @@ static vehicle_inputs inputs_at(const fmu_instance *I, double t)
 /* 1 when the waves act on the vehicle (the RHS then depends on time). */
 static int waves_on(const fmu_instance *I)
 {
-    return I->sim.params.enable[VF_WAVES] && sea_active(&I->sim.sea);
+    return I->sim.params.enable[VF_WAVES] && sea_active(I->sim.params.sea);
 }
 
 int fmu_compute_outputs(fmu_instance *I)
@@ -394,7 +397,7 @@ int fmu_output_derivative(fmu_instance *I, fmi2ValueReference vr, double *value)
         double dot = 0.0;
         for (int i = 0; i < 3; i++)
             dot += vrel[i] * (dx[S_U + i] + cr[i]);
-        *value = v->U > 0.0 ? dot / v->U : 0.0;
+        *value = o.U > 0.0 ? dot / o.U : 0.0;
         return 0;
     }
     case VR_delta_r_actual: case VR_delta_s_actual: case VR_delta_b_actual: {

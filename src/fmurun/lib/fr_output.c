@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include "fr_csv.h"
+#include "fr_values.h"
+#include "port.h"
 
 struct fr_output {
     FILE *f;
@@ -112,9 +114,10 @@ fr_output *fr_output_open(const char *path, const fr_model_description *md, cons
     if (!path || strcmp(path, "-") == 0) {
         o->f = stdout;
         o->is_stdout = true;
+        (void)port_binary_stream(stdout); /* the same LF line ends as a file; else CR LF, still a CSV */
         o->path = strdup("(stdout)");
     } else {
-        o->f = fopen(path, "w");
+        o->f = port_fopen(path, "wb");
         o->path = strdup(path);
         if (!o->f) {
             fr_error_set(err, "cannot create output file '%s': %s", path, strerror(errno));
@@ -149,7 +152,6 @@ fmi2Status fr_output_write(fr_output *o, fr_instance *inst, double t, fr_error *
     fmi2Integer *integer = o->got_integer;
     fmi2Boolean *boolean = o->got_boolean;
     fmi2String *string = o->got_string;
-    static const char *const fn[] = {"fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString"};
     for (int k = 0; k < 4; k++) {
         if (o->count[k] == 0) continue;
         switch (k) {
@@ -160,7 +162,8 @@ fmi2Status fr_output_write(fr_output *o, fr_instance *inst, double t, fr_error *
         }
         if (s > worst) worst = s;
         if (s > fmi2Warning) {
-            fr_error_set(err, "%s for the output row at t=%.17g returned %s", fn[k], t, fr_status_name(s));
+            fr_error_set(err, "%s for the output row at t=%.17g returned %s",
+                         fr_instance_fn_name(inst, fr_value_get_fn((fr_type)k)), t, fr_instance_status_name(inst, s));
             return worst;
         }
     }
