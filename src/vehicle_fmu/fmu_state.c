@@ -184,17 +184,32 @@ static size_t raw_size(const fmic_base *b)
            (has_snapshot(I) ? integ_snapshot_raw_size(I->sim.integ) : 0);
 }
 
-/* The value table without the unused tails of its strings (most of its bytes). */
-static void values_copy(fmu_values *to, const fmu_values *from)
-{
-#define FMU_CP_REAL(field) to->field = from->field;
-#define FMU_CP_INTEGER(field) to->field = from->field;
-#define FMU_CP_BOOLEAN(field) to->field = from->field;
-#define FMU_CP_STRING(field) memcpy(to->field.s, from->field.s, strlen(from->field.s) + 1);
+/* Where the value table's strings are, in table (= offset) order. */
+static const size_t STRING_AT[] = {
+#define FMU_SAT_REAL(field)
+#define FMU_SAT_INTEGER(field)
+#define FMU_SAT_BOOLEAN(field)
+#define FMU_SAT_STRING(field) offsetof(fmu_values, field),
 #define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
-    FMU_CP_##type(field)
+    FMU_SAT_##type(field)
 #include "variables.def"
 #undef FMU_VAR
+};
+
+/* The value table without the unused tails of its strings (most of its bytes): the runs
+ * between the strings in one copy each, a string up to its end. */
+static void values_copy(fmu_values *to, const fmu_values *from)
+{
+    unsigned char *d = (unsigned char *)to;
+    const unsigned char *s = (const unsigned char *)from;
+    size_t pos = 0;
+    for (size_t i = 0; i < sizeof STRING_AT / sizeof STRING_AT[0]; i++) {
+        memcpy(d + pos, s + pos, STRING_AT[i] - pos);
+        const char *str = (const char *)(s + STRING_AT[i]);
+        memcpy(d + STRING_AT[i], str, strnlen(str, FMU_STRING_MAX - 1) + 1);
+        pos = STRING_AT[i] + sizeof(fmu_string);
+    }
+    memcpy(d + pos, s + pos, sizeof *to - pos);
 }
 
 /* *to = *from, the value table as values_copy does. */
