@@ -285,7 +285,7 @@ static int bench_speed(bench *b, fmu_run *med)
            "%ld restarts\n", s->steps, s->rhs, s->jac, VEH_NSTATE, rhs_all, s->errfails,
            s->convfails, s->restarts);
     printf("    per communication step: %.3f CVODE steps, %.3f RHS (solver), %.3f RHS "
-           "(solver + Jacobian), +1 force evaluation for the outputs (and their finiteness check)\n", (double)s->steps / nc,
+           "(solver + Jacobian), +1 force evaluation for the outputs once a host reads them (this one reads only the motion)\n", (double)s->steps / nc,
            (double)s->rhs / nc, (double)rhs_all / nc);
     printf("    mean internal step %.4g s; RHS per internal step %.2f (with Jacobian %.2f)\n",
            b->t_end / (double)s->steps, (double)s->rhs / (double)s->steps,
@@ -793,7 +793,7 @@ int main(int argc, char **argv)
                            "no target");
             bench_row_info("  RHS per communication step (solver+Jac)",
                            (double)(run.st.rhs + (long)VEH_NSTATE * run.st.jac) / ncs, "",
-                           "+1 force evaluation for the outputs");
+                           "+1 force evaluation if the force outputs are read");
         }
     }
     bench_row("x real time, inputs set every step", cl_xrt, "x", TARGET_CL_XRT, 0);
@@ -803,7 +803,7 @@ int main(int argc, char **argv)
     bench_row("idle fmi2DoStep", idle_us, "us", TARGET_IDLE_US, 1);
     if (rk.valid) {
         bench_row("RHS calls FMU / RK4 at equal accuracy", rk.rhs_ratio, "", 1.0, 1);
-        bench_row("  same, counting the FMU's output evaluations", rk.rhs_ratio_outputs, "", 1.0, 1);
+        bench_row("  same, for a host that reads the force outputs", rk.rhs_ratio_outputs, "", 1.0, 1);
         bench_row_info("CPU time FMU / RK4 at equal accuracy", rk.time_ratio, "", "no target");
     }
     bench_row("instantiate + initialise", init_ms, "ms", TARGET_INIT_MS, 1);
