@@ -83,11 +83,6 @@ static int actuator_ideal(const veh_actuator *act)
     return !(act->time_constant > 0.0) && !(act->rate_limit > 0.0);
 }
 
-int fins_channel_ideal(const vehicle_params *p, int ch)
-{
-    return actuator_ideal(&p->act[ch]);
-}
-
 int vehicle_active_states(const vehicle_params *p)
 {
     for (int ch = 0; ch < FIN_NCHAN; ch++)

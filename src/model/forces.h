@@ -62,8 +62,6 @@ void fins_actuator_rates(const vehicle_params *p, const double delta[FIN_NCHAN],
  * (time_constant == 0 and rate_limit == 0, whose state rate is 0), else the clamped state.
  * kin_context() fills c->delta[ch] with it. */
 double fins_effective_delta(const vehicle_params *p, int ch, double state, double cmd);
-/* 1 when channel ch has an ideal actuator (its deflection is the clamped command). */
-int fins_channel_ideal(const vehicle_params *p, int ch);
 /* The term-table part of one family's row (zeroed first), summed as term_table_forces sums
  * it: the same terms in the same order, and at the surface the same dry parts. */
 void term_table_row(const vehicle_params *p, const veh_ctx *c, int family, double row[6]);

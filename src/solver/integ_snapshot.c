@@ -58,14 +58,13 @@ _Static_assert(sizeof(long) <= 8, "a long fits its 8-byte slot");
 
 /* Passes, in this order: the reading passes store into their target from SNAP_SHADOW on.
  * SNAP_COPY is apart: it copies a raw snapshot back into the CVODE memory it was taken
- * from, field by field from the copied structures (every x_ function handles it first). */
+ * from, the numbers from the copied structures (x_fields) and the vectors' contents. */
 enum { SNAP_COUNT, SNAP_TAKE, SNAP_SAVE, SNAP_VERIFY, SNAP_SHADOW, SNAP_LOAD, SNAP_COPY };
 
 /* COPY: a live structure and the raw snapshot's copy of it. */
 typedef struct {
-    unsigned char *dst;
+    const void *dst;
     const unsigned char *src;
-    size_t size;
 } copy_span;
 #define COPY_SPANS 4
 
@@ -87,8 +86,7 @@ typedef struct {
     long pivot_flag;    /* SAVE from raw: the dense solver's last flag */
     const void **list;  /* TAKE: where the n numbers of each vector are, in order */
     size_t nlist;
-    copy_span span[COPY_SPANS]; /* COPY: where each field comes from */
-    int span_hit;               /* COPY: the span of the last field */
+    copy_span span[COPY_SPANS]; /* COPY: where each structure comes from */
 } cur;
 
 /* A pass of mode over the len bytes at p from pos on, for vectors of n numbers. */
@@ -111,28 +109,14 @@ static int live(const cur *c)
            c->mode == SNAP_COPY;
 }
 
-/* COPY: the raw snapshot's copy of the live field v (w bytes), or NULL (c->bad set). */
-static const void *copy_src(cur *c, const void *v, size_t w)
+/* COPY: the raw snapshot's copy of the live structure at base, or NULL (c->bad set). */
+static const unsigned char *copy_src(cur *c, const void *base)
 {
-    const unsigned char *a = v;
-    for (int i = 0; i < COPY_SPANS; i++) {
-        const int k = (c->span_hit + i) % COPY_SPANS; /* fields come in runs of one span */
-        const copy_span *s = &c->span[k];
-        if (s->dst && a >= s->dst && a + w <= s->dst + s->size) {
-            c->span_hit = k;
-            return s->src + (a - s->dst);
-        }
-    }
+    for (int k = 0; k < COPY_SPANS; k++)
+        if (c->span[k].dst == base && base)
+            return c->span[k].src;
     c->bad = 1;
     return NULL;
-}
-
-/* COPY: the live field v of w bytes takes the snapshot's value. */
-static void copy_field(cur *c, void *v, size_t w)
-{
-    const void *src = copy_src(c, v, w);
-    if (src)
-        memcpy(v, src, w);
 }
 
 /* TAKE: how many vectors (of n numbers) a raw snapshot copies at most. */
@@ -172,10 +156,6 @@ static int slot(cur *c, void *v)
 
 static void x_real(cur *c, realtype *v)
 {
-    if (c->mode == SNAP_COPY) {
-        copy_field(c, v, sizeof *v);
-        return;
-    }
     realtype t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
         if (!isfinite(t))
@@ -187,10 +167,6 @@ static void x_real(cur *c, realtype *v)
 /* a real that may legitimately be NaN or infinite */
 static void x_real_any(cur *c, realtype *v)
 {
-    if (c->mode == SNAP_COPY) {
-        copy_field(c, v, sizeof *v);
-        return;
-    }
     realtype t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW)
         *v = t;
@@ -199,10 +175,6 @@ static void x_real_any(cur *c, realtype *v)
 /* a long in an 8-byte slot (long is 4 bytes on win64: a larger count is refused there) */
 static void x_long(cur *c, long *v)
 {
-    if (c->mode == SNAP_COPY) {
-        copy_field(c, v, sizeof *v);
-        return;
-    }
     int64_t t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
         if (t < LONG_MIN || t > LONG_MAX)
@@ -214,10 +186,6 @@ static void x_long(cur *c, long *v)
 
 static void x_int(cur *c, int *v)
 {
-    if (c->mode == SNAP_COPY) {
-        copy_field(c, v, sizeof *v);
-        return;
-    }
     int64_t t = *v;
     if (slot(c, &t) && c->mode >= SNAP_SHADOW) {
         if (t < INT32_MIN || t > INT32_MAX)
@@ -230,11 +198,6 @@ static void x_int(cur *c, int *v)
 /* A value fixed by the structure (allocation, method, options): LOAD only compares it. */
 static void x_fixed(cur *c, int *v)
 {
-    if (c->mode == SNAP_COPY) {
-        const void *src = copy_src(c, v, sizeof *v);
-        c->mismatch |= src && memcmp(src, v, sizeof *v) != 0;
-        return;
-    }
     int64_t t = *v;
     if (!slot(c, &t) || c->mode == SNAP_SAVE)
         return;
@@ -423,7 +386,7 @@ static void x_fields(cur *c, void *base, const snap_field *f, size_t n)
 {
     unsigned char *b = base;
     if (c->mode == SNAP_COPY) {
-        const unsigned char *src = copy_src(c, b, 1);
+        const unsigned char *src = copy_src(c, b);
         for (size_t i = 0; i < n && src; i++) {
             unsigned char *d = b + f[i].off;
             const unsigned char *s = src + f[i].off;
@@ -1084,13 +1047,13 @@ static int copy_back(integrator *it, const raw_snap *r)
     cur c = cur_make(NULL, 0, 0, SNAP_COPY, r->n);
     c.raw = (unsigned char *)(uintptr_t)(r + 1);
     c.pivot_flag = r->pivot_flag;
-    c.span[0] = (copy_span){(unsigned char *)it, (const unsigned char *)&r->w, offsetof(integrator, err)};
-    c.span[1] = (copy_span){(unsigned char *)cv, (const unsigned char *)&r->cv, sizeof r->cv};
+    c.span[0] = (copy_span){it, (const unsigned char *)&r->w};
+    c.span[1] = (copy_span){cv, (const unsigned char *)&r->cv};
     if (it->lmm == CV_BDF) {
-        c.span[2] = (copy_span){(unsigned char *)ls, (const unsigned char *)&r->ls, sizeof r->ls};
-        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.nw, sizeof r->nls.nw};
+        c.span[2] = (copy_span){ls, (const unsigned char *)&r->ls};
+        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.nw};
     } else {
-        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.fp, sizeof r->nls.fp};
+        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.fp};
     }
     x_body(&c, it, cv, ls, nls, it->lmm);
     return c.bad || c.mismatch || sizeof *r + c.rpos != r->len ? -1 : 0;

@@ -219,11 +219,9 @@ static int table_index(fmi2ValueReference vr)
     }
 }
 
+/* Value of a Real that is not in the table (get_real reads those through table_real_of). */
 static double real_value(const fmu_instance *I, fmi2ValueReference vr)
 {
-    double *p = table_real((fmu_instance *)I, vr);
-    if (p)
-        return *p;
     if (vr >= FMU_VR_FORCE && vr < FMU_VR_FORCE + 6u * FMU_FORCE_ROWS) {
         const unsigned row = (vr - FMU_VR_FORCE) / 6, dof = (vr - FMU_VR_FORCE) % 6;
         return row < VF_COUNT ? I->sim.forces.tau[row][dof] : I->sim.forces.total[dof];
