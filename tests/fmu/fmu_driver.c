@@ -184,6 +184,56 @@ void fmud_close(fmud_fmu *f)
     memset(f, 0, sizeof *f);
 }
 
+int fmud3_open(fmud3_fmu *g, const char *dir, const char *id, char *err, size_t errlen)
+{
+    memset(g, 0, sizeof *g);
+    char path[2400];
+    snprintf(path, sizeof path, "%s/modelDescription.xml", dir);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "cannot open %s", path);
+        return -1;
+    }
+    static char md[1 << 20]; /* the tests load FMUs from one thread */
+    size_t n = fread(md, 1, sizeof md - 1, f);
+    fclose(f);
+    md[n] = '\0';
+    const char *t = strstr(md, "instantiationToken=\"");
+    if (!strstr(md, "fmiVersion=\"3.0\"")) {
+        snprintf(err, errlen, "%s: not an FMI 3.0 description", path);
+        return -1;
+    }
+    if (!t || sscanf(t, "instantiationToken=\"%63[^\"]\"", g->token) != 1) {
+        snprintf(err, errlen, "%s: no instantiationToken", path);
+        return -1;
+    }
+    snprintf(g->resources, sizeof g->resources, "%s/resources/", dir);
+    g->directional = strstr(md, "providesDirectionalDerivatives=\"true\"") != NULL;
+    snprintf(path, sizeof path, "%s/binaries/x86_64-linux/%s.so", dir, id);
+    g->so = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!g->so) {
+        snprintf(err, errlen, "%s", dlerror());
+        return -1;
+    }
+#define FMUD3_FN(name)                                                                      \
+    *(void **)(&g->name) = dlsym(g->so, "fmi3" #name);                                     \
+    if (!g->name) {                                                                         \
+        snprintf(err, errlen, "%s does not export fmi3" #name, path);                      \
+        fmud3_close(g);                                                                     \
+        return -1;                                                                          \
+    }
+    FMI3_FUNCTIONS(FMUD3_FN)
+#undef FMUD3_FN
+    return 0;
+}
+
+void fmud3_close(fmud3_fmu *g)
+{
+    if (g->so)
+        dlclose(g->so);
+    memset(g, 0, sizeof *g);
+}
+
 const fmud_var *fmud_var_by_name(const fmud_fmu *f, const char *name)
 {
     for (size_t i = 0; i < f->nvars; i++)

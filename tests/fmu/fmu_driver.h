@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdlib.h>
 #include "fmi/fmi2_api.h"
+#include "fmi/fmi3_api.h"
 
 typedef struct {
     char name[128];
@@ -103,4 +104,21 @@ fmi2Status fmud_set(const fmud_fmu *f, fmi2Component c, const char *name, double
  * and exit initialization; NULL (instance freed) on any failure. */
 fmi2Component fmud_start(const fmud_fmu *f, const char *name, const fmi2CallbackFunctions *cb,
                          double tol, const char *const *names, const double *values, size_t n);
+
+/* An unpacked FMI 3.0 FMU: its binary with every fmi3 function, and what the tests need of
+ * its modelDescription.xml. */
+typedef struct {
+    void *so;
+    char token[64];        /* instantiationToken */
+    char resources[2300];  /* <dir>/resources/, as resourcePath */
+    int directional;       /* providesDirectionalDerivatives="true" */
+#define FMUD3_FN(name) fmi3##name##TYPE *name;
+    FMI3_FUNCTIONS(FMUD3_FN)
+#undef FMUD3_FN
+} fmud3_fmu;
+
+/* Loads binaries/x86_64-linux/<id>.so of the FMI 3.0 tree dir and reads its description;
+ * 0, or -1 with err (not a 3.0 description, no token, not loadable, a function missing). */
+int fmud3_open(fmud3_fmu *g, const char *dir, const char *id, char *err, size_t errlen);
+void fmud3_close(fmud3_fmu *g);
 #endif

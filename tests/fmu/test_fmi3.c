@@ -4,7 +4,6 @@
  * co-simulation and Model Exchange, on one thread and on several at once; the adjoint
  * derivative is the transpose of the directional one; the FMI 3.0 state machine and
  * argument checks refuse what they must. */
-#include <dlfcn.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
@@ -15,51 +14,6 @@
 #include "fmi/fmi3_api.h"
 #include "fmu_driver.h"
 #include "testcheck.h"
-
-typedef struct {
-    void *so;
-    char token[64];
-    char resources[2300];
-    int directional; /* providesDirectionalDerivatives="true" */
-#define F3(name) fmi3##name##TYPE *name;
-    FMI3_FUNCTIONS(F3)
-#undef F3
-} fmi3_fmu;
-
-/* Loads binaries/x86_64-linux/<id>.so of the 3.0 tree and its instantiationToken. */
-static int fmi3_open(fmi3_fmu *g, const char *dir, const char *id)
-{
-    memset(g, 0, sizeof *g);
-    char path[2300];
-    snprintf(path, sizeof path, "%s/modelDescription.xml", dir);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    static char md[1 << 20];
-    size_t n = fread(md, 1, sizeof md - 1, f);
-    fclose(f);
-    md[n] = '\0';
-    const char *t = strstr(md, "instantiationToken=\"");
-    CHECK(strstr(md, "fmiVersion=\"3.0\"") != NULL, "%s: not an FMI 3.0 description", dir);
-    if (!t || sscanf(t, "instantiationToken=\"%63[^\"]\"", g->token) != 1)
-        return -1;
-    snprintf(g->resources, sizeof g->resources, "%s/resources/", dir);
-    g->directional = strstr(md, "providesDirectionalDerivatives=\"true\"") != NULL;
-    snprintf(path, sizeof path, "%s/binaries/x86_64-linux/%s.so", dir, id);
-    g->so = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!g->so) {
-        fprintf(stderr, "%s\n", dlerror());
-        return -1;
-    }
-#define F3(name)                                                                            \
-    *(void **)(&g->name) = dlsym(g->so, "fmi3" #name);                                     \
-    CHECK(g->name != NULL, "fmi3" #name " not exported");                                   \
-    if (!g->name)                                                                           \
-        return -1;
-    FMI3_FUNCTIONS(F3)
-#undef F3
-    return 0;
-}
 
 /* The FMI 3.0 logger: counts messages and errors, keeps the last, and the first that names
  * an FMI 2.0 function (a 3.0 call must name itself). */
@@ -122,13 +76,13 @@ static void inputs_at(const run_vars *v, int k, double u[])
 
 /* The outputs after every step of one FMI 3.0 co-simulation run (for the thread test). */
 typedef struct {
-    const fmi3_fmu *g;
+    const fmud3_fmu *g;
     const run_vars *v;
     double *out; /* NSTEP * nreal */
     int ok;
 } cs3_run;
 
-static fmi3Instance cs3_start(const fmi3_fmu *g, log3 *log)
+static fmi3Instance cs3_start(const fmud3_fmu *g, log3 *log)
 {
     fmi3Instance c = g->InstantiateCoSimulation("a", g->token, g->resources, fmi3False,
                                                 fmi3False, fmi3False, fmi3False, NULL, 0, log,
@@ -165,7 +119,7 @@ static void *cs3_thread(void *arg)
 }
 
 /* Co-simulation, both versions side by side; then states, derivatives and the thread run. */
-static void cs_compare(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const run_vars *v)
+static void cs_compare(const char *id, const fmud_fmu *f, const fmud3_fmu *g, const run_vars *v)
 {
     fmud_log l2 = {0};
     log3 l3 = {0};
@@ -313,7 +267,7 @@ static void cs_compare(const char *id, const fmud_fmu *f, const fmi3_fmu *g, con
 }
 
 /* Model Exchange: the same derivatives for the same states, inputs and times. */
-static void me_compare(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const run_vars *v)
+static void me_compare(const char *id, const fmud_fmu *f, const fmud3_fmu *g, const run_vars *v)
 {
     fmud_log l2 = {0};
     log3 l3 = {0};
@@ -397,7 +351,7 @@ static void me_compare(const char *id, const fmud_fmu *f, const fmi3_fmu *g, con
  *    Terminate; FreeInstance. */
 typedef struct {
     const fmud_fmu *f;
-    const fmi3_fmu *g;
+    const fmud3_fmu *g;
     const run_vars *v;
     int v3;             /* 1: the FMI 3.0 calls, 0: the FMI 2.0 ones */
     void *c;
@@ -423,7 +377,7 @@ static int h_init(host *h, int set_stop, double stop, int inputs_in_init)
     inputs_at(h->v, 0, u);
     int ok;
     if (h->v3) {
-        const fmi3_fmu *g = h->g;
+        const fmud3_fmu *g = h->g;
         ok = (h->f->me_id[0] ? g->SetFloat64(h->c, &vr_x0, 1, &start_value, 1) == fmi3OK : 1) &&
              g->EnterInitializationMode(h->c, 1, 1e-6, 0.0, set_stop, stop) == fmi3OK &&
              (!inputs_in_init || g->SetFloat64(h->c, h->v->in, h->v->nin, u, h->v->nin) == fmi3OK) &&
@@ -546,7 +500,7 @@ static int replay(host *h, int fmusim, double *out)
     return rc;
 }
 
-static void replays(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const run_vars *v)
+static void replays(const char *id, const fmud_fmu *f, const fmud3_fmu *g, const run_vars *v)
 {
     const char *names[] = {"FMPy", "fmusim"};
     for (int fmusim = 0; fmusim < 2; fmusim++) {
@@ -572,7 +526,7 @@ static void replays(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const 
 
 /* The calls FMI 3.0 forbids, or that the description declares absent, and bad arguments:
  * each an error (or NULL), never a crash. */
-static void refusals(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const run_vars *v)
+static void refusals(const char *id, const fmud_fmu *f, const fmud3_fmu *g, const run_vars *v)
 {
     log3 l = {0};
     CHECK(g->InstantiateCoSimulation("x", "{00000000-0000-0000-0000-000000000000}",
@@ -660,7 +614,7 @@ static void refusals(const char *id, const fmud_fmu *f, const fmi3_fmu *g, const
 
 /* Errors and events of calls through fmi3 entry points name those entry points, never an
  * fmi2 one: debug logging, initialization, Set/Get, a step off the FMU's clock. */
-static void version_named(const char *id, const fmud_fmu *f, const fmi3_fmu *g)
+static void version_named(const char *id, const fmud_fmu *f, const fmud3_fmu *g)
 {
     log3 l = {0};
     fmi3Instance c = g->InstantiateCoSimulation("x", g->token, g->resources, 0, 1, 0, 0, NULL,
@@ -724,13 +678,13 @@ int main(void)
         snprintf(d2, sizeof d2, "%s/%s", AUV_FMU_ROOT, ids[k]);
         snprintf(d3, sizeof d3, "%s/%s-fmi3", AUV_FMU_ROOT, ids[k]);
         fmud_fmu f;
-        fmi3_fmu g;
+        fmud3_fmu g;
         if (fmud_open(&f, d2, err, sizeof err) != 0) {
             CHECK(0, "%s: %s", d2, err);
             continue;
         }
-        if (fmi3_open(&g, d3, ids[k]) != 0) {
-            CHECK(0, "%s: cannot load the FMI 3.0 FMU", d3);
+        if (fmud3_open(&g, d3, ids[k], err, sizeof err) != 0) {
+            CHECK(0, "%s: cannot load the FMI 3.0 FMU: %s", d3, err);
             fmud_close(&f);
             continue;
         }
@@ -743,7 +697,7 @@ int main(void)
         replays(ids[k], &f, &g, &v);
         refusals(ids[k], &f, &g, &v);
         version_named(ids[k], &f, &g);
-        dlclose(g.so);
+        fmud3_close(&g);
         fmud_close(&f);
     }
     return tu_finish("fmu.fmi3");

@@ -8,7 +8,6 @@
  * unless excuse() names its reason (the points are chosen so that each structural dependency
  * is active at one of them: see the point tables). Each FMU runs through its own FMI
  * version's entry points. */
-#include <dlfcn.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -125,17 +124,9 @@ static declared *read_structure(const fmud_fmu *f, int version, const char *dir,
 /* ---- one FMU through one version's entry points ----------------------------------------- */
 
 typedef struct {
-#define F3(name) fmi3##name##TYPE *name;
-    FMI3_FUNCTIONS(F3)
-#undef F3
-} fmi3_fns;
-
-typedef struct {
     int version;
     const fmud_fmu *f;     /* the 2.0 tree: variables, and the fmi2 functions */
-    void *so3;
-    fmi3_fns g;
-    char token[64], resources3[2300];
+    fmud3_fmu g;           /* the 3.0 tree (version 3) */
     void *c;               /* the instance, reused through Reset */
     fmud_log log;
 } runner;
@@ -144,34 +135,6 @@ static void logger3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String c
                     fmi3String message)
 {
     (void)env; (void)status; (void)category; (void)message;
-}
-
-static int runner_open3(runner *r, const char *dir)
-{
-    char path[2400];
-    snprintf(path, sizeof path, "%s/modelDescription.xml", dir);
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return -1;
-    static char md[1 << 20];
-    size_t n = fread(md, 1, sizeof md - 1, fp);
-    fclose(fp);
-    md[n] = '\0';
-    const char *t = strstr(md, "instantiationToken=\"");
-    if (!t || sscanf(t, "instantiationToken=\"%63[^\"]\"", r->token) != 1)
-        return -1;
-    snprintf(r->resources3, sizeof r->resources3, "%s/resources/", dir);
-    snprintf(path, sizeof path, "%s/binaries/x86_64-linux/%s.so", dir, r->f->id);
-    r->so3 = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!r->so3)
-        return -1;
-#define F3(name)                                                                            \
-    *(void **)(&r->g.name) = dlsym(r->so3, "fmi3" #name);                                   \
-    if (!r->g.name)                                                                         \
-        return -1;
-    FMI3_FUNCTIONS(F3)
-#undef F3
-    return 0;
 }
 
 /* A value a known is set to: a number (Real, Integer, Boolean) or a string. */
@@ -199,7 +162,7 @@ static int set_one(runner *r, const setting *s)
         }
         return f->SetString(r->c, &vr, 1, &s->text) == fmi2OK ? 0 : -1;
     }
-    const fmi3_fns *g = &r->g;
+    const fmud3_fmu *g = &r->g;
     if (!strcmp(t, "Real"))
         return g->SetFloat64(r->c, &vr, 1, &s->value, 1) == fmi3OK ? 0 : -1;
     if (!strcmp(t, "Integer")) {
@@ -234,7 +197,7 @@ static int get_one(runner *r, const fmud_var *v, double *out)
         *out = b != fmi2False;
         return 0;
     }
-    const fmi3_fns *g = &r->g;
+    const fmud3_fmu *g = &r->g;
     if (!strcmp(t, "Real"))
         return g->GetFloat64(r->c, &vr, 1, out, 1) == fmi3OK ? 0 : -1;
     if (!strcmp(t, "Integer")) {
@@ -293,7 +256,7 @@ static int run(runner *r, const setting *pt, size_t npt, const setting *pert,
         r->c = fmud_instantiate(f, "deps", &cb, 0);
     } else if (!ok) {
         r->g.FreeInstance(r->c);
-        r->c = r->g.InstantiateCoSimulation("deps", r->token, r->resources3, fmi3False,
+        r->c = r->g.InstantiateCoSimulation("deps", r->g.token, r->g.resources, fmi3False,
                                             fmi3False, fmi3False, fmi3False, NULL, 0, NULL,
                                             logger3, NULL);
     }
@@ -525,8 +488,8 @@ static void check_fmu(const fmu_case *fc, int version)
     memset(&r, 0, sizeof r);
     r.version = version;
     r.f = &f;
-    if (version == 3 && runner_open3(&r, dir3) != 0) {
-        CHECK(0, "%s: cannot load the FMI 3.0 binary", fc->id);
+    if (version == 3 && fmud3_open(&r.g, dir3, f.id, err, sizeof err) != 0) {
+        CHECK(0, "%s: cannot load the FMI 3.0 binary: %s", fc->id, err);
         fmud_close(&f);
         return;
     }
@@ -537,7 +500,7 @@ static void check_fmu(const fmu_case *fc, int version)
         fmi2CallbackFunctions cb = FMUD_CALLBACKS(&r.log);
         r.c = fmud_instantiate(&f, "deps", &cb, 0);
     } else {
-        r.c = r.g.InstantiateCoSimulation("deps", r.token, r.resources3, fmi3False, fmi3False,
+        r.c = r.g.InstantiateCoSimulation("deps", r.g.token, r.g.resources, fmi3False, fmi3False,
                                           fmi3False, fmi3False, NULL, 0, NULL, logger3, NULL);
     }
     CHECK(r.c != NULL, "%s FMI %d: instantiation failed", fc->id, version);
@@ -674,8 +637,7 @@ static void check_fmu(const fmu_case *fc, int version)
         else
             r.g.FreeInstance(r.c);
     }
-    if (r.so3)
-        dlclose(r.so3);
+    fmud3_close(&r.g);
     fmud_close(&f);
 }
 
