@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC expands a copy of a few hundred bytes of known size into `rep movsq`, which costs some
+# 20 ns on recent AMD cores where libc's memcpy takes a few; an FMU state copies such blocks
+# before every step of a rollback host (docs/performance.md), so block moves call memcpy.
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_compile_options(-mstringop-strategy=libcall)
+endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 option(AUV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)

@@ -11,6 +11,21 @@
 
 #include "integrator.h"
 
+/* One vector a raw snapshot copies: where it is, and how many of the following ones (this
+ * one included) lie one after the other in memory, so that one copy takes them all. */
+typedef struct {
+    const void *p;
+    size_t run;
+} integ_vsrc;
+
+/* Bytes [off, off + len) of one of the structures a raw snapshot copies (part: the
+ * wrapper, CVODE's memory, its linear solver interface, its nonlinear solver's content). */
+typedef struct {
+    unsigned short off, len;
+    unsigned char part;
+} integ_span;
+#define INTEG_SNAP_SPANS 16
+
 struct integrator {
     size_t n;         /* states integrated: the leading n of the caller's n_max */
     size_t n_max;
@@ -47,8 +62,13 @@ struct integrator {
     unsigned char *scratch; /* room for the largest snapshot (restoring a raw one of another
                                CVODE memory); NULL until the first such restore */
     size_t scratch_len;
-    const void **snap_src;  /* where a raw snapshot copies each vector from, in its order */
+    integ_vsrc *snap_src;   /* where a raw snapshot copies each vector from, in its order */
     size_t snap_nsrc;
+    void *snap_nls;         /* the nonlinear solver's content of this run (NULL: no snapshots) */
+    integ_span snap_span[INTEG_SNAP_SPANS]; /* what a take into the same raw snapshot copies */
+    size_t snap_nspan;      /* again of the structures (0: everything) */
+    double *hist;           /* room for CVODE's history, error weights and correction, one
+                               vector after the other: a take copies them in one run */
     char err[256];    /* last: a raw snapshot copies what comes before it */
 };
 
@@ -64,5 +84,8 @@ void integ_snapshot_measure(integrator *it, int fresh);
  * the most vectors a raw one copies. */
 size_t integ_snapshot_max_bytes(size_t n_max);
 size_t integ_snapshot_max_vectors(size_t n_max);
+
+/* Numbers of room it->hist needs for n_max states (0: none, no snapshots in this build). */
+size_t integ_snapshot_history_len(size_t n_max);
 
 #endif

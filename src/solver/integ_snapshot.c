@@ -84,7 +84,7 @@ typedef struct {
     unsigned char *raw; /* TAKE: written; SAVE: read instead of the vectors (raw_snap data) */
     size_t rpos;        /* bytes of raw used */
     long pivot_flag;    /* SAVE from raw: the dense solver's last flag */
-    const void **list;  /* TAKE: where the n numbers of each vector are, in order */
+    integ_vsrc *list;   /* TAKE: where the n numbers of each vector are, in order */
     size_t nlist;
     copy_span span[COPY_SPANS]; /* COPY: where each structure comes from */
 } cur;
@@ -221,7 +221,7 @@ static void x_data_as(cur *c, realtype *d, int finite)
     }
     if (c->mode == SNAP_TAKE) {
         if (c->nlist < c->len) /* len: the list's room */
-            c->list[c->nlist] = d; /* the vector a raw snapshot copies, in this order */
+            c->list[c->nlist].p = d; /* the vector a raw snapshot copies, in this order */
         c->nlist++;
         return;
     }
@@ -293,9 +293,10 @@ static void x_vec_finite(cur *c, N_Vector v)
     x_data_as(c, v && live(c) ? NV_DATA_S(v) : NULL, 1);
 }
 
-/* A history column above the current order: CVODE writes it before it reads it (an order
- * increase sets the new column from zero or from the correction saved in zn[qmax]), so a
- * raw snapshot copies nothing of it and a snapshot holds zeros there. */
+/* A vector CVODE writes before it reads it again: a history column above the current order
+ * (an order increase sets the new column from zero or from the correction saved in
+ * zn[qmax]), the error weights, the correction. A raw snapshot copies nothing of it and a
+ * snapshot holds zeros there. */
 static void x_vec_dead(cur *c, N_Vector v)
 {
     if (c->mode != SNAP_SAVE && c->mode != SNAP_COPY) {
@@ -337,7 +338,7 @@ static void x_pivots(cur *c, SUNLinearSolver LS)
     }
     if (c->mode == SNAP_TAKE) {
         if (c->nlist < c->len)
-            c->list[c->nlist] = d ? d->pivots : NULL;
+            c->list[c->nlist].p = d ? d->pivots : NULL;
         c->nlist++;
         return;
     }
@@ -566,8 +567,12 @@ static void x_vectors(cur *c, integrator *it, CVodeMem cv, CVLsMem ls, void *nls
         else
             x_vec(c, cv->cv_zn[j]); /* zn[qmax]: the correction an order increase uses */
     }
-    x_vec_finite(c, cv->cv_ewt);
-    x_vec(c, cv->cv_acor);
+    /* the error weights and the correction: CVODE rewrites both before it reads them again
+       (CVode recomputes ewt from zn[0] at the start of every internal step, cvInitialSetup
+       before the first; cvNls zeroes acor before using it, cvHin uses it as scratch), so
+       they are dead between two calls, as the columns above the order are */
+    x_vec_dead(c, cv->cv_ewt);
+    x_vec_dead(c, cv->cv_acor);
     for (int k = 0; k < 5; k++) /* tempv, ftemp, vtemp1..3 */
         x_work(c);
     if (lmm == CV_BDF) {
@@ -755,6 +760,80 @@ static void zero_work(integrator *it)
     }
 }
 
+/* A vector of a new CVODE memory moved to slot (n numbers): its numbers copied there, its
+ * own allocation freed; CVODE uses it as before (a serial vector that does not own its data,
+ * which its destruction leaves alone). */
+static void move_vector(N_Vector v, double *slot, size_t n)
+{
+    if (!v || N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL || (size_t)NV_LENGTH_S(v) != n ||
+        !NV_OWN_DATA_S(v) || !NV_DATA_S(v))
+        return;
+    memcpy(slot, NV_DATA_S(v), n * sizeof *slot);
+    free(NV_DATA_S(v));
+    NV_DATA_S(v) = slot;
+    NV_OWN_DATA_S(v) = SUNFALSE;
+}
+
+size_t integ_snapshot_history_len(size_t n_max) { return (size_t)(L_MAX + 2) * n_max; }
+
+/* Puts the history zn[0..qmax_alloc], the error weights and the correction of a CVODE memory
+ * just initialised into it->hist, one after the other in the order of x_vectors: a take then
+ * copies them in two runs instead of one copy each. Only a new memory is moved (the one before
+ * it is freed, so it->hist is unused). */
+static void gather_history(integrator *it)
+{
+    CVodeMem cv = it->cvode;
+    const size_t n = it->n;
+    if (!it->hist || cv->cv_qmax_alloc < 0 || cv->cv_qmax_alloc >= L_MAX)
+        return;
+    size_t k = 0;
+    for (int j = 0; j <= cv->cv_qmax_alloc; j++)
+        move_vector(cv->cv_zn[j], it->hist + n * k++, n);
+    move_vector(cv->cv_ewt, it->hist + n * k++, n);
+    move_vector(cv->cv_acor, it->hist + n * k++, n);
+}
+
+/* Appends to sp the spans of the fields of table f (part: which structure) that a take into
+ * the same raw snapshot copies again: all but the fixed ones, a gap of up to SPAN_GAP bytes
+ * between two copied with them (fewer, longer copies). The number of spans, or room + 1 when
+ * they do not fit. */
+#define SPAN_GAP 64
+static size_t plan_spans(integ_span *sp, size_t nsp, size_t room, unsigned char part,
+                         const snap_field *f, size_t nf)
+{
+    size_t off[160], end[160], m = 0;
+    for (size_t i = 0; i < nf; i++) {
+        if (f[i].kind == F_FIXED)
+            continue;
+        if (m == sizeof off / sizeof off[0])
+            return room + 1;
+        size_t j = m++; /* insertion by offset: the tables need not be in the structure's order */
+        for (; j > 0 && off[j - 1] > f[i].off; j--) {
+            off[j] = off[j - 1];
+            end[j] = end[j - 1];
+        }
+        off[j] = f[i].off;
+        end[j] = f[i].off + f[i].count * field_size(f[i].kind);
+    }
+    for (size_t i = 0; i < m; i++) {
+        integ_span *last = nsp > 0 ? &sp[nsp - 1] : NULL;
+        const size_t last_end = last ? (size_t)last->off + last->len : 0;
+        if (last && last->part == part && off[i] <= last_end + SPAN_GAP) {
+            last->len = (unsigned short)((end[i] > last_end ? end[i] : last_end) - last->off);
+            continue;
+        }
+        if (nsp >= room)
+            return room + 1;
+        sp[nsp++] = (integ_span){(unsigned short)off[i], (unsigned short)(end[i] - off[i]), part};
+    }
+    return nsp;
+}
+#define PLAN_SPANS(sp, nsp, room, part, table) \
+    plan_spans(sp, nsp, room, part, table, sizeof table / sizeof table[0])
+
+/* The structures a span's part names, in the live integrator and in a raw snapshot. */
+enum { PART_WRAPPER, PART_CVODE, PART_LS, PART_NLS };
+
 void integ_snapshot_measure(integrator *it, int fresh)
 {
     size_t data = 0;
@@ -762,13 +841,36 @@ void integ_snapshot_measure(integrator *it, int fresh)
     it->raw_len = it->n > 0 ? sizeof(raw_snap) + data : 0;
     /* where a raw snapshot copies the vectors from: fixed for this CVODE memory */
     it->snap_nsrc = 0;
+    it->snap_nspan = 0;
     CVodeMem cv = it->cvode;
     void *nls = cv ? nls_content(cv, it->lmm) : NULL;
+    it->snap_nls = nls;
+    if (fresh && cv)
+        gather_history(it);
     if (cv && nls && it->snap_src && (it->lmm != CV_BDF || cv->cv_lmem)) {
         cur c = cur_make(NULL, SNAP_MAX_VECTORS(it->n_max), 0, SNAP_TAKE, it->n);
         c.list = it->snap_src;
         x_vectors(&c, it, cv, cv->cv_lmem, nls, it->lmm);
         it->snap_nsrc = c.nlist <= c.len && 8 * it->n * c.nlist == data ? c.nlist : 0;
+        const size_t vb = 8 * it->n;
+        for (size_t v = it->snap_nsrc; v-- > 0;) { /* runs, from the end */
+            const unsigned char *p = it->snap_src[v].p;
+            const int next = v + 1 < it->snap_nsrc && p && it->snap_src[v + 1].p == p + vb;
+            it->snap_src[v].run = next ? it->snap_src[v + 1].run + 1 : 1;
+        }
+        integ_span *sp = it->snap_span;
+        const size_t room = INTEG_SNAP_SPANS;
+        size_t k = PLAN_SPANS(sp, 0, room, PART_WRAPPER, WRAPPER_FIELDS);
+        if (k <= room)
+            k = PLAN_SPANS(sp, k, room, PART_CVODE, CVODE_FIELDS);
+        if (k <= room && it->lmm == CV_BDF) {
+            k = PLAN_SPANS(sp, k, room, PART_LS, LS_FIELDS);
+            if (k <= room)
+                k = PLAN_SPANS(sp, k, room, PART_NLS, NEWTON_FIELDS);
+        } else if (k <= room) {
+            k = PLAN_SPANS(sp, k, room, PART_NLS, FIXEDPOINT_FIELDS);
+        }
+        it->snap_nspan = k <= room ? k : 0;
     }
     if (fresh && it->cvode)
         zero_work(it);
@@ -953,50 +1055,89 @@ size_t integ_snapshot_max_bytes(size_t n_max)
 
 size_t integ_snapshot_max_vectors(size_t n_max) { return SNAP_MAX_VECTORS(n_max); }
 
-int integ_snapshot_take(const integrator *it, void *raw, size_t len)
+/* The live structure of a span's part, and the raw snapshot's copy of it. */
+static unsigned char *part_live(const integrator *it, int part)
 {
-    if (!it->initialised || !it->cvode || len != it->raw_len || len == 0)
+    CVodeMem cv = it->cvode;
+    switch (part) {
+    case PART_WRAPPER: return (unsigned char *)(uintptr_t)it;
+    case PART_CVODE: return (unsigned char *)cv;
+    case PART_LS: return (unsigned char *)cv->cv_lmem;
+    default: return it->snap_nls;
+    }
+}
+
+static unsigned char *part_raw(raw_snap *r, int part)
+{
+    switch (part) {
+    case PART_WRAPPER: return (unsigned char *)&r->w;
+    case PART_CVODE: return (unsigned char *)&r->cv;
+    case PART_LS: return (unsigned char *)&r->ls;
+    default: return (unsigned char *)&r->nls;
+    }
+}
+
+int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
+{
+    if (!it->initialised || !it->cvode || len != it->raw_len || len == 0 || !it->snap_nls)
         return -1;
     CVodeMem cv = it->cvode;
-    void *nls = nls_content(cv, it->lmm);
     CVLsMem ls = cv->cv_lmem;
-    if (!nls || (it->lmm == CV_BDF && !ls))
+    const size_t n = it->n, vb = 8 * n;
+    if ((it->lmm == CV_BDF && !ls) || sizeof(raw_snap) + vb * it->snap_nsrc != len)
         return -1;
     raw_snap *r = raw;
-    r->magic = SNAP_MAGIC;
-    r->n = it->n;
-    r->len = len;
-    r->lmm = it->lmm;
-    r->owner = it;
-    r->mem = it->cvode;
-    r->mem_gen = it->mem_gen;
-    memcpy(&r->w, it, offsetof(integrator, err)); /* the message is not state */
-    r->w.err[0] = '\0';
-    r->cv = *cv;
-    if (it->lmm == CV_BDF) {
-        r->ls = *ls;
-        r->nls.nw = *(struct _SUNNonlinearSolverContent_Newton *)nls;
-        SUNLinearSolverContent_Dense d = ls->LS ? ls->LS->content : NULL;
-        r->pivot_flag = d ? (long)d->last_flag : 0;
+    /* taken again from the same CVODE memory: its fixed fields and the pointers are those
+       already there, so only the spans of the others are copied */
+    if (again && it->snap_nspan > 0 && r->magic == SNAP_MAGIC && r->len == len && r->owner == it &&
+        r->mem == cv && r->mem_gen == it->mem_gen) {
+        for (size_t k = 0; k < it->snap_nspan; k++) {
+            const integ_span *sp = &it->snap_span[k];
+            memcpy(part_raw(r, sp->part) + sp->off, part_live(it, sp->part) + sp->off, sp->len);
+        }
     } else {
-        r->nls.fp = *(struct _SUNNonlinearSolverContent_FixedPoint *)nls;
-        r->pivot_flag = 0;
+        r->magic = 0; /* set when complete */
+        r->n = n;
+        r->len = len;
+        r->lmm = it->lmm;
+        r->owner = it;
+        r->mem = cv;
+        r->mem_gen = it->mem_gen;
+        memcpy(&r->w, it, offsetof(integrator, err)); /* the message is not state */
+        r->w.err[0] = '\0';
+        r->cv = *cv;
+        if (it->lmm == CV_BDF) {
+            r->ls = *ls;
+            r->nls.nw = *(struct _SUNNonlinearSolverContent_Newton *)it->snap_nls;
+        } else {
+            r->nls.fp = *(struct _SUNNonlinearSolverContent_FixedPoint *)it->snap_nls;
+        }
     }
-    /* the vectors listed by integ_snapshot_measure, n numbers each, but for the dead
-       history columns zn[q+1..qmax-1] (x_vec_dead) */
+    SUNLinearSolverContent_Dense d = it->lmm == CV_BDF && ls->LS ? ls->LS->content : NULL;
+    r->pivot_flag = d ? (long)d->last_flag : 0;
+    /* the vectors listed by integ_snapshot_measure, n numbers each, in runs of vectors that
+       lie one after the other, but for the dead ones (x_vec_dead): the history columns
+       zn[q+1..qmax-1] and, after zn[qmax], the error weights and the correction */
     unsigned char *dst = (unsigned char *)raw + sizeof *r;
-    const size_t n = it->n;
-    const size_t dead0 = 1 + (size_t)cv->cv_q + 1, dead1 = 1 + (size_t)cv->cv_qmax_alloc;
-    for (size_t v = 0; v < it->snap_nsrc; v++, dst += 8 * n) {
-        const void *src = it->snap_src[v];
-        if (v >= dead0 && v < dead1)
-            continue;
-        if (src)
-            memcpy(dst, src, 8 * n);
-        else
-            memset(dst, 0, 8 * n);
+    const size_t dead0 = 1 + (size_t)cv->cv_q + 1, qmax = 1 + (size_t)cv->cv_qmax_alloc;
+    const size_t keep[3][2] = {{0, dead0}, {qmax, qmax + 1}, {qmax + 3, it->snap_nsrc}};
+    for (size_t v = 0; v < it->snap_nsrc;) {
+        const size_t end = v + it->snap_src[v].run;
+        const unsigned char *src = it->snap_src[v].p;
+        for (int k = 0; k < 3; k++) {
+            const size_t a = v > keep[k][0] ? v : keep[k][0];
+            const size_t b = end < keep[k][1] ? end : keep[k][1];
+            if (a >= b)
+                continue;
+            if (src)
+                memcpy(dst + vb * a, src + vb * (a - v), vb * (b - a));
+            else
+                memset(dst + vb * a, 0, vb * (b - a));
+        }
+        v = end;
     }
-    return sizeof *r + 8 * n * it->snap_nsrc == len ? 0 : -1;
+    r->magic = SNAP_MAGIC;
+    return 0;
 }
 
 /* The raw snapshot raw of len bytes, if it is one. */
@@ -1140,12 +1281,19 @@ size_t integ_snapshot_max_vectors(size_t n_max)
     return 0;
 }
 
-int integ_snapshot_take(const integrator *it, void *raw, size_t len)
+int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
 {
     (void)it;
     (void)raw;
     (void)len;
+    (void)again;
     return -1;
+}
+
+size_t integ_snapshot_history_len(size_t n_max)
+{
+    (void)n_max;
+    return 0;
 }
 
 size_t integ_snapshot_raw_bytes(const void *raw, size_t len)

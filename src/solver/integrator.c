@@ -187,7 +187,8 @@ integrator *integ_create(size_t n, integ_rhs_fn rhs, void *rhs_user, integ_msg_f
     it->scratch_len = integ_snapshot_max_bytes(n); /* allocated when first needed */
     what = "calloc";
     if (it->scratch_len > 0 &&
-        !(it->snap_src = calloc(integ_snapshot_max_vectors(n), sizeof *it->snap_src)))
+        (!(it->snap_src = calloc(integ_snapshot_max_vectors(n), sizeof *it->snap_src)) ||
+         !(it->hist = calloc(integ_snapshot_history_len(n), sizeof *it->hist))))
         goto fail;
     what = "CVodeCreate";
     if (cvode_create(it, CV_ADAMS) != 0)
@@ -203,10 +204,11 @@ void integ_free(integrator *it)
 {
     if (!it)
         return;
-    solver_free(it);
+    solver_free(it); /* CVODE's vectors may point into it->hist: freed after them */
     free(it->x_t);
     free(it->scratch);
     free(it->snap_src);
+    free(it->hist);
     if (it->sunctx)
         SUNContext_Free(&it->sunctx);
     free(it);

@@ -139,15 +139,17 @@ int integ_snapshot_exact(const char **why);
  * (not started, or no exact snapshots in this build). */
 size_t integ_snapshot_size(const integrator *it);
 
-/* Raw snapshots: the same state, taken with a few memcpy (the structures whole, the
+/* Raw snapshots: the same state, taken with a few memcpy (the structures' numbers, the
  * vectors' contents) for a host that takes a state at every step; they become snapshot
  * bytes only when serialized or restored. Bytes integ_snapshot_take needs now (0 as for
  * integ_snapshot_size). */
 size_t integ_snapshot_raw_size(const integrator *it);
 
 /* Copies the integrator's state into raw (len = integ_snapshot_raw_size, 8-byte aligned);
- * allocates nothing. 0 or -1. */
-int integ_snapshot_take(const integrator *it, void *raw, size_t len);
+ * allocates nothing. again: raw holds what an earlier take of the caller wrote (FMI's reuse
+ * form), so what cannot have changed since, if it came from the same CVODE memory, is not
+ * copied again. 0 or -1. */
+int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again);
 
 /* Bytes of the snapshot a raw snapshot of len bytes serializes to (0: not a raw snapshot). */
 size_t integ_snapshot_raw_bytes(const void *raw, size_t len);

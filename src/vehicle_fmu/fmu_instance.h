@@ -31,6 +31,8 @@ typedef struct {
     double *coef_val;                /* host override value per pkg entry */
     unsigned long coef_gen;          /* counts changes of coef_set/coef_val: a reused raw
                                         state keeps its copy of them while it is the same */
+    unsigned long host_gen;          /* counts changes of vals (but the outputs) and of the
+                                        run fields a state holds, the same way (fmu_state.c) */
     vehicle_params pkg_params;       /* packaged set's parameters (for defaults) */
     fmu_varlist vars;
     /* variable values */

@@ -84,6 +84,7 @@ fail:
 
 int fmu_reset_values(fmu_instance *I, char *err, size_t errlen)
 {
+    I->host_gen++;
     fmu_values_defaults(&I->vals, &I->pkg_params);
     memset(I->host_set, 0, sizeof I->host_set);
     memcpy(I->enable, I->enable_default, sizeof I->enable);
@@ -249,6 +250,7 @@ int fmu_configure_solver(fmu_instance *I, char *err, size_t errlen)
 int fmu_prepare_initial(fmu_instance *I, char *err, size_t errlen)
 {
     fmu_values *v = &I->vals;
+    I->host_gen++; /* the calculated parameters, the inputs the trim stands in for */
     if (fmu_build_params(I, err, errlen) != 0)
         return -1;
     if (I->tolerance_defined && !I->host_set[FMU_IDX_rtol])

@@ -105,14 +105,49 @@ static int has_snapshot(const fmu_instance *I)
     return !I->base.is_me && !I->sim.restart_pending && integ_snapshot_size(I->sim.integ) > 0;
 }
 
+/* The sim's fields a state holds (FMU_SIM_RUN_FIELDS, FMU_SIM_STEP_FIELDS) lie in one run
+ * of vehicle_sim, which a raw state copies whole (what else lies there is not read back). */
+#define SIM_RUN_BEGIN offsetof(vehicle_sim, in_step)
+#define SIM_RUN_END (offsetof(vehicle_sim, clamped) + sizeof(((vehicle_sim *)0)->clamped))
+#define SIM_RUN_LEN (SIM_RUN_END - SIM_RUN_BEGIN)
+#define FMU_IN_SIM_RUN(to, from, f)                                                              \
+    _Static_assert(offsetof(vehicle_sim, f) >= SIM_RUN_BEGIN &&                                  \
+                       offsetof(vehicle_sim, f) + sizeof(((vehicle_sim *)0)->f) <= SIM_RUN_END &&\
+                       sizeof (to)->f == sizeof(((vehicle_sim *)0)->f),                          \
+                   "in the sim's run, as in the state: " #f)
+/* (to)->f from the copy of the sim's run at run */
+#define FMU_FROM_SIM_RUN(to, run, f)                                                             \
+    memcpy(&(to)->f, (run) + (offsetof(vehicle_sim, f) - SIM_RUN_BEGIN), sizeof (to)->f)
+
+/* The outputs, which a step changes, are the value table's x .. draft. */
+#define OUTPUTS_BEGIN offsetof(fmu_values, x)
+#define OUTPUTS_LEN (offsetof(fmu_values, draft) + sizeof(double) - OUTPUTS_BEGIN)
+#define FMU_OUTRANGE_PARAMETER(field)
+#define FMU_OUTRANGE_CALCULATED_PARAMETER(field)
+#define FMU_OUTRANGE_INPUT(field)
+#define FMU_OUTRANGE_LOCAL(field)
+#define FMU_OUTRANGE_OUTPUT(field)                                                               \
+    _Static_assert(offsetof(fmu_values, field) >= OUTPUTS_BEGIN &&                               \
+                       offsetof(fmu_values, field) < OUTPUTS_BEGIN + OUTPUTS_LEN,                \
+                   "an output outside x .. draft: " #field);
+#define FMU_VAR(nm, vr, type, caus, var, init, start, unit, disp, descr, deps, field) \
+    FMU_OUTRANGE_##caus(field)
+#include "variables.def"
+#undef FMU_VAR
+
 /* The raw form of a state (fmic_state_raw_ops): the parsed form's fields (its pointers
- * unused), then the coefficient overrides and the integrator's raw snapshot. Taking it is
- * a few memcpy, so a host may take a state before every step. */
+ * unused; the sim's fields are in sim_run instead), then the coefficient overrides and the
+ * integrator's raw snapshot. Taking it is a few memcpy, so a host may take a state before
+ * every step: taken again into the same state, the values and run fields that did not change
+ * since (host_gen) and the overrides (coef_gen) are not copied again. */
 typedef struct {
     saved s;
     size_t ncoef, nthr, integ_len;
     const fmu_instance *coef_owner; /* whose coefficient overrides, at which coef_gen */
     unsigned long coef_gen;
+    const fmu_instance *host_owner; /* whose values and run fields, at which host_gen */
+    unsigned long host_gen;
+    _Alignas(8) unsigned char sim_run[SIM_RUN_LEN];
 } raw_head;
 
 static size_t pad8(size_t n) { return (n + 7u) & ~(size_t)7u; }
@@ -221,6 +256,15 @@ static void saved_copy(saved *to, const saved *from)
     values_copy(&to->vals, &from->vals);
 }
 
+/* The parsed form's sim fields from the copy of the sim's run. */
+static void saved_sim_fields(saved *s, const raw_head *h)
+{
+    FMU_SIM_RUN_FIELDS(FMU_IN_SIM_RUN, s, h);
+    FMU_SIM_STEP_FIELDS(FMU_IN_SIM_RUN, s, h);
+    FMU_SIM_RUN_FIELDS(FMU_FROM_SIM_RUN, s, h->sim_run);
+    FMU_SIM_STEP_FIELDS(FMU_FROM_SIM_RUN, s, h->sim_run);
+}
+
 static int raw_take(const fmic_base *b, void *raw, size_t len, int reused)
 {
     const fmu_instance *I = (const fmu_instance *)b;
@@ -228,17 +272,23 @@ static int raw_take(const fmic_base *b, void *raw, size_t len, int reused)
     saved *s = &h->s;
     s->mode = I->base.state;
     s->is_me = I->base.is_me;
-    values_copy(&s->vals, &I->vals);
-    FMU_RUN_FIELDS(FMU_COPY, s, I);
-    FMU_SIM_RUN_FIELDS(FMU_COPY, s, &I->sim);
+    if (!reused || h->host_owner != I || h->host_gen != I->host_gen) {
+        values_copy(&s->vals, &I->vals);
+        FMU_RUN_FIELDS(FMU_COPY, s, I);
+        s->coef_set = NULL;
+        s->coef_val = NULL;
+        s->snap = NULL;
+        s->snap_len = 0;
+        s->snap_raw = NULL;
+        s->snap_raw_len = 0;
+        h->host_owner = I;
+        h->host_gen = I->host_gen;
+    } else {
+        memcpy((unsigned char *)&s->vals + OUTPUTS_BEGIN,
+               (const unsigned char *)&I->vals + OUTPUTS_BEGIN, OUTPUTS_LEN);
+    }
+    memcpy(h->sim_run, (const unsigned char *)&I->sim + SIM_RUN_BEGIN, SIM_RUN_LEN);
     FMU_STEP_FIELDS(FMU_COPY, s, I);
-    FMU_SIM_STEP_FIELDS(FMU_COPY, s, &I->sim);
-    s->coef_set = NULL;
-    s->coef_val = NULL;
-    s->snap = NULL;
-    s->snap_len = 0;
-    s->snap_raw = NULL;
-    s->snap_raw_len = 0;
     /* the overrides change only before initialization: a host that takes a state at every
        step into the same state copies them once */
     if (!reused || h->coef_owner != I || h->coef_gen != I->coef_gen || h->ncoef != I->ncoef) {
@@ -250,7 +300,8 @@ static int raw_take(const fmic_base *b, void *raw, size_t len, int reused)
     }
     h->nthr = I->nthr;
     h->integ_len = len - (size_t)((unsigned char *)raw_integ(h) - (unsigned char *)raw);
-    return h->integ_len > 0 ? integ_snapshot_take(I->sim.integ, raw_integ(h), h->integ_len) : 0;
+    return h->integ_len > 0 ? integ_snapshot_take(I->sim.integ, raw_integ(h), h->integ_len, reused)
+                             : 0;
 }
 
 static void raw_write(const fmic_base *b, const void *raw, size_t len, fmic_writer *w)
@@ -258,7 +309,10 @@ static void raw_write(const fmic_base *b, const void *raw, size_t len, fmic_writ
     (void)b;
     (void)len;
     const raw_head *h = raw;
-    write_saved(&h->s, h->ncoef, h->nthr, raw_coef_set(h), raw_coef_val(h),
+    saved s;
+    saved_copy(&s, &h->s);
+    saved_sim_fields(&s, h);
+    write_saved(&s, h->ncoef, h->nthr, raw_coef_set(h), raw_coef_val(h),
                 h->integ_len ? raw_integ(h) : NULL, h->integ_len, w);
 }
 
@@ -286,6 +340,7 @@ static int saved_of_raw(const fmu_instance *I, const raw_head *h, saved *s, char
         return -1;
     }
     saved_copy(s, &h->s);
+    saved_sim_fields(s, h);
     s->coef_set = NULL; /* the instance's own, when the state has the same overrides */
     s->coef_val = NULL;
     if (memcmp(raw_coef_set(h), I->coef_set, I->ncoef) == 0 &&
@@ -481,6 +536,7 @@ static int same_parameters(const fmu_instance *I, const saved *s)
 
 static int apply_state(fmu_instance *I, saved *s, char *err, size_t errlen)
 {
+    I->host_gen++;
     const int file_changed = strcmp(s->vals.coefficient_file.s, I->vals.coefficient_file.s) != 0;
     const int same = same_parameters(I, s);
     unsigned char *old_set = I->coef_set;

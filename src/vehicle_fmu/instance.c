@@ -126,6 +126,7 @@ static void vf_setup_experiment(fmic_base *b, int tolerance_defined, double tole
                                 double start, int stop_defined, double stop)
 {
     fmu_instance *I = (fmu_instance *)b;
+    I->host_gen++;
     I->tolerance_defined = tolerance_defined;
     I->tolerance = tolerance_defined ? tolerance : 0.0;
     I->t_start = start;
@@ -137,7 +138,12 @@ static void vf_setup_experiment(fmic_base *b, int tolerance_defined, double tole
              stop_defined ? "" : "(undefined) ", stop);
 }
 
-static void vf_enter_initialization(fmic_base *b) { ((fmu_instance *)b)->init_dirty = 1; }
+static void vf_enter_initialization(fmic_base *b)
+{
+    fmu_instance *I = (fmu_instance *)b;
+    I->init_dirty = 1;
+    I->host_gen++;
+}
 
 static int vf_exit_initialization(fmic_base *b, char *err, size_t errlen)
 {
@@ -384,8 +390,10 @@ static const fmic_var *settable(fmu_instance *I, const char *fn, fmic_type t,
     return fmic_settable(&I->base, fmu_varlist_find(&I->vars, t, vr), fn, vr);
 }
 
+/* After every value a host sets. */
 static void note_set(fmu_instance *I, int changed)
 {
+    I->host_gen++;
     if (I->base.state == FMIC_STEP_COMPLETE || (I->base.state & FMIC_ME_MODES)) {
         if (changed)
             I->inputs_dirty = I->outputs_stale = 1;

@@ -2,7 +2,9 @@
  * host that restores the state it just took before every step) is bit-identical to a run
  * that takes none; a replay from any of those states is bit-identical to the original
  * continuation in the same instance, in a second instance, after serialization into a
- * fresh one, and in another process (this program run again with --replay). Twice: the Adams path with a controller's small commands at every point, and
+ * fresh one, and in another process (this program run again with --replay); a state taken
+ * again into the same state object is the one a new object gets. Twice: the Adams path with
+ * a controller's small commands at every point, and
  * a stiff fin actuator that sends the integrator to BDF with Newton iteration (Jacobian,
  * Newton matrix and their ages in the state). The reference is the run without states:
  * every output compared byte for byte. Needs exact snapshots (a build with SUNDIALS' source
@@ -220,6 +222,55 @@ static void scenario(int stiff)
     free(rec);
 }
 
+/* The image of state st (malloc'd, *sz bytes), or NULL. */
+static fmi2Byte *image_of(fmi2Component c, fmi2FMUstate st, size_t *sz)
+{
+    fmi2Byte *buf = NULL;
+    if (F.SerializedFMUstateSize(c, st, sz) != fmi2OK || !(buf = malloc(*sz)) ||
+        F.SerializeFMUstate(c, st, buf, *sz) != fmi2OK) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+/* A state taken again into the same state object, which copies only what changed since
+ * its last take (the values while no input was set, the fixed fields of CVODE's memory),
+ * holds the bytes of a state taken into a new object, at every step of a run that sets
+ * the inputs only now and then, restarts CVODE on their jumps and rolls back. */
+static void reuse_is_fresh(int stiff)
+{
+    const char *what = stiff ? "stiff (BDF)" : "Adams";
+    fmud_log log = {0};
+    fmi2CallbackFunctions cb = FMUD_CALLBACKS(&log);
+    fmi2Component c = start(&cb, stiff);
+    fmi2FMUstate reuse = NULL;
+    int ok = c != NULL, differ = 0, taken = 0;
+    for (int k = 0; k < NSTEP && ok; k++) {
+        fmi2FMUstate fresh = NULL;
+        size_t na = 0, nb = 0;
+        ok = F.GetFMUstate(c, &reuse) == fmi2OK && F.GetFMUstate(c, &fresh) == fmi2OK;
+        fmi2Byte *a = ok ? image_of(c, reuse, &na) : NULL, *b = ok ? image_of(c, fresh, &nb) : NULL;
+        ok = ok && a && b;
+        differ += ok && (na != nb || memcmp(a, b, na) != 0);
+        taken += ok;
+        free(a);
+        free(b);
+        F.FreeFMUstate(c, &fresh);
+        if (ok && k % 50 == 25)
+            ok = F.SetFMUstate(c, reuse) == fmi2OK;
+        if (ok && k % 7 == 0)
+            inputs_at(c, k * H);
+        ok = ok && F.DoStep(c, k * H, H, fmi2True) == fmi2OK;
+    }
+    CHECK(ok && taken == NSTEP, "%s: the run taking states twice at every step: %s", what,
+          log.text);
+    CHECK(differ == 0, "%s: a state taken again into the same object is the state a new object "
+          "gets (%d of %d steps differ)", what, differ, taken);
+    F.FreeFMUstate(c, &reuse);
+    F.FreeInstance(c);
+}
+
 int main(int argc, char **argv)
 {
     const char *why = "";
@@ -240,6 +291,8 @@ int main(int argc, char **argv)
         return replay_child(argv[2], atoi(argv[3]), argv[4]);
     scenario(0);
     scenario(1);
+    reuse_is_fresh(0);
+    reuse_is_fresh(1);
     fmud_close(&F);
     return tu_finish("fmu.exact_state");
 }
