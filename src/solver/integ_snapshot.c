@@ -370,9 +370,12 @@ typedef struct {
     unsigned short off;   /* offsetof in its structure */
     unsigned char kind;   /* field_kind; F_INT also for booleantype (an int) */
     unsigned char count;  /* consecutive ones (arrays) */
+    unsigned char once;   /* set when the memory is created and by no call this wrapper makes
+                             later: a take into the same snapshot leaves it (as a fixed one) */
 } snap_field;
-#define FLD(type, member, kind) {offsetof(type, member), kind, 1}
-#define FLDN(type, member, kind, n) {offsetof(type, member), kind, n}
+#define FLD(type, member, kind) {offsetof(type, member), kind, 1, 0}
+#define FLDN(type, member, kind, n) {offsetof(type, member), kind, n, 0}
+#define FLD_ONCE(type, member, kind) {offsetof(type, member), kind, 1, 1}
 _Static_assert(sizeof(booleantype) == sizeof(int), "booleantype is stored as an int");
 
 /* Bytes of one field of kind k. */
@@ -454,9 +457,11 @@ static const snap_field WRAPPER_FIELDS[] = {
 static const snap_field CVODE_FIELDS[] = {
     FLD(struct CVodeMemRec, cv_lmm, F_FIXED),
     FLD(struct CVodeMemRec, cv_itol, F_FIXED),
-    FLD(struct CVodeMemRec, cv_reltol, F_REAL),
-    FLD(struct CVodeMemRec, cv_Sabstol, F_REAL),
-    FLD(struct CVodeMemRec, cv_atolmin0, F_INT),
+    /* changed only by CVodeSStolerances and CVodeSVtolerances (the wrapper uses
+       CVodeWFtolerances) */
+    FLD_ONCE(struct CVodeMemRec, cv_reltol, F_REAL),
+    FLD_ONCE(struct CVodeMemRec, cv_Sabstol, F_REAL),
+    FLD_ONCE(struct CVodeMemRec, cv_atolmin0, F_INT),
     FLD(struct CVodeMemRec, cv_user_efun, F_FIXED),
     FLD(struct CVodeMemRec, cv_constraintsSet, F_FIXED),
     FLD(struct CVodeMemRec, cv_tstopset, F_INT),
@@ -625,8 +630,9 @@ static const snap_field NEWTON_FIELDS[] = {
 
 static const snap_field FIXEDPOINT_FIELDS[] = {
     FLD(struct _SUNNonlinearSolverContent_FixedPoint, m, F_FIXED),
-    FLD(struct _SUNNonlinearSolverContent_FixedPoint, damping, F_INT),
-    FLD(struct _SUNNonlinearSolverContent_FixedPoint, beta, F_REAL),
+    /* changed only by SUNNonlinSolSetDamping_FixedPoint, which the wrapper does not call */
+    FLD_ONCE(struct _SUNNonlinearSolverContent_FixedPoint, damping, F_INT),
+    FLD_ONCE(struct _SUNNonlinearSolverContent_FixedPoint, beta, F_REAL),
     FLD(struct _SUNNonlinearSolverContent_FixedPoint, curiter, F_INT),
     FLD(struct _SUNNonlinearSolverContent_FixedPoint, maxiters, F_INT),
     FLD(struct _SUNNonlinearSolverContent_FixedPoint, niters, F_LONG),
@@ -794,7 +800,7 @@ static void gather_history(integrator *it)
 }
 
 /* Appends to sp the spans of the fields of table f (part: which structure) that a take into
- * the same raw snapshot copies again: all but the fixed ones, a gap of up to SPAN_GAP bytes
+ * the same raw snapshot copies again: all but the fixed ones and those set once, a gap of up to SPAN_GAP bytes
  * between two copied with them (fewer, longer copies). The number of spans, or room + 1 when
  * they do not fit. */
 #define SPAN_GAP 64
@@ -803,7 +809,7 @@ static size_t plan_spans(integ_span *sp, size_t nsp, size_t room, unsigned char 
 {
     size_t off[160], end[160], m = 0;
     for (size_t i = 0; i < nf; i++) {
-        if (f[i].kind == F_FIXED)
+        if (f[i].kind == F_FIXED || f[i].once)
             continue;
         if (m == sizeof off / sizeof off[0])
             return room + 1;

@@ -142,11 +142,14 @@ static int has_snapshot(const fmu_instance *I)
  * since (host_gen) and the overrides (coef_gen) are not copied again. */
 typedef struct {
     saved s;
-    size_t ncoef, nthr, integ_len;
     const fmu_instance *coef_owner; /* whose coefficient overrides, at which coef_gen */
     unsigned long coef_gen;
     const fmu_instance *host_owner; /* whose values and run fields, at which host_gen */
     unsigned long host_gen;
+    /* what every take writes, one after the other (in s instead in the parsed form) */
+    size_t ncoef, nthr, integ_len;
+    int mode, is_me, inputs_dirty;
+    double clock_offset;
     _Alignas(8) unsigned char sim_run[SIM_RUN_LEN];
 } raw_head;
 
@@ -256,9 +259,12 @@ static void saved_copy(saved *to, const saved *from)
     values_copy(&to->vals, &from->vals);
 }
 
-/* The parsed form's sim fields from the copy of the sim's run. */
-static void saved_sim_fields(saved *s, const raw_head *h)
+/* The parsed form's fields that a raw state holds apart (raw_head). */
+static void saved_take_fields(saved *s, const raw_head *h)
 {
+    s->mode = h->mode;
+    s->is_me = h->is_me;
+    FMU_STEP_FIELDS(FMU_COPY, s, h);
     FMU_SIM_RUN_FIELDS(FMU_IN_SIM_RUN, s, h);
     FMU_SIM_STEP_FIELDS(FMU_IN_SIM_RUN, s, h);
     FMU_SIM_RUN_FIELDS(FMU_FROM_SIM_RUN, s, h->sim_run);
@@ -270,8 +276,8 @@ static int raw_take(const fmic_base *b, void *raw, size_t len, int reused)
     const fmu_instance *I = (const fmu_instance *)b;
     raw_head *h = raw;
     saved *s = &h->s;
-    s->mode = I->base.state;
-    s->is_me = I->base.is_me;
+    h->mode = I->base.state;
+    h->is_me = I->base.is_me;
     if (!reused || h->host_owner != I || h->host_gen != I->host_gen) {
         values_copy(&s->vals, &I->vals);
         FMU_RUN_FIELDS(FMU_COPY, s, I);
@@ -288,7 +294,7 @@ static int raw_take(const fmic_base *b, void *raw, size_t len, int reused)
                (const unsigned char *)&I->vals + OUTPUTS_BEGIN, OUTPUTS_LEN);
     }
     memcpy(h->sim_run, (const unsigned char *)&I->sim + SIM_RUN_BEGIN, SIM_RUN_LEN);
-    FMU_STEP_FIELDS(FMU_COPY, s, I);
+    FMU_STEP_FIELDS(FMU_COPY, h, I);
     /* the overrides change only before initialization: a host that takes a state at every
        step into the same state copies them once */
     if (!reused || h->coef_owner != I || h->coef_gen != I->coef_gen || h->ncoef != I->ncoef) {
@@ -311,7 +317,7 @@ static void raw_write(const fmic_base *b, const void *raw, size_t len, fmic_writ
     const raw_head *h = raw;
     saved s;
     saved_copy(&s, &h->s);
-    saved_sim_fields(&s, h);
+    saved_take_fields(&s, h);
     write_saved(&s, h->ncoef, h->nthr, raw_coef_set(h), raw_coef_val(h),
                 h->integ_len ? raw_integ(h) : NULL, h->integ_len, w);
 }
@@ -335,12 +341,12 @@ static int saved_alloc_coefs(const fmu_instance *I, saved *s, char *err, size_t 
 static int saved_of_raw(const fmu_instance *I, const raw_head *h, saved *s, char *err,
                         size_t errlen)
 {
-    if (h->ncoef != I->ncoef || h->nthr != I->nthr || h->s.is_me != I->base.is_me) {
+    if (h->ncoef != I->ncoef || h->nthr != I->nthr || h->is_me != I->base.is_me) {
         snprintf(err, errlen, "state of another kind of instance");
         return -1;
     }
     saved_copy(s, &h->s);
-    saved_sim_fields(s, h);
+    saved_take_fields(s, h);
     s->coef_set = NULL; /* the instance's own, when the state has the same overrides */
     s->coef_val = NULL;
     if (memcmp(raw_coef_set(h), I->coef_set, I->ncoef) == 0 &&
