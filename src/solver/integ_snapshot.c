@@ -682,7 +682,9 @@ static size_t snap_measure(size_t n, int lmm, size_t *raw_data)
 static size_t snap_bytes(size_t n, int lmm) { return snap_measure(n, lmm, NULL); }
 
 /* A raw snapshot: the structures copied whole (their pointers are never used), then the
- * contents of the vectors, matrices and pivots in the order of x_body. Taking one is a few
+ * spans of them that every take copies (w.snap_span: a take into the same snapshot copies
+ * only those), packed, then the contents of the vectors, matrices and pivots in the order of
+ * x_body. What a take writes is one run of memory after the header. Taking one is a few
  * memcpy; it becomes a snapshot (bytes) only when it is serialized or restored. */
 typedef struct {
     uint64_t magic;
@@ -844,10 +846,10 @@ void integ_snapshot_measure(integrator *it, int fresh)
 {
     size_t data = 0;
     it->snap_len = it->n > 0 ? snap_measure(it->n, it->lmm, &data) : 0;
-    it->raw_len = it->n > 0 ? sizeof(raw_snap) + data : 0;
     /* where a raw snapshot copies the vectors from: fixed for this CVODE memory */
     it->snap_nsrc = 0;
     it->snap_nspan = 0;
+    it->snap_span_bytes = 0;
     CVodeMem cv = it->cvode;
     void *nls = cv ? nls_content(cv, it->lmm) : NULL;
     it->snap_nls = nls;
@@ -864,6 +866,20 @@ void integ_snapshot_measure(integrator *it, int fresh)
             const int next = v + 1 < it->snap_nsrc && p && it->snap_src[v + 1].p == p + vb;
             it->snap_src[v].run = next ? it->snap_src[v + 1].run + 1 : 1;
         }
+        /* x_t, zn[0..qmax], the weights and the correction (dead), then the rest in runs */
+        const size_t qidx = 1 + (size_t)cv->cv_qmax_alloc;
+        it->snap_hist_run = it->snap_nsrc >= qidx + 3 && it->snap_src[0].p &&
+                            it->snap_src[1].run >= qidx;
+        it->snap_nrest = 0;
+        for (size_t v = qidx + 3; it->snap_hist_run && v < it->snap_nsrc;
+             v += it->snap_src[v].run) {
+            if (it->snap_nrest == INTEG_SNAP_SPANS || !it->snap_src[v].p) {
+                it->snap_hist_run = 0;
+                break;
+            }
+            it->snap_rest[it->snap_nrest][0] = v;
+            it->snap_rest[it->snap_nrest++][1] = it->snap_src[v].run;
+        }
         integ_span *sp = it->snap_span;
         const size_t room = INTEG_SNAP_SPANS;
         size_t k = PLAN_SPANS(sp, 0, room, PART_WRAPPER, WRAPPER_FIELDS);
@@ -877,7 +893,11 @@ void integ_snapshot_measure(integrator *it, int fresh)
             k = PLAN_SPANS(sp, k, room, PART_NLS, FIXEDPOINT_FIELDS);
         }
         it->snap_nspan = k <= room ? k : 0;
+        for (size_t j = 0; j < it->snap_nspan; j++)
+            it->snap_span_bytes += sp[j].len;
+        it->snap_span_bytes = (it->snap_span_bytes + 7u) & ~(size_t)7u;
     }
+    it->raw_len = it->n > 0 ? sizeof(raw_snap) + it->snap_span_bytes + data : 0;
     if (fresh && it->cvode)
         zero_work(it);
 }
@@ -1090,18 +1110,14 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
     CVodeMem cv = it->cvode;
     CVLsMem ls = cv->cv_lmem;
     const size_t n = it->n, vb = 8 * n;
-    if ((it->lmm == CV_BDF && !ls) || sizeof(raw_snap) + vb * it->snap_nsrc != len)
+    if ((it->lmm == CV_BDF && !ls) ||
+        sizeof(raw_snap) + it->snap_span_bytes + vb * it->snap_nsrc != len)
         return -1;
     raw_snap *r = raw;
     /* taken again from the same CVODE memory: its fixed fields and the pointers are those
-       already there, so only the spans of the others are copied */
-    if (again && it->snap_nspan > 0 && r->magic == SNAP_MAGIC && r->len == len && r->owner == it &&
-        r->mem == cv && r->mem_gen == it->mem_gen) {
-        for (size_t k = 0; k < it->snap_nspan; k++) {
-            const integ_span *sp = &it->snap_span[k];
-            memcpy(part_raw(r, sp->part) + sp->off, part_live(it, sp->part) + sp->off, sp->len);
-        }
-    } else {
+       already there, so only the spans of the others are copied (below) */
+    if (!(again && it->snap_nspan > 0 && r->magic == SNAP_MAGIC && r->len == len &&
+          r->owner == it && r->mem == cv && r->mem_gen == it->mem_gen)) {
         r->magic = 0; /* set when complete */
         r->n = n;
         r->len = len;
@@ -1121,22 +1137,42 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
     }
     SUNLinearSolverContent_Dense d = it->lmm == CV_BDF && ls->LS ? ls->LS->content : NULL;
     r->pivot_flag = d ? (long)d->last_flag : 0;
-    /* the vectors listed by integ_snapshot_measure, n numbers each, in runs of vectors that
-       lie one after the other, but for the dead ones (x_vec_dead): the history columns
-       zn[q+1..qmax-1] and, after zn[qmax], the error weights and the correction */
-    unsigned char *dst = (unsigned char *)raw + sizeof *r;
+    unsigned char *pk = (unsigned char *)raw + sizeof *r;
+    for (size_t k = 0; k < it->snap_nspan; k++) {
+        const integ_span *sp = &it->snap_span[k];
+        memcpy(pk, part_live(it, sp->part) + sp->off, sp->len);
+        pk += sp->len;
+    }
+    /* the vectors listed by integ_snapshot_measure, n numbers each, but for the dead ones
+       (x_vec_dead): the history columns zn[q+1..qmax-1] and, after zn[qmax], the error
+       weights and the correction. Copies of fixed number and length where the history lies
+       in one run (the branches of a general loop over runs cost more than the copies). */
+    unsigned char *dst = (unsigned char *)raw + sizeof *r + it->snap_span_bytes;
     const size_t dead0 = 1 + (size_t)cv->cv_q + 1, qmax = 1 + (size_t)cv->cv_qmax_alloc;
+    const integ_vsrc *src = it->snap_src;
+    if (it->snap_hist_run && dead0 <= qmax + 1) {
+        memcpy(dst, src[0].p, vb);
+        memcpy(dst + vb, src[1].p, vb * (dead0 - 1));
+        memcpy(dst + vb * qmax, src[qmax].p, vb);
+        for (size_t k = 0; k < it->snap_nrest; k++) {
+            const size_t v = it->snap_rest[k][0];
+            memcpy(dst + vb * v, src[v].p, vb * it->snap_rest[k][1]);
+        }
+        r->magic = SNAP_MAGIC;
+        return 0;
+    }
+    /* otherwise (a history CVODE allocated elsewhere) in runs, around the dead ones */
     const size_t keep[3][2] = {{0, dead0}, {qmax, qmax + 1}, {qmax + 3, it->snap_nsrc}};
     for (size_t v = 0; v < it->snap_nsrc;) {
-        const size_t end = v + it->snap_src[v].run;
-        const unsigned char *src = it->snap_src[v].p;
+        const size_t end = v + src[v].run;
+        const unsigned char *p = src[v].p;
         for (int k = 0; k < 3; k++) {
             const size_t a = v > keep[k][0] ? v : keep[k][0];
             const size_t b = end < keep[k][1] ? end : keep[k][1];
             if (a >= b)
                 continue;
-            if (src)
-                memcpy(dst + vb * a, src + vb * (a - v), vb * (b - a));
+            if (p)
+                memcpy(dst + vb * a, p + vb * (a - v), vb * (b - a));
             else
                 memset(dst + vb * a, 0, vb * (b - a));
         }
@@ -1144,6 +1180,27 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
     }
     r->magic = SNAP_MAGIC;
     return 0;
+}
+
+/* The structures of raw snapshot r as its last take left them: its copies of them, with
+ * the packed spans laid over (into *m). */
+static void raw_structures(const raw_snap *r, raw_snap *m)
+{
+    *m = *r;
+    const unsigned char *p = (const unsigned char *)(r + 1);
+    const size_t size[] = {sizeof m->w, sizeof m->cv, sizeof m->ls, sizeof m->nls};
+    for (size_t k = 0; k < r->w.snap_nspan && k < INTEG_SNAP_SPANS; k++) {
+        const integ_span *sp = &r->w.snap_span[k];
+        if (sp->part < sizeof size / sizeof size[0] && (size_t)sp->off + sp->len <= size[sp->part])
+            memcpy(part_raw(m, sp->part) + sp->off, p, sp->len);
+        p += sp->len;
+    }
+}
+
+/* Where the vectors' contents of raw snapshot r are. */
+static const unsigned char *raw_vectors(const raw_snap *r)
+{
+    return (const unsigned char *)(r + 1) + r->w.snap_span_bytes;
 }
 
 /* The raw snapshot raw of len bytes, if it is one. */
@@ -1167,15 +1224,16 @@ int integ_snapshot_raw_serialize(const void *raw, size_t len, void *buf, size_t 
     if (!r || buflen != snap_bytes(r->n, r->lmm))
         return -1;
     /* a SAVE pass over the copied structures; the vectors come from the raw data */
-    raw_snap *m = (raw_snap *)(uintptr_t)r;
+    raw_snap m;
+    raw_structures(r, &m);
     cur c = cur_make(buf, buflen, 0, SNAP_SAVE, r->n);
-    c.raw = (unsigned char *)(uintptr_t)raw + sizeof *r;
+    c.raw = (unsigned char *)(uintptr_t)raw_vectors(r);
     c.pivot_flag = r->pivot_flag;
     uint64_t head[SNAP_HEAD] = {SNAP_MAGIC, SNAP_VERSION, r->n, (uint64_t)r->lmm};
     for (int i = 0; i < SNAP_HEAD; i++)
         slot(&c, &head[i]);
-    x_body(&c, &m->w, &m->cv, &m->ls, &m->nls, r->lmm);
-    return c.bad || c.pos != buflen || sizeof *r + c.rpos != len ? -1 : 0;
+    x_body(&c, &m.w, &m.cv, &m.ls, &m.nls, r->lmm);
+    return c.bad || c.pos != buflen || sizeof *r + r->w.snap_span_bytes + c.rpos != len ? -1 : 0;
 }
 
 /* A raw snapshot taken from this integrator's current CVODE memory, copied back field by
@@ -1191,19 +1249,21 @@ static int copy_back(integrator *it, const raw_snap *r)
         return -1;
     if (cv->cv_nst == 0 && first_step_setup(it) != 0)
         return -1;
+    raw_snap m;
+    raw_structures(r, &m);
     cur c = cur_make(NULL, 0, 0, SNAP_COPY, r->n);
-    c.raw = (unsigned char *)(uintptr_t)(r + 1);
+    c.raw = (unsigned char *)(uintptr_t)raw_vectors(r);
     c.pivot_flag = r->pivot_flag;
-    c.span[0] = (copy_span){it, (const unsigned char *)&r->w};
-    c.span[1] = (copy_span){cv, (const unsigned char *)&r->cv};
+    c.span[0] = (copy_span){it, (const unsigned char *)&m.w};
+    c.span[1] = (copy_span){cv, (const unsigned char *)&m.cv};
     if (it->lmm == CV_BDF) {
-        c.span[2] = (copy_span){ls, (const unsigned char *)&r->ls};
-        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.nw};
+        c.span[2] = (copy_span){ls, (const unsigned char *)&m.ls};
+        c.span[3] = (copy_span){nls, (const unsigned char *)&m.nls.nw};
     } else {
-        c.span[3] = (copy_span){nls, (const unsigned char *)&r->nls.fp};
+        c.span[3] = (copy_span){nls, (const unsigned char *)&m.nls.fp};
     }
     x_body(&c, it, cv, ls, nls, it->lmm);
-    return c.bad || c.mismatch || sizeof *r + c.rpos != r->len ? -1 : 0;
+    return c.bad || c.mismatch || sizeof *r + r->w.snap_span_bytes + c.rpos != r->len ? -1 : 0;
 }
 
 int integ_snapshot_restore_raw(integrator *it, const void *raw, size_t len)

@@ -150,6 +150,7 @@ typedef struct {
     size_t ncoef, nthr, integ_len;
     int mode, is_me, inputs_dirty;
     double clock_offset;
+    double outputs[OUTPUTS_LEN / sizeof(double)];
     _Alignas(8) unsigned char sim_run[SIM_RUN_LEN];
 } raw_head;
 
@@ -264,6 +265,7 @@ static void saved_take_fields(saved *s, const raw_head *h)
 {
     s->mode = h->mode;
     s->is_me = h->is_me;
+    memcpy((unsigned char *)&s->vals + OUTPUTS_BEGIN, h->outputs, OUTPUTS_LEN);
     FMU_STEP_FIELDS(FMU_COPY, s, h);
     FMU_SIM_RUN_FIELDS(FMU_IN_SIM_RUN, s, h);
     FMU_SIM_STEP_FIELDS(FMU_IN_SIM_RUN, s, h);
@@ -289,10 +291,8 @@ static int raw_take(const fmic_base *b, void *raw, size_t len, int reused)
         s->snap_raw_len = 0;
         h->host_owner = I;
         h->host_gen = I->host_gen;
-    } else {
-        memcpy((unsigned char *)&s->vals + OUTPUTS_BEGIN,
-               (const unsigned char *)&I->vals + OUTPUTS_BEGIN, OUTPUTS_LEN);
     }
+    memcpy(h->outputs, (const unsigned char *)&I->vals + OUTPUTS_BEGIN, OUTPUTS_LEN);
     memcpy(h->sim_run, (const unsigned char *)&I->sim + SIM_RUN_BEGIN, SIM_RUN_LEN);
     FMU_STEP_FIELDS(FMU_COPY, h, I);
     /* the overrides change only before initialization: a host that takes a state at every
