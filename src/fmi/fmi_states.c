@@ -186,8 +186,10 @@ fmi2Status fmic_get_fmu_state_raw(fmi2Component c, const char *fn, const fmic_st
     state_blob *s = *st;
     if (s && s->tag == k->tag && s->owner == b && s->raw == ops && s->cap >= need) {
         /* the standard's reuse form: the state is overwritten in place, nothing allocated */
-        free(s->image);
-        s->image = NULL;
+        if (s->image) { /* an image made for its serialization */
+            free(s->image);
+            s->image = NULL;
+        }
         s->len = need;
         if (ops->take(b, s->data, need, 1) != 0)
             return fmic_error(b, "%s: the state could not be taken", fn);
