@@ -68,9 +68,10 @@ struct integrator {
     integ_span snap_span[INTEG_SNAP_SPANS]; /* what a take into the same raw snapshot copies */
     size_t snap_nspan;      /* again of the structures (0: everything) */
     size_t snap_span_bytes; /* their bytes, packed (a multiple of 8) */
-    int snap_hist_run;      /* 1: zn[0..qmax] lie one after the other (it->hist) */
-    size_t snap_rest[INTEG_SNAP_SPANS][2]; /* then, the vectors after the correction: runs */
-    size_t snap_nrest;      /* (first vector, count) a take copies in a loop of fixed length */
+    const void *snap_savedJ; /* the Jacobian's copy snap_src lists (CVODE allocates it at
+                               the first step of a BDF run) */
+    size_t snap_rest[INTEG_SNAP_SPANS][2]; /* the vectors after the correction in runs */
+    size_t snap_nrest;      /* (first vector, count), which a take copies one run each */
     double *hist;           /* room for CVODE's history, error weights and correction, one
                                vector after the other: a take copies them in one run */
     char err[256];    /* last: a raw snapshot copies what comes before it */

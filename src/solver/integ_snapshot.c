@@ -842,6 +842,45 @@ static size_t plan_spans(integ_span *sp, size_t nsp, size_t room, unsigned char 
 /* The structures a span's part names, in the live integrator and in a raw snapshot. */
 enum { PART_WRAPPER, PART_CVODE, PART_LS, PART_NLS };
 
+/* Where a raw snapshot copies the vectors from (data bytes of them), in x_vectors' order and
+ * in runs of vectors that lie one after the other. Fixed for a CVODE memory but for the
+ * copy of the Jacobian, which CVODE allocates at the first step of a BDF run (the take plans
+ * again then). x_t, zn[0..qmax] in one run (gather_history), the weights and the correction
+ * (dead), then the rest in runs, which a take copies one run each: copies of fixed number,
+ * because the branches of a general loop over runs around the dead vectors cost more than
+ * the copies. Without that layout, which gather_history always makes, no raw snapshots (a
+ * take fails). */
+static void plan_vectors(integrator *it, size_t data)
+{
+    CVodeMem cv = it->cvode;
+    CVLsMem ls = cv->cv_lmem;
+    it->snap_savedJ = ls ? ls->savedJ : NULL;
+    cur c = cur_make(NULL, SNAP_MAX_VECTORS(it->n_max), 0, SNAP_TAKE, it->n);
+    c.list = it->snap_src;
+    x_vectors(&c, it, cv, ls, it->snap_nls, it->lmm);
+    it->snap_nsrc = c.nlist <= c.len && 8 * it->n * c.nlist == data ? c.nlist : 0;
+    const size_t vb = 8 * it->n;
+    for (size_t v = it->snap_nsrc; v-- > 0;) { /* runs (of zeros where NULL), from the end */
+        const unsigned char *p = it->snap_src[v].p, *q = NULL;
+        if (v + 1 < it->snap_nsrc)
+            q = it->snap_src[v + 1].p;
+        const int next = v + 1 < it->snap_nsrc && (p ? q == p + vb : !q);
+        it->snap_src[v].run = next ? it->snap_src[v + 1].run + 1 : 1;
+    }
+    const size_t qidx = 1 + (size_t)cv->cv_qmax_alloc;
+    int planned = it->snap_nsrc >= qidx + 3 && it->snap_src[0].p && it->snap_src[1].run >= qidx;
+    it->snap_nrest = 0;
+    for (size_t v = qidx + 3; planned && v < it->snap_nsrc; v += it->snap_src[v].run) {
+        planned = it->snap_nrest < INTEG_SNAP_SPANS;
+        if (planned) {
+            it->snap_rest[it->snap_nrest][0] = v;
+            it->snap_rest[it->snap_nrest++][1] = it->snap_src[v].run;
+        }
+    }
+    if (!planned)
+        it->snap_nsrc = 0;
+}
+
 void integ_snapshot_measure(integrator *it, int fresh)
 {
     size_t data = 0;
@@ -856,30 +895,7 @@ void integ_snapshot_measure(integrator *it, int fresh)
     if (fresh && cv)
         gather_history(it);
     if (cv && nls && it->snap_src && (it->lmm != CV_BDF || cv->cv_lmem)) {
-        cur c = cur_make(NULL, SNAP_MAX_VECTORS(it->n_max), 0, SNAP_TAKE, it->n);
-        c.list = it->snap_src;
-        x_vectors(&c, it, cv, cv->cv_lmem, nls, it->lmm);
-        it->snap_nsrc = c.nlist <= c.len && 8 * it->n * c.nlist == data ? c.nlist : 0;
-        const size_t vb = 8 * it->n;
-        for (size_t v = it->snap_nsrc; v-- > 0;) { /* runs, from the end */
-            const unsigned char *p = it->snap_src[v].p;
-            const int next = v + 1 < it->snap_nsrc && p && it->snap_src[v + 1].p == p + vb;
-            it->snap_src[v].run = next ? it->snap_src[v + 1].run + 1 : 1;
-        }
-        /* x_t, zn[0..qmax], the weights and the correction (dead), then the rest in runs */
-        const size_t qidx = 1 + (size_t)cv->cv_qmax_alloc;
-        it->snap_hist_run = it->snap_nsrc >= qidx + 3 && it->snap_src[0].p &&
-                            it->snap_src[1].run >= qidx;
-        it->snap_nrest = 0;
-        for (size_t v = qidx + 3; it->snap_hist_run && v < it->snap_nsrc;
-             v += it->snap_src[v].run) {
-            if (it->snap_nrest == INTEG_SNAP_SPANS || !it->snap_src[v].p) {
-                it->snap_hist_run = 0;
-                break;
-            }
-            it->snap_rest[it->snap_nrest][0] = v;
-            it->snap_rest[it->snap_nrest++][1] = it->snap_src[v].run;
-        }
+        plan_vectors(it, data);
         integ_span *sp = it->snap_span;
         const size_t room = INTEG_SNAP_SPANS;
         size_t k = PLAN_SPANS(sp, 0, room, PART_WRAPPER, WRAPPER_FIELDS);
@@ -1103,13 +1119,15 @@ static unsigned char *part_raw(raw_snap *r, int part)
     }
 }
 
-int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
+int integ_snapshot_take(integrator *it, void *raw, size_t len, int again)
 {
     if (!it->initialised || !it->cvode || len != it->raw_len || len == 0 || !it->snap_nls)
         return -1;
     CVodeMem cv = it->cvode;
     CVLsMem ls = cv->cv_lmem;
     const size_t n = it->n, vb = 8 * n;
+    if (ls && ls->savedJ != it->snap_savedJ) /* the Jacobian's copy, allocated since */
+        plan_vectors(it, len - sizeof(raw_snap) - it->snap_span_bytes);
     if ((it->lmm == CV_BDF && !ls) ||
         sizeof(raw_snap) + it->snap_span_bytes + vb * it->snap_nsrc != len)
         return -1;
@@ -1145,38 +1163,19 @@ int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
     }
     /* the vectors listed by integ_snapshot_measure, n numbers each, but for the dead ones
        (x_vec_dead): the history columns zn[q+1..qmax-1] and, after zn[qmax], the error
-       weights and the correction. Copies of fixed number and length where the history lies
-       in one run (the branches of a general loop over runs cost more than the copies). */
+       weights and the correction. x_t, zn[0..q] (one run), zn[qmax], the rest's runs. */
     unsigned char *dst = (unsigned char *)raw + sizeof *r + it->snap_span_bytes;
-    const size_t dead0 = 1 + (size_t)cv->cv_q + 1, qmax = 1 + (size_t)cv->cv_qmax_alloc;
+    const size_t q1 = 1 + (size_t)cv->cv_q, qmax = 1 + (size_t)cv->cv_qmax_alloc;
     const integ_vsrc *src = it->snap_src;
-    if (it->snap_hist_run && dead0 <= qmax + 1) {
-        memcpy(dst, src[0].p, vb);
-        memcpy(dst + vb, src[1].p, vb * (dead0 - 1));
-        memcpy(dst + vb * qmax, src[qmax].p, vb);
-        for (size_t k = 0; k < it->snap_nrest; k++) {
-            const size_t v = it->snap_rest[k][0];
+    memcpy(dst, src[0].p, vb);
+    memcpy(dst + vb, src[1].p, vb * q1);
+    memcpy(dst + vb * qmax, src[qmax].p, vb);
+    for (size_t k = 0; k < it->snap_nrest; k++) {
+        const size_t v = it->snap_rest[k][0];
+        if (src[v].p)
             memcpy(dst + vb * v, src[v].p, vb * it->snap_rest[k][1]);
-        }
-        r->magic = SNAP_MAGIC;
-        return 0;
-    }
-    /* otherwise (a history CVODE allocated elsewhere) in runs, around the dead ones */
-    const size_t keep[3][2] = {{0, dead0}, {qmax, qmax + 1}, {qmax + 3, it->snap_nsrc}};
-    for (size_t v = 0; v < it->snap_nsrc;) {
-        const size_t end = v + src[v].run;
-        const unsigned char *p = src[v].p;
-        for (int k = 0; k < 3; k++) {
-            const size_t a = v > keep[k][0] ? v : keep[k][0];
-            const size_t b = end < keep[k][1] ? end : keep[k][1];
-            if (a >= b)
-                continue;
-            if (p)
-                memcpy(dst + vb * a, p + vb * (a - v), vb * (b - a));
-            else
-                memset(dst + vb * a, 0, vb * (b - a));
-        }
-        v = end;
+        else /* what the solver does not have (yet): zeros */
+            memset(dst + vb * v, 0, vb * it->snap_rest[k][1]);
     }
     r->magic = SNAP_MAGIC;
     return 0;
@@ -1347,7 +1346,7 @@ size_t integ_snapshot_max_vectors(size_t n_max)
     return 0;
 }
 
-int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again)
+int integ_snapshot_take(integrator *it, void *raw, size_t len, int again)
 {
     (void)it;
     (void)raw;

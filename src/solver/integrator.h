@@ -149,7 +149,7 @@ size_t integ_snapshot_raw_size(const integrator *it);
  * allocates nothing. again: raw holds what an earlier take of the caller wrote (FMI's reuse
  * form), so what cannot have changed since, if it came from the same CVODE memory, is not
  * copied again. 0 or -1. */
-int integ_snapshot_take(const integrator *it, void *raw, size_t len, int again);
+int integ_snapshot_take(integrator *it, void *raw, size_t len, int again);
 
 /* Bytes of the snapshot a raw snapshot of len bytes serializes to (0: not a raw snapshot). */
 size_t integ_snapshot_raw_bytes(const void *raw, size_t len);

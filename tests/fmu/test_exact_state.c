@@ -271,6 +271,50 @@ static void reuse_is_fresh(int stiff)
     F.FreeInstance(c);
 }
 
+/* A replay in a second instance from the state taken before each of the first NEARLY steps
+ * (the switch to BDF, its first steps before and after a restart, the Jacobian's copy CVODE
+ * allocates at the first one) is bit-identical to the run without states for REPLAY steps. */
+#define NEARLY 120
+#define REPLAY 6
+static void replay_every_step(int stiff)
+{
+    const char *what = stiff ? "stiff (BDF)" : "Adams";
+    const size_t bytes = (size_t)(NEARLY + REPLAY) * NOUT * sizeof(double);
+    double *ref = malloc(bytes), *rec = malloc(bytes), *own = malloc(bytes);
+    fmud_log log = {0};
+    fmi2CallbackFunctions cb = FMUD_CALLBACKS(&log);
+    fmi2Component a = start(&cb, stiff);
+    int ok = a && ref && rec && own, bad = -1;
+    for (int k = 0; k < NEARLY + REPLAY && ok; k++)
+        ok = step(a, k, ref);
+    if (a)
+        F.FreeInstance(a);
+    fmi2Component c = start(&cb, stiff), c2 = start(&cb, stiff);
+    ok = ok && c && c2;
+    for (int k = 0; k < NEARLY && ok; k++) {
+        fmi2FMUstate st = NULL;
+        ok = F.GetFMUstate(c, &st) == fmi2OK && F.SetFMUstate(c2, st) == fmi2OK;
+        for (int j = k; j < k + REPLAY && ok; j++)
+            ok = step(c2, j, rec);
+        if (ok && bad < 0 &&
+            memcmp(rec + (size_t)k * NOUT, ref + (size_t)k * NOUT,
+                   (size_t)REPLAY * NOUT * sizeof(double)) != 0)
+            bad = k;
+        F.FreeFMUstate(c, &st);
+        ok = ok && step(c, k, own);
+    }
+    CHECK(ok, "%s: replays from every step: %s", what, log.text);
+    CHECK(ok && bad < 0, "%s: a replay in a second instance from the state before each of the "
+          "first %d steps is bit-identical (first difference from step %d)", what, NEARLY, bad);
+    if (c)
+        F.FreeInstance(c);
+    if (c2)
+        F.FreeInstance(c2);
+    free(ref);
+    free(rec);
+    free(own);
+}
+
 int main(int argc, char **argv)
 {
     const char *why = "";
@@ -293,6 +337,8 @@ int main(int argc, char **argv)
     scenario(1);
     reuse_is_fresh(0);
     reuse_is_fresh(1);
+    replay_every_step(0);
+    replay_every_step(1);
     fmud_close(&F);
     return tu_finish("fmu.exact_state");
 }
