@@ -73,7 +73,7 @@ struct integrator {
     size_t snap_rest[INTEG_SNAP_SPANS][2]; /* the vectors after the correction in runs */
     size_t snap_nrest;      /* (first vector, count), which a take copies one run each */
     double *hist;           /* room for CVODE's history, error weights and correction, one
-                               vector after the other: a take copies them in one run */
+                               vector after the other: a take copies zn[0..q] in one copy */
     char err[256];    /* last: a raw snapshot copies what comes before it */
 };
 

@@ -802,9 +802,9 @@ static void gather_history(integrator *it)
 }
 
 /* Appends to sp the spans of the fields of table f (part: which structure) that a take into
- * the same raw snapshot copies again: all but the fixed ones and those set once, a gap of up to SPAN_GAP bytes
- * between two copied with them (fewer, longer copies). The number of spans, or room + 1 when
- * they do not fit. */
+ * the same raw snapshot copies again: all but the fixed ones and those set once, a gap of up
+ * to SPAN_GAP bytes between two copied with them (fewer, longer copies). The number of
+ * spans, or room + 1 when they do not fit. */
 #define SPAN_GAP 64
 static size_t plan_spans(integ_span *sp, size_t nsp, size_t room, unsigned char part,
                          const snap_field *f, size_t nf)
@@ -1253,14 +1253,9 @@ static int copy_back(integrator *it, const raw_snap *r)
     cur c = cur_make(NULL, 0, 0, SNAP_COPY, r->n);
     c.raw = (unsigned char *)(uintptr_t)raw_vectors(r);
     c.pivot_flag = r->pivot_flag;
-    c.span[0] = (copy_span){it, (const unsigned char *)&m.w};
-    c.span[1] = (copy_span){cv, (const unsigned char *)&m.cv};
-    if (it->lmm == CV_BDF) {
-        c.span[2] = (copy_span){ls, (const unsigned char *)&m.ls};
-        c.span[3] = (copy_span){nls, (const unsigned char *)&m.nls.nw};
-    } else {
-        c.span[3] = (copy_span){nls, (const unsigned char *)&m.nls.fp};
-    }
+    _Static_assert(PART_NLS + 1 == COPY_SPANS, "one copy span for each part");
+    for (int part = PART_WRAPPER; part <= PART_NLS; part++) /* (no LS in an Adams run) */
+        c.span[part] = (copy_span){part_live(it, part), part_raw(&m, part)};
     x_body(&c, it, cv, ls, nls, it->lmm);
     return c.bad || c.mismatch || sizeof *r + r->w.snap_span_bytes + c.rpos != r->len ? -1 : 0;
 }

@@ -125,7 +125,6 @@ static int has_snapshot(const fmu_instance *I)
 #define FMU_OUTRANGE_PARAMETER(field)
 #define FMU_OUTRANGE_CALCULATED_PARAMETER(field)
 #define FMU_OUTRANGE_INPUT(field)
-#define FMU_OUTRANGE_LOCAL(field)
 #define FMU_OUTRANGE_OUTPUT(field)                                                               \
     _Static_assert(offsetof(fmu_values, field) >= OUTPUTS_BEGIN &&                               \
                        offsetof(fmu_values, field) < OUTPUTS_BEGIN + OUTPUTS_LEN,                \
@@ -146,7 +145,7 @@ typedef struct {
     unsigned long coef_gen;
     const fmu_instance *host_owner; /* whose values and run fields, at which host_gen */
     unsigned long host_gen;
-    /* what every take writes, one after the other (in s instead in the parsed form) */
+    /* what every take writes, one after the other (kept here, not in s) */
     size_t ncoef, nthr, integ_len;
     int mode, is_me, inputs_dirty;
     double clock_offset;
